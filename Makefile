@@ -1,0 +1,55 @@
+# gmdem: thin wrapper over CMake. Every target installs what is missing first (scripts/install-deps).
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+BUILD_DIR ?= build/release
+ASAN_DIR ?= build/asan
+FUZZ_DIR ?= build/fuzz
+LISTEN ?= 127.0.0.1:8080
+DATA_DIR ?= ./var
+CTEST_JOBS ?= $(JOBS)
+
+.PHONY: deps build test test-asan bench serve validate fuzz crosscheck format clean
+
+deps:
+	@scripts/install-deps
+
+$(BUILD_DIR)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 600
+
+test-asan: deps
+	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DGMDEM_SANITIZE=ON -DGMDEM_BUILD_BENCH=OFF
+	cmake --build $(ASAN_DIR) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 1800 -LE slow
+
+bench: build
+	tests/bench/run-bench $(BUILD_DIR)
+
+serve: build
+	mkdir -p $(DATA_DIR)
+	$(BUILD_DIR)/server/gmdemd --listen $(LISTEN) --data-dir $(DATA_DIR)
+
+validate: build
+	tests/validate/run-validate $(BUILD_DIR)
+
+fuzz:
+	@scripts/install-deps --with-fuzz
+	CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGMDEM_FUZZ=ON -DGMDEM_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
+	tests/fuzz/run-fuzz $(FUZZ_DIR) 60
+
+crosscheck: build
+	@scripts/install-deps --with-yade
+	tests/crosscheck/run-crosscheck $(BUILD_DIR)
+
+format:
+	find engine server tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf build

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file: tests/unit/*_test.cpp link the engine; tests/integration/*_test.cpp the server.
+function(gmdem_add_tests dir lib)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main gmdem_warnings)
+    target_compile_definitions(${name} PRIVATE
+      GMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GMDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${dir})
+  endforeach()
+endfunction()
+
+gmdem_add_tests(unit gmdem_engine)
+if(TARGET gmdem_server)
+  gmdem_add_tests(integration gmdem_server)
+endif()
+
+# Python client tests (standard library unittest) run against a real daemon.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/client AND TARGET gmdemd)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME python_client
+    COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/client -t ${PROJECT_SOURCE_DIR} -v)
+  set_tests_properties(python_client PROPERTIES TIMEOUT 900 LABELS client
+    ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
+endif()
+
+if(GMDEM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(GMDEM_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
