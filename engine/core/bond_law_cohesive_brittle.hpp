@@ -1,0 +1,138 @@
+#pragma once
+// The paper's bond law, as YADE's CohFrictMat / CohFrictPhys / Law2_ScGeom6D_CohFrictPhys_CohesionMoment
+// with fragile = True: linear normal and incremental shear springs (eqs. 2-6), strength limits in tension
+// Fn <= Cn A (eq. 10) and shear Fs <= Fn tan(phi) + Cs A (eq. 11); a bond that exceeds either breaks for good
+// and its spheres then interact only by elastic compression and friction (frictional_contact.hpp).
+// With Moments, incremental bending and twisting moments (eqs. 7-9) are carried and can break the bond.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "engine/core/bond_status.hpp"
+#include "engine/core/contact_kinematics.hpp"
+#include "engine/core/frictional_contact.hpp"
+#include "engine/core/material.hpp"
+
+namespace gmdem {
+
+template <bool Moments>
+struct CohesiveBrittleLaw {
+    static constexpr const char* name = Moments ? "cohesive-brittle+moments" : "cohesive-brittle";
+
+    // Per-bond constants, computed once from the material and the two radii.
+    struct Constants {
+        double kn = 0, ks = 0;          // [N/m]
+        double kr = 0, ktw = 0;         // [N m/rad]
+        double fn_max = 0, fs_max = 0;  // [N]  Cn A, Cs A
+        double mr_max = 0, mt_max = 0;  // [N m] rolling/twisting strengths
+        double tan_phi = 0;
+    };
+    struct State {
+        Vec3 shear_force;  // [N], the incremental shear history (eq. 3)
+        Vec3 moment_bending, moment_twist;  // [N m], only with Moments
+        BondStatus status = BondStatus::Bonded;
+    };
+    struct Output {
+        Vec3 force_on_a;                    // sphere B gets the opposite
+        Vec3 moment_on_b;                   // bending + twisting moment; sphere A gets the opposite
+        bool broke_now = false;
+    };
+
+    static Constants constants(const Material& m, double ra, double rb) {
+        Constants c;
+        const double ka = 2.0 * m.particle_modulus_Pa * ra, kb = 2.0 * m.particle_modulus_Pa * rb;
+        c.kn = ka * kb / (ka + kb);  // eq. 6
+        c.ks = m.stiffness_ratio * c.kn;  // K_T = alpha K_N
+        const double rmean = 0.5 * (ra + rb);
+        c.kr = m.rolling_stiffness_beta * rmean * rmean * c.ks;  // eq. 9
+        c.ktw = m.twisting_stiffness_beta * rmean * rmean * c.ks;
+        const double rmin = std::min(ra, rb);
+        const double area = (m.adhesion_area == AdhesionArea::Paper ? std::numbers::pi : 1.0) * rmin * rmin;
+        c.fn_max = m.normal_cohesion_Pa * area;  // eq. 10
+        c.fs_max = m.shear_cohesion_Pa * area;   // eq. 11
+        // YADE 2023: rolling strength (r/4) Cn A, twisting (r/2) Cs A (beam-like circular section).
+        c.mr_max = 0.25 * rmin * c.fn_max;
+        c.mt_max = 0.5 * rmin * c.fs_max;
+        c.tan_phi = std::tan(m.friction_angle_rad);
+        return c;
+    }
+
+    template <bool Rotations>
+    static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
+        Output out;
+        const PairFrame f = pair_frame<Rotations>(k, dt);
+        if (s.status == BondStatus::Separated) {
+            if (f.un < 0) return out;
+            s.status = BondStatus::Touching;  // a fresh frictional contact: zero shear history
+            s.shear_force = Vec3{};
+        }
+        rotate_into_current_plane<Rotations>(s.shear_force, f);
+        s.shear_force -= f.dus * c.ks;  // eq. 3
+        const double fn = c.kn * f.un;  // eq. 2, > 0 in compression
+        if (s.status == BondStatus::Bonded) {
+            if constexpr (Moments) update_moments<Rotations>(c, s, k, f, dt);
+            bool breaks = -fn > c.fn_max;  // eq. 10, tension only
+            if (!breaks) {
+                const double max_fs = std::max(0.0, c.fs_max + fn * c.tan_phi);  // eq. 11
+                breaks = norm2(s.shear_force) > max_fs * max_fs;
+            }
+            if constexpr (Moments) {
+                if (!breaks && c.mr_max > 0) breaks = norm2(s.moment_bending) > c.mr_max * c.mr_max;
+                if (!breaks && c.mt_max > 0) breaks = norm2(s.moment_twist) > c.mt_max * c.mt_max;
+            }
+            if (!breaks) {
+                out.force_on_a = -(f.n * fn) - s.shear_force;
+                if constexpr (Moments) out.moment_on_b = s.moment_bending + s.moment_twist;
+                return out;
+            }
+            out.broke_now = true;
+            s.moment_bending = s.moment_twist = Vec3{};
+            if (f.un < 0) {  // apart: the interaction disappears this step
+                s.status = BondStatus::Separated;
+                s.shear_force = Vec3{};
+                return out;
+            }
+            s.status = BondStatus::Touching;
+        }
+        const ContactForce cf = frictional_contact_force(c.kn, c.tan_phi, s.shear_force, f);
+        if (!cf.active) {
+            s.status = BondStatus::Separated;
+            return out;
+        }
+        out.force_on_a = cf.on_a;
+        return out;
+    }
+
+    // Elastic energy stored in the bond: Fn^2/(2 Kn) + Fs^2/(2 Ks) (+ moments), given Fn.
+    static double elastic_energy(const Constants& c, const State& s, double fn) {
+        if (s.status == BondStatus::Separated) return 0;
+        double e = 0.5 * fn * fn / c.kn;
+        if (c.ks > 0) e += 0.5 * norm2(s.shear_force) / c.ks;
+        if constexpr (Moments) {
+            if (c.kr > 0) e += 0.5 * norm2(s.moment_bending) / c.kr;
+            if (c.ktw > 0) e += 0.5 * norm2(s.moment_twist) / c.ktw;
+        }
+        return e;
+    }
+
+private:
+    // Incremental bending and twisting moments (eqs. 7-8; YADE useIncrementalForm).
+    template <bool Rotations>
+    static void update_moments(const Constants& c, State& s, const PairKinematics& k, const PairFrame& f, double dt) {
+        if constexpr (!Rotations) {
+            (void)k; (void)dt;
+            return;
+        } else {
+            const Vec3 rel_w = k.wb - k.wa;
+            const Vec3 w_twist = f.n * dot(f.n, rel_w);
+            const Vec3 w_bend = rel_w - w_twist;
+            rotate_into_current_plane<true>(s.moment_bending, f);
+            rotate_into_current_plane<true>(s.moment_twist, f);
+            s.moment_bending -= w_bend * (c.kr * dt);
+            s.moment_twist -= w_twist * (c.ktw * dt);
+        }
+    }
+};
+
+}  // namespace gmdem
