@@ -31,17 +31,19 @@ private:
 #endif
 };
 
-// The innermost description on HDF5's error stack (the most specific reason), then clears the stack.
+// HDF5's reason from its error stack: the API-level description and, when different, the innermost
+// (most specific) one, e.g. "unable to open file: file signature not found". Clears the stack.
 std::string take_hdf5_error() {
-    std::string msg;
-    auto walk = [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
-        auto* out = static_cast<std::string*>(data);
-        if (n == 0 && e->desc != nullptr) *out = e->desc;
+    std::vector<std::string> descs;  // innermost first
+    auto walk = [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        if (e->desc != nullptr) static_cast<std::vector<std::string>*>(data)->emplace_back(e->desc);
         return 0;
     };
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walk, &msg);
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walk, &descs);
     H5Eclear2(H5E_DEFAULT);
-    return msg;
+    if (descs.empty()) return {};
+    if (descs.size() == 1 || descs.front() == descs.back()) return descs.back();
+    return descs.back() + ": " + descs.front();
 }
 
 hid_t file_type(H5Type t) {
@@ -236,16 +238,22 @@ void H5File::close() {
 bool H5File::exists(std::string_view object_path) const {
     ApiGuard guard;
     require_open(object_path);
+    const auto parts = components(object_path);
     std::string prefix;
-    for (const auto& c : components(object_path)) {
-        prefix += "/" + c;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        prefix += "/" + parts[i];
         const htri_t link = H5Lexists(file_.get(), prefix.c_str(), H5P_DEFAULT);
         if (link < 0) fail("cannot look up", prefix);
         if (link == 0) return false;
         const htri_t obj = H5Oexists_by_name(file_.get(), prefix.c_str(), H5P_DEFAULT);
-        if (obj <= 0) {  // a dangling soft link, or a dataset used as a folder
+        if (obj <= 0) {  // a dangling soft or external link
             H5Eclear2(H5E_DEFAULT);
             return false;
+        }
+        if (i + 1 < parts.size()) {  // an intermediate component must be a group
+            H5Handle o(H5Oopen(file_.get(), prefix.c_str(), H5P_DEFAULT), H5Oclose);
+            if (!o) fail("cannot open", prefix);
+            if (H5Iget_type(o.get()) != H5I_GROUP) return false;
         }
     }
     return true;
