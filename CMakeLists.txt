@@ -33,6 +33,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Warnings for project code only; third-party headers come in as SYSTEM includes.
 add_library(gmdem_warnings INTERFACE)
 target_compile_options(gmdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string at -O3 (GCC bug 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gmdem_warnings INTERFACE -Wno-restrict)
+endif()
 
 # Where the shared contract (JSON Schemas, OpenAPI) lives, for binaries run from the build tree.
 set(GMDEM_SCHEMA_DIR "${CMAKE_SOURCE_DIR}/schemas")

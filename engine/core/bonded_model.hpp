@@ -99,9 +99,11 @@ public:
     // Critical time step of the explicit scheme, bounded with Gershgorin's theorem on the stiffness matrix:
     // lambda_max <= max_i 2 sum_j k_ij / m_i, dt_crit = 2 / sqrt(lambda_max). Includes the probe penalty.
     double critical_timestep() const {
+        bool any_free = false;
+        for (std::size_t i = 0; i < p.size(); ++i) any_free = any_free || p.group[i] == 0;
         double lam = 0;
         for (std::size_t i = 0; i < p.size(); ++i) {
-            if (p.group[i] > 0) continue;
+            if (any_free && p.group[i] > 0) continue;  // kinematic spheres set no stability limit
             double k_trans = probe.present ? probe.stiffness_N_m : 0.0, k_rot = 0;
             for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) {
                 const Constants& c = bond_c[adj[e] >> 1];
@@ -121,7 +123,7 @@ public:
         const double dt = integ.dt;
         const std::size_t nb = bond_a.size(), n = p.size();
         std::uint64_t broke_now = 0;
-#pragma omp parallel
+#pragma omp parallel if (nb + n > 20000)
         {
 #pragma omp for schedule(static) reduction(+ : broke_now)
             for (std::size_t k = 0; k < nb; ++k) {
@@ -309,7 +311,7 @@ private:
             const double s = a * (v + 0.5 * dt * a);
             return s > 0 ? a * (1 - lambda) : (s < 0 ? a * (1 + lambda) : a);
         };
-#pragma omp parallel for schedule(static) reduction(max : vmax2)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
         for (std::size_t i = 0; i < n; ++i) {
             const std::uint8_t g = p.group[i];
             if (g == 0) {

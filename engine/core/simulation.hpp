@@ -1,0 +1,74 @@
+#pragma once
+// The protocols drive a simulation through this interface: one virtual call per step, never per bond.
+// make_simulation picks the compiled BondedModel for the parameter set's bond law (bond_law_registry.cpp).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/bond_status.hpp"
+#include "engine/core/material.hpp"
+#include "engine/core/particles.hpp"
+#include "engine/core/probe.hpp"
+#include "engine/specimen/specimen.hpp"
+
+namespace gmdem {
+
+struct ProbeState;
+struct Integration;
+
+struct SimulationOptions {
+    double local_damping = 0.2;
+    double viscous_damping_per_s = 0;
+    double timestep_safety = 0.7;  // dt = safety * Gershgorin bound on the critical step
+    double mass_scaling = 1.0;     // uniform density scaling
+    int threads = 0;               // 0: leave OpenMP's default
+    // Puncture probe (absent for tensile).
+    bool probe = false;
+    ProbeGeometry probe_geometry;
+    double probe_stiffness_factor = 2.0;  // penalty stiffness = factor * E_i * r (YADE: rigid wall -> 2 E r)
+    double probe_friction_angle_rad = 0;
+};
+
+// Kinematic groups the specimen tags map to.
+enum Group : std::uint8_t { kFree = 0, kFixed = 1, kMoving = 2 };
+
+struct BondForces {
+    std::vector<float> normal_N;   // > 0 compression
+    std::vector<float> shear_N;
+    std::vector<std::uint8_t> broken;  // 1 if the bond has broken
+};
+
+class Simulation {
+public:
+    virtual ~Simulation() = default;
+    virtual void step() = 0;
+    virtual const Particles& particles() const = 0;
+    virtual void set_group_velocity(int group, const Vec3& v) = 0;
+    virtual Vec3 group_force(int group) const = 0;  // force the specimen exerts on the group [N]
+    virtual void set_probe(double face_z, double velocity_z) = 0;
+    virtual double probe_face_z() const = 0;
+    virtual double probe_force_z() const = 0;  // force the spheres exert on the probe, + upwards [N]
+    virtual double kinetic_energy() const = 0;
+    virtual double elastic_energy() const = 0;
+    virtual double external_work() const = 0;
+    virtual double time() const = 0;
+    virtual double dt() const = 0;
+    virtual double critical_timestep() const = 0;
+    virtual std::uint64_t steps() const = 0;
+    virtual std::uint64_t broken_bonds() const = 0;
+    virtual std::size_t bonds() const = 0;
+    virtual BondForces bond_forces() const = 0;
+    virtual const std::vector<std::uint32_t>& bond_a() const = 0;
+    virtual const std::vector<std::uint32_t>& bond_b() const = 0;
+    virtual std::string law_name() const = 0;
+    virtual bool finite() const = 0;  // every position and velocity is a finite number
+};
+
+std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,
+                                            const SimulationOptions& options);
+
+// Names of the registered bond laws.
+std::vector<std::string> bond_law_names();
+
+}  // namespace gmdem

@@ -1,0 +1,93 @@
+#include "engine/io/job_settings.hpp"
+
+#include <numbers>
+
+#include "engine/io/job_runner.hpp"
+
+namespace gmdem::io {
+namespace {
+
+double deg(double d) { return d * std::numbers::pi / 180.0; }
+
+template <class T>
+T get_or(const nlohmann::json& obj, const char* key, T fallback) {
+    if (!obj.is_object() || !obj.contains(key) || obj[key].is_null()) return fallback;
+    return obj[key].get<T>();
+}
+
+const nlohmann::json& member(const nlohmann::json& obj, const char* key) {
+    static const nlohmann::json empty = nlohmann::json::object();
+    return obj.is_object() && obj.contains(key) ? obj[key] : empty;
+}
+
+}  // namespace
+
+Material material_from_json(const nlohmann::json& raw) {
+    const nlohmann::json p = complete_parameters(raw);
+    Material m;
+    auto required = [&](const char* key) {
+        if (!p.contains(key) || !p[key].is_number())
+            throw JobError(std::string("/parameters/") + key + ": required number missing");
+        return p[key].get<double>();
+    };
+    m.bond_law = p.value("bond_law", "cohesive-brittle");
+    m.particle_modulus_Pa = required("particle_modulus_Pa");
+    m.density_kg_m3 = required("density_kg_m3");
+    m.normal_cohesion_Pa = required("normal_cohesion_Pa");
+    m.shear_cohesion_Pa = required("shear_cohesion_Pa");
+    m.friction_angle_rad = deg(p.value("friction_angle_deg", 0.0));
+    m.stiffness_ratio = p.value("stiffness_ratio", 0.3);
+    const std::string area = p.value("adhesion_area", "yade");
+    if (area == "yade") m.adhesion_area = AdhesionArea::Yade;
+    else if (area == "paper") m.adhesion_area = AdhesionArea::Paper;
+    else throw JobError("/parameters/adhesion_area: must be 'yade' or 'paper'");
+    m.rotations = p.value("rotations", false);
+    m.moment_transfer = p.value("moment_transfer", false);
+    m.rolling_stiffness_beta = p.value("rolling_stiffness_beta", 0.0);
+    m.twisting_stiffness_beta = p.value("twisting_stiffness_beta", 0.0);
+    if (!(m.particle_modulus_Pa > 0)) throw JobError("/parameters/particle_modulus_Pa: must be > 0");
+    if (!(m.density_kg_m3 > 0)) throw JobError("/parameters/density_kg_m3: must be > 0");
+    return m;
+}
+
+JobSettings parse_job_settings(const nlohmann::json& job) {
+    JobSettings s;
+    s.kind = job.at("kind").get<std::string>();
+    if (s.kind != "tensile" && s.kind != "puncture") throw JobError("/kind: run_job handles tensile and puncture jobs");
+    const nlohmann::json& params = member(job, "parameters");
+    if (!params.is_object() || !params.contains("inline"))
+        throw JobError("/parameters: must be resolved to {\"inline\": {...}} before running");
+    s.material = material_from_json(params["inline"]);
+
+    const nlohmann::json& num = member(job, "numerics");
+    s.simulation.local_damping = get_or(num, "local_damping", 0.2);
+    s.simulation.viscous_damping_per_s = get_or(num, "viscous_damping_per_s", 0.0);
+    s.simulation.timestep_safety = get_or(num, "timestep_safety", 0.7);
+    s.simulation.mass_scaling = get_or(num, "mass_scaling", 1.0);
+    s.simulation.threads = get_or(num, "threads", 0);
+    s.loading.record_every = get_or<std::uint64_t>(num, "record_every_steps", 0);
+    s.loading.max_steps = get_or<std::uint64_t>(num, "max_steps", 20'000'000);
+    s.snapshot_strains = get_or(num, "snapshot_strains", std::vector<double>{});
+    for (double mm : get_or(num, "snapshot_displacements_mm", std::vector<double>{}))
+        s.loading.snapshot_travels_m.push_back(mm * 1e-3);
+
+    const nlohmann::json& ld = member(job, "loading");
+    s.loading.speed_m_s = get_or(ld, "numerical_speed_mm_s", 500.0) * 1e-3;
+    s.physical_speed_mm_min = get_or(ld, "physical_speed_mm_min", s.kind == "tensile" ? 50.0 : 300.0);
+    s.loading.ramp_fraction = get_or(ld, "ramp_fraction", 0.02);
+    s.loading.stop_force_fraction = get_or(ld, "stop_force_fraction", 0.5);
+    s.max_strain = get_or(ld, "max_strain", 0.5);
+    s.loading.max_travel_m = get_or(ld, "max_displacement_mm", 30.0) * 1e-3;
+    if (!(s.loading.speed_m_s > 0)) throw JobError("/loading/numerical_speed_mm_s: must be > 0");
+
+    const nlohmann::json& pr = member(job, "probe");
+    s.simulation.probe_geometry.radius_m = 0.5 * get_or(pr, "diameter_mm", 8.0) * 1e-3;
+    s.simulation.probe_geometry.chamfer_m = get_or(pr, "chamfer_mm", 0.8) * 1e-3;
+    s.simulation.probe_friction_angle_rad = deg(get_or(pr, "friction_angle_deg", 0.0));
+    s.simulation.probe_stiffness_factor = get_or(pr, "stiffness_factor", 2.0);
+    if (s.simulation.probe_geometry.chamfer_m >= s.simulation.probe_geometry.radius_m)
+        throw JobError("/probe/chamfer_mm: must be smaller than the probe radius");
+    return s;
+}
+
+}  // namespace gmdem::io

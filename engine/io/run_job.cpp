@@ -1,0 +1,189 @@
+// gmdem::io::run_job: job JSON -> specimen, simulation, protocol -> summary, curve and result.h5.
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <omp.h>
+
+#include "engine/core/simulation.hpp"
+#include "engine/io/job_runner.hpp"
+#include "engine/io/job_settings.hpp"
+#include "engine/io/result_file.hpp"
+#include "engine/protocol/puncture.hpp"
+#include "engine/protocol/tensile.hpp"
+#include "engine/specimen/build.hpp"
+#include "engine/version.hpp"
+
+namespace gmdem::io {
+namespace {
+
+Snapshot to_result_snapshot(const protocol::Snapshot& s, const specimen::Specimen& spec,
+                                              double gauge_length_m) {
+    Snapshot out;
+    out.time_s = s.time_s;
+    out.displacement_m = s.travel_m;
+    out.strain = gauge_length_m > 0 ? s.travel_m / gauge_length_m : 0.0;
+    out.x = s.x; out.y = s.y; out.z = s.z;
+    out.ux = s.ux; out.uy = s.uy; out.uz = s.uz;
+    out.radius = s.radius;
+    out.tag.resize(spec.size());
+    for (std::size_t i = 0; i < spec.size(); ++i) out.tag[i] = static_cast<std::uint8_t>(spec.tag[i]);
+    out.bond_i = spec.bond_i;
+    out.bond_j = spec.bond_j;
+    out.bond_normal_force_N.resize(s.bonds.normal_N.size());
+    for (std::size_t k = 0; k < s.bonds.normal_N.size(); ++k) out.bond_normal_force_N[k] = -s.bonds.normal_N[k];
+    out.bond_shear_force_N = s.bonds.shear_N;
+    out.bond_broken = s.bonds.broken;
+    out.label = s.label;
+    return out;
+}
+
+nlohmann::json curve_json(const protocol::LoadingResult& r, const specimen::Specimen& spec, bool tensile) {
+    nlohmann::json c;
+    if (tensile)
+        c["columns"] = {"time_s", "displacement_mm", "strain", "strain_extensometer", "force_N", "reaction_N",
+                        "broken_bonds", "kinetic_energy_J", "elastic_energy_J", "external_work_J", "step"};
+    else
+        c["columns"] = {"time_s", "displacement_mm", "force_N", "broken_bonds", "kinetic_energy_J",
+                        "elastic_energy_J", "external_work_J", "step"};
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& p : r.curve) {
+        if (tensile)
+            rows.push_back({p.time_s, p.travel_m * 1e3, p.travel_m / spec.gauge_length, p.gauge_strain, p.force_N,
+                            p.reaction_N, static_cast<double>(p.broken_bonds), p.kinetic_J, p.elastic_J, p.work_J,
+                            static_cast<double>(p.step)});
+        else
+            rows.push_back({p.time_s, p.travel_m * 1e3, p.force_N, static_cast<double>(p.broken_bonds), p.kinetic_J,
+                            p.elastic_J, p.work_J, static_cast<double>(p.step)});
+    }
+    c["rows"] = std::move(rows);
+    return c;
+}
+
+}  // namespace
+
+RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const JobSettings js = parse_job_settings(job);
+    const bool tensile = js.kind == "tensile";
+
+    specimen::Specimen spec;
+    try {
+        spec = specimen::build_specimen(js.kind, job.at("specimen"));
+    } catch (const std::invalid_argument& e) {
+        throw JobError(e.what());
+    }
+    SimulationOptions sim_opt = js.simulation;
+    sim_opt.threads = ctx.threads > 0 ? ctx.threads : js.simulation.threads;
+    sim_opt.probe = !tensile;
+    std::unique_ptr<Simulation> sim;
+    try {
+        sim = make_simulation(js.material, spec, sim_opt);
+    } catch (const std::invalid_argument& e) {
+        throw JobError(e.what());
+    }
+
+    std::unique_ptr<ResultFileWriter> writer;
+    if (!ctx.artifact_dir.empty()) {
+        std::filesystem::create_directories(ctx.artifact_dir);
+        writer = std::make_unique<ResultFileWriter>(ctx.artifact_dir / "result.h5");
+    }
+
+    protocol::LoadingOptions lo = js.loading;
+    if (tensile) {
+        lo.max_travel_m = js.max_strain * spec.gauge_length;
+        lo.snapshot_travels_m.clear();
+        for (double e : js.snapshot_strains) lo.snapshot_travels_m.push_back(e * spec.gauge_length);
+    }
+    protocol::LoadingHooks hooks;
+    hooks.cancel = ctx.cancel;
+    if (ctx.on_progress) {
+        hooks.progress = [&](const protocol::LoadingProgress& p) {
+            Progress pr;
+            pr.fraction = p.fraction;
+            pr.step = p.step;
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "loading: travel %.3f mm, force %.4g N, peak %.4g N", p.travel_m * 1e3,
+                          p.force_N, p.peak_force_N);
+            pr.message = buf;
+            ctx.on_progress(pr);
+        };
+    }
+    const double gauge = tensile ? spec.gauge_length : 0.0;
+    if (writer) hooks.snapshot = [&](const protocol::Snapshot& s) { writer->add_snapshot(to_result_snapshot(s, spec, gauge)); };
+
+    std::unique_ptr<protocol::LoadingDriver> driver;
+    if (tensile) driver = std::make_unique<protocol::TensileDriver>(spec);
+    else driver = std::make_unique<protocol::PunctureDriver>();
+
+    protocol::LoadingResult r;
+    try {
+        r = protocol::run_loading(*sim, *driver, lo, hooks);
+    } catch (const protocol::InstabilityError& e) {
+        throw JobError(e.what());
+    }
+    if (r.cancelled) throw JobCancelled();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+    nlohmann::json s;
+    s["kind"] = js.kind;
+    s["engine_version"] = engine_version();
+    s["bond_law"] = sim->law_name();
+    if (tensile) {
+        const auto m = protocol::tensile_metrics(r, spec);
+        s["peak_force_N"] = m.peak_force_N;
+        s["yield_strength_kN_per_m"] = m.yield_strength_kN_per_m;
+        s["elongation_at_yield"] = m.elongation_at_yield;
+        s["elongation_at_yield_extensometer"] = m.elongation_at_yield_extensometer;
+        s["secant_modulus_MPa"] = m.secant_modulus_MPa;
+        s["initial_modulus_MPa"] = m.initial_modulus_MPa;
+        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
+    } else {
+        const auto m = protocol::puncture_metrics(r);
+        s["peak_force_N"] = m.puncture_resistance_N;
+        s["puncture_resistance_N"] = m.puncture_resistance_N;
+        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
+    }
+    const double qs_threshold = 0.01;
+    s["quasi_static"] = {
+        {"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},
+        {"ke_to_elastic_max_pre_peak", r.ke_to_elastic_max_pre_peak},
+        {"threshold", qs_threshold},
+        {"passed", r.ke_to_elastic_at_peak < qs_threshold},
+        {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
+        {"physical_speed_mm_min", js.physical_speed_mm_min},
+        {"note", "kinetic / elastic energy; halving numerical_speed_mm_s should move the peak by < 2 %"}};
+    s["broken_bonds"] = sim->broken_bonds();
+    s["particles"] = spec.size();
+    s["bonds"] = spec.bonds();
+    s["steps"] = r.steps;
+    s["wall_seconds"] = wall;
+    s["threads"] = omp_get_max_threads();
+    s["dt_s"] = r.dt_s;
+    s["critical_dt_s"] = r.critical_dt_s;
+    s["stop_reason"] = r.stop_reason;
+    s["specimen"] = {{"shape", spec.shape},
+                     {"layers", spec.layers},
+                     {"sphere_diameter_mm", spec.sphere_diameter * 1e3},
+                     {"nominal_thickness_mm", spec.nominal_thickness * 1e3}};
+    if (tensile) {
+        s["specimen"]["narrow_width_mm"] = spec.narrow_width * 1e3;
+        s["specimen"]["gauge_length_mm"] = spec.gauge_length * 1e3;
+    } else {
+        s["specimen"]["opening_diameter_mm"] = 2 * spec.opening_radius * 1e3;
+    }
+    if (job.contains("conditions")) s["conditions"] = job["conditions"];
+
+    RunOutcome out;
+    out.summary = s;
+    out.curve = curve_json(r, spec, tensile);
+    if (writer) {
+        writer->add_snapshot(to_result_snapshot(protocol::take_snapshot(*sim, "end", driver->travel(*sim)), spec, gauge));
+        writer->write_curve(CurveTable::from_json(out.curve));
+        writer->write_attributes(s);
+        writer->close();
+        out.artifacts = writer->artifact_names();
+    }
+    return out;
+}
+
+}  // namespace gmdem::io
