@@ -4,7 +4,9 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -431,4 +433,66 @@ TEST(XdmfWriter, FolderCanBeMoved) {
     collect(*root, collect);
     EXPECT_EQ(items.size(), 10u);
     for (const Element* item : items) EXPECT_FALSE(check_data_item(*item, dir / "moved").empty()) << item->text;
+}
+
+// Where ParaView's Python is installed (not a project dependency: Debian's python3-paraview), open the
+// sidecar with the readers ParaView offers and check what they build: the particles as poly-vertex points
+// with radius (double), displacement (3 components) and tag (unsigned char); the bonds as 2-node lines with
+// cell data bond_normal_force_N (float), bond_shear_force_N, bond_broken (unsigned char).
+TEST(XdmfWriter, ParaViewReadersOpenTheSidecar) {
+    if (std::system("command -v pvpython >/dev/null 2>&1") != 0) GTEST_SKIP() << "pvpython not installed";
+    const fs::path dir = temp_dir();
+    {
+        ResultFileWriter w(dir / "result.h5");
+        w.add_snapshot(sheet(6, 0.0));
+        w.add_snapshot(sheet(6, 0.25));
+    }
+    const fs::path script = dir / "check.py";
+    std::ofstream(script) << R"PY(
+import sys
+from paraview import simple, servermanager as sm
+fn = sys.argv[1]
+ok = True
+def fail(msg):
+    global ok
+    ok = False
+    print("FAIL", msg)
+for reader in ("Xdmf3ReaderS", "Xdmf3ReaderT", "XDMFReader"):
+    ctor = getattr(simple, reader)
+    r = ctor(FileNames=[fn]) if reader == "XDMFReader" else ctor(FileName=[fn])
+    r.UpdatePipelineInformation()
+    if list(r.TimestepValues) != [0.0, 0.25]:
+        fail("%s timesteps %s" % (reader, list(r.TimestepValues)))
+    r.UpdatePipeline(0.25)
+    d = sm.Fetch(r)
+    it = d.NewIterator()
+    it.InitTraversal()
+    seen = []
+    while not it.IsDoneWithTraversal():
+        b = it.GetCurrentDataObject()
+        pd, cd = b.GetPointData(), b.GetCellData()
+        if cd.GetArray("bond_normal_force_N") is not None:
+            seen.append("bonds")
+            if b.GetNumberOfCells() != 5 or b.GetNumberOfPoints() != 6: fail("%s bonds %d cells" % (reader, b.GetNumberOfCells()))
+            if any(b.GetCell(i).GetNumberOfPoints() != 2 for i in range(5)): fail(reader + " bond cells are not 2-node lines")
+            if cd.GetArray("bond_normal_force_N").GetDataTypeAsString() != "float": fail(reader + " force type")
+            if cd.GetArray("bond_normal_force_N").GetRange(0) != (0.0, 2.0): fail(reader + " force range")
+            if cd.GetArray("bond_broken").GetDataTypeAsString() != "unsigned char": fail(reader + " broken type")
+            if cd.GetArray("bond_shear_force_N") is None: fail(reader + " no shear force")
+        elif pd.GetArray("radius") is not None:
+            seen.append("particles")
+            if b.GetNumberOfPoints() != 6: fail("%s particles %d points" % (reader, b.GetNumberOfPoints()))
+            if pd.GetArray("displacement").GetNumberOfComponents() != 3: fail(reader + " displacement")
+            if pd.GetArray("tag").GetDataTypeAsString() != "unsigned char": fail(reader + " tag type")
+            if abs(b.GetPoint(5)[0] - 5 * 3e-4) > 1e-12: fail(reader + " positions")
+        it.GoToNextItem()
+    if sorted(seen) != ["bonds", "particles"]: fail("%s blocks %s" % (reader, seen))
+    simple.Delete(r)
+print("OK" if ok else "FAILED")
+sys.exit(0 if ok else 1)
+)PY";
+    const fs::path log = dir / "pvpython.log";
+    const std::string cmd = "timeout 300 pvpython --force-offscreen-rendering '" + script.string() + "' '" +
+                            (dir / "result.xdmf").string() + "' > '" + log.string() + "' 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text(log);
 }
