@@ -11,6 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 
+// GCC 12 at -O3 reports a false -Wrestrict inside std::string::replace inlined from valijson's
+// json_pointer.hpp (GCC bug 105329); middle-end warnings ignore the SYSTEM include, so silence it here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
