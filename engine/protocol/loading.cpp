@@ -113,7 +113,7 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
             break;
         }
         past_peak_drop = r.peak_force_N > 0 && steps > r.step_at_peak && force < o.stop_force_fraction * r.peak_force_N &&
-                         travel > r.travel_at_peak_m;
+                         travel > r.travel_at_peak_m + 0.01 * o.max_travel_m;  // not a contact-onset flicker
         if (past_peak_drop) {
             std::ostringstream m;
             m << "force dropped below " << o.stop_force_fraction << " of the peak";
