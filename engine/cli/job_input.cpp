@@ -8,24 +8,6 @@
 
 namespace gmdem::cli {
 
-namespace {
-
-// "line L, column C" of a byte offset in text (1-based).
-std::string line_column(const std::string& text, std::size_t byte) {
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < text.size() && i + 1 < byte; ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
-}  // namespace
-
 PreparedJob prepare_job(const std::filesystem::path& job_file, const InputOptions& options) {
     PreparedJob out;
     std::string text;
@@ -57,7 +39,7 @@ PreparedJob prepare_job(const std::filesystem::path& job_file, const InputOption
         out.exit_code = kExitBadInput;
         std::string what = e.what();
         if (const auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
-        out.errors.push_back({"", "not valid JSON at " + line_column(text, e.byte) + " (" + what + ")"});
+        out.errors.push_back({"", "not valid JSON: " + what});
         return out;
     }
 

@@ -31,6 +31,10 @@ StagingDir::StagingDir(std::filesystem::path final_dir) : final_(std::move(final
     std::filesystem::create_directories(parent, ec);
     if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
     staging_ = make_unique_dir(final_.string() + ".tmp-");
+    // mkdtemp makes it 0700; a result folder is as readable as any other folder.
+    using std::filesystem::perms;
+    std::filesystem::permissions(staging_, perms::owner_all | perms::group_read | perms::group_exec |
+                                               perms::others_read | perms::others_exec, ec);
 }
 
 StagingDir::~StagingDir() {

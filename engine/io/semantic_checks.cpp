@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <regex>
+#include <stdexcept>
 #include <string>
 
 #if __has_include("engine/specimen/build.hpp")
@@ -48,7 +50,7 @@ bool is_tensile_shape(const std::string& s) {
 }
 bool is_puncture_shape(const std::string& s) { return s == "astm-d4833-disc"; }
 
-// Local estimate (used while engine/specimen/build.hpp is absent): in-plane area / area per sphere of a
+// Local estimate (used when engine/specimen/build.hpp is absent or its estimate throws): in-plane area / area per sphere of a
 // hexagonal layer (sqrt(3)/2 d^2), times the layers. Good to a few per cent, which is all a limit needs.
 std::size_t local_estimate(const std::string& kind, const json& spec) {
     const double d = number_or(spec, "sphere_diameter_mm", 0.3);
@@ -117,8 +119,23 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
         return errors;
     }
 
-    // Size limit.
-    const std::size_t estimate = estimate_job_particles(job);
+    // Size limit. The specimen builder's estimate also checks its input; its complaint names the field
+    // as "specimen.KEY: reason".
+    std::size_t estimate = 0;
+#if GMDEM_HAVE_SPECIMEN_ESTIMATE
+    try {
+        estimate = gmdem::specimen::estimate_particle_count(kind, spec);
+    } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        static const std::regex re(R"(^specimen\.([A-Za-z0-9_]+): (.*)$)");
+        std::smatch m;
+        if (std::regex_match(what, m, re)) error("/specimen/" + m[1].str(), m[2].str());
+        else error("/specimen", what);
+        return errors;
+    }
+#else
+    estimate = local_estimate(kind, spec);
+#endif
     if (estimate > limits.max_particles)
         error("/specimen", "about " + std::to_string(estimate) + " spheres, over the limit of " +
                                std::to_string(limits.max_particles) +
