@@ -15,7 +15,12 @@
 //   115 mm overall length LO. So the paper's sheet is the lattice YADE's pack.regularHexa lays over a
 //   ~115.5 x 19 mm box with every site kept: regularHexa takes int(dim/a) + 1 sites per row and
 //   int(dim_y/(a sqrt(3)/2)) + 1 rows from the predicate's bounding box; for 115 x 19 exactly that is
-//   384 x 74 = 28,416 (0.5 % short), 386 needs a length in [115.5, 115.8) mm (or a slightly negative gap).
+//   384 x 74 = 28,416 (0.5 % short), 386 needs a length in [115.5, 115.8) mm (or a slightly negative gap,
+//   a = 2r + gap in (0.2965, 0.2987] mm, with the 115 x 19 box). A scan of boxes on a 0.1 mm grid with
+//   regularHexa's lattice phase (first site at the box corner + r) finds 28,564 exactly only for: every
+//   site kept, 115.5-115.7 x 19.0-19.2 mm; centre inside, 115.9 x 19.2-19.3 mm; sphere inside (what
+//   regularHexa's own predicate(pt, radius) call with pack.inAlignedBox does), 116.0-116.1 x 19.3-19.5 mm.
+//   The 115 x 19 mm box itself gives 28,416 / 27,959 / 27,540 under those three conventions.
 //   Exact 6 x 28,564 for 6 layers also points at a full rectangular block (every layer holds the whole
 //   row x column array), not at a clipped outline, whose layers would differ by a few boundary spheres.
 // - How sure: the 74 x 386 array is certain to be the count's structure only in the sense that it is the
