@@ -43,16 +43,17 @@ TensileLayout type_iv_layout(const SpecimenInput& in) {
 
 // Rectangle: length_mm includes a grip zone of grip_length_mm at each end, of which
 // min(grip_length_mm, grip_length_modeled_mm) is modelled (as for the Type IV). Grip separation L - 2g.
-// Gauge marks at x = +-(L/2 - g)/2, i.e. the middle half of the free length, away from the grips' end
-// effects; gauge_length = the nominal mark distance (L - 2g)/2, so strain from the marks and from
-// gauge_length agree as they do for the Type IV (marks 33 mm apart, gauge length 33 mm).
+// gauge_length = the grip separation L - 2g: the protocols take the D6693 strain as grip travel /
+// gauge_length, and for a uniform strip that is the mean strain only over the whole free length.
+// Gauge marks (the extensometer strain, which uses the marks' own initial distance) at x = +-(L/2 - g)/2,
+// the middle half of the free length, away from the grips' end effects.
 TensileLayout rectangle_layout(const SpecimenInput& in) {
     const double k = in.scale * kMm;
     TensileLayout t;
     t.grip_inner_half_m = (in.length_mm / 2 - in.grip_length_mm) * k;
     t.half_length_m = t.grip_inner_half_m + std::min(in.grip_length_mm, in.grip_length_modeled_mm) * k;
     t.mark_x_m = t.grip_inner_half_m / 2;
-    t.gauge_length_m = 2 * t.mark_x_m;
+    t.gauge_length_m = 2 * t.grip_inner_half_m;
     t.narrow_width_m = in.width_mm * k;
     return t;
 }

@@ -201,8 +201,8 @@ TEST(SpecimenRectangle, StripGripsAndMarks) {
     }
     EXPECT_NEAR(static_cast<double>(count_layer(s, 0)), 10e-3 * 3e-3 / kCell, 0.08 * 10e-3 * 3e-3 / kCell);
     EXPECT_DOUBLE_EQ(s.grip_separation, 8e-3);
-    EXPECT_DOUBLE_EQ(s.gauge_length, 4e-3);  // marks at +-2 mm: the middle half of the free length
-    EXPECT_NEAR(s.gauge_mark_separation, 4e-3, kD / 2);
+    EXPECT_DOUBLE_EQ(s.gauge_length, 8e-3);  // = grip separation: strain = grip travel / gauge length
+    EXPECT_NEAR(s.gauge_mark_separation, 4e-3, kD / 2);  // marks at +-2 mm: the middle half of the free length
     EXPECT_DOUBLE_EQ(s.narrow_width, 3e-3);
     EXPECT_DOUBLE_EQ(s.nominal_thickness, 0.5e-3);
     EXPECT_EQ(s.layers, 2);
