@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <type_traits>
 
 #include "engine/core/bond_status.hpp"
 #include "engine/core/contact_kinematics.hpp"
@@ -27,10 +28,15 @@ struct CohesiveBrittleLaw {
         double fn_max = 0, fs_max = 0;  // [N]  Cn A, Cs A
         double mr_max = 0, mt_max = 0;  // [N m] rolling/twisting strengths
         double tan_phi = 0;
+        bool operator==(const Constants&) const = default;
     };
-    struct State {
+    struct NoMoments {};
+    struct WithMoments {
+        Vec3 moment_bending, moment_twist;  // [N m], incremental (eqs. 7-8)
+    };
+    // The shear history alone for the paper's law (32 bytes), plus the moments when they are carried.
+    struct State : std::conditional_t<Moments, WithMoments, NoMoments> {
         Vec3 shear_force;  // [N], the incremental shear history (eq. 3)
-        Vec3 moment_bending, moment_twist;  // [N m], only with Moments
         BondStatus status = BondStatus::Bonded;
     };
     struct Output {
@@ -87,7 +93,7 @@ struct CohesiveBrittleLaw {
                 return out;
             }
             out.broke_now = true;
-            s.moment_bending = s.moment_twist = Vec3{};
+            if constexpr (Moments) s.moment_bending = s.moment_twist = Vec3{};
             if (f.un < 0) {  // apart: the interaction disappears this step
                 s.status = BondStatus::Separated;
                 s.shear_force = Vec3{};

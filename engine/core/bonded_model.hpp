@@ -69,8 +69,14 @@ public:
         const std::size_t n = p.size(), nb = bond_a.size();
         bond_c.resize(nb);
         bond_s.assign(nb, State{});
-        for (std::size_t k = 0; k < nb; ++k)
+        bool uniform = true;
+        for (std::size_t k = 0; k < nb; ++k) {
             bond_c[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]]);
+            uniform = uniform && bond_c[k] == bond_c[0];
+        }
+        // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
+        if (uniform && nb > 0) bond_c.resize(1);
+        c_stride = uniform ? 0 : 1;
         fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
         if constexpr (Rotations) {
             tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
@@ -106,7 +112,7 @@ public:
             if (any_free && p.group[i] > 0) continue;  // kinematic spheres set no stability limit
             double k_trans = probe.present ? probe.stiffness_N_m : 0.0, k_rot = 0;
             for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) {
-                const Constants& c = bond_c[adj[e] >> 1];
+                const Constants& c = constants(adj[e] >> 1);
                 k_trans += std::max(c.kn, c.ks);
                 if constexpr (Rotations) {
                     const double r = p.radius[i];
@@ -118,6 +124,8 @@ public:
         }
         return lam > 0 ? 2.0 / std::sqrt(lam) : std::numeric_limits<double>::infinity();
     }
+
+    const Constants& constants(std::size_t k) const { return bond_c[k * c_stride]; }
 
     void step() {
         const double dt = integ.dt;
@@ -137,7 +145,7 @@ public:
                     kin.wa = p.angular_velocity(a);
                     kin.wb = p.angular_velocity(b);
                 }
-                const auto out = Law::template compute<Rotations>(bond_c[k], bond_s[k], kin, dt);
+                const auto out = Law::template compute<Rotations>(bond_c[k * c_stride], bond_s[k], kin, dt);
                 fbx[k] = out.force_on_a.x; fby[k] = out.force_on_a.y; fbz[k] = out.force_on_a.z;
                 if constexpr (Rotations) {
                     // Torques of the contact force about each centre (lever r - un/2 along n), plus moments.
@@ -207,7 +215,7 @@ public:
             const double un = p.radius[a] + p.radius[b] - dist;
             const State& s = bond_s[k];
             if (s.status != BondStatus::Bonded && un < 0) continue;
-            e += Law::elastic_energy(bond_c[k], s, bond_c[k].kn * un);
+            e += Law::elastic_energy(constants(k), s, constants(k).kn * un);
         }
         return e + contacts.elastic_energy(p) + probe_energy_J;
     }
@@ -217,7 +225,7 @@ public:
         const std::uint32_t a = bond_a[k], b = bond_b[k];
         if (bond_s[k].status == BondStatus::Separated) return 0;
         const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
-        const double fn = bond_c[k].kn * (p.radius[a] + p.radius[b] - dist);
+        const double fn = constants(k).kn * (p.radius[a] + p.radius[b] - dist);
         return (bond_s[k].status == BondStatus::Touching && fn < 0) ? 0 : fn;
     }
     double bond_shear_force(std::size_t k) const { return norm(bond_s[k].shear_force); }
@@ -237,6 +245,7 @@ public:
     }
 
 private:
+    std::size_t c_stride = 1;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;
     std::vector<std::uint8_t> broke;
     std::vector<std::uint32_t> adj_offset, adj;

@@ -1,0 +1,53 @@
+#pragma once
+// Shared by the benchmarks: build a specimen from a job-style JSON and time engine steps.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/simulation.hpp"
+#include "engine/io/job_settings.hpp"
+#include "engine/specimen/build.hpp"
+
+namespace gmdem::bench {
+
+struct BenchCase {
+    std::string name;
+    std::string kind;
+    nlohmann::json specimen;
+};
+
+inline Material table3_material() {
+    Material m;
+    m.particle_modulus_Pa = 3.0e9;
+    m.density_kg_m3 = 940;
+    m.stiffness_ratio = 0.3;
+    m.normal_cohesion_Pa = m.shear_cohesion_Pa = 1.0e9;
+    return m;
+}
+
+struct Prepared {
+    specimen::Specimen spec;
+    std::unique_ptr<Simulation> sim;
+};
+
+inline Prepared prepare(const BenchCase& c, int threads) {
+    Prepared p;
+    p.spec = specimen::build_specimen(c.kind, c.specimen);
+    SimulationOptions o;
+    o.threads = threads;
+    o.probe = c.kind == "puncture";
+    p.sim = make_simulation(table3_material(), p.spec, o);
+    // A loaded state: pull the moving grip / push the probe a little so bonds carry force.
+    if (o.probe) {
+        double top = -1e300;
+        for (std::size_t i = 0; i < p.spec.size(); ++i) top = std::max(top, p.spec.z[i] + p.spec.radius[i]);
+        p.sim->set_probe(top, -0.5);
+    } else {
+        p.sim->set_group_velocity(kMoving, {0.5, 0, 0});
+    }
+    return p;
+}
+
+}  // namespace gmdem::bench
