@@ -291,7 +291,8 @@ std::string read_text(const fs::path& p) {
 }  // namespace
 
 TEST(XdmfWriter, NumberTypesFollowTheXdmfRules) {
-    EXPECT_EQ(xdmf_number_type(H5Type::f64), std::make_pair("Float", 8));
+    EXPECT_STREQ(xdmf_number_type(H5Type::f64).first, "Float");
+    EXPECT_EQ(xdmf_number_type(H5Type::f64).second, 8);
     EXPECT_STREQ(xdmf_number_type(H5Type::f32).first, "Float");
     EXPECT_EQ(xdmf_number_type(H5Type::f32).second, 4);
     EXPECT_STREQ(xdmf_number_type(H5Type::i32).first, "Int");
