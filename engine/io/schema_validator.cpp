@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <regex>
@@ -144,6 +145,39 @@ struct SchemaRegistry::Impl {
         }
     }
 
+    void check_refs(const std::string& file) const {
+        std::function<void(const json&, const std::string&)> walk = [&](const json& node, const std::string& where) {
+            if (node.is_object()) {
+                if (const auto it = node.find("$ref"); it != node.end()) {
+                    if (!it->is_string())
+                        throw std::runtime_error("schema file " + (dir / file).string() + ": " + where + "/$ref is not a string");
+                    // Follow a chain of pure references; it must end at a real schema.
+                    std::set<const json*> seen{&node};
+                    const json* target = &node;
+                    std::string target_file = file;
+                    while (target->is_object() && target->contains("$ref")) {
+                        const std::string ref = (*target)["$ref"].get<std::string>();
+                        std::string next_file;
+                        const json* next = resolve_ref(ref, target_file, next_file);
+                        if (next == nullptr)
+                            throw std::runtime_error("schema file " + (dir / file).string() + ": " + where +
+                                                     "/$ref '" + ref + "' does not resolve (sibling files: " +
+                                                     (dir).string() + ")");
+                        if (!seen.insert(next).second)
+                            throw std::runtime_error("schema file " + (dir / file).string() + ": " + where +
+                                                     "/$ref '" + ref + "' refers to itself");
+                        target = next;
+                        target_file = next_file;
+                    }
+                }
+                for (const auto& [k, v] : node.items()) walk(v, where + "/" + json_pointer_escape(k));
+            } else if (node.is_array()) {
+                for (std::size_t i = 0; i < node.size(); ++i) walk(node[i], where + "/" + std::to_string(i));
+            }
+        };
+        walk(documents.at(file), "");
+    }
+
     // Every schema node that applies to the same instance: the node itself, its $ref target, the
     // branches of allOf/anyOf/oneOf and the then/else of if-then-else (transitively).
     void expand(const Node& node, std::vector<Node>& out, int depth = 0) const {
@@ -224,6 +258,10 @@ SchemaRegistry SchemaRegistry::load(const std::filesystem::path& dir) {
     std::sort(files.begin(), files.end());
     if (files.empty()) throw std::runtime_error("schema directory " + dir.string() + ": no *.schema.json files");
     for (const auto& path : files) impl->documents[path.filename().string()] = read_json_file(path);
+
+    // Check every $ref before valijson sees it: valijson recurses without end on some unresolvable or
+    // self-referencing references instead of throwing.
+    for (const auto& path : files) impl->check_refs(path.filename().string());
 
     const Impl* raw = impl.get();
     // $ref to another document: read the sibling file (already parsed above); valijson owns the copy.

@@ -1,6 +1,8 @@
 // `gmdem validate` and the input errors every subcommand shares (exit codes 0, 2, 3).
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "cli_test_support.hpp"
 
 namespace {
