@@ -34,3 +34,11 @@ endif()
 if(GMDEM_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
+
+# docker/Dockerfile copies what this build makes and its runtime stage has every library the binaries need.
+if(TARGET gmdemd AND TARGET gmdem)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME dockerfile_paths
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docker/check_dockerfile.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(dockerfile_paths PROPERTIES LABELS docker)
+endif()
