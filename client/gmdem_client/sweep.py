@@ -21,7 +21,7 @@ import time
 from typing import Any, Iterable, Sequence
 
 from .client import TERMINAL_STATUSES, Client
-from .errors import ValidationError
+from .errors import ValidationError, WaitTimeout
 from .progress import NullProgress, ProgressBar
 
 __all__ = [
@@ -336,6 +336,20 @@ def _table_from_server(result: Any) -> tuple[list[str], list[list[Any]]] | None:
     return None
 
 
+def _children_of(client: Client, parent: dict[str, Any]) -> list[dict[str, Any]]:
+    """The child jobs of a server sweep: from the parent's own list when it has one, else the newest jobs
+    whose parent_id is the parent (children are created after it, so they are among the newest)."""
+    ids = parent.get("children") or (parent.get("summary") or {}).get("children")
+    if isinstance(ids, list) and ids:
+        out = []
+        for c in ids:
+            cid = c.get("id") or c.get("job_id") if isinstance(c, dict) else c
+            if cid:
+                out.append(client.get_job(cid))
+        return out
+    return [j for j in client.list_jobs(page_size=200, limit=5000) if j.get("parent_id") == parent.get("id")]
+
+
 def run_sweep(client: Client, base: dict[str, Any], sets: Sequence[tuple[str, Sequence[Any]]], grid: bool = False,
               progress: bool = True, label: str | None = None, mode: str = "auto", poll_interval: float = 1.0,
               timeout: float | None = None, stream: Any = None) -> SweepResult:
@@ -347,10 +361,24 @@ def run_sweep(client: Client, base: dict[str, Any], sets: Sequence[tuple[str, Se
     points = expand(sets, grid=grid)
     for point in points:  # fail early, before anything is submitted, on a path that cannot be set
         apply_overrides(base, point)
+    parent = None
     if mode == "auto":
-        mode = "server" if client.has_kind("sweep") else "client"
+        has = client.has_kind("sweep")
+        if has is None:
+            # The OpenAPI document does not say (missing, or its kinds sit behind external $refs): ask by
+            # submitting; a server without the kind answers 422 naming /kind, and nothing is queued.
+            try:
+                parent = client.submit_job(sweep_job(base, sets, grid, label))
+                mode = "server"
+            except ValidationError as e:
+                if not any(fe.pointer == "/kind" for fe in e.errors):
+                    raise
+                mode = "client"
+        else:
+            mode = "server" if has else "client"
     if mode == "server":
-        parent = client.submit_job(sweep_job(base, sets, grid, label))
+        if parent is None:
+            parent = client.submit_job(sweep_job(base, sets, grid, label))
         final = client.wait(parent, progress=progress, timeout=timeout, poll_interval=poll_interval,
                             stream=stream, label=f"sweep {parent['id']}")
         table = None
@@ -358,7 +386,7 @@ def run_sweep(client: Client, base: dict[str, Any], sets: Sequence[tuple[str, Se
             table = _table_from_server(client.result(final))
             if table is None:
                 table = _table_from_server(final.get("summary") or {})
-        children = [j for j in client.list_jobs(kind=None) if j.get("parent_id") == final.get("id")]
+        children = _children_of(client, final)
         if table is None:
             children.sort(key=lambda j: j.get("created_at", ""))
             full = [client.get_job(j["id"]) for j in children]
@@ -387,17 +415,17 @@ def _run_client_side(client: Client, base: dict[str, Any], points: list[dict[str
     n = len(submitted)
     bar = ProgressBar(label=f"sweep of {n}", stream=stream) if progress else NullProgress()
     deadline = None if timeout is None else time.monotonic() + timeout
-    final: dict[str, dict[str, Any]] = {}
+    final: dict[int, dict[str, Any]] = {}  # by position: one entry per child
     try:
         while len(final) < n:
             fractions = []
-            for j in submitted:
-                if j["id"] in final:
+            for i, j in enumerate(submitted):
+                if i in final:
                     fractions.append(1.0)
                     continue
                 cur = client.get_job(j)
                 if cur.get("status") in TERMINAL_STATUSES:
-                    final[j["id"]] = cur
+                    final[i] = cur
                     fractions.append(1.0)
                 else:
                     fractions.append(float((cur.get("progress") or {}).get("fraction") or 0.0))
@@ -405,13 +433,13 @@ def _run_client_side(client: Client, base: dict[str, Any], points: list[dict[str
             if len(final) == n:
                 break
             if deadline is not None and time.monotonic() > deadline:
-                from .errors import WaitTimeout
-                raise WaitTimeout(",".join(j["id"] for j in submitted if j["id"] not in final), timeout or 0)
+                pending = ",".join(j["id"] for i, j in enumerate(submitted) if i not in final)
+                raise WaitTimeout(pending, timeout or 0)
             time.sleep(poll_interval)
     except BaseException:
         bar.close()
         raise
-    done = [final[j["id"]] for j in submitted]
+    done = [final[i] for i in range(n)]
     bad = sum(1 for j in done if j.get("status") != "succeeded")
     bar.close("succeeded" if not bad else f"{bad} of {n} not succeeded")
     header, rows = rows_for_children(points, done)

@@ -16,6 +16,7 @@ from urllib.parse import parse_qs, urlsplit
 from gmdem_client import Client, Conflict, NotFound, ServerUnreachable, Unauthorized, ValidationError
 from gmdem_client.cli import main as cli_main
 from gmdem_client.progress import ProgressBar, format_duration
+from gmdem_client.sweep import run_sweep
 
 
 class Stub(BaseHTTPRequestHandler):
@@ -24,6 +25,7 @@ class Stub(BaseHTTPRequestHandler):
     jobs = [{"id": f"j{i}", "kind": "tensile", "status": "succeeded", "label": "x"} for i in range(5)]
     artifact = os.urandom(300_000)
     token = None
+    has_sweep = False
 
     def log_message(self, *a):
         pass
@@ -67,10 +69,22 @@ class Stub(BaseHTTPRequestHandler):
             return self._send(200, {"jobs": page, "next_page_token": nxt})
         if method == "POST" and p == "/v1/jobs":
             doc = json.loads(body)
+            if doc.get("kind") == "sweep" and Stub.has_sweep:
+                return self._send(201, {"id": "jsweep", "status": "queued", "kind": "sweep"})
             if doc.get("kind") != "tensile":
                 return self._problem(422, "Invalid", "see errors", [{"pointer": "/kind", "message": "unknown kind"}])
             return self._send(201, {"id": "jnew", "status": "queued", "kind": "tensile"},
                               extra=[("Location", "/v1/jobs/jnew")])
+        if method == "GET" and p == "/v1/openapi.json" and Stub.has_sweep:
+            return self._send(200, {"openapi": "3.1.0", "paths": {}, "components": {"schemas": {
+                "Job": {"properties": {"kind": {"enum": ["tensile", "puncture", "sweep"]}}}}}})
+        if method == "GET" and p == "/v1/jobs/jsweep":
+            return self._send(200, {"id": "jsweep", "status": "succeeded", "kind": "sweep",
+                                    "children": ["jnew", "jnew"]})
+        if method == "GET" and p == "/v1/jobs/jsweep/result":
+            return self._send(200, {"table": {"columns": ["x", "peak_force_N"], "rows": [[1, 2.0], [2, 4.0]]}})
+        if method == "GET" and p == "/v1/jobs/jsweep/events":
+            return self._send(200, b'id: 1\nevent: status\ndata: {"status":"succeeded"}\n\n', "text/event-stream")
         if method == "GET" and p == "/v1/jobs/boom":
             return self._problem(500, "Internal", "kaboom")
         if method == "GET" and p == "/v1/jobs/jnew":
@@ -123,6 +137,7 @@ class StubClientTest(unittest.TestCase):
         Stub.calls.clear()
         Stub.token = None
         Stub.jrun_done = False
+        Stub.has_sweep = False
         self.c = Client(self.url, token=None, retries=2, backoff=0.01)
 
     def test_env_defaults(self):
@@ -204,6 +219,25 @@ class StubClientTest(unittest.TestCase):
         evs = list(self.c.events("jrun"))
         self.assertEqual([e.event for e in evs], ["status", "progress", "status"])
         self.assertEqual(evs[1].json()["step"], 10)
+
+    def test_sweep_auto_without_server_kind_runs_children(self):
+        sets = [("loading.max_strain", [0.1, 0.2])]
+        res = run_sweep(self.c, {"kind": "tensile", "parameters": "p"}, sets, progress=False, poll_interval=0.01)
+        self.assertEqual(res.mode, "client")
+        posts = [json.loads(c[4]) for c in Stub.calls if c[0] == "POST" and c[1] == "/v1/jobs"]
+        self.assertEqual([p["kind"] for p in posts], ["sweep", "tensile", "tensile"])
+        self.assertEqual([p["loading"]["max_strain"] for p in posts[1:]], [0.1, 0.2])
+        self.assertEqual(len(res.rows), 2)
+        self.assertEqual(res.header[0], "loading.max_strain")
+
+    def test_sweep_uses_server_kind_when_listed(self):
+        Stub.has_sweep = True
+        res = run_sweep(self.c, {"kind": "tensile"}, [("x", [1, 2])], progress=False)
+        self.assertEqual(res.mode, "server")
+        self.assertEqual(res.header, ["x", "peak_force_N"])
+        self.assertEqual(res.rows, [[1, 2.0], [2, 4.0]])
+        posts = [json.loads(c[4]) for c in Stub.calls if c[0] == "POST"]
+        self.assertEqual(posts, [{"kind": "sweep", "base": {"kind": "tensile"}, "overrides": [{"x": 1}, {"x": 2}]}])
 
     def test_cli_exit_codes(self):
         def run(*argv):
