@@ -125,6 +125,18 @@ public:
         return lam > 0 ? 2.0 / std::sqrt(lam) : std::numeric_limits<double>::infinity();
     }
 
+    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency.
+    std::size_t memory_bytes() const {
+        auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+        std::size_t b = 0;
+        for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
+                              &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
+            b += bytes(*v);
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + bytes(broke);
+        for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
+        return b + bytes(adj_offset) + bytes(adj);
+    }
+
     const Constants& constants(std::size_t k) const { return bond_c[k * c_stride]; }
 
     void step() {
@@ -190,7 +202,10 @@ public:
         }
         if (probe.present) external_work_J += -probe.force_z * probe.velocity_z * dt;
         integrate();
-        if (probe.present) probe.face_z += probe.velocity_z * dt;
+        if (probe.present) {
+            probe.face_z += probe.velocity_z * dt;
+            keep_out_of_probe();
+        }
         time_s += dt;
         ++step_count;
         contacts.advance(max_speed * dt);
@@ -260,7 +275,7 @@ private:
     void rebuild_probe_candidates() {
         probe_candidates.clear();
         const double r_max = contacts.max_radius();
-        const double skin = contacts.skin();
+        const double skin = contacts.skin() + 2 * std::abs(probe.velocity_z) * integ.dt;  // + one step of probe travel
         const double reach = probe.geometry.radius_m + r_max + skin;
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double dx = p.x[i] - probe.geometry.axis_x, dy = p.y[i] - probe.geometry.axis_y;
@@ -280,19 +295,9 @@ private:
         double fz = 0, energy = 0;
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
-            Vec3 c{p.x[i], p.y[i], p.z[i]};
-            ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
+            const Vec3 c{p.x[i], p.y[i], p.z[i]};
+            const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             const double r = p.radius[i];
-            if (pd.signed_distance < 0) {
-                // The centre is inside the rod: put it back on the surface and drop the inward velocity, so
-                // no sphere can tunnel through however hard it is pushed.
-                c += pd.outward * (-pd.signed_distance);
-                p.x[i] = c.x; p.y[i] = c.y; p.z[i] = c.z;
-                const Vec3 v_rel = Vec3{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
-                const double vn = dot(v_rel, pd.outward);
-                if (vn < 0) { p.vx[i] -= vn * pd.outward.x; p.vy[i] -= vn * pd.outward.y; p.vz[i] -= vn * pd.outward.z; }
-                pd.signed_distance = 0;
-            }
             const double overlap = r - pd.signed_distance;
             if (overlap <= 0) continue;
             const double fn = probe.stiffness_N_m * overlap;  // penalty spring along the surface normal
@@ -310,6 +315,22 @@ private:
         }
         probe.force_z = fz;  // > 0 when the spheres push the probe up (it pushes them down)
         probe_energy_J = energy;
+    }
+
+    // A centre that ended a step inside the rod is put back on its surface and loses its inward velocity, so
+    // no sphere can tunnel through however hard it is pushed (the penalty alone cannot promise that).
+    void keep_out_of_probe() {
+        for (std::uint32_t i : probe_candidates) {
+            if (p.group[i] > 0) continue;
+            const Vec3 c{p.x[i], p.y[i], p.z[i]};
+            const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
+            if (pd.signed_distance >= 0) continue;
+            const Vec3 q = c + pd.outward * (-pd.signed_distance);
+            p.x[i] = q.x; p.y[i] = q.y; p.z[i] = q.z;
+            const Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
+            const double vn = dot(v_rel, pd.outward);
+            if (vn < 0) { p.vx[i] -= vn * pd.outward.x; p.vy[i] -= vn * pd.outward.y; p.vz[i] -= vn * pd.outward.z; }
+        }
     }
 
     void integrate() {

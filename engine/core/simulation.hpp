@@ -63,6 +63,7 @@ public:
     virtual const std::vector<std::uint32_t>& bond_b() const = 0;
     virtual std::string law_name() const = 0;
     virtual bool finite() const = 0;  // every position and velocity is a finite number
+    virtual std::size_t memory_bytes() const = 0;  // engine state held for this simulation
 };
 
 std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,

@@ -96,6 +96,8 @@ public:
         return std::isfinite(s);
     }
 
+    std::size_t memory_bytes() const override { return model_.memory_bytes(); }
+
     BondedModel<Law, Rotations>& model() { return model_; }
 
 private:
