@@ -1,0 +1,30 @@
+#pragma once
+// One function per endpoint; routes.cpp registers them all in one place.
+#include "server/api/api_context.hpp"
+#include "server/http/router.hpp"
+
+namespace gmdem::server::api {
+
+using http::PathParams;
+using http::Request;
+using http::Response;
+
+Response jobs_create(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_get(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_list(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_cancel(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_result(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_curve(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_artifacts_list(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_artifact_get(ApiContext& c, const Request& req, const PathParams& p);
+Response jobs_events(ApiContext& c, const Request& req, const PathParams& p);
+Response parameter_sets_create(ApiContext& c, const Request& req, const PathParams& p);
+Response parameter_sets_list(ApiContext& c, const Request& req, const PathParams& p);
+Response parameter_sets_get(ApiContext& c, const Request& req, const PathParams& p);
+Response health(ApiContext& c, const Request& req, const PathParams& p);
+Response openapi(ApiContext& c, const Request& req, const PathParams& p);
+Response metrics(ApiContext& c, const Request& req, const PathParams& p);
+
+void register_routes(http::Router& router, ApiContext& c);
+
+}  // namespace gmdem::server::api

@@ -1,0 +1,22 @@
+#include "server/api/handlers.hpp"
+#include "server/api/json_views.hpp"
+#include "server/http/problem.hpp"
+#include "server/util/ids.hpp"
+
+namespace gmdem::server::api {
+
+// POST /v1/jobs/{id}:cancel: a queued job is cancelled at once (200); a running one is asked to stop
+// and answers 202 (it ends cancelled within about a second); a finished one is a 409.
+Response jobs_cancel(ApiContext& c, const Request&, const PathParams& p) {
+    const std::string& id = p.at("id");
+    const auto outcome = looks_like_job_id(id) ? c.store.request_cancel(id) : CancelOutcome::NotFound;
+    if (outcome == CancelOutcome::NotFound) return http::not_found("no job with id '" + id + "'");
+    auto job = c.store.get_job(id);
+    if (outcome == CancelOutcome::AlreadyFinished)
+        return http::problem(409, "job-finished", "Job already finished",
+                             "job " + id + " is " + job->status + "; only queued or running jobs can be cancelled");
+    if (outcome == CancelOutcome::RequestedRunning && c.executor) c.executor->cancel(id);
+    return json_response(outcome == CancelOutcome::CancelledQueued ? 200 : 202, job_view(*job, false));
+}
+
+}  // namespace gmdem::server::api

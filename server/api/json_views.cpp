@@ -1,0 +1,70 @@
+#include "server/api/json_views.hpp"
+
+#include "server/http/problem.hpp"
+#include "server/util/ids.hpp"
+
+namespace gmdem::server::api {
+
+using nlohmann::json;
+
+namespace {
+json time_or_null(const std::string& t) { return t.empty() ? json(nullptr) : json(t); }
+}  // namespace
+
+json job_view(const JobRecord& j, bool full) {
+    const std::string self = "/v1/jobs/" + j.id;
+    json v = {
+        {"id", j.id},
+        {"kind", j.kind},
+        {"label", j.label},
+        {"priority", j.priority},
+        {"status", j.status},
+        {"progress", {{"fraction", j.progress_fraction}, {"step", j.progress_step}, {"message", j.progress_message}}},
+        {"created_at", j.created_at},
+        {"started_at", time_or_null(j.started_at)},
+        {"finished_at", time_or_null(j.finished_at)},
+        {"attempts", j.attempts},
+        {"max_attempts", j.max_attempts},
+        {"cancel_requested", j.cancel_requested},
+        {"engine_version", j.engine_version.empty() ? json(nullptr) : json(j.engine_version)},
+        {"links",
+         {{"self", self},
+          {"events", self + "/events"},
+          {"result", self + "/result"},
+          {"curve", self + "/curve"},
+          {"artifacts", self + "/artifacts"}}},
+    };
+    json params = {{"set", j.parameter_set.empty() ? json(nullptr) : json(j.parameter_set)},
+                   {"revision", j.parameter_set_revision > 0 ? json(j.parameter_set_revision) : json(nullptr)}};
+    if (full) params["resolved"] = j.resolved_parameters;
+    v["parameters"] = params;
+    if (!j.parent_id.empty()) v["parent_id"] = j.parent_id;
+    if (full) v["job"] = j.job;
+    if (!j.summary.is_null()) v["summary"] = j.summary;
+    if (!j.problem.is_null()) v["problem"] = j.problem;
+    return v;
+}
+
+json parameter_set_view(const ParameterSetRecord& s) {
+    return {{"name", s.name},
+            {"revision", s.revision},
+            {"description", s.description},
+            {"parameters", s.parameters},
+            {"created_at", s.created_at}};
+}
+
+http::Response json_response(int status, const json& body) {
+    http::Response r;
+    r.status = status;
+    r.body = body.dump();
+    return r;
+}
+
+std::optional<JobRecord> find_job(Store& store, const std::string& id, http::Response& not_found_out) {
+    std::optional<JobRecord> job;
+    if (looks_like_job_id(id)) job = store.get_job(id);
+    if (!job) not_found_out = http::not_found("no job with id '" + id + "'");
+    return job;
+}
+
+}  // namespace gmdem::server::api

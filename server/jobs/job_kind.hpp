@@ -1,0 +1,43 @@
+#pragma once
+// A job kind: what a "kind" value in a job body means to the server. Each kind is registered in one file
+// (kind_tensile.cpp, kind_puncture.cpp; later kinds such as sweep or calibration add theirs) and nothing
+// else in the server switches on the kind's name.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/io/job_runner.hpp"
+
+namespace gmdem::server {
+
+using RunContext = gmdem::io::RunContext;
+using RunOutcome = gmdem::io::RunOutcome;
+
+struct JobKind {
+    std::string name;         // the "kind" value, e.g. "tensile"
+    std::string schema_name;  // the JSON Schema its jobs validate against (schemas/<name>.schema.json)
+    std::string description;
+    // Runs one job; `job` has its parameters resolved into {"inline": {...}}. Throws io::JobError,
+    // io::JobCancelled or anything else; the executor turns each into the job's final status.
+    std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx)> run;
+};
+
+class KindRegistry {
+public:
+    void add(JobKind kind);  // replaces a kind of the same name (tests register fakes this way)
+    const JobKind* find(const std::string& name) const;
+    std::vector<std::string> names() const;
+
+private:
+    std::map<std::string, JobKind> kinds_;
+};
+
+// Registers every kind this build ships (tensile, puncture).
+void register_builtin_kinds(KindRegistry& registry);
+void register_tensile_kind(KindRegistry& registry);
+void register_puncture_kind(KindRegistry& registry);
+
+}  // namespace gmdem::server

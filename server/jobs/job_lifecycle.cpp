@@ -1,0 +1,102 @@
+#include "server/jobs/job_lifecycle.hpp"
+
+#include <iostream>
+#include <new>
+
+#include "engine/version.hpp"
+
+namespace gmdem::server {
+
+using nlohmann::json;
+
+JobLifecycle::JobLifecycle(Store& store, const KindRegistry& kinds, Metrics* metrics, LifecycleOptions options)
+    : store_(store), kinds_(kinds), metrics_(metrics), options_(std::move(options)) {}
+
+std::optional<JobRecord> JobLifecycle::claim() { return store_.claim_next(gmdem::engine_version()); }
+
+json JobLifecycle::engine_job(const JobRecord& job) {
+    json j = job.job;
+    json resolved = {{"inline", job.resolved_parameters}};
+    if (!job.parameter_set.empty()) {
+        resolved["resolved_from"] = {{"set", job.parameter_set}, {"revision", job.parameter_set_revision}};
+        const json& given = job.job.contains("parameters") ? job.job["parameters"] : json();
+        if (given.is_object() && given.contains("overrides")) resolved["resolved_from"]["overrides"] = given["overrides"];
+    }
+    j["parameters"] = resolved;
+    return j;
+}
+
+void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, const std::string& title,
+                                 const std::string& detail) {
+    JobFinish f;
+    f.status = kFailed;
+    f.problem = {{"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
+    store_.finish_job(job.id, f);
+    std::cerr << "gmdemd: job " << job.id << " failed: " << detail << "\n";
+}
+
+void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& cancel,
+                                   const std::atomic<bool>& stopping) {
+    const auto started = std::chrono::steady_clock::now();
+    const JobKind* kind = kinds_.find(job.kind);
+    if (!kind || !kind->run) {
+        finish_failed(job, "unknown-kind", "Unknown job kind", "this gmdemd has no job kind '" + job.kind + "'");
+        return;
+    }
+    const std::filesystem::path artifact_dir = options_.artifacts_root / job.id;
+    auto last_write = std::chrono::steady_clock::now() - options_.progress_interval;
+    auto last_cancel_poll = std::chrono::steady_clock::now();
+    RunContext ctx;
+    ctx.cancel = &cancel;
+    ctx.artifact_dir = artifact_dir;
+    ctx.threads = options_.threads_per_job;
+    ctx.on_progress = [&](const gmdem::io::Progress& p) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_write < options_.progress_interval) return;
+        last_write = now;
+        try {
+            store_.update_progress(job.id, p.fraction, static_cast<std::int64_t>(p.step), p.message);
+            // A cancel written by another process (or missed in memory) is seen here within a second.
+            if (now - last_cancel_poll > std::chrono::seconds(1)) {
+                last_cancel_poll = now;
+                if (store_.cancel_requested(job.id)) cancel = true;
+            }
+        } catch (const std::exception& e) {
+            std::cerr << "gmdemd: job " << job.id << ": progress not recorded: " << e.what() << "\n";
+        }
+    };
+
+    JobFinish f;
+    try {
+        RunOutcome out = kind->run(engine_job(job), ctx);
+        f.status = kSucceeded;
+        f.summary = std::move(out.summary);
+        f.curve = std::move(out.curve);
+        if (std::filesystem::exists(artifact_dir)) f.artifact_dir = artifact_dir.string();
+    } catch (const gmdem::io::JobCancelled&) {
+        if (stopping) {
+            store_.requeue_interrupted(job.id);
+            return;
+        }
+        f.status = kCancelled;
+    } catch (const gmdem::io::JobError& e) {
+        finish_failed(job, "job-error", "The job failed", e.what());
+        return;
+    } catch (const std::bad_alloc&) {
+        finish_failed(job, "out-of-memory", "Out of memory",
+                      "the job ran out of memory; reduce the specimen (scale, layers) or raise the sphere size");
+        return;
+    } catch (const std::exception& e) {
+        finish_failed(job, "internal-error", "The job failed", std::string("unexpected error: ") + e.what());
+        return;
+    } catch (...) {
+        finish_failed(job, "internal-error", "The job failed", "unexpected non-standard exception");
+        return;
+    }
+    store_.finish_job(job.id, f);
+    if (metrics_)
+        metrics_->observe_job_duration(
+            job.kind, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+}
+
+}  // namespace gmdem::server

@@ -1,0 +1,10 @@
+#include "server/jobs/engine_bridge.hpp"
+#include "server/jobs/job_kind.hpp"
+
+namespace gmdem::server {
+
+void register_tensile_kind(KindRegistry& registry) {
+    registry.add({"tensile", "job-tensile", "ASTM D6693 tensile test of a bonded-sphere sheet", run_engine_job});
+}
+
+}  // namespace gmdem::server

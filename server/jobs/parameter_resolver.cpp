@@ -1,0 +1,30 @@
+#include "server/jobs/parameter_resolver.hpp"
+
+#include "engine/io/parameter_resolution.hpp"
+
+namespace gmdem::server {
+
+using nlohmann::json;
+
+ResolvedParameters resolve_parameters(const json& spec, Store& store, const gmdem::io::SchemaRegistry* registry) {
+    auto lookup = [&store](const std::string& name,
+                           std::optional<int> revision) -> std::optional<gmdem::io::ParameterSetRevision> {
+        auto set = store.get_parameter_set(name, revision.value_or(0));
+        if (!set) return std::nullopt;
+        return gmdem::io::ParameterSetRevision{set->parameters, set->revision};
+    };
+    ResolvedParameters r;
+    auto resolution = gmdem::io::resolve_parameters(spec, lookup, registry);
+    if (!resolution.errors.empty()) {
+        r.errors = std::move(resolution.errors);
+        return r;
+    }
+    r.parameters = resolution.parameters.at("inline");
+    if (const auto from = resolution.parameters.find("resolved_from"); from != resolution.parameters.end()) {
+        r.set = from->value("set", "");
+        r.revision = from->value("revision", 0);
+    }
+    return r;
+}
+
+}  // namespace gmdem::server

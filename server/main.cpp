@@ -1,0 +1,125 @@
+// gmdemd: the gmdem job server.
+//   gmdemd --listen 127.0.0.1:8080 --data-dir ./var [--workers N] [--threads-per-job T] [--token-file F]
+//          [--schema-dir D] [--max-particles N] [--io-threads K]
+// Defaults: loopback only; T = 1 engine thread per job; N = max(1, cores / T) workers.
+// DATA_DIR/gmdem.sqlite is the store, DATA_DIR/artifacts/JOB_ID/ the files each job writes.
+// SIGTERM/SIGINT: stop accepting, finish in-flight answers, stop running jobs at a safe point and leave
+// them queued (no attempt used), exit 0 within 10 s.
+#include <pthread.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/version.hpp"
+#include "server/api/request_handler.hpp"
+#include "server/http/auth.hpp"
+#include "server/http/http_server.hpp"
+#include "server/jobs/local_pool_executor.hpp"
+#include "server/jobs/seed_parameter_sets.hpp"
+
+namespace fs = std::filesystem;
+using namespace gmdem::server;
+
+namespace {
+std::string read_file(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"gmdemd: the gmdem job server (JSON over HTTP, SQLite queue, HDF5 results)"};
+    std::string listen = "127.0.0.1:8080";
+    std::string data_dir = "./var";
+    int threads_per_job = 1;
+    int workers = -1;
+    int io_threads = 2;
+    std::string token_file;
+    std::string schema_dir;
+    std::size_t max_particles = 2'000'000;
+    app.add_option("--listen", listen, "HOST:PORT to listen on (loopback by default)")->capture_default_str();
+    app.add_option("--data-dir", data_dir, "folder for gmdem.sqlite and artifacts/")->capture_default_str();
+    app.add_option("--workers", workers, "jobs run at once (default: cores / threads-per-job; 0: queue only)");
+    app.add_option("--threads-per-job", threads_per_job, "engine threads each job runs with")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--io-threads", io_threads, "HTTP I/O threads")->capture_default_str()->check(CLI::Range(1, 64));
+    app.add_option("--token-file", token_file, "file whose first line is the bearer token every route but /v1/health needs");
+    app.add_option("--schema-dir", schema_dir, "folder of the JSON Schemas, openapi.json and parameter-sets/");
+    app.add_option("--max-particles", max_particles, "largest specimen (spheres) a job may ask for")->capture_default_str();
+    CLI11_PARSE(app, argc, argv);
+
+    // Signals are taken by sigwait() below; every thread started from here on inherits the mask.
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+
+    try {
+        if (workers < 0) workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads_per_job);
+        const fs::path data(data_dir);
+        fs::create_directories(data / "artifacts");
+        const fs::path schemas = schema_dir.empty() ? gmdem::io::default_schema_dir() : fs::path(schema_dir);
+
+        Store store(data / "gmdem.sqlite");
+        if (int n = store.recover_interrupted_jobs(); n > 0)
+            std::cerr << "gmdemd: " << n << " job(s) were running when the daemon last stopped; requeued or failed\n";
+        JobValidator validator(schemas, max_particles);
+        if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
+            std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets") << "\n";
+        KindRegistry kinds;
+        register_builtin_kinds(kinds);
+        Metrics metrics;
+        JobLifecycle lifecycle(store, kinds, &metrics, {data / "artifacts", threads_per_job, std::chrono::milliseconds(250)});
+        LocalPoolExecutor executor(lifecycle, workers);
+
+        ApiContext context{store, kinds, validator, metrics};
+        context.executor = &executor;
+        context.artifacts_root = data / "artifacts";
+        if (fs::exists(schemas / "openapi.json")) context.openapi_json = read_file(schemas / "openapi.json");
+        if (!token_file.empty()) context.token = http::read_token_file(token_file);
+        context.workers = workers;
+        context.log = [](const std::string& line) { std::cerr << line + "\n"; };
+        api::RequestHandler handler(context);
+
+        http::ServerOptions so;
+        http::parse_listen_address(listen, so.host, so.port);
+        so.io_threads = io_threads;
+        http::HttpServer server(handler, so);
+        server.start();
+        executor.start();
+        std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":" << server.port()
+                  << " (data " << data.string() << ", " << workers << " worker(s) x " << threads_per_job
+                  << " thread(s), schemas " << schemas.string() << (context.token.empty() ? "" : ", token required")
+                  << ")" << std::endl;
+
+        int sig = 0;
+        sigwait(&signals, &sig);
+        std::cerr << "gmdemd: signal " << sig << ": draining" << std::endl;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(8);
+        server.stop(std::chrono::milliseconds(2000));
+        if (!executor.shutdown(deadline)) {
+            // A job ignored its cancel flag: put it back in the queue ourselves and leave without it.
+            for (const auto& id : executor.running_ids()) store.requeue_interrupted(id);
+            std::cerr << "gmdemd: a running job did not stop in time; requeued, exiting" << std::endl;
+            std::_Exit(0);
+        }
+        std::cerr << "gmdemd: stopped" << std::endl;
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "gmdemd: " << e.what() << std::endl;
+        return 1;
+    }
+}

@@ -1,0 +1,280 @@
+#include "server/store/migrations.hpp"
+#include "server/store/sqlite.hpp"
+#include "server/store/store.hpp"
+#include "server/util/clock.hpp"
+#include "server/util/ids.hpp"
+
+namespace gmdem::server {
+
+using nlohmann::json;
+
+bool is_terminal_status(const std::string& s) { return s == kSucceeded || s == kFailed || s == kCancelled; }
+
+namespace {
+
+constexpr const char* kJobColumns =
+    "created_seq, id, kind, label, priority, status, job_json, resolved_parameters_json, parameter_set, "
+    "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
+    "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, artifact_dir, "
+    "problem_json, cancel_requested, parent_id";
+
+json parse_or_null(const sql::Statement& st, int col) {
+    if (st.is_null(col)) return nullptr;
+    return json::parse(st.text(col), nullptr, false);
+}
+
+JobRecord read_job(const sql::Statement& st) {
+    JobRecord r;
+    r.created_seq = st.integer(0);
+    r.id = st.text(1);
+    r.kind = st.text(2);
+    r.label = st.text(3);
+    r.priority = static_cast<int>(st.integer(4));
+    r.status = st.text(5);
+    r.job = parse_or_null(st, 6);
+    r.resolved_parameters = parse_or_null(st, 7);
+    r.parameter_set = st.text(8);
+    r.parameter_set_revision = static_cast<int>(st.integer(9));
+    r.attempts = static_cast<int>(st.integer(10));
+    r.max_attempts = static_cast<int>(st.integer(11));
+    r.progress_fraction = st.real(12);
+    r.progress_step = st.integer(13);
+    r.progress_message = st.text(14);
+    r.created_at = st.text(15);
+    r.started_at = st.text(16);
+    r.finished_at = st.text(17);
+    r.engine_version = st.text(18);
+    r.summary = parse_or_null(st, 19);
+    r.has_curve = st.integer(20) != 0;
+    r.artifact_dir = st.text(21);
+    r.problem = parse_or_null(st, 22);
+    r.cancel_requested = st.integer(23) != 0;
+    r.parent_id = st.text(24);
+    return r;
+}
+
+std::optional<JobRecord> select_job(sql::Connection& db, const std::string& id) {
+    sql::Statement st(db, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?1");
+    st.bind(1, id);
+    if (!st.step()) return std::nullopt;
+    return read_job(st);
+}
+
+json interrupted_problem(int attempts) {
+    return {{"type", "urn:gmdem:problem:interrupted"},
+            {"title", "Job interrupted"},
+            {"status", 500},
+            {"detail", "the daemon stopped while the job ran, " + std::to_string(attempts) + " attempts used"}};
+}
+
+}  // namespace
+
+Store::Store(const std::filesystem::path& file) : db_(std::make_unique<sql::Connection>(file)) { migrate(*db_); }
+Store::~Store() = default;
+
+InsertResult Store::insert_job(const NewJob& j) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    if (j.idempotency_key) {
+        sql::Statement st(*db_, "SELECT id, request_hash FROM jobs WHERE idempotency_key = ?1");
+        st.bind(1, *j.idempotency_key);
+        if (st.step()) {
+            const std::string id = st.text(0);
+            const bool same = st.text(1) == j.request_hash;
+            auto existing = select_job(*db_, id);
+            return {same ? InsertOutcome::Replayed : InsertOutcome::KeyConflict, existing.value_or(JobRecord{})};
+        }
+    }
+    const std::string id = new_job_id();
+    sql::Statement st(*db_,
+                      "INSERT INTO jobs (id, kind, label, priority, status, job_json, resolved_parameters_json, "
+                      "parameter_set, parameter_set_revision, max_attempts, created_at, idempotency_key, "
+                      "request_hash, parent_id) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
+                      "?12, ?13)");
+    st.bind(1, id).bind(2, j.kind).bind(3, j.label).bind(4, j.priority).bind(5, j.job.dump());
+    st.bind(6, j.resolved_parameters.dump());
+    if (j.parameter_set.empty()) {
+        st.bind_null(7).bind_null(8);
+    } else {
+        st.bind(7, j.parameter_set).bind(8, j.parameter_set_revision);
+    }
+    st.bind(9, j.max_attempts).bind(10, now_rfc3339()).bind_optional(11, j.idempotency_key).bind(12, j.request_hash);
+    if (j.parent_id.empty())
+        st.bind_null(13);
+    else
+        st.bind(13, j.parent_id);
+    st.run();
+    append_event_locked(id, "status", {{"status", kQueued}});
+    auto created = select_job(*db_, id);
+    tx.commit();
+    return {InsertOutcome::Created, *created};
+}
+
+std::optional<JobRecord> Store::get_job(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    return select_job(*db_, id);
+}
+
+std::vector<JobRecord> Store::list_jobs(const JobFilter& f) {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, std::string("SELECT ") + kJobColumns +
+                                " FROM jobs WHERE (?1 = '' OR status = ?1) AND (?2 = '' OR kind = ?2) AND "
+                                "(?3 = '' OR label = ?3) AND (?4 = 0 OR created_seq < ?4) "
+                                "ORDER BY created_seq DESC LIMIT ?5");
+    st.bind(1, f.status).bind(2, f.kind).bind(3, f.label).bind(4, f.before_seq).bind(5, f.limit);
+    std::vector<JobRecord> out;
+    while (st.step()) out.push_back(read_job(st));
+    return out;
+}
+
+std::optional<JobRecord> Store::claim_next(const std::string& engine_version) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    sql::Statement st(*db_,
+                      "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = ?1, "
+                      "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '' "
+                      "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' AND NOT cancel_requested "
+                      "ORDER BY priority DESC, created_seq ASC LIMIT 1) RETURNING id");
+    st.bind(1, now_rfc3339()).bind(2, engine_version);
+    if (!st.step()) return std::nullopt;
+    const std::string id = st.text(0);
+    st.run();
+    auto job = select_job(*db_, id);
+    append_event_locked(id, "status", {{"status", kRunning}, {"attempt", job->attempts}});
+    tx.commit();
+    return job;
+}
+
+void Store::update_progress(const std::string& id, double fraction, std::int64_t step, const std::string& message) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    sql::Statement st(*db_,
+                      "UPDATE jobs SET progress_fraction = ?2, progress_step = ?3, progress_message = ?4 "
+                      "WHERE id = ?1 AND status = 'running'");
+    st.bind(1, id).bind(2, fraction).bind(3, step).bind(4, message).run();
+    append_event_locked(id, "progress", {{"fraction", fraction}, {"step", step}, {"message", message}});
+    tx.commit();
+}
+
+void Store::finish_job(const std::string& id, const JobFinish& f) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    sql::Statement st(*db_,
+                      "UPDATE jobs SET status = ?2, finished_at = ?3, summary_json = ?4, curve_json = ?5, "
+                      "problem_json = ?6, artifact_dir = ?7, progress_fraction = CASE WHEN ?2 = 'succeeded' "
+                      "THEN 1 ELSE progress_fraction END WHERE id = ?1");
+    st.bind(1, id).bind(2, f.status).bind(3, now_rfc3339());
+    auto bind_json = [&](int i, const json& v) {
+        if (v.is_null())
+            st.bind_null(i);
+        else
+            st.bind(i, v.dump());
+    };
+    bind_json(4, f.summary);
+    bind_json(5, f.curve);
+    bind_json(6, f.problem);
+    if (f.artifact_dir.empty())
+        st.bind_null(7);
+    else
+        st.bind(7, f.artifact_dir);
+    st.run();
+    json data = {{"status", f.status}};
+    if (!f.problem.is_null()) data["problem"] = f.problem;
+    append_event_locked(id, "status", data);
+    tx.commit();
+}
+
+void Store::requeue_interrupted(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    sql::Statement st(*db_,
+                      "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), started_at = NULL, "
+                      "progress_fraction = 0, progress_step = 0, progress_message = '' "
+                      "WHERE id = ?1 AND status = 'running'");
+    st.bind(1, id).run();
+    if (db_->changes() > 0) append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon stopping"}});
+    tx.commit();
+}
+
+CancelOutcome Store::request_cancel(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    auto job = select_job(*db_, id);
+    if (!job) return CancelOutcome::NotFound;
+    if (is_terminal_status(job->status)) return CancelOutcome::AlreadyFinished;
+    if (job->status == kQueued) {
+        sql::Statement st(*db_,
+                          "UPDATE jobs SET status = 'cancelled', cancel_requested = 1, finished_at = ?2 "
+                          "WHERE id = ?1");
+        st.bind(1, id).bind(2, now_rfc3339()).run();
+        append_event_locked(id, "status", {{"status", kCancelled}});
+        tx.commit();
+        return CancelOutcome::CancelledQueued;
+    }
+    sql::Statement st(*db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1");
+    st.bind(1, id).run();
+    tx.commit();
+    return CancelOutcome::RequestedRunning;
+}
+
+bool Store::cancel_requested(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT cancel_requested FROM jobs WHERE id = ?1");
+    st.bind(1, id);
+    return st.step() && st.integer(0) != 0;
+}
+
+std::optional<json> Store::curve(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT curve_json FROM jobs WHERE id = ?1 AND curve_json IS NOT NULL");
+    st.bind(1, id);
+    if (!st.step()) return std::nullopt;
+    return json::parse(st.text(0), nullptr, false);
+}
+
+int Store::recover_interrupted_jobs() {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    std::vector<std::pair<std::string, int>> running;
+    {
+        sql::Statement st(*db_, "SELECT id, attempts, max_attempts FROM jobs WHERE status = 'running'");
+        while (st.step()) {
+            const int attempts = static_cast<int>(st.integer(1));
+            running.emplace_back(st.text(0), attempts < st.integer(2) ? -1 : attempts);
+        }
+    }
+    for (const auto& [id, exhausted_attempts] : running) {
+        if (exhausted_attempts < 0) {
+            sql::Statement st(*db_,
+                              "UPDATE jobs SET status = 'queued', started_at = NULL, progress_fraction = 0, "
+                              "progress_step = 0, progress_message = '' WHERE id = ?1");
+            st.bind(1, id).run();
+            append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon restarted"}});
+        } else {
+            const json problem = interrupted_problem(exhausted_attempts);
+            sql::Statement st(*db_,
+                              "UPDATE jobs SET status = 'failed', finished_at = ?2, problem_json = ?3 WHERE id = ?1");
+            st.bind(1, id).bind(2, now_rfc3339()).bind(3, problem.dump()).run();
+            append_event_locked(id, "status", {{"status", kFailed}, {"problem", problem}});
+        }
+    }
+    tx.commit();
+    return static_cast<int>(running.size());
+}
+
+std::vector<StatusCount> Store::count_jobs() {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT status, kind, COUNT(*) FROM jobs GROUP BY status, kind ORDER BY status, kind");
+    std::vector<StatusCount> out;
+    while (st.step()) out.push_back({st.text(0), st.text(1), st.integer(2)});
+    return out;
+}
+
+std::int64_t Store::queue_depth() {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT COUNT(*) FROM jobs WHERE status = 'queued' AND NOT cancel_requested");
+    st.step();
+    return st.integer(0);
+}
+
+}  // namespace gmdem::server

@@ -1,0 +1,85 @@
+#include "server/store/migrations.hpp"
+
+#include <array>
+#include <string>
+
+namespace gmdem::server {
+
+namespace {
+constexpr std::array<const char*, 1> kMigrations = {
+    // 1: jobs, parameter sets, events
+    R"sql(
+CREATE TABLE jobs (
+  created_seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  kind TEXT NOT NULL,
+  label TEXT NOT NULL DEFAULT '',
+  priority INTEGER NOT NULL DEFAULT 0,
+  status TEXT NOT NULL CHECK (status IN ('queued','running','succeeded','failed','cancelled')),
+  job_json TEXT NOT NULL,
+  resolved_parameters_json TEXT,
+  parameter_set TEXT,
+  parameter_set_revision INTEGER,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  max_attempts INTEGER NOT NULL DEFAULT 3,
+  progress_fraction REAL NOT NULL DEFAULT 0,
+  progress_step INTEGER NOT NULL DEFAULT 0,
+  progress_message TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL,
+  started_at TEXT,
+  finished_at TEXT,
+  engine_version TEXT,
+  summary_json TEXT,
+  curve_json TEXT,
+  artifact_dir TEXT,
+  problem_json TEXT,
+  idempotency_key TEXT UNIQUE,
+  request_hash TEXT,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  parent_id TEXT REFERENCES jobs(id)
+);
+CREATE INDEX jobs_queue ON jobs(status, priority DESC, created_seq);
+CREATE INDEX jobs_parent ON jobs(parent_id);
+CREATE TABLE parameter_sets (
+  name TEXT NOT NULL,
+  revision INTEGER NOT NULL,
+  description TEXT NOT NULL DEFAULT '',
+  parameters_json TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  PRIMARY KEY (name, revision)
+);
+CREATE TABLE events (
+  job_id TEXT NOT NULL REFERENCES jobs(id),
+  seq INTEGER NOT NULL,
+  time TEXT NOT NULL,
+  type TEXT NOT NULL,
+  data_json TEXT NOT NULL,
+  PRIMARY KEY (job_id, seq)
+);
+)sql",
+};
+
+int user_version(sql::Connection& db) {
+    sql::Statement st(db, "PRAGMA user_version");
+    st.step();
+    return static_cast<int>(st.integer(0));
+}
+}  // namespace
+
+int schema_version_latest() { return static_cast<int>(kMigrations.size()); }
+
+void migrate(sql::Connection& db) {
+    for (;;) {
+        sql::ImmediateTransaction tx(db);
+        const int v = user_version(db);  // read inside the lock: two processes never migrate twice
+        if (v > schema_version_latest())
+            throw sql::StoreError("gmdem.sqlite has schema version " + std::to_string(v) +
+                                  ", newer than this gmdemd knows (" + std::to_string(schema_version_latest()) + ")");
+        if (v == schema_version_latest()) return;  // the transaction rolls back: nothing written
+        db.exec(kMigrations[static_cast<std::size_t>(v)]);
+        db.exec("PRAGMA user_version = " + std::to_string(v + 1));
+        tx.commit();
+    }
+}
+
+}  // namespace gmdem::server

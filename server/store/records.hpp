@@ -1,0 +1,70 @@
+#pragma once
+// Rows of gmdem.sqlite as plain structs. Timestamps are RFC 3339 UTC strings ("" = not yet).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace gmdem::server {
+
+inline constexpr const char* kQueued = "queued";
+inline constexpr const char* kRunning = "running";
+inline constexpr const char* kSucceeded = "succeeded";
+inline constexpr const char* kFailed = "failed";
+inline constexpr const char* kCancelled = "cancelled";
+bool is_terminal_status(const std::string& status);
+
+struct JobRecord {
+    std::int64_t created_seq = 0;
+    std::string id, kind, label;
+    int priority = 0;
+    std::string status;
+    nlohmann::json job;                  // the submitted body
+    nlohmann::json resolved_parameters;  // the complete parameter set the job runs with
+    std::string parameter_set;           // "" for inline parameters
+    int parameter_set_revision = 0;      // 0 for inline parameters
+    int attempts = 0, max_attempts = 3;
+    double progress_fraction = 0;
+    std::int64_t progress_step = 0;
+    std::string progress_message;
+    std::string created_at, started_at, finished_at;
+    std::string engine_version;
+    nlohmann::json summary;  // null until succeeded
+    nlohmann::json problem;  // null unless failed
+    bool has_curve = false;
+    std::string artifact_dir;
+    bool cancel_requested = false;
+    std::string parent_id;
+};
+
+// What POST /v1/jobs commits.
+struct NewJob {
+    std::string kind, label;
+    int priority = 0;
+    nlohmann::json job;
+    nlohmann::json resolved_parameters;
+    std::string parameter_set;
+    int parameter_set_revision = 0;
+    int max_attempts = 3;
+    std::optional<std::string> idempotency_key;
+    std::string request_hash;
+    std::string parent_id;
+};
+
+struct ParameterSetRecord {
+    std::string name;
+    int revision = 0;
+    std::string description;
+    nlohmann::json parameters;
+    std::string created_at;
+};
+
+struct EventRecord {
+    std::string job_id;
+    std::int64_t seq = 0;
+    std::string time, type;
+    nlohmann::json data;
+};
+
+}  // namespace gmdem::server

@@ -1,0 +1,89 @@
+#pragma once
+// The job store: one SQLite file (WAL) holding jobs, parameter sets and events. Thread-safe: one
+// connection guarded by a mutex; every write is one BEGIN IMMEDIATE transaction, so several processes
+// (or a crashed one) never leave half a change. Implemented in jobs_store.cpp, parameter_sets_store.cpp,
+// events_store.cpp.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/store/records.hpp"
+
+namespace gmdem::server {
+
+namespace sql {
+class Connection;
+}
+
+struct JobFilter {
+    std::string status, kind, label;  // "" = any
+    std::int64_t before_seq = 0;      // cursor: only jobs with created_seq < this (0 = from the newest)
+    int limit = 50;
+};
+
+enum class InsertOutcome { Created, Replayed, KeyConflict };
+struct InsertResult {
+    InsertOutcome outcome;
+    JobRecord job;  // the new job, or the original one for Replayed
+};
+
+enum class CancelOutcome { NotFound, AlreadyFinished, CancelledQueued, RequestedRunning };
+
+struct JobFinish {
+    std::string status;  // succeeded | failed | cancelled
+    nlohmann::json summary, curve, problem;
+    std::string artifact_dir;
+};
+
+struct StatusCount {
+    std::string status, kind;
+    std::int64_t count;
+};
+
+class Store {
+public:
+    explicit Store(const std::filesystem::path& file);
+    ~Store();
+
+    // jobs
+    InsertResult insert_job(const NewJob& job);
+    std::optional<JobRecord> get_job(const std::string& id);
+    std::vector<JobRecord> list_jobs(const JobFilter& filter);
+    // Atomically moves the best queued job (priority, then FIFO) to running, attempts + 1.
+    std::optional<JobRecord> claim_next(const std::string& engine_version);
+    void update_progress(const std::string& id, double fraction, std::int64_t step, const std::string& message);
+    void finish_job(const std::string& id, const JobFinish& finish);
+    // Shutdown: back to queued without consuming the attempt.
+    void requeue_interrupted(const std::string& id);
+    CancelOutcome request_cancel(const std::string& id);
+    bool cancel_requested(const std::string& id);
+    std::optional<nlohmann::json> curve(const std::string& id);
+    // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how many.
+    int recover_interrupted_jobs();
+    std::vector<StatusCount> count_jobs();
+    std::int64_t queue_depth();
+
+    // parameter sets (immutable; put adds revision + 1)
+    ParameterSetRecord put_parameter_set(const std::string& name, const std::string& description,
+                                         const nlohmann::json& parameters);
+    // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
+    bool seed_parameter_set(const std::string& name, const std::string& description,
+                            const nlohmann::json& parameters);
+    std::optional<ParameterSetRecord> get_parameter_set(const std::string& name, int revision = 0);  // 0 = latest
+    std::vector<ParameterSetRecord> list_parameter_sets();  // latest revision of each name
+
+    // events
+    void append_event(const std::string& job_id, const std::string& type, const nlohmann::json& data);
+    std::vector<EventRecord> events_after(const std::string& job_id, std::int64_t after_seq, int limit = 100);
+
+private:
+    void append_event_locked(const std::string& job_id, const std::string& type, const nlohmann::json& data);
+    std::unique_ptr<sql::Connection> db_;
+    std::mutex mutex_;
+};
+
+}  // namespace gmdem::server
