@@ -42,6 +42,7 @@ struct CohesiveBrittleLaw {
     struct Output {
         Vec3 force_on_a;                    // sphere B gets the opposite
         Vec3 moment_on_b;                   // bending + twisting moment; sphere A gets the opposite
+        double utilization_sq = 0;  // intact bond: (largest of -Fn / (Cn A) and Fs / (Fn tan(phi) + Cs A))^2
         bool broke_now = false;
     };
 
@@ -88,6 +89,10 @@ struct CohesiveBrittleLaw {
                 if (!breaks && c.mt_max > 0) breaks = norm2(s.moment_twist) > c.mt_max * c.mt_max;
             }
             if (!breaks) {
+                const double max_fs = c.fs_max + fn * c.tan_phi;
+                const double un_sq = (fn < 0 && c.fn_max > 0) ? (fn * fn) / (c.fn_max * c.fn_max) : 0.0;
+                const double us_sq = max_fs > 0 ? norm2(s.shear_force) / (max_fs * max_fs) : 0.0;
+                out.utilization_sq = std::max(un_sq, us_sq);
                 out.force_on_a = -(f.n * fn) - s.shear_force;
                 if constexpr (Moments) out.moment_on_b = s.moment_bending + s.moment_twist;
                 return out;

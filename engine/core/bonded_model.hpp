@@ -64,6 +64,7 @@ public:
     double external_work_J = 0;       // work done by the boundaries (grips, clamp, probe)
     double damping_dissipation_J = 0; // not tracked per component; derived by energy balance when needed
     double max_speed = 0;             // max |v| of the last step [m/s]
+    double max_utilization = 0;       // largest load / strength of any intact bond at the last step
 
     void init(const Material& m, int groups) {
         const std::size_t n = p.size(), nb = bond_a.size();
@@ -82,7 +83,6 @@ public:
             tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
             tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
         }
-        broke.assign(nb, 0);
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
         adj_offset.assign(n + 1, 0);
         for (std::size_t k = 0; k < nb; ++k) { ++adj_offset[bond_a[k] + 1]; ++adj_offset[bond_b[k] + 1]; }
@@ -132,7 +132,7 @@ public:
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
                               &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
-        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + bytes(broke);
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s);
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
         return b + bytes(adj_offset) + bytes(adj);
     }
@@ -143,9 +143,10 @@ public:
         const double dt = integ.dt;
         const std::size_t nb = bond_a.size(), n = p.size();
         std::uint64_t broke_now = 0;
+        double util = 0;
 #pragma omp parallel if (nb + n > 20000)
         {
-#pragma omp for schedule(static) reduction(+ : broke_now)
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
             for (std::size_t k = 0; k < nb; ++k) {
                 const std::uint32_t a = bond_a[k], b = bond_b[k];
                 PairKinematics kin;
@@ -169,8 +170,8 @@ public:
                     tax[k] = ta.x; tay[k] = ta.y; taz[k] = ta.z;
                     tbx[k] = tb.x; tby[k] = tb.y; tbz[k] = tb.z;
                 }
-                broke[k] = out.broke_now ? 1 : 0;
                 broke_now += out.broke_now ? 1 : 0;
+                util = std::max(util, out.utilization_sq);
             }
 #pragma omp for schedule(static)
             for (std::size_t i = 0; i < n; ++i) {
@@ -190,6 +191,7 @@ public:
             }
         }
         broken_bonds += broke_now;
+        max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
         if (probe.present) apply_probe();
         // Reaction of each kinematic group, summed in a fixed order.
@@ -244,7 +246,6 @@ public:
         return (bond_s[k].status == BondStatus::Touching && fn < 0) ? 0 : fn;
     }
     double bond_shear_force(std::size_t k) const { return norm(bond_s[k].shear_force); }
-    const std::vector<std::uint8_t>& bonds_broken_last_step() const { return broke; }
 
     // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
     // tensile force transmitted through a section; positive when the section is in tension.
@@ -262,7 +263,6 @@ public:
 private:
     std::size_t c_stride = 1;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;
-    std::vector<std::uint8_t> broke;
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
     UnbondedContacts contacts;

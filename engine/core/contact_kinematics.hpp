@@ -30,10 +30,10 @@ template <bool Rotations>
 inline PairFrame pair_frame(const PairKinematics& k, double dt) {
     PairFrame f;
     f.dist = norm(k.d);
-    f.n = k.d / f.dist;
+    f.n = k.d * (1.0 / f.dist);  // one division, three products
     f.un = k.ra + k.rb - f.dist;
     const Vec3 d_prev = k.d - k.dv * dt;
-    f.n_prev = d_prev / norm(d_prev);
+    f.n_prev = d_prev * (1.0 / norm(d_prev));
     Vec3 rel_v = k.dv;
     if constexpr (Rotations) {
         // Contact-point velocities with lever arms (r - un/2) along +-n (ScGeom, avoidGranularRatcheting).

@@ -72,6 +72,7 @@ public:
     double critical_timestep() const override { return critical_dt_; }
     std::uint64_t steps() const override { return model_.step_count; }
     std::uint64_t broken_bonds() const override { return model_.broken_bonds; }
+    double max_bond_utilization() const override { return model_.max_utilization; }
     std::size_t bonds() const override { return model_.bond_a.size(); }
     const std::vector<std::uint32_t>& bond_a() const override { return model_.bond_a; }
     const std::vector<std::uint32_t>& bond_b() const override { return model_.bond_b; }

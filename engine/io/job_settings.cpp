@@ -77,6 +77,9 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     s.loading.ramp_fraction = get_or(ld, "ramp_fraction", 0.02);
     s.loading.stop_force_fraction = get_or(ld, "stop_force_fraction", 0.5);
     s.max_strain = get_or(ld, "max_strain", 0.5);
+    s.loading.adaptive = get_or(ld, "adaptive_speed", false);
+    s.loading.fast_factor = get_or(ld, "adaptive_fast_factor", 10.0);
+    s.loading.slow_utilization = get_or(ld, "adaptive_slow_utilization", 0.8);
     s.loading.max_travel_m = get_or(ld, "max_displacement_mm", 30.0) * 1e-3;
     if (!(s.loading.speed_m_s > 0)) throw JobError("/loading/numerical_speed_mm_s: must be > 0");
 

@@ -147,11 +147,16 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     s["quasi_static"] = {
         {"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},
         {"ke_to_elastic_max_pre_peak", r.ke_to_elastic_max_pre_peak},
+        {"ke_to_elastic_max_pre_failure", r.ke_to_elastic_max_pre_failure},
         {"threshold", qs_threshold},
-        {"passed", r.ke_to_elastic_at_peak < qs_threshold},
+        {"passed", r.ke_to_elastic_max_pre_failure < qs_threshold},
+        {"adaptive_speed", lo.adaptive},
+        {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
         {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
         {"physical_speed_mm_min", js.physical_speed_mm_min},
-        {"note", "kinetic / elastic energy; halving numerical_speed_mm_s should move the peak by < 2 %"}};
+        {"note", "kinetic / elastic energy before the first bond breaks must stay below the threshold; brittle "
+                 "breakage itself releases kinetic energy at the peak. Halving numerical_speed_mm_s should move "
+                 "the peak by < 2 % (make validate checks it)"}};
     s["broken_bonds"] = sim->broken_bonds();
     s["particles"] = spec.size();
     s["bonds"] = spec.bonds();

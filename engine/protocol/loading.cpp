@@ -83,9 +83,19 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
     };
 
     record();
+    const double fast = o.adaptive ? o.fast_factor * o.speed_m_s : o.speed_m_s;
+    bool slow = !o.adaptive;
+    double speed_factor = 1.0;  // current speed / fast speed, eased towards its target
+    const double ease = 1.0 / 200.0;  // reach a new speed in a few hundred steps, without a shock
     while (true) {
+        if (!slow && (sim.max_bond_utilization() >= o.slow_utilization || sim.broken_bonds() > 0)) {
+            slow = true;
+            r.travel_at_slowdown_m = driver.travel(sim);
+        }
+        const double target = slow ? o.speed_m_s / fast : 1.0;
+        speed_factor += (target - speed_factor) * ease;
         const double t = sim.time() - start_time;
-        const double v = o.speed_m_s * (ramp_time > 0 ? smoothstep(t / ramp_time) : 1.0);
+        const double v = fast * speed_factor * (ramp_time > 0 ? smoothstep(t * fast / o.speed_m_s / ramp_time) : 1.0);
         driver.set_speed(sim, std::max(v, 1e-3 * o.speed_m_s));
         sim.step();
         const std::uint64_t steps = sim.steps();
@@ -112,7 +122,9 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
             r.stop_reason = "cancelled";
             break;
         }
-        past_peak_drop = r.peak_force_N > 0 && steps > r.step_at_peak && force < o.stop_force_fraction * r.peak_force_N &&
+        // The drop rule needs broken bonds: before any bond fails a force dip is a loading transient, not failure.
+        past_peak_drop = r.peak_force_N > 0 && sim.broken_bonds() > 0 && steps > r.step_at_peak &&
+                         force < o.stop_force_fraction * r.peak_force_N &&
                          travel > r.travel_at_peak_m + 0.01 * o.max_travel_m;  // not a contact-onset flicker
         if (past_peak_drop) {
             std::ostringstream m;
@@ -146,6 +158,8 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
         if (c.step > r.step_at_peak) break;
         if (c.force_N < 0.2 * r.peak_force_N || c.elastic_J <= 0) continue;
         r.ke_to_elastic_max_pre_peak = std::max(r.ke_to_elastic_max_pre_peak, c.kinetic_J / c.elastic_J);
+        if (c.broken_bonds == 0)
+            r.ke_to_elastic_max_pre_failure = std::max(r.ke_to_elastic_max_pre_failure, c.kinetic_J / c.elastic_J);
     }
     const CurvePoint* near_peak = nullptr;
     for (const CurvePoint& c : r.curve)

@@ -25,6 +25,11 @@ struct LoadingOptions {
     std::uint64_t max_steps = 20'000'000;
     std::vector<double> snapshot_travels_m;  // particle snapshots when the travel passes these values
     double progress_interval_s = 0.25;
+    // Adaptive speed: move at fast_factor x speed while every intact bond is below slow_utilization of its
+    // strength and none has broken, then slow to `speed` for the failure (the peak is measured at `speed`).
+    bool adaptive = false;
+    double fast_factor = 10;
+    double slow_utilization = 0.8;
 };
 
 struct CurvePoint {
@@ -71,6 +76,8 @@ struct LoadingResult {
     // (points above 20 % of the peak force).
     double ke_to_elastic_at_peak = 0;
     double ke_to_elastic_max_pre_peak = 0;
+    double ke_to_elastic_max_pre_failure = 0;  // the same before the first bond broke: the loading's own inertia
+    double travel_at_slowdown_m = -1;          // adaptive: travel where the speed dropped (-1: never)
     double dt_s = 0, critical_dt_s = 0;
 };
 
