@@ -41,7 +41,13 @@ def parser(description: str) -> argparse.ArgumentParser:
 def load_base(args: argparse.Namespace) -> dict:
     path = args.base or (FULL_TENSILE if args.full else SMALL_TENSILE)
     with open(path, encoding="utf-8") as f:
-        return json.load(f)
+        job = json.load(f)
+    if not args.base:
+        # Pull far enough for the weakest / softest point of the default sweeps to pass its peak (the
+        # small strip's file stops at 0.3); the post-peak stop rule ends each run soon after its peak.
+        loading = job.setdefault("loading", {})
+        loading["max_strain"] = max(float(loading.get("max_strain", 0.6)), 0.6)
+    return job
 
 
 def floats(text: str) -> list[float]:

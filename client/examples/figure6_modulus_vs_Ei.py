@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's figure 6: the geomembrane's Young's modulus against the particle modulus E_i.
 
 Sweeps parameters.overrides.particle_modulus_Pa over --values (alpha, Cn, Cs as in meidani2017-hdpe) on the

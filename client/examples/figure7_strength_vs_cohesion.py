@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's figure 7: peak stress (and modulus) against the bond strengths Cn = Cs.
 
 Sweeps parameters.overrides.normal_cohesion_Pa and shear_cohesion_Pa together (zipped, equal values as the

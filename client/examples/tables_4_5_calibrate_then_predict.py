@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's Tables 4 and 5: calibrate on the tensile targets of Table 2, then predict the puncture test.
 
 Needs the server's ``calibration`` job kind (issue 5 item 3). A server without it: this script says so

@@ -98,7 +98,7 @@ def _status_text(j: dict[str, Any]) -> str:
         lines.append(f"  params    {params['set']} revision {params.get('revision')}")
     for k in ("created_at", "started_at", "finished_at"):
         if j.get(k):
-            lines.append(f"  {k:<10}{j[k]}")
+            lines.append(f"  {k:<12}{j[k]}")
     if "attempts" in j:
         lines.append(f"  attempts  {j.get('attempts')} of {j.get('max_attempts', '?')}")
     if j.get("engine_version"):

@@ -390,7 +390,9 @@ class Client:
         """
         jid = job_id_of(job)
         deadline = None if timeout is None else time.monotonic() + timeout
-        bar = ProgressBar(label=label or f"job {jid}", stream=stream) if progress else NullProgress()
+        # A UUID is long for a one-line bar: its first block names the job well enough there.
+        short = jid.split("-")[0] if len(jid) > 16 and "-" in jid else jid
+        bar = ProgressBar(label=label or f"job {short}", stream=stream) if progress else NullProgress()
 
         def remaining() -> float | None:
             return None if deadline is None else deadline - time.monotonic()

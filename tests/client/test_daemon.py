@@ -31,8 +31,10 @@ class ClientAgainstDaemonTest(DaemonTestCase):
         submitted = cls.c.submit_job(tiny_tensile())
         cls.job = cls.c.wait(submitted, progress=False, timeout=120)
 
-    def setUp(self):
+    def need_job(self):
+        """The class's tiny job, which must have succeeded."""
         self.assertEqual(self.job.get("status"), "succeeded", f"{self.job}\n{self.log_tail()}")
+        return self.job
 
     def test_health_openapi_metrics(self):
         self.assertEqual(self.c.health().get("status"), "ok")
@@ -45,6 +47,7 @@ class ClientAgainstDaemonTest(DaemonTestCase):
         self.assertIn("gmdem", self.c.metrics())
 
     def test_job_and_result_fields(self):
+        self.need_job()
         j = self.c.get_job(self.job["id"])
         for k in ("id", "kind", "status", "progress", "created_at", "started_at", "finished_at", "attempts",
                   "engine_version", "parameters"):
@@ -58,6 +61,7 @@ class ClientAgainstDaemonTest(DaemonTestCase):
         self.assertGreater(r["steps"], 0)
 
     def test_curve_json_and_csv_agree(self):
+        self.need_job()
         cj = self.c.curve(self.job["id"])
         text = self.c.curve(self.job["id"], format="csv")
         rows = list(csv.reader(io.StringIO(text)))
@@ -69,6 +73,7 @@ class ClientAgainstDaemonTest(DaemonTestCase):
             self.assertTrue(math.isclose(float(b[fi]), a[fi], rel_tol=1e-9, abs_tol=1e-300))
 
     def test_artifacts_and_download(self):
+        self.need_job()
         arts = {a["name"]: a for a in self.c.artifacts(self.job["id"])}
         self.assertIn("result.h5", arts)
         with tempfile.TemporaryDirectory() as d:
@@ -130,6 +135,7 @@ class ClientAgainstDaemonTest(DaemonTestCase):
             self.c.cancel(j)
 
     def test_events_parse(self):
+        self.need_job()
         evs = list(self.c.events(self.job["id"], read_timeout=30))
         self.assertGreaterEqual(len(evs), 2)
         self.assertEqual(evs[-1].event, "status")
@@ -170,16 +176,19 @@ class ClientAgainstDaemonTest(DaemonTestCase):
             self.c.create_parameter_set("Bad Name!", params)
 
     def test_sweep_client_side(self):
-        sets = [("parameters.overrides.normal_cohesion_Pa", [5e8, 1e9]),
-                ("parameters.overrides.shear_cohesion_Pa", [5e8, 1e9])]
+        # Low enough that both peak before max_strain 0.1 (1e9 would still be loading at 0.1).
+        sets = [("parameters.overrides.normal_cohesion_Pa", [2.5e8, 5e8]),
+                ("parameters.overrides.shear_cohesion_Pa", [2.5e8, 5e8])]
         res = run_sweep(self.c, tiny_tensile("client test: sweep"), sets, progress=False, mode="client",
                         poll_interval=0.2, timeout=180)
         self.assertEqual(len(res.rows), 2)
         recs = res.records()
         self.assertEqual([r["status"] for r in recs], ["succeeded", "succeeded"])
-        self.assertEqual([r["parameters.overrides.normal_cohesion_Pa"] for r in recs], [5e8, 1e9])
-        # Twice the cohesion, (about) twice the peak force of a brittle bond network.
-        self.assertGreater(recs[1]["peak_force_N"], 1.3 * recs[0]["peak_force_N"])
+        self.assertEqual([r["parameters.overrides.normal_cohesion_Pa"] for r in recs], [2.5e8, 5e8])
+        # Twice the cohesion, (about) twice the peak force of a brittle bond network (the paper's figure 7).
+        ratio = recs[1]["peak_force_N"] / recs[0]["peak_force_N"]
+        self.assertGreater(ratio, 1.6)
+        self.assertLess(ratio, 2.4)
         for r in recs:
             j = self.c.get_job(r["job_id"])
             self.assertEqual(j["job"]["parameters"]["overrides"]["normal_cohesion_Pa"],
