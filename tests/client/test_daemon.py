@@ -11,7 +11,7 @@ import tempfile
 import time
 import unittest
 
-from gmdem_client import Client, Conflict, NotFound, ValidationError
+from gmdem_client import Client, Conflict, NotFound, Unauthorized, ValidationError
 from gmdem_client.sweep import run_sweep
 
 from .daemon_support import DaemonTestCase, free_port, long_tensile, tiny_tensile
@@ -292,3 +292,52 @@ class CliAgainstDaemonTest(DaemonTestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class TokenProtectedDaemonTest(DaemonTestCase):
+    """--token-file: every route but /v1/health needs the bearer token; the client sends GMDEM_TOKEN."""
+
+    workers = 0  # queue only: nothing needs to run here
+    token = "client-test-token-0123456789"
+
+    @classmethod
+    def setUpClass(cls):
+        cls._token_dir = tempfile.mkdtemp(prefix="gmdem-client-token-")
+        path = os.path.join(cls._token_dir, "token")
+        with open(path, "w") as f:
+            f.write(cls.token + "\n")
+        cls.extra_args = ["--token-file", path]
+        super().setUpClass()
+
+    @classmethod
+    def tearDownClass(cls):
+        super().tearDownClass()
+        import shutil
+
+        shutil.rmtree(cls._token_dir, ignore_errors=True)
+
+    def test_token_required_and_sent(self):
+        anon = Client(self.url, token=None, retries=0)
+        self.assertEqual(anon.health()["status"], "ok")
+        with self.assertRaises(Unauthorized):
+            anon.list_parameter_sets()
+        with self.assertRaises(Unauthorized):
+            Client(self.url, token="wrong", retries=0).list_parameter_sets()
+        old = os.environ.get("GMDEM_TOKEN")
+        os.environ["GMDEM_TOKEN"] = self.token
+        try:
+            c = Client(self.url, retries=0)
+            self.assertIn("meidani2017-hdpe", [s["name"] for s in c.list_parameter_sets()])
+            self.assertNotIn(self.token, repr(c))
+        finally:
+            if old is None:
+                os.environ.pop("GMDEM_TOKEN", None)
+            else:
+                os.environ["GMDEM_TOKEN"] = old
+        p = self.cli("params", "list")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("GMDEM_TOKEN", p.stderr)
+        self.assertNotIn(self.token, p.stderr + p.stdout)
+        p = self.cli("--token", self.token, "params", "list", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn(self.token, p.stderr + p.stdout)
