@@ -46,7 +46,8 @@ struct CohesiveBrittleLaw {
         bool broke_now = false;
     };
 
-    static Constants constants(const Material& m, double ra, double rb) {
+    // initial_direction (x_B - x_A at creation) is for orientation-dependent laws; this law is isotropic.
+    static Constants constants(const Material& m, double ra, double rb, const Vec3& /*initial_direction*/) {
         Constants c;
         const double ka = 2.0 * m.particle_modulus_Pa * ra, kb = 2.0 * m.particle_modulus_Pa * rb;
         c.kn = ka * kb / (ka + kb);  // eq. 6

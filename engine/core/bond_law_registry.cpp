@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
+#include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/simulation_impl.hpp"
 
 namespace gmdem {
@@ -24,6 +25,7 @@ const std::map<std::string, Factory>& registry() {
     static const std::map<std::string, Factory> laws = {
         {"cohesive-brittle", factory_for<CohesiveBrittleLaw<false>>()},
         {"cohesive-brittle+moments", factory_for<CohesiveBrittleLaw<true>>()},
+        {"elastoplastic", factory_for<ElastoplasticLaw>()},
     };
     return laws;
 }
@@ -34,6 +36,8 @@ std::unique_ptr<Simulation> make_simulation(const Material& m, const specimen::S
     if (o.threads > 0) omp_set_num_threads(o.threads);
     std::string name = m.bond_law;
     if (name == "cohesive-brittle" && m.moment_transfer) name = "cohesive-brittle+moments";
+    if (m.moment_transfer && name != "cohesive-brittle+moments")
+        throw std::invalid_argument("parameters.moment_transfer: only bond_law cohesive-brittle carries moments");
     if (m.moment_transfer && !m.rotations)
         throw std::invalid_argument("parameters.moment_transfer needs parameters.rotations = true");
     const auto& laws = registry();

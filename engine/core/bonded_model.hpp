@@ -72,7 +72,7 @@ public:
         bond_s.assign(nb, State{});
         bool uniform = true;
         for (std::size_t k = 0; k < nb; ++k) {
-            bond_c[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]]);
+            bond_c[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
             uniform = uniform && bond_c[k] == bond_c[0];
         }
         // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
@@ -98,7 +98,7 @@ public:
         group_members.assign(static_cast<std::size_t>(groups) + 1, {});
         for (std::size_t i = 0; i < n; ++i)
             if (p.group[i] > 0) group_members.at(p.group[i]).push_back(static_cast<std::uint32_t>(i));
-        contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1).kn, m);
+        contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn, m);  // no direction: the isotropic mean
         contact_material = m;
     }
 
@@ -339,7 +339,8 @@ private:
         double vmax2 = 0;
         auto damp = [&](double a, double v) {  // YADE NewtonIntegrator::cundallDamping2nd
             const double s = a * (v + 0.5 * dt * a);
-            return s > 0 ? a * (1 - lambda) : (s < 0 ? a * (1 + lambda) : a);
+            const double sign = static_cast<double>(s > 0) - static_cast<double>(s < 0);  // branch-free sign
+            return a * (1 - lambda * sign);
         };
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
         for (std::size_t i = 0; i < n; ++i) {

@@ -45,6 +45,8 @@ public:
     virtual void step() = 0;
     virtual const Particles& particles() const = 0;
     virtual void set_group_velocity(int group, const Vec3& v) = 0;
+    virtual void set_local_damping(double coefficient) = 0;
+    virtual double local_damping() const = 0;
     virtual Vec3 group_force(int group) const = 0;  // force the specimen exerts on the group [N]
     virtual void set_probe(double face_z, double velocity_z) = 0;
     virtual double probe_face_z() const = 0;

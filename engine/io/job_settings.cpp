@@ -1,5 +1,6 @@
 #include "engine/io/job_settings.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "engine/io/job_runner.hpp"
@@ -45,6 +46,27 @@ Material material_from_json(const nlohmann::json& raw) {
     m.moment_transfer = p.value("moment_transfer", false);
     m.rolling_stiffness_beta = p.value("rolling_stiffness_beta", 0.0);
     m.twisting_stiffness_beta = p.value("twisting_stiffness_beta", 0.0);
+    // Model extensions (issue 6 item 2d, schemas/parameters.schema.json); the defaults leave the paper's law.
+    m.yield_fraction = p.value("yield_fraction", 1.0);
+    m.hardening_ratio = p.value("hardening_ratio", 0.0);
+    m.ultimate_plastic_strain = p.value("ultimate_plastic_strain", 0.0);
+    m.nonlinearity_exponent = p.value("nonlinearity_exponent", 1.0);
+    m.rate_exponent_strength = p.value("rate_exponent_strength", 0.0);
+    m.rate_exponent_stiffness = p.value("rate_exponent_stiffness", 0.0);
+    m.temperature_coefficient_strength_per_C = p.value("temperature_coefficient_strength_per_C", 0.0);
+    m.temperature_coefficient_stiffness_per_C = p.value("temperature_coefficient_stiffness_per_C", 0.0);
+    m.anisotropy_stiffness = p.value("anisotropy_stiffness", 0.0);
+    m.anisotropy_strength = p.value("anisotropy_strength", 0.0);
+    m.conditions.reference_strain_rate_per_s = p.value("reference_strain_rate_per_s", 0.025);
+    m.conditions.reference_temperature_C = p.value("reference_temperature_C", 23.0);
+    if (!(m.yield_fraction > 0 && m.yield_fraction <= 1)) throw JobError("/parameters/yield_fraction: must be in (0, 1]");
+    if (!(m.hardening_ratio < 1)) throw JobError("/parameters/hardening_ratio: must be < 1");
+    if (!(m.ultimate_plastic_strain >= 0)) throw JobError("/parameters/ultimate_plastic_strain: must be >= 0");
+    if (!(m.nonlinearity_exponent >= 1)) throw JobError("/parameters/nonlinearity_exponent: must be >= 1");
+    if (!(std::abs(m.anisotropy_stiffness) < 1)) throw JobError("/parameters/anisotropy_stiffness: must be in (-1, 1)");
+    if (!(std::abs(m.anisotropy_strength) < 1)) throw JobError("/parameters/anisotropy_strength: must be in (-1, 1)");
+    if (!(m.conditions.reference_strain_rate_per_s > 0))
+        throw JobError("/parameters/reference_strain_rate_per_s: must be > 0");
     if (!(m.particle_modulus_Pa > 0)) throw JobError("/parameters/particle_modulus_Pa: must be > 0");
     if (!(m.density_kg_m3 > 0)) throw JobError("/parameters/density_kg_m3: must be > 0");
     return m;
@@ -80,6 +102,7 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     s.loading.adaptive = get_or(ld, "adaptive_speed", false);
     s.loading.fast_factor = get_or(ld, "adaptive_fast_factor", 10.0);
     s.loading.slow_utilization = get_or(ld, "adaptive_slow_utilization", 0.8);
+    s.loading.fast_local_damping = get_or(ld, "adaptive_fast_damping", -1.0);
     s.loading.max_travel_m = get_or(ld, "max_displacement_mm", 30.0) * 1e-3;
     if (!(s.loading.speed_m_s > 0)) throw JobError("/loading/numerical_speed_mm_s: must be > 0");
 

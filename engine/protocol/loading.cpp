@@ -60,6 +60,7 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
     auto last_progress = std::chrono::steady_clock::now();
     const double start_time = sim.time();
     bool past_peak_drop = false;
+    double reported_fraction = 0;
 
     auto record = [&]() {
         CurvePoint c;
@@ -85,12 +86,15 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
     record();
     const double fast = o.adaptive ? o.fast_factor * o.speed_m_s : o.speed_m_s;
     bool slow = !o.adaptive;
+    const double damping = sim.local_damping();
+    if (!slow && o.fast_local_damping >= 0) sim.set_local_damping(o.fast_local_damping);
     double speed_factor = 1.0;  // current speed / fast speed, eased towards its target
     const double ease = 1.0 / 200.0;  // reach a new speed in a few hundred steps, without a shock
     while (true) {
         if (!slow && (sim.max_bond_utilization() >= o.slow_utilization || sim.broken_bonds() > 0)) {
             slow = true;
             r.travel_at_slowdown_m = driver.travel(sim);
+            sim.set_local_damping(damping);
         }
         const double target = slow ? o.speed_m_s / fast : 1.0;
         speed_factor += (target - speed_factor) * ease;
@@ -144,9 +148,10 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
                 pr.force_N = force;
                 pr.peak_force_N = r.peak_force_N;
                 double frac = travel / o.max_travel_m;
-                if (r.peak_force_N > 0 && force < r.peak_force_N)
+                if (sim.broken_bonds() > 0 && r.peak_force_N > 0 && force < r.peak_force_N)  // failing: the drop
                     frac = std::max(frac, (r.peak_force_N - force) / (r.peak_force_N * (1 - o.stop_force_fraction)));
-                pr.fraction = std::clamp(frac, 0.0, 0.999);
+                reported_fraction = std::max(reported_fraction, std::clamp(frac, 0.0, 0.999));  // never backwards
+                pr.fraction = reported_fraction;
                 hooks.progress(pr);
             }
         }

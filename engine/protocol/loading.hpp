@@ -30,6 +30,7 @@ struct LoadingOptions {
     bool adaptive = false;
     double fast_factor = 10;
     double slow_utilization = 0.8;
+    double fast_local_damping = -1;  // local damping during the fast phase (< 0: keep the job's damping)
 };
 
 struct CurvePoint {
