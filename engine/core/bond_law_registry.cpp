@@ -4,7 +4,9 @@
 #include <stdexcept>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
+#include "engine/core/bond_law_anisotropic.hpp"
 #include "engine/core/bond_law_elastoplastic.hpp"
+#include "engine/core/bond_law_rate_dependent.hpp"
 #include "engine/core/simulation_impl.hpp"
 
 namespace gmdem {
@@ -26,6 +28,12 @@ const std::map<std::string, Factory>& registry() {
         {"cohesive-brittle", factory_for<CohesiveBrittleLaw<false>>()},
         {"cohesive-brittle+moments", factory_for<CohesiveBrittleLaw<true>>()},
         {"elastoplastic", factory_for<ElastoplasticLaw>()},
+        {"rate-dependent", factory_for<RateDependentBrittleLaw>()},
+        {"elastoplastic+rate-dependent", factory_for<RateDependentElastoplasticLaw>()},
+        {"anisotropic", factory_for<AnisotropicBrittleLaw>()},
+        {"elastoplastic+anisotropic", factory_for<AnisotropicElastoplasticLaw>()},
+        {"rate-dependent+anisotropic", factory_for<AnisotropicRateDependentLaw>()},
+        {"elastoplastic+rate-dependent+anisotropic", factory_for<AnisotropicRateDependentElastoplasticLaw>()},
     };
     return laws;
 }
