@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "engine/analysis/calibration_targets.hpp"
+#include "engine/analysis/child_label.hpp"
 #include "engine/analysis/root_search.hpp"
 
 namespace gmdem::analysis {
@@ -186,7 +187,7 @@ private:
     }
 
     json run_child(json job, const std::string& label) {
-        job["label"] = label.size() > 500 ? label.substr(0, 500) : label;
+        job["label"] = child_label(label);
         json summary;
         try {
             summary = run_(job, label);

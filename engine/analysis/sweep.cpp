@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "engine/analysis/child_label.hpp"
 #include "engine/analysis/dotted_path.hpp"
 #include "engine/io/job_runner.hpp"
 
@@ -120,7 +121,7 @@ std::vector<SweepChild> expand_sweep(const json& spec) {
         }
         c.label = stem + " [sweep " + std::to_string(i + 1) + "/" + std::to_string(points.size()) + ": " +
                   point_text(paths, c.point) + "]";
-        if (c.label.size() > 500) c.label.resize(500);
+        c.label = child_label(std::move(c.label));
         c.job["label"] = c.label;
         children.push_back(std::move(c));
     }
