@@ -9,6 +9,7 @@
 
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "physics_fixtures.hpp"
+#include "run_job_fixtures.hpp"
 
 using namespace gmdem;
 using namespace gmdem::testing;
@@ -193,4 +194,17 @@ TEST(ElastoplasticBond, DefaultsAreThePapersLaw) {
     }
     EXPECT_DOUBLE_EQ(peak_plastic, peak_paper);
     EXPECT_EQ(t.sim->steps(), paper.steps());
+}
+
+TEST(ElastoplasticBond, StripThroughRunJobAtDefaultsIsThePapersLaw) {
+    // Whole pipeline (parameters JSON -> registry -> run_job): the elastoplastic law at its defaults reproduces the
+    // paper's law on a lattice strip step for step.
+    nlohmann::json paper = small_tensile_job();
+    nlohmann::json plastic = paper;
+    plastic["parameters"]["inline"]["bond_law"] = "elastoplastic";
+    const auto a = run_summary(paper), b = run_summary(plastic);
+    EXPECT_EQ(b["bond_law"], "elastoplastic");
+    EXPECT_EQ(a["peak_force_N"], b["peak_force_N"]);
+    EXPECT_EQ(a["steps"], b["steps"]);
+    EXPECT_EQ(a["broken_bonds"], b["broken_bonds"]);
 }

@@ -9,6 +9,7 @@
 
 #include "engine/core/bond_law_rate_dependent.hpp"
 #include "engine/io/job_runner.hpp"
+#include "engine/io/job_settings.hpp"
 #include "engine/io/test_conditions.hpp"
 #include "physics_fixtures.hpp"
 
@@ -171,4 +172,36 @@ TEST(TestConditions, TemperatureAndDirection) {
     io::apply_test_conditions(m, job, 33e-3);
     EXPECT_TRUE(m.conditions.direction_known);
     EXPECT_EQ(m.conditions.machine_direction_rad, 0);
+}
+
+TEST(TestConditions, MaterialFromJsonReadsTheExtensionParameters) {
+    const nlohmann::json p = {{"bond_law", "elastoplastic+rate-dependent"}, {"particle_modulus_Pa", 3e9},
+                              {"density_kg_m3", 940}, {"normal_cohesion_Pa", 1e9}, {"shear_cohesion_Pa", 1e9},
+                              {"yield_fraction", 0.6}, {"hardening_ratio", -0.1}, {"ultimate_plastic_strain", 2.0},
+                              {"nonlinearity_exponent", 4}, {"rate_exponent_strength", 0.05},
+                              {"rate_exponent_stiffness", 0.03}, {"reference_strain_rate_per_s", 0.01},
+                              {"temperature_coefficient_strength_per_C", -0.007}, {"reference_temperature_C", 20}};
+    const Material m = io::material_from_json(p);
+    EXPECT_EQ(m.bond_law, "elastoplastic+rate-dependent");
+    EXPECT_EQ(m.yield_fraction, 0.6);
+    EXPECT_EQ(m.hardening_ratio, -0.1);
+    EXPECT_EQ(m.ultimate_plastic_strain, 2.0);
+    EXPECT_EQ(m.nonlinearity_exponent, 4);
+    EXPECT_EQ(m.rate_exponent_strength, 0.05);
+    EXPECT_EQ(m.rate_exponent_stiffness, 0.03);
+    EXPECT_EQ(m.conditions.reference_strain_rate_per_s, 0.01);
+    EXPECT_EQ(m.temperature_coefficient_strength_per_C, -0.007);
+    EXPECT_EQ(m.conditions.reference_temperature_C, 20);
+    EXPECT_EQ(m.anisotropy_stiffness, 0);
+    nlohmann::json bad = p;
+    bad["hardening_ratio"] = 1.0;
+    EXPECT_THROW(io::material_from_json(bad), io::JobError);
+    // Every registered law builds a simulation under its own name.
+    for (const std::string name : {"elastoplastic", "rate-dependent", "anisotropic", "elastoplastic+rate-dependent",
+                                   "elastoplastic+anisotropic", "rate-dependent+anisotropic",
+                                   "elastoplastic+rate-dependent+anisotropic"}) {
+        Material mm = m;
+        mm.bond_law = name;
+        EXPECT_EQ(make_simulation(mm, two_spheres(kR), {})->law_name(), name);
+    }
 }
