@@ -328,6 +328,13 @@ private:
     }
 
     json finish(double E, double C, const json& s) {
+        // The yield strength is the peak only when the run broke: a run stopped by its travel or step limit
+        // reports the last force, not a yield point.
+        const std::string stop = s.value("stop_reason", std::string());
+        if (stop == "travel limit" || stop == "step limit")
+            fail("the calibrated point E_i = " + num(E) + " Pa, Cn = Cs = " + num(C) + " Pa stopped at its " + stop +
+                 " before the peak (elongation " + num(s.value("elongation_at_yield", 0.0)) +
+                 "): raise base.loading.max_strain (or numerics.max_steps)");
         const json params = parameters_at(E, C);
         const TensileResponse r = response(s);
         json final_errors = {

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     gmdem::cli::add_validate_command(app, exit_code);
     gmdem::cli::add_specimen_command(app, exit_code);
     gmdem::cli::add_version_command(app, exit_code);
+    gmdem::cli::add_sweep_command(app, exit_code);
+    gmdem::cli::add_calibrate_command(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
