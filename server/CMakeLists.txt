@@ -11,3 +11,9 @@ if(GMDEM_SERVER_SOURCES)
     target_link_libraries(gmdemd PRIVATE gmdem_server CLI11::CLI11 gmdem_warnings)
   endif()
 endif()
+
+# Fuzzing (tests/fuzz/): coverage instrumentation for the code the fuzz targets reach.
+if(GMDEM_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND TARGET gmdem_server)
+  target_compile_options(gmdem_server PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  target_compile_options(gmdem_engine PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()

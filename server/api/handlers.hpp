@@ -23,6 +23,7 @@ Response parameter_sets_list(ApiContext& c, const Request& req, const PathParams
 Response parameter_sets_get(ApiContext& c, const Request& req, const PathParams& p);
 Response health(ApiContext& c, const Request& req, const PathParams& p);
 Response openapi(ApiContext& c, const Request& req, const PathParams& p);
+Response schema_file(ApiContext& c, const Request& req, const PathParams& p);
 Response metrics(ApiContext& c, const Request& req, const PathParams& p);
 
 void register_routes(http::Router& router, ApiContext& c);

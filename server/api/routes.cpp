@@ -20,6 +20,7 @@ void register_routes(http::Router& router, ApiContext& c) {
     router.add("GET", "/v1/parameter-sets/{name}", bind(parameter_sets_get));
     router.add("GET", "/v1/health", bind(health));
     router.add("GET", "/v1/openapi.json", bind(openapi));
+    router.add("GET", "/v1/{schema}.schema.json", bind(schema_file));
     router.add("GET", "/metrics", bind(metrics));
 }
 

@@ -74,7 +74,7 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         f.curve = std::move(out.curve);
         if (std::filesystem::exists(artifact_dir)) f.artifact_dir = artifact_dir.string();
     } catch (const gmdem::io::JobCancelled&) {
-        if (stopping) {
+        if (stopping && !store_.cancel_requested(job.id)) {  // daemon stopping: back to the queue
             store_.requeue_interrupted(job.id);
             return;
         }

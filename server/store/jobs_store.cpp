@@ -237,6 +237,14 @@ int Store::recover_interrupted_jobs() {
     sql::ImmediateTransaction tx(*db_);
     std::vector<std::pair<std::string, int>> running;
     {
+        // A cancel asked for before the crash is honoured now rather than run again.
+        sql::Statement cancelled(*db_,
+                                 "UPDATE jobs SET status = 'cancelled', finished_at = ?1 WHERE status = 'running' "
+                                 "AND cancel_requested RETURNING id");
+        cancelled.bind(1, now_rfc3339());
+        std::vector<std::string> ids;
+        while (cancelled.step()) ids.push_back(cancelled.text(0));
+        for (const auto& id : ids) append_event_locked(id, "status", {{"status", kCancelled}});
         sql::Statement st(*db_, "SELECT id, attempts, max_attempts FROM jobs WHERE status = 'running'");
         while (st.step()) {
             const int attempts = static_cast<int>(st.integer(1));

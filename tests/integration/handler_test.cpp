@@ -34,6 +34,9 @@ TEST(Handler, HealthAndRouting) {
     EXPECT_NE(r.header("Allow").find("POST"), std::string::npos);
     EXPECT_NE(r.header("Allow").find("GET"), std::string::npos);
     EXPECT_EQ(app.call("GET", "/v1/openapi.json").status, 200);
+    EXPECT_EQ(app.call("GET", "/v1/job.schema.json").status, 200);
+    EXPECT_EQ(app.call("GET", "/v1/nope.schema.json").status, 404);
+    EXPECT_EQ(app.call("GET", "/v1/jobs/x:cancel").status, 405);
 }
 
 TEST(Handler, SubmitGetList) {
