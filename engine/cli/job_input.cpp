@@ -63,7 +63,9 @@ PreparedJob prepare_job(const std::filesystem::path& job_file, const InputOption
 
     out.errors = registry->validate("job", out.job);
     if (out.errors.empty()) out.errors = io::semantic_check_job(out.job, options.limits);
-    if (out.errors.empty() && options.resolve) {
+    // Sweep and calibration jobs carry their children's parameters inside them (resolved child by child).
+    const bool has_own_parameters = out.job.is_object() && out.job.contains("parameters");
+    if (out.errors.empty() && options.resolve && has_own_parameters) {
         auto lookup = io::directory_parameter_sets(schema_dir / "parameter-sets", &*registry);
         auto resolved = io::resolve_job_parameters(out.job, lookup, &*registry);
         out.errors = std::move(resolved.errors);

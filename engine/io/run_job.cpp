@@ -8,6 +8,7 @@
 #include "engine/io/job_runner.hpp"
 #include "engine/io/job_settings.hpp"
 #include "engine/io/result_file.hpp"
+#include "engine/io/test_conditions.hpp"
 #include "engine/protocol/puncture.hpp"
 #include "engine/protocol/tensile.hpp"
 #include "engine/specimen/build.hpp"
@@ -72,12 +73,14 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     } catch (const std::invalid_argument& e) {
         throw JobError(e.what());
     }
+    Material material = js.material;
+    apply_test_conditions(material, job, spec.gauge_length);  // physical rate, temperature, direction
     SimulationOptions sim_opt = js.simulation;
     sim_opt.threads = ctx.threads > 0 ? ctx.threads : js.simulation.threads;
     sim_opt.probe = !tensile;
     std::unique_ptr<Simulation> sim;
     try {
-        sim = make_simulation(js.material, spec, sim_opt);
+        sim = make_simulation(material, spec, sim_opt);
     } catch (const std::invalid_argument& e) {
         throw JobError(e.what());
     }
@@ -177,6 +180,10 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         s["specimen"]["opening_diameter_mm"] = 2 * spec.opening_radius * 1e3;
     }
     if (job.contains("conditions")) s["conditions"] = job["conditions"];
+    s["law_conditions"] = {{"physical_strain_rate_per_s", material.conditions.physical_strain_rate_per_s},
+                           {"temperature_C", material.conditions.temperature_C},
+                           {"direction_known", material.conditions.direction_known},
+                           {"machine_direction_deg", material.conditions.machine_direction_rad * 180 / std::numbers::pi}};
 
     RunOutcome out;
     out.summary = s;
