@@ -4,6 +4,7 @@
 #include <new>
 
 #include "engine/version.hpp"
+#include "server/util/clock.hpp"
 
 namespace gmdem::server {
 
@@ -33,6 +34,12 @@ void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, 
     f.problem = {{"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
     store_.finish_job(job.id, f);
     std::cerr << "gmdemd: job " << job.id << " failed: " << detail << "\n";
+    if (metrics_ && !job.started_at.empty()) {
+        std::chrono::system_clock::time_point started;
+        if (parse_rfc3339(job.started_at, started))
+            metrics_->observe_job_duration(job.kind,
+                                           std::chrono::duration<double>(std::chrono::system_clock::now() - started).count());
+    }
 }
 
 void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& cancel,

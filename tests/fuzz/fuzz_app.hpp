@@ -20,9 +20,15 @@ struct FuzzApp {
         context.artifacts_root = "/nonexistent-gmdem-fuzz";
         handler = std::make_unique<server::api::RequestHandler>(context);
     }
+    // A fresh store every 5000 inputs, so the in-memory database (every accepted job) stays small.
     static FuzzApp& get() {
-        static FuzzApp app;
-        return app;
+        static std::unique_ptr<FuzzApp> app;
+        static unsigned runs = 0;
+        if (!app || ++runs % 5000 == 0) {
+            app.reset();
+            app = std::make_unique<FuzzApp>();
+        }
+        return *app;
     }
 };
 

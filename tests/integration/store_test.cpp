@@ -84,3 +84,15 @@ TEST(Store, ParameterSetRevisionsAreImmutable) {
     EXPECT_EQ(store.list_parameter_sets().size(), 1u);
     std::filesystem::remove_all(dir);
 }
+
+TEST(Store, CancelAskedBeforeACrashIsHonouredAtRestart) {
+    auto dir = gmdem::test::temp_dir("gmdem-store");
+    Store store(dir / "db.sqlite");
+    const auto id = store.insert_job(job(0, "x")).job.id;
+    store.claim_next("v");
+    EXPECT_EQ(store.request_cancel(id), CancelOutcome::RequestedRunning);
+    store.recover_interrupted_jobs();
+    EXPECT_EQ(store.get_job(id)->status, "cancelled");
+    EXPECT_FALSE(store.claim_next("v"));
+    std::filesystem::remove_all(dir);
+}
