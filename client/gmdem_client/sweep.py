@@ -391,7 +391,12 @@ def run_sweep(client: Client, base: dict[str, Any], sets: Sequence[tuple[str, Se
             children.sort(key=lambda j: j.get("created_at", ""))
             full = [client.get_job(j["id"]) for j in children]
             table = rows_for_children(points, full) if len(full) == len(points) else (METRICS, [])
-        return SweepResult(list(table[0]), [list(r) for r in table[1]], children, "server", final)
+        columns, rows = list(table[0]), [list(r) for r in table[1]]
+        if "job_id" not in columns:
+            # The server ran the children inside the sweep job itself: that job is where each row came from.
+            columns.append("job_id")
+            rows = [r + [final.get("id", parent["id"])] for r in rows]
+        return SweepResult(columns, rows, children, "server", final)
     if mode != "client":
         raise ValueError("mode must be auto, server or client")
     return _run_client_side(client, base, points, progress, label, poll_interval, timeout, stream)

@@ -28,8 +28,13 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
     const std::string kind_name = body->value("kind", "");
     const JobKind* kind = c.kinds.find(kind_name);
     if (!kind) return http::validation_problem("unknown job kind", {{"/kind", "this server has no kind '" + kind_name + "'"}});
-    auto resolved = resolve_parameters(body->value("parameters", json()), c.store, &c.validator.registry());
-    if (!resolved.errors.empty()) return http::validation_problem("the job's parameters cannot be resolved", resolved.errors);
+    // Sweep and calibration jobs have no parameters of their own: their children are resolved one by one.
+    ResolvedParameters resolved;
+    if (body->contains("parameters")) {
+        resolved = resolve_parameters((*body)["parameters"], c.store, &c.validator.registry());
+        if (!resolved.errors.empty())
+            return http::validation_problem("the job's parameters cannot be resolved", resolved.errors);
+    }
 
     NewJob nj;
     nj.kind = kind->name;

@@ -39,5 +39,7 @@ private:
 void register_builtin_kinds(KindRegistry& registry);
 void register_tensile_kind(KindRegistry& registry);
 void register_puncture_kind(KindRegistry& registry);
+void register_sweep_kind(KindRegistry& registry);        // children run in-process, one after another
+void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children in-process
 
 }  // namespace gmdem::server

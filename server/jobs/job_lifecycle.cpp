@@ -17,6 +17,7 @@ std::optional<JobRecord> JobLifecycle::claim() { return store_.claim_next(gmdem:
 
 json JobLifecycle::engine_job(const JobRecord& job) {
     json j = job.job;
+    if (!j.contains("parameters")) return j;  // sweep, calibration: children carry their own
     json resolved = {{"inline", job.resolved_parameters}};
     if (!job.parameter_set.empty()) {
         resolved["resolved_from"] = {{"set", job.parameter_set}, {"revision", job.parameter_set_revision}};

@@ -21,6 +21,8 @@ std::vector<std::string> KindRegistry::names() const {
 void register_builtin_kinds(KindRegistry& registry) {
     register_tensile_kind(registry);
     register_puncture_kind(registry);
+    register_sweep_kind(registry);
+    register_calibration_kind(registry);
 }
 
 }  // namespace gmdem::server

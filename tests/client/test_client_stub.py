@@ -234,8 +234,10 @@ class StubClientTest(unittest.TestCase):
         Stub.has_sweep = True
         res = run_sweep(self.c, {"kind": "tensile"}, [("x", [1, 2])], progress=False)
         self.assertEqual(res.mode, "server")
-        self.assertEqual(res.header, ["x", "peak_force_N"])
-        self.assertEqual(res.rows, [[1, 2.0], [2, 4.0]])
+        # A server-side sweep's rows all come from the sweep job itself: job_id names it.
+        self.assertEqual(res.header, ["x", "peak_force_N", "job_id"])
+        self.assertEqual([r[:2] for r in res.rows], [[1, 2.0], [2, 4.0]])
+        self.assertEqual(len({r[2] for r in res.rows}), 1)
         posts = [json.loads(c[4]) for c in Stub.calls if c[0] == "POST"]
         self.assertEqual(posts, [{"kind": "sweep", "base": {"kind": "tensile"}, "overrides": [{"x": 1}, {"x": 2}]}])
 
