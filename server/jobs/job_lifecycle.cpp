@@ -80,6 +80,15 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         f.status = kSucceeded;
         f.summary = std::move(out.summary);
         f.curve = std::move(out.curve);
+        // A kind that produces a parameter set (calibration) gets it stored as the next revision of its name.
+        if (f.summary.contains("parameter_set") && f.summary["parameter_set"].is_object()) {
+            const json& ps = f.summary["parameter_set"];
+            if (ps.contains("name") && ps["name"].is_string() && ps.contains("parameters") && ps["parameters"].is_object()) {
+                const auto rec = store_.put_parameter_set(ps["name"].get<std::string>(), ps.value("description", ""),
+                                                          ps["parameters"]);
+                f.summary["stored_parameter_set"] = {{"name", rec.name}, {"revision", rec.revision}};
+            }
+        }
         if (std::filesystem::exists(artifact_dir)) f.artifact_dir = artifact_dir.string();
     } catch (const gmdem::io::JobCancelled&) {
         if (stopping && !store_.cancel_requested(job.id)) {  // daemon stopping: back to the queue
