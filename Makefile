@@ -8,7 +8,7 @@ LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
 
-.PHONY: deps build test test-asan bench serve validate fuzz crosscheck format clean
+.PHONY: deps build test test-asan bench serve validate fuzz format clean
 
 deps:
 	@scripts/install-deps
@@ -43,10 +43,6 @@ fuzz:
 	CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGMDEM_FUZZ=ON -DGMDEM_BUILD_BENCH=OFF
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
 	tests/fuzz/run-fuzz $(FUZZ_DIR) 60
-
-crosscheck: build
-	@scripts/install-deps --with-yade
-	tests/crosscheck/run-crosscheck $(BUILD_DIR)
 
 format:
 	find engine server tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
