@@ -11,19 +11,8 @@ using namespace gmdem::test;
 using nlohmann::json;
 
 namespace {
-struct Fixture {
-    std::filesystem::path dir = temp_dir("gmdem-analysis-kinds");
-    Daemon daemon;
-    Fixture() : daemon(dir, {"--workers", "1"}) {
-        daemon.start();
-        EXPECT_TRUE(daemon.wait_healthy());
-    }
-    ~Fixture() {
-        daemon.signal(SIGTERM);
-        daemon.wait_exit(std::chrono::seconds(10));
-        std::error_code ec;
-        std::filesystem::remove_all(dir, ec);
-    }
+struct Fixture : DaemonFixture {
+    Fixture() : DaemonFixture({"--workers", "1"}, "gmdem-analysis-kinds") {}
 };
 }  // namespace
 

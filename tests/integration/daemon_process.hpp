@@ -14,7 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "http_client.hpp"
+#include "test_app.hpp"
 
 namespace gmdem::test {
 
@@ -117,5 +120,23 @@ inline nlohmann::json wait_status(const HttpClient& c, const std::string& id, co
     }
     return job;
 }
+
+// A daemon on a free port with its own temporary data dir, started and healthy for one test, drained with
+// SIGTERM and removed afterwards.
+struct DaemonFixture {
+    std::filesystem::path dir;
+    Daemon daemon;
+    explicit DaemonFixture(std::vector<std::string> args = {"--workers", "1"}, const std::string& prefix = "gmdem-daemon")
+        : dir(temp_dir(prefix)), daemon(dir, std::move(args)) {
+        daemon.start();
+        EXPECT_TRUE(daemon.wait_healthy());
+    }
+    ~DaemonFixture() {
+        daemon.signal(SIGTERM);
+        daemon.wait_exit(std::chrono::seconds(10));
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+};
 
 }  // namespace gmdem::test

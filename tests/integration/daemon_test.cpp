@@ -25,20 +25,7 @@ bool has_pointer(const json& problem, const std::string& pointer) {
         if (e.value("pointer", "") == pointer) return true;
     return false;
 }
-struct Fixture {
-    std::filesystem::path dir = temp_dir("gmdem-daemon");
-    Daemon daemon;
-    explicit Fixture(std::vector<std::string> args = {"--workers", "1"}) : daemon(dir, std::move(args)) {
-        daemon.start();
-        EXPECT_TRUE(daemon.wait_healthy());
-    }
-    ~Fixture() {
-        daemon.signal(SIGTERM);
-        daemon.wait_exit(std::chrono::seconds(10));
-        std::error_code ec;
-        std::filesystem::remove_all(dir, ec);
-    }
-};
+using Fixture = DaemonFixture;
 }  // namespace
 
 TEST(Daemon, SubmitWatchResultCurveHdf5) {
