@@ -69,11 +69,11 @@ def print_row(row, flush=False):
     paper = PAPER[name]
     conv = row.get("peak_change_at_half_speed")
     conv_txt = f", peak change at half speed {100 * conv:.2f} %" if conv is not None else ""
-    qs = s["quasi_static"]["ke_to_elastic_at_peak"]
+    qs = s["quasi_static"]["ke_to_elastic_max_pre_failure"]
     if "puncture_resistance_N" in paper:
         print(f"{name}: puncture resistance {s['puncture_resistance_N']:.1f} N (paper {paper['puncture_resistance_N']} N) "
               f"at {s['displacement_at_peak_mm']:.2f} mm; {s['particles']} spheres, {s['bonds']} bonds, "
-              f"{s['broken_bonds']} broken, {s['steps']} steps, {s['wall_seconds']:.0f} s, KE/elastic {qs:.1e}{conv_txt}",
+              f"{s['broken_bonds']} broken, {s['steps']} steps, {s['wall_seconds']:.0f} s, KE/elastic before failure {qs:.1e}{conv_txt}",
               flush=flush)
     else:
         print(f"{name}: yield strength {s['yield_strength_kN_per_m']:.1f} kN/m (paper {paper['yield_strength_kN_per_m']}, "
@@ -81,7 +81,7 @@ def print_row(row, flush=False):
               f"(paper {100 * paper['elongation_at_yield']:.1f}, measured 12; extensometer "
               f"{100 * s['elongation_at_yield_extensometer']:.1f} %), secant modulus {s['secant_modulus_MPa']:.0f} MPa, "
               f"initial {s['initial_modulus_MPa']:.0f} MPa; {s['particles']} spheres, {s['steps']} steps, "
-              f"{s['wall_seconds']:.0f} s, KE/elastic {qs:.1e}{conv_txt}", flush=flush)
+              f"{s['wall_seconds']:.0f} s, KE/elastic before failure {qs:.1e}{conv_txt}", flush=flush)
 
 
 if __name__ == "__main__":
