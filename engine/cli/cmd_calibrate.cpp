@@ -12,6 +12,7 @@
 #include "engine/analysis/child_preparation.hpp"
 #include "engine/analysis/child_runner.hpp"
 #include "engine/cli/commands.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/job_input.hpp"
 #include "engine/cli/staging_dir.hpp"
 #include "engine/io/parameter_resolution.hpp"
@@ -20,14 +21,8 @@ namespace gmdem::cli {
 
 namespace {
 
-struct CalibrateArgs {
+struct CalibrateArgs : RunOptions {
     std::string file;
-    std::string out_dir;
-    std::string schema_dir;
-    int threads = 0;
-    std::size_t max_particles = io::JobLimits{}.max_particles;
-    bool force = false;
-    bool quiet = false;
 };
 
 std::atomic<bool> g_calibrate_cancel{false};
@@ -150,14 +145,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code) {
         "strength, then a puncture prediction); write DIR/result.json and DIR/parameter-set.json. Exit 1 when "
         "it does not converge (result.json then holds the best point and why)");
     cmd->add_option("calibration", args->file, "calibration job file (JSON, kind \"calibration\")")->required();
-    cmd->add_option("--out,-o", args->out_dir, "result folder (must not exist unless --force)")->required();
-    cmd->add_option("--threads,-j", args->threads, "engine threads per child (0: the job's numerics.threads, or all cores)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--schema-dir", args->schema_dir, "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", args->max_particles, "refuse child specimens estimated above this many spheres")
-        ->check(CLI::PositiveNumber);
-    cmd->add_flag("--force", args->force, "replace DIR if it exists");
-    cmd->add_flag("--quiet,-q", args->quiet, "no progress lines");
+    add_run_options(cmd, *args, "engine threads per child", "child specimens");
     cmd->callback([args, &exit_code] { exit_code = run_calibrate_command(*args); });
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "engine/cli/commands.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/curve_csv.hpp"
 #include "engine/cli/job_input.hpp"
 #include "engine/cli/staging_dir.hpp"
@@ -16,14 +17,8 @@ namespace gmdem::cli {
 
 namespace {
 
-struct RunArgs {
+struct RunArgs : RunOptions {
     std::string job_file;
-    std::string out_dir;
-    std::string schema_dir;
-    int threads = 0;
-    std::size_t max_particles = io::JobLimits{}.max_particles;
-    bool force = false;
-    bool quiet = false;
 };
 
 std::atomic<bool> g_cancel{false};
@@ -133,14 +128,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
         "Validate and run a job; write DIR/summary.json, curve.csv, job.json (resolved) and result.h5/.xdmf, "
         "all or nothing; print the summary JSON to stdout, progress to stderr");
     cmd->add_option("job", args->job_file, "job file (JSON)")->required();
-    cmd->add_option("--out,-o", args->out_dir, "result folder (must not exist unless --force)")->required();
-    cmd->add_option("--threads,-j", args->threads, "engine threads (0: the job's numerics.threads, or all cores)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--schema-dir", args->schema_dir, "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", args->max_particles, "refuse specimens estimated above this many spheres")
-        ->check(CLI::PositiveNumber);
-    cmd->add_flag("--force", args->force, "replace DIR if it exists");
-    cmd->add_flag("--quiet,-q", args->quiet, "no progress lines");
+    add_run_options(cmd, *args, "engine threads", "specimens");
     cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 

@@ -12,6 +12,7 @@
 #include "engine/analysis/sweep.hpp"
 #include "engine/analysis/table_csv.hpp"
 #include "engine/cli/commands.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/job_input.hpp"
 #include "engine/cli/staging_dir.hpp"
 #include "engine/io/parameter_resolution.hpp"
@@ -20,14 +21,8 @@ namespace gmdem::cli {
 
 namespace {
 
-struct SweepArgs {
+struct SweepArgs : RunOptions {
     std::string file;
-    std::string out_dir;
-    std::string schema_dir;
-    int threads = 0;
-    std::size_t max_particles = io::JobLimits{}.max_particles;
-    bool force = false;
-    bool quiet = false;
 };
 
 std::atomic<bool> g_sweep_cancel{false};
@@ -135,14 +130,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
         "Run a sweep job (a base job over a list or grid of overrides), children one after another; write "
         "DIR/table.csv and DIR/result.json, all or nothing. Exit 1 when any child failed (its row says why)");
     cmd->add_option("sweep", args->file, "sweep job file (JSON, kind \"sweep\")")->required();
-    cmd->add_option("--out,-o", args->out_dir, "result folder (must not exist unless --force)")->required();
-    cmd->add_option("--threads,-j", args->threads, "engine threads per child (0: the job's numerics.threads, or all cores)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--schema-dir", args->schema_dir, "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", args->max_particles, "refuse child specimens estimated above this many spheres")
-        ->check(CLI::PositiveNumber);
-    cmd->add_flag("--force", args->force, "replace DIR if it exists");
-    cmd->add_flag("--quiet,-q", args->quiet, "no progress lines");
+    add_run_options(cmd, *args, "engine threads per child", "child specimens");
     cmd->callback([args, &exit_code] { exit_code = run_sweep_command(*args); });
 }
 
