@@ -25,8 +25,6 @@ struct CalibrateArgs : RunOptions {
     std::string file;
 };
 
-std::atomic<bool> g_calibrate_cancel{false};
-extern "C" void on_calibrate_signal(int) { g_calibrate_cancel.store(true); }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& doc) {
     std::ofstream out(path, std::ios::binary);
@@ -64,25 +62,14 @@ int run_calibrate_command(const CalibrateArgs& args) {
             return kExitBadInput;
         }
     }
-    std::error_code ec;
-    if (std::filesystem::exists(args.out_dir, ec) && !args.force) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": already exists (use --force to replace it)\n";
-        return kExitBadInput;
-    }
-    std::unique_ptr<StagingDir> staging;
-    try {
-        staging = std::make_unique<StagingDir>(args.out_dir);
-    } catch (const std::exception& e) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": " << e.what() << "\n";
-        return kExitUnreadable;
-    }
+    int out_error = kExitOk;
+    std::unique_ptr<StagingDir> staging = open_out_dir(args, out_error);
+    if (!staging) return out_error;
 
-    g_calibrate_cancel.store(false);
-    std::signal(SIGINT, on_calibrate_signal);
-    std::signal(SIGTERM, on_calibrate_signal);
+    const std::atomic<bool>* interrupted = arm_interrupt_flag();
     analysis::InProcessRunnerOptions ro;
     ro.threads = args.threads;
-    ro.cancel = &g_calibrate_cancel;
+    ro.cancel = interrupted;
     if (!args.quiet)
         ro.on_child_start = [](const std::string& label) {
             std::fprintf(stderr, "gmdem: running %s\n", label.c_str());

@@ -21,8 +21,6 @@ struct RunArgs : RunOptions {
     std::string job_file;
 };
 
-std::atomic<bool> g_cancel{false};
-extern "C" void on_signal(int) { g_cancel.store(true); }
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
@@ -63,27 +61,15 @@ int run(const RunArgs& args) {
         print_input_errors(args.job_file, prepared);
         return prepared.exit_code;
     }
-    std::error_code ec;
-    if (std::filesystem::exists(args.out_dir, ec) && !args.force) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": already exists (use --force to replace it)\n";
-        return kExitBadInput;
-    }
+    int out_error = kExitOk;
+    std::unique_ptr<StagingDir> staging = open_out_dir(args, out_error);
+    if (!staging) return out_error;
 
-    std::unique_ptr<StagingDir> staging;
-    try {
-        staging = std::make_unique<StagingDir>(args.out_dir);
-    } catch (const std::exception& e) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": " << e.what() << "\n";
-        return kExitUnreadable;
-    }
-
-    g_cancel.store(false);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const std::atomic<bool>* interrupted = arm_interrupt_flag();
     auto printer = std::make_shared<ProgressPrinter>(args.quiet);
     io::RunContext ctx;
     ctx.on_progress = [printer](const io::Progress& p) { (*printer)(p); };
-    ctx.cancel = &g_cancel;
+    ctx.cancel = interrupted;
     ctx.artifact_dir = staging->path();
     ctx.threads = args.threads;
 

@@ -25,8 +25,6 @@ struct SweepArgs : RunOptions {
     std::string file;
 };
 
-std::atomic<bool> g_sweep_cancel{false};
-extern "C" void on_sweep_signal(int) { g_sweep_cancel.store(true); }
 
 int run_sweep_command(const SweepArgs& args) {
     InputOptions options;
@@ -54,25 +52,14 @@ int run_sweep_command(const SweepArgs& args) {
         std::cerr << args.file << ": " << e.what() << "\n";
         return kExitBadInput;
     }
-    std::error_code ec;
-    if (std::filesystem::exists(args.out_dir, ec) && !args.force) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": already exists (use --force to replace it)\n";
-        return kExitBadInput;
-    }
-    std::unique_ptr<StagingDir> staging;
-    try {
-        staging = std::make_unique<StagingDir>(args.out_dir);
-    } catch (const std::exception& e) {
-        std::cerr << "gmdem: --out " << args.out_dir << ": " << e.what() << "\n";
-        return kExitUnreadable;
-    }
+    int out_error = kExitOk;
+    std::unique_ptr<StagingDir> staging = open_out_dir(args, out_error);
+    if (!staging) return out_error;
 
-    g_sweep_cancel.store(false);
-    std::signal(SIGINT, on_sweep_signal);
-    std::signal(SIGTERM, on_sweep_signal);
+    const std::atomic<bool>* interrupted = arm_interrupt_flag();
     analysis::InProcessRunnerOptions ro;
     ro.threads = args.threads;
-    ro.cancel = &g_sweep_cancel;
+    ro.cancel = interrupted;
     analysis::SweepHooks hooks;
     const bool quiet = args.quiet;
     hooks.on_child_done = [quiet](std::size_t done, std::size_t all, const analysis::SweepChild& child,
