@@ -24,6 +24,7 @@
 #include "server/http/auth.hpp"
 #include "server/http/http_server.hpp"
 #include "server/jobs/local_pool_executor.hpp"
+#include "server/jobs/seed_datasets.hpp"
 #include "server/jobs/seed_parameter_sets.hpp"
 
 namespace fs = std::filesystem;
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
         JobValidator validator(schemas, max_particles);
         if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
             std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets") << "\n";
+        if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
+            std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
         KindRegistry kinds;
         register_builtin_kinds(kinds);
         Metrics metrics;

@@ -2,6 +2,7 @@
 #include "server/api/handlers.hpp"
 #include "server/api/json_views.hpp"
 #include "server/http/problem.hpp"
+#include "server/jobs/dataset_resolver.hpp"
 #include "server/jobs/parameter_resolver.hpp"
 #include "server/util/ids.hpp"
 
@@ -35,6 +36,13 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
         if (!resolved.errors.empty())
             return http::validation_problem("the job's parameters cannot be resolved", resolved.errors);
     }
+    // Any kind whose body names a measured dataset gets it resolved now, to the exact revision it will read.
+    nlohmann::json resolved_dataset;
+    if (body->contains("dataset")) {
+        auto d = resolve_dataset((*body)["dataset"], c.store, &c.validator.registry());
+        if (!d.errors.empty()) return http::validation_problem("the job's dataset cannot be resolved", d.errors);
+        resolved_dataset = std::move(d.dataset);
+    }
 
     NewJob nj;
     nj.kind = kind->name;
@@ -44,6 +52,7 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
     nj.resolved_parameters = resolved.parameters;
     nj.parameter_set = resolved.set;
     nj.parameter_set_revision = resolved.revision;
+    nj.resolved_dataset = std::move(resolved_dataset);
     nj.request_hash = fnv1a64_hex(body->dump());
     const std::string key = req.header("idempotency-key");
     if (!key.empty() || req.headers.count("idempotency-key")) {

@@ -38,6 +38,11 @@ json job_view(const JobRecord& j, bool full) {
                    {"revision", j.parameter_set_revision > 0 ? json(j.parameter_set_revision) : json(nullptr)}};
     if (full) params["resolved"] = j.resolved_parameters;
     v["parameters"] = params;
+    if (!j.resolved_dataset.is_null()) {
+        const json& from = j.resolved_dataset.contains("resolved_from") ? j.resolved_dataset["resolved_from"] : json();
+        v["dataset"] = {{"name", from.is_object() ? from.value("name", json()) : json()},
+                        {"revision", from.is_object() ? from.value("revision", json()) : json()}};
+    }
     if (!j.parent_id.empty()) v["parent_id"] = j.parent_id;
     if (full) v["job"] = j.job;
     if (!j.summary.is_null()) v["summary"] = j.summary;
@@ -51,6 +56,20 @@ json parameter_set_view(const ParameterSetRecord& s) {
             {"description", s.description},
             {"parameters", s.parameters},
             {"created_at", s.created_at}};
+}
+
+json dataset_list_view(const DatasetRecord& d) {
+    return {{"name", d.name},
+            {"revision", d.revision},
+            {"test_count", d.test_count},
+            {"created_at", d.created_at},
+            {"href", "/v1/datasets/" + d.name + "?revision=" + std::to_string(d.revision)}};
+}
+
+json dataset_view(const DatasetRecord& d) {
+    json v = dataset_list_view(d);
+    v["dataset"] = d.document;
+    return v;
 }
 
 http::Response json_response(int status, const json& body) {

@@ -18,6 +18,9 @@ void register_routes(http::Router& router, ApiContext& c) {
     router.add("POST", "/v1/parameter-sets", bind(parameter_sets_create));
     router.add("GET", "/v1/parameter-sets", bind(parameter_sets_list));
     router.add("GET", "/v1/parameter-sets/{name}", bind(parameter_sets_get));
+    router.add("POST", "/v1/datasets", bind(datasets_create));
+    router.add("GET", "/v1/datasets", bind(datasets_list));
+    router.add("GET", "/v1/datasets/{name}", bind(datasets_get));
     router.add("GET", "/v1/health", bind(health));
     router.add("GET", "/v1/openapi.json", bind(openapi));
     router.add("GET", "/v1/{schema}.schema.json", bind(schema_file));

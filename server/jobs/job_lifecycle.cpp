@@ -17,6 +17,7 @@ std::optional<JobRecord> JobLifecycle::claim() { return store_.claim_next(gmdem:
 
 json JobLifecycle::engine_job(const JobRecord& job) {
     json j = job.job;
+    if (!job.resolved_dataset.is_null()) j["dataset"] = job.resolved_dataset;  // {"inline", "resolved_from"?}
     if (!j.contains("parameters")) return j;  // sweep, calibration: children carry their own
     json resolved = {{"inline", job.resolved_parameters}};
     if (!job.parameter_set.empty()) {

@@ -26,7 +26,8 @@ public:
     // Runs the claimed job to its end and records it. `cancel` is the job's flag; `stopping` tells a
     // cancellation caused by daemon shutdown (requeue) from one the user asked for (cancelled).
     void run_claimed_job(const JobRecord& job, std::atomic<bool>& cancel, const std::atomic<bool>& stopping);
-    // The job as the engine gets it: parameters replaced by {"inline": resolved}.
+    // The job as the engine gets it: parameters replaced by {"inline": resolved}, a dataset by its
+    // resolved form {"inline": {...}, "resolved_from"?: {name, revision}}.
     static nlohmann::json engine_job(const JobRecord& job);
 
 private:

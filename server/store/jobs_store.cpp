@@ -16,7 +16,7 @@ constexpr const char* kJobColumns =
     "created_seq, id, kind, label, priority, status, job_json, resolved_parameters_json, parameter_set, "
     "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
     "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, artifact_dir, "
-    "problem_json, cancel_requested, parent_id";
+    "problem_json, cancel_requested, parent_id, resolved_dataset_json";
 
 json parse_or_null(const sql::Statement& st, int col) {
     if (st.is_null(col)) return nullptr;
@@ -50,6 +50,7 @@ JobRecord read_job(const sql::Statement& st) {
     r.problem = parse_or_null(st, 22);
     r.cancel_requested = st.integer(23) != 0;
     r.parent_id = st.text(24);
+    r.resolved_dataset = parse_or_null(st, 25);
     return r;
 }
 
@@ -89,8 +90,8 @@ InsertResult Store::insert_job(const NewJob& j) {
     sql::Statement st(*db_,
                       "INSERT INTO jobs (id, kind, label, priority, status, job_json, resolved_parameters_json, "
                       "parameter_set, parameter_set_revision, max_attempts, created_at, idempotency_key, "
-                      "request_hash, parent_id) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-                      "?12, ?13)");
+                      "request_hash, parent_id, resolved_dataset_json) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, ?7, "
+                      "?8, ?9, ?10, ?11, ?12, ?13, ?14)");
     st.bind(1, id).bind(2, j.kind).bind(3, j.label).bind(4, j.priority).bind(5, j.job.dump());
     st.bind(6, j.resolved_parameters.dump());
     if (j.parameter_set.empty()) {
@@ -103,6 +104,10 @@ InsertResult Store::insert_job(const NewJob& j) {
         st.bind_null(13);
     else
         st.bind(13, j.parent_id);
+    if (j.resolved_dataset.is_null())
+        st.bind_null(14);
+    else
+        st.bind(14, j.resolved_dataset.dump());
     st.run();
     append_event_locked(id, "status", {{"status", kQueued}});
     auto created = select_job(*db_, id);

@@ -6,7 +6,7 @@
 namespace gmdem::server {
 
 namespace {
-constexpr std::array<const char*, 1> kMigrations = {
+constexpr std::array<const char*, 2> kMigrations = {
     // 1: jobs, parameter sets, events
     R"sql(
 CREATE TABLE jobs (
@@ -56,6 +56,18 @@ CREATE TABLE events (
   data_json TEXT NOT NULL,
   PRIMARY KEY (job_id, seq)
 );
+)sql",
+    // 2: measured datasets (immutable revisions, like parameter sets); the dataset a job was resolved to
+    R"sql(
+CREATE TABLE datasets (
+  name TEXT NOT NULL,
+  revision INTEGER NOT NULL,
+  document_json TEXT NOT NULL,
+  test_count INTEGER NOT NULL,
+  created_at TEXT NOT NULL,
+  PRIMARY KEY (name, revision)
+);
+ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
 )sql",
 };
 

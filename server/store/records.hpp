@@ -36,6 +36,7 @@ struct JobRecord {
     std::string artifact_dir;
     bool cancel_requested = false;
     std::string parent_id;
+    nlohmann::json resolved_dataset;  // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
 };
 
 // What POST /v1/jobs commits.
@@ -50,6 +51,7 @@ struct NewJob {
     std::optional<std::string> idempotency_key;
     std::string request_hash;
     std::string parent_id;
+    nlohmann::json resolved_dataset;  // null: the job names no dataset
 };
 
 struct ParameterSetRecord {
@@ -57,6 +59,14 @@ struct ParameterSetRecord {
     int revision = 0;
     std::string description;
     nlohmann::json parameters;
+    std::string created_at;
+};
+
+struct DatasetRecord {
+    std::string name;
+    int revision = 0;
+    nlohmann::json document;  // the dataset as posted (null in list results)
+    int test_count = 0;
     std::string created_at;
 };
 

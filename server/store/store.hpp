@@ -1,8 +1,8 @@
 #pragma once
-// The job store: one SQLite file (WAL) holding jobs, parameter sets and events. Thread-safe: one
+// The job store: one SQLite file (WAL) holding jobs, parameter sets, datasets and events. Thread-safe: one
 // connection guarded by a mutex; every write is one BEGIN IMMEDIATE transaction, so several processes
 // (or a crashed one) never leave half a change. Implemented in jobs_store.cpp, parameter_sets_store.cpp,
-// events_store.cpp.
+// datasets_store.cpp, events_store.cpp.
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -37,6 +37,11 @@ struct JobFinish {
     std::string status;  // succeeded | failed | cancelled
     nlohmann::json summary, curve, problem;
     std::string artifact_dir;
+};
+
+struct DatasetPut {
+    DatasetRecord dataset;  // the new revision, or the latest one when the document equals it
+    bool created = false;
 };
 
 struct StatusCount {
@@ -75,6 +80,13 @@ public:
                             const nlohmann::json& parameters);
     std::optional<ParameterSetRecord> get_parameter_set(const std::string& name, int revision = 0);  // 0 = latest
     std::vector<ParameterSetRecord> list_parameter_sets();  // latest revision of each name
+
+    // measured datasets (immutable; put adds revision + 1 unless the document equals the latest revision)
+    DatasetPut put_dataset(const std::string& name, const nlohmann::json& document);
+    // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
+    bool seed_dataset(const std::string& name, const nlohmann::json& document);
+    std::optional<DatasetRecord> get_dataset(const std::string& name, int revision = 0);  // 0 = latest
+    std::vector<DatasetRecord> list_datasets();  // latest revision of each name, without the document
 
     // events
     void append_event(const std::string& job_id, const std::string& type, const nlohmann::json& data);
