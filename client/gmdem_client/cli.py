@@ -280,6 +280,75 @@ def cmd_params(c: Client, args: argparse.Namespace, out: Out) -> int:
     raise UsageError("params: choose list, get NAME or create FILE")
 
 
+def _dataset_text(d: dict[str, Any]) -> str:
+    doc = d.get("dataset") or {}
+    m = doc.get("material") or {}
+    lines = [f"{d.get('name')} revision {d.get('revision')} ({d.get('created_at', '')}): "
+             f"{m.get('polymer', '?')} {_fmt_num(m.get('thickness_mm', '?'))} mm, {d.get('test_count', 0)} test(s)"]
+    for t in doc.get("tests", []):
+        cond = f"{_fmt_num(t.get('speed_mm_min'))} mm/min {_fmt_num(t.get('temperature_C'))} C"
+        if t.get("direction"):
+            cond += f" {t['direction']}"
+        if t.get("thickness_mm"):
+            cond += f" {_fmt_num(t['thickness_mm'])} mm"
+        has = []
+        if t.get("curve"):
+            has.append(f"curve {len(t['curve'].get('rows', []))} points")
+        if t.get("summary"):
+            has.append(", ".join(f"{k}={_fmt_num(v)}" for k, v in t["summary"].items()))
+        lines.append(f"  {t.get('id', '?'):<24} {t.get('kind', ''):<9} {t.get('standard', ''):<15} {cond:<24} "
+                     + "; ".join(has))
+    return "\n".join(lines)
+
+
+def cmd_datasets(c: Client, args: argparse.Namespace, out: Out) -> int:
+    if args.datasets_cmd == "list":
+        ds = c.datasets()
+        out.emit({"datasets": ds},
+                 "\n".join(f"{d.get('name'):<32} rev {d.get('revision')}  {d.get('test_count')} test(s)  "
+                           f"{d.get('created_at', '')}" for d in ds))
+        return EXIT_OK
+    if args.datasets_cmd == "show":
+        d = c.dataset(args.name, revision=args.revision)
+        out.emit(d, _dataset_text(d))
+        return EXIT_OK
+    if args.datasets_cmd == "post":
+        doc = _load_json_file(args.file, "dataset")
+        if not isinstance(doc, dict):
+            raise UsageError(f"{args.file}: a dataset is a JSON object {{name, material, notes?, tests}}")
+        if args.name:
+            doc["name"] = args.name
+        d = c.post_dataset(doc)
+        new = c.last_status == 201
+        out.emit(d, f"{d.get('name')} revision {d.get('revision')}"
+                    + ("" if new else " (unchanged: the same document as the latest revision)"))
+        return EXIT_OK
+    if args.datasets_cmd == "import":
+        from .dataset_csv import CsvImportError, build_dataset
+        defaults = {"kind": args.kind, "standard": args.standard, "speed_mm_min": args.speed_mm_min,
+                    "temperature_C": args.temperature_C, "direction": args.direction,
+                    "thickness_mm": args.test_thickness_mm}
+        material = {"polymer": args.polymer, "thickness_mm": args.thickness_mm, "description": args.description}
+        try:
+            doc = build_dataset(args.name, material, args.csv, defaults, notes=args.note or None)
+        except CsvImportError as e:
+            raise UsageError(str(e)) from None
+        if args.output:
+            try:
+                with open(args.output, "w", encoding="utf-8") as f:
+                    f.write(json.dumps(doc, indent=2) + "\n")
+            except OSError as e:
+                raise UsageError(f"{args.output}: cannot write: {e.strerror or e}") from None
+        if args.post:
+            d = c.post_dataset(doc)
+            out.emit(d, f"{d.get('name')} revision {d.get('revision')}: {d.get('test_count')} test(s)"
+                        + ("" if c.last_status == 201 else " (unchanged: the same document as the latest revision)"))
+        elif not args.output:
+            out.json(doc)
+        return EXIT_OK
+    raise UsageError("datasets: choose list, show NAME, post FILE or import CSV...")
+
+
 def cmd_sweep(c: Client, args: argparse.Namespace, out: Out) -> int:
     from .sweep import parse_set, run_sweep, write_csv
 
@@ -472,6 +541,44 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("file", metavar="FILE")
     pc.add_argument("--name", help="override the file's name")
     pc.set_defaults(func=cmd_params)
+
+    sp = add("datasets", "measured datasets: list | show NAME [--revision K] | post FILE | import CSV...")
+    dsub = sp.add_subparsers(dest="datasets_cmd", metavar="ACTION", parser_class=_Parser)
+    dsub.required = True
+    dl = dsub.add_parser("list", help="every dataset's latest revision", parents=[common])
+    dl.set_defaults(func=cmd_datasets)
+    ds = dsub.add_parser("show", help="one dataset: its tests and their conditions", parents=[common])
+    ds.add_argument("name", metavar="NAME")
+    ds.add_argument("--revision", type=int, help="that revision (default: the latest)")
+    ds.set_defaults(func=cmd_datasets)
+    dp = dsub.add_parser("post", help="write a new revision from FILE (schemas/dataset.schema.json)", parents=[common])
+    dp.add_argument("file", metavar="FILE", help="dataset file, '-' for stdin")
+    dp.add_argument("--name", help="override the file's name")
+    dp.set_defaults(func=cmd_datasets)
+    di = dsub.add_parser(
+        "import", parents=[common],
+        help="build a dataset from CSV files, one test per file (header row = the columns)",
+        description="Build a dataset from CSV files, one test per file. A file's header row names its columns: "
+                    "strain,force_per_width_kN_per_m (tensile) or displacement_mm,force_N (puncture). The flags "
+                    "give every file's conditions; a sidecar STEM.test.json beside STEM.csv overrides them for that "
+                    "file (any test key: id, kind, speed_mm_min, temperature_C, direction, thickness_mm, standard, "
+                    "summary, notes). A test's id is the file's stem unless its sidecar names one. Prints the "
+                    "dataset (or writes it with -o); --post sends it to the server.")
+    di.add_argument("csv", nargs="+", metavar="FILE.csv")
+    di.add_argument("--name", required=True, help="dataset name (a-z, 0-9, '.', '_', '-')")
+    di.add_argument("--polymer", required=True, help="material.polymer, e.g. HDPE")
+    di.add_argument("--thickness-mm", type=float, required=True, help="material.thickness_mm (nominal sheet)")
+    di.add_argument("--description", help="material.description")
+    di.add_argument("--note", action="append", help="a line of the dataset's notes (repeatable)")
+    di.add_argument("--kind", choices=["tensile", "puncture"], default=None, help="test kind (default tensile)")
+    di.add_argument("--standard", help="test method (default ASTM-D6693-IV tensile, ASTM-D4833 puncture)")
+    di.add_argument("--speed-mm-min", type=float, help="laboratory speed")
+    di.add_argument("--temperature-C", type=float, dest="temperature_C", help="test temperature")
+    di.add_argument("--direction", choices=["MD", "XMD"], help="specimen direction")
+    di.add_argument("--test-thickness-mm", type=float, help="every test's own thickness (tests[].thickness_mm)")
+    di.add_argument("-o", "--output", metavar="FILE.json", help="write the dataset to FILE.json")
+    di.add_argument("--post", action="store_true", help="post the dataset to the server")
+    di.set_defaults(func=cmd_datasets)
 
     sp = add("sweep", "run a base job over a list or grid of overrides; write one CSV row per child")
     sp.add_argument("base", metavar="BASE.json")

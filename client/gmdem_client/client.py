@@ -488,6 +488,27 @@ class Client:
         """GET /v1/parameter-sets/{name}[?revision=K] (latest revision without ``revision``)."""
         return self._request("GET", f"/v1/parameter-sets/{_quote(name)}", query={"revision": revision})
 
+    # ------------------------------------------------------------------ measured datasets
+
+    def datasets(self) -> list[dict[str, Any]]:
+        """GET /v1/datasets: the latest revision of every dataset, ``[{name, revision, test_count, created_at,
+        href}]`` (without the data)."""
+        out = self._request("GET", "/v1/datasets")
+        return out.get("datasets", []) if isinstance(out, dict) else list(out or [])
+
+    def dataset(self, name: str, revision: int | None = None) -> dict[str, Any]:
+        """GET /v1/datasets/{name}[?revision=K]: ``{name, revision, test_count, created_at, href, dataset}``;
+        ``dataset`` is the document as posted (latest revision without ``revision``)."""
+        return self._request("GET", f"/v1/datasets/{_quote(name)}", query={"revision": revision})
+
+    def post_dataset(self, doc: dict[str, Any]) -> dict[str, Any]:
+        """POST /v1/datasets: a new revision of ``doc["name"]`` (``last_status`` 201), or the latest revision
+        unchanged when ``doc`` equals it (200). ``ValidationError`` lists one pointer per error."""
+        if not isinstance(doc, dict):
+            raise TypeError("doc must be a dict (a dataset document as in schemas/dataset.schema.json)")
+        # Safe to repeat: the same document again writes no new revision.
+        return self._request("POST", "/v1/datasets", body=doc)
+
     # ------------------------------------------------------------------ service
 
     def health(self) -> dict[str, Any]:
