@@ -1,8 +1,12 @@
 #include "engine/analysis/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "engine/analysis/child_label.hpp"
 #include "engine/analysis/dotted_path.hpp"
@@ -162,20 +166,25 @@ json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner
     const auto start = std::chrono::steady_clock::now();
     const std::vector<std::string> paths = sweep_override_paths(spec);
     const std::vector<SweepChild> children = expand_sweep(spec);
-    std::vector<SweepChildOutcome> outcomes;
-    outcomes.reserve(children.size());
-    json listed = json::array();
-    std::size_t succeeded = 0;
-    for (const auto& child : children) {
+    std::vector<SweepChildOutcome> outcomes(children.size());
+    std::vector<json> entries(children.size());
+    std::size_t succeeded = 0, done = 0;
+    std::mutex mutex;              // guards succeeded, done, the hook
+    std::atomic<bool> stop{false};  // a child was cancelled: start no other
+    std::exception_ptr cancelled;
+    auto run_one = [&](std::size_t i) {
+        const SweepChild& child = children[i];
         SweepChildOutcome out;
         json job = child.job;
         try {
             job = prepare ? prepare(child.job) : child.job;
             out.summary = run(job, child.label);
             out.succeeded = true;
-            ++succeeded;
         } catch (const io::JobCancelled&) {
-            throw;
+            std::lock_guard lock(mutex);
+            if (!cancelled) cancelled = std::current_exception();
+            stop = true;
+            return;
         } catch (const std::exception& e) {
             out.error = e.what();
         }
@@ -183,10 +192,28 @@ json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner
                       {"status", out.succeeded ? "succeeded" : "failed"}, {"job", job}};
         if (out.succeeded) entry["summary"] = out.summary;
         else entry["error"] = out.error;
-        listed.push_back(std::move(entry));
-        outcomes.push_back(out);
-        if (hooks.on_child_done) hooks.on_child_done(outcomes.size(), children.size(), child, outcomes.back());
+        entries[i] = std::move(entry);
+        outcomes[i] = std::move(out);
+        std::lock_guard lock(mutex);
+        if (outcomes[i].succeeded) ++succeeded;
+        ++done;
+        if (hooks.on_child_done) hooks.on_child_done(done, children.size(), child, outcomes[i]);
+    };
+    const std::size_t threads = std::min(std::max<std::size_t>(hooks.parallelism, 1), children.size());
+    if (threads <= 1) {
+        for (std::size_t i = 0; i < children.size() && !stop; ++i) run_one(i);
+    } else {
+        std::atomic<std::size_t> next{0};
+        std::vector<std::thread> pool;
+        for (std::size_t t = 0; t < threads; ++t)
+            pool.emplace_back([&] {
+                for (std::size_t i = next++; i < children.size() && !stop; i = next++) run_one(i);
+            });
+        for (auto& t : pool) t.join();
     }
+    if (cancelled) std::rethrow_exception(cancelled);
+    json listed = json::array();
+    for (auto& e : entries) listed.push_back(std::move(e));
     return {{"table", sweep_table(paths, children, outcomes)},
             {"children", std::move(listed)},
             {"succeeded", succeeded},

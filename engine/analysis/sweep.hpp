@@ -54,11 +54,17 @@ nlohmann::json sweep_table(const std::vector<std::string>& override_paths, const
                            const std::vector<SweepChildOutcome>& outcomes);
 
 struct SweepHooks {
-    // After each child: (children done, children in all, the child, its outcome).
+    // After each child: (children done, children in all, the child, its outcome). With parallelism > 1 it is
+    // called from the runner threads, one call at a time, in the order children end.
     std::function<void(std::size_t, std::size_t, const SweepChild&, const SweepChildOutcome&)> on_child_done;
+    // Children run at once: 1 (default) runs them in order on the caller's thread; N > 1 starts
+    // min(N, children) threads, each taking the next child (prepare, then run), so prepare and run must be
+    // thread-safe. The table and the children list keep the sweep's order either way.
+    std::size_t parallelism = 1;
 };
 
-// Runs every child in order (prepare, then run); io::JobCancelled from a child stops the sweep (rethrown).
+// Runs every child (prepare, then run); io::JobCancelled from a child stops the sweep: no further child
+// starts, the running ones are waited for, and it is rethrown.
 // Result: {"table": {...}, "children": [{"index", "label", "point", "status", "job", "summary" | "error"}],
 // "succeeded": N, "failed": M, "wall_seconds": S}. Throws std::invalid_argument as expand_sweep does.
 nlohmann::json run_sweep(const nlohmann::json& spec, const ChildPreparer& prepare, const ChildRunner& run,

@@ -1,0 +1,546 @@
+#include "engine/analysis/discrepancy.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "engine/analysis/calibration.hpp"
+#include "engine/analysis/discrepancy_diagnosis.hpp"
+#include "engine/analysis/extension_fit.hpp"
+#include "engine/analysis/measured_dataset.hpp"
+#include "engine/analysis/model_extension.hpp"
+#include "engine/analysis/test_comparison.hpp"
+#include "engine/io/test_conditions.hpp"
+
+namespace gmdem::analysis {
+
+using nlohmann::json;
+
+json default_discrepancy_templates() {
+    // The paper's 1-layer specimens (schemas/examples/paper-tensile-1layer.json, paper-puncture-1layer.json).
+    return json::parse(R"({
+      "tensile": {
+        "specimen": {"shape": "astm-d6693-iv", "sphere_diameter_mm": 0.3, "layers": 1, "lattice_angle_deg": 0,
+                     "scale": 1.0, "nominal_thickness_mm": 0.3, "grip_length_modeled_mm": 2.5},
+        "loading": {"numerical_speed_mm_s": 4000, "stop_force_fraction": 0.1, "max_strain": 0.6},
+        "numerics": {"local_damping": 0.2, "timestep_safety": 0.5}
+      },
+      "puncture": {
+        "specimen": {"shape": "astm-d4833-disc", "sphere_diameter_mm": 0.3, "layers": 1, "lattice_angle_deg": 0,
+                     "scale": 1.0, "nominal_thickness_mm": 0.3, "diameter_mm": 50, "opening_diameter_mm": 45},
+        "loading": {"numerical_speed_mm_s": 4000, "stop_force_fraction": 0.3, "max_displacement_mm": 40},
+        "probe": {"diameter_mm": 8, "chamfer_mm": 0.8, "friction_angle_deg": 0, "stiffness_factor": 2.0},
+        "numerics": {"local_damping": 0.2, "timestep_safety": 0.5}
+      }
+    })");
+}
+
+namespace {
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+double option(const json& o, const char* key, double fallback) {
+    return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : fallback;
+}
+
+std::string sanitized_set_name(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        const char l = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        out += (std::isalnum(static_cast<unsigned char>(l)) || l == '.' || l == '_' || l == '-') ? l : '-';
+    }
+    if (out.empty() || !std::isalnum(static_cast<unsigned char>(out[0]))) out = "d" + out;
+    return out.substr(0, 51) + "-discrepancy";
+}
+
+class Analysis {
+public:
+    Analysis(const json& spec, const ChildPreparer& prepare, const CurveRunner& run, const DiscrepancyHooks& hooks)
+        : spec_(spec), prepare_(prepare), hooks_(hooks), start_(std::chrono::steady_clock::now()) {
+        run_ = [this, &run](const json& job, const std::string& label) {
+            io::RunOutcome out = run(job, label);
+            ++runs_;
+            if (hooks_.on_run) hooks_.on_run(label, runs_, phase_);
+            return out;
+        };
+    }
+
+    DiscrepancyOutcome analyse() {
+        read_spec();
+        baseline_ = establish_baseline();
+        TestSimulator sim(templates_, prepare_, run_);
+        TestSimulator fit_sim(fit_templates_, prepare_, run_);
+        TestSimulator* fitter = &sim;
+
+        phase_ = "baseline";
+        std::vector<std::size_t> all(data_.tests.size());
+        for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+        const auto base_cmp = evaluate_model(data_, sim, baseline_, all, "discrepancy baseline");
+        if (has_fit_templates_) fitter = choose_fit_simulator(sim, fit_sim);
+        const auto base_cmp_fit =
+            fitter == &sim ? base_cmp : evaluate_model(data_, *fitter, baseline_, all, "discrepancy baseline (reduced)");
+
+        const NoiseFloor noise = noise_floor(data_);
+        ExtensionContext ctx = extension_context(sim);
+        const Diagnosis diag = diagnose(data_, base_cmp, noise, dopts_, allowed_);
+
+        FitSetup setup;
+        setup.data = &data_;
+        setup.simulator = fitter;
+        setup.baseline = baseline_;
+        setup.context = ctx;
+        setup.curve_points = curve_points_;
+        setup.max_iterations = max_iterations_;
+
+        // Forward selection: the curve-shape effects first (they change what a peak means), then the
+        // condition effects, strongest first within each class; each candidate is fitted on top of the
+        // extensions kept before it and judged against that model's held-out error.
+        std::vector<Candidate> order = diag.candidates;
+        const auto shape_class = [](Effect e) {
+            return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility ? 0 : 1;
+        };
+        std::stable_sort(order.begin(), order.end(), [&](const Candidate& a, const Candidate& b) {
+            return shape_class(a.effect) < shape_class(b.effect);
+        });
+        json findings = json::array();
+        struct Kept {
+            Effect effect;
+            FitResult fit;
+        };
+        std::vector<Kept> kept;
+        std::vector<TestComparison> current_cmp = base_cmp_fit;
+        json compared_with = json::array();
+        for (const Candidate& c : order) {
+            const Extension x = extension_for(c.effect, c.start_hint);
+            setup.fixed.clear();
+            for (const auto& k : kept) setup.fixed.push_back(k.fit.extension);
+            phase_ = std::string("fit ") + effect_name(c.effect);
+            const FitResult full = fit_extension(setup, x, all);
+            phase_ = std::string("held-out ") + effect_name(c.effect);
+            const HeldOut ho = leave_one_condition_out(setup, x, full, current_cmp);
+            bool keep = false;
+            std::string why;
+            if (ho.folds > 0) {
+                keep = ho.after <= (1.0 - min_gain_) * ho.before;
+                why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " + std::to_string(ho.folds) +
+                      " held-out condition(s): " + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
+                      " % reduction)";
+            } else {
+                keep = full.aic_change <= -10.0;
+                why = "no condition can be held out without losing the effect; information criterion change " +
+                      num(full.aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
+                      "; not validated on held-out data";
+            }
+            json params = json::array();
+            for (std::size_t j = 0; j < x.parameters.size(); ++j)
+                params.push_back({{"name", x.parameters[j].name},
+                                  {"value", full.extension.values[j]},
+                                  {"standard_error", std::isfinite(full.sigma[j]) ? json(full.sigma[j]) : json(nullptr)},
+                                  {"unit", x.parameters[j].unit},
+                                  {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
+            json f = {{"effect", effect_name(c.effect)},
+                      {"evidence", c.evidence},
+                      {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
+                      {"parameters", params},
+                      {"level", full.level},
+                      {"fit", {{"objective_before", full.baseline_objective},
+                               {"objective_after", full.objective},
+                               {"evaluations", full.evaluations},
+                               {"converged", full.converged},
+                               {"information_criterion_change", full.aic_change},
+                               {"notes", full.notes}}},
+                      {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
+                      {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
+                      {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
+                      {"heldout_folds", ho.folds},
+                      {"heldout_skipped", ho.skipped},
+                      {"heldout_detail", ho.detail},
+                      {"kept", keep},
+                      {"decision", why}};
+            if (c.effect == Effect::PostYieldDuctility)
+                f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
+            f["compared_with"] = compared_with;
+            findings.push_back(f);
+            if (keep) {
+                kept.push_back({c.effect, full});
+                compared_with.push_back(effect_name(c.effect));
+                current_cmp = evaluate_model(data_, *fitter, fitted_parameters(setup, full), all,
+                                             "discrepancy model with " + compared_with.dump());
+            }
+        }
+
+        // The selected model: every kept extension, refitted in turn with the others held (one pass).
+        std::vector<AppliedExtension> applied;
+        double level = 1.0;
+        std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.effect < b.effect; });
+        for (const auto& k : kept) applied.push_back(k.fit.extension);
+        if (kept.size() == 1) level = kept[0].fit.level;
+        if (kept.size() > 1) {
+            phase_ = "selected";
+            for (std::size_t i = 0; i < applied.size(); ++i) {
+                FitSetup s = setup;
+                s.fixed.clear();
+                for (std::size_t j = 0; j < applied.size(); ++j)
+                    if (j != i) s.fixed.push_back(applied[j]);
+                const Extension x = extension_for(applied[i].effect, 0);
+                const FitResult r = fit_extension(s, x, all, &applied[i].values);
+                applied[i] = r.extension;
+                level = r.level;
+            }
+        }
+        const json selected = apply_extensions(baseline_, applied, ctx, applied.empty() ? 1.0 : level);
+        phase_ = "selected";
+        const auto final_cmp =
+            applied.empty() ? base_cmp : evaluate_model(data_, sim, selected, all, "discrepancy selected model");
+        const json unexplained = unexplained_structure(data_, final_cmp, noise, dopts_);
+
+        DiscrepancyOutcome out;
+        out.result = report(diag, noise, findings, unexplained, base_cmp, final_cmp, selected, applied, ctx, sim);
+        if (fitter != &sim) out.result["fit_specimen"] = reduced_note_;
+        out.overlays = overlays(sim, selected, applied.empty());
+        out.table = table(base_cmp, final_cmp);
+        return out;
+    }
+
+private:
+    const json& spec_;
+    const ChildPreparer& prepare_;
+    const DiscrepancyHooks& hooks_;
+    std::chrono::steady_clock::time_point start_;
+    CurveRunner run_;
+    int runs_ = 0;
+    std::string phase_ = "calibration";
+
+    MeasuredDataset data_;
+    json dataset_ref_ = nullptr;
+    json templates_, fit_templates_;
+    bool has_fit_templates_ = false;
+    std::string start_set_ = "calibrate";
+    json start_parameters_ = "meidani2017-hdpe";
+    std::set<Effect> allowed_;
+    DiagnosisOptions dopts_;
+    double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
+    std::size_t curve_points_ = 40;
+    int max_iterations_ = 4;
+    std::string output_set_;
+    json baseline_;
+    json baseline_source_;
+    json reduced_note_;
+    std::vector<std::string> notes_;
+
+    void read_spec() {
+        try {
+            if (!spec_.is_object()) throw std::invalid_argument("a discrepancy job must be an object");
+            if (!spec_.contains("dataset")) throw std::invalid_argument("/dataset: required key is missing");
+            const json& ds = spec_["dataset"];
+            if (ds.is_object() && ds.contains("resolved_from")) dataset_ref_ = ds["resolved_from"];
+            if (ds.is_string())
+                throw std::invalid_argument("/dataset: names a stored dataset; it must be resolved to "
+                                            "{\"inline\": ...} before the analysis runs (the server and CLI do so)");
+            start_set_ = spec_.value("start", std::string("calibrate"));
+            data_ = parse_measured_dataset(ds, start_set_ == "calibrate");
+            if (spec_.contains("parameters")) start_parameters_ = spec_["parameters"];
+            const json defaults = default_discrepancy_templates();
+            for (const char* k : {"tensile", "puncture"}) {
+                templates_[k] = spec_.contains(k) ? spec_[k] : defaults[k];
+                const std::string fk = std::string("fit_") + k;
+                fit_templates_[k] = spec_.contains(fk) ? spec_[fk] : templates_[k];
+                has_fit_templates_ = has_fit_templates_ || spec_.contains(fk);
+            }
+            const json o = spec_.value("options", json::object());
+            if (o.contains("effects")) {
+                for (const auto& e : o["effects"]) {
+                    const auto eff = e.is_string() ? effect_from_name(e.get<std::string>()) : std::nullopt;
+                    if (!eff) throw std::invalid_argument("/options/effects: unknown effect " + e.dump());
+                    allowed_.insert(*eff);
+                }
+            } else {
+                allowed_.insert(all_effects().begin(), all_effects().end());
+            }
+            dopts_.t_critical = option(o, "t_critical", dopts_.t_critical);
+            min_gain_ = option(o, "min_gain", min_gain_);
+            curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
+            max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 4));
+            reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
+            stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);
+            if (!(dopts_.t_critical > 0) || !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 ||
+                max_iterations_ < 1 || !(reduced_tolerance_ > 0))
+                throw std::invalid_argument("/options: t_critical > 0, 0 <= min_gain < 1, curve_points >= 5, "
+                                            "max_fit_iterations >= 1, reduced_tolerance > 0");
+            output_set_ = spec_.value("output_set", sanitized_set_name(data_.name));
+        } catch (const std::invalid_argument& e) {
+            throw io::JobError(std::string("bad discrepancy job: ") + e.what());
+        }
+    }
+
+    json tensile_job_at(const ConditionGroup& g, const json& parameters) const {
+        json job = templates_["tensile"];
+        job["kind"] = "tensile";
+        job["parameters"] = parameters;
+        job["loading"]["physical_speed_mm_min"] = g.speed_mm_min;
+        json cond = job.value("conditions", json::object());
+        cond["temperature_C"] = g.temperature_C;
+        if (!g.direction.empty()) cond["direction"] = g.direction;
+        job["conditions"] = cond;
+        return job;
+    }
+
+    json establish_baseline() {
+        const ConditionGroup& ref = data_.groups[data_.reference_group];
+        if (start_set_ != "calibrate") {
+            json job = tensile_job_at(ref, start_set_);
+            json prepared;
+            try {
+                prepared = prepare_(job);
+            } catch (const io::JobError& e) {
+                throw io::JobError(std::string("/start: ") + e.what());
+            }
+            baseline_source_ = {{"kind", "parameter set"}, {"set", start_set_}};
+            if (prepared["parameters"].contains("resolved_from"))
+                baseline_source_["resolved_from"] = prepared["parameters"]["resolved_from"];
+            return prepared["parameters"]["inline"];
+        }
+        double peak = 0, x = 0;
+        for (const std::size_t t : ref.tests) {
+            peak += data_.tests[t].peak;
+            x += data_.tests[t].x_at_peak;
+            if (!(data_.tests[t].x_at_peak > 0))
+                throw io::JobError("/dataset/tests: reference test '" + data_.tests[t].id +
+                                   "' gives no elongation at yield, which the calibration needs");
+        }
+        peak /= static_cast<double>(ref.tests.size());
+        x /= static_cast<double>(ref.tests.size());
+        json base = tensile_job_at(ref, start_parameters_);
+        double x_end = 0;
+        for (const std::size_t t : ref.tests)
+            x_end = std::max(x_end, data_.tests[t].curve ? data_.tests[t].curve->x_end() : 1.5 * data_.tests[t].x_at_peak);
+        // The calibration's trial points may break far beyond the measured range: room to break.
+        base["loading"]["max_strain"] = std::max({base["loading"].value("max_strain", 0.0), 1.05 * x_end, 1.0});
+        base["label"] = "discrepancy baseline calibration";
+        const json cal = {{"kind", "calibration"},
+                          {"label", "discrepancy " + data_.name + ": baseline"},
+                          {"base", base},
+                          {"targets", {{"yield_strength_kN_per_m", peak},
+                                       {"elongation_at_yield", x},
+                                       {"thickness_mm", ref.thickness_mm},
+                                       {"strain_definition", "d6693-grip"},
+                                       {"thickness_scaling", "proportional"}}},
+                          {"stiffness_ratio", stiffness_ratio_},
+                          {"tolerances", {{"modulus_relative", 0.01}, {"yield_strength_relative", 0.01}}},
+                          {"max_iterations_per_parameter", 8}};
+        json result;
+        try {
+            result = run_calibration(cal, prepare_, summary_runner(run_));
+        } catch (const CalibrationFailed& e) {
+            throw io::JobError(std::string("the baseline calibration failed: ") + e.what());
+        }
+        baseline_source_ = {{"kind", "calibration"},
+                            {"reference_condition", ref.key},
+                            {"targets", cal["targets"]},
+                            {"final", result.value("final", json())},
+                            {"notes", result.value("notes", json::array())},
+                            {"runs", result["provenance"]["children"].size()}};
+        json p = result["parameters"];
+        p["bond_law"] = "cohesive-brittle";
+        return p;
+    }
+
+    // Uses the reduced specimens for the fits when, at the baseline and the reference condition, their curve
+    // matches the full specimen's within reduced_tolerance (nRMSE of force / peak, and the peak).
+    TestSimulator* choose_fit_simulator(TestSimulator& full, TestSimulator& reduced) {
+        json checks = json::array();
+        bool ok = true;
+        for (const auto& g : data_.groups) {
+            bool first_of_kind = true;
+            for (const auto& c : checks)
+                if (c["kind"] == g.kind) first_of_kind = false;
+            if (!first_of_kind) continue;
+            const SimulatedTest a = full.simulate(data_, g, baseline_, "discrepancy full-specimen check @ " + g.key);
+            const SimulatedTest b = reduced.simulate(data_, g, baseline_, "discrepancy reduced-specimen check @ " + g.key);
+            const double err = normalised_rmse(b.curve, a.curve, b.broke);
+            const double peak = b.peak() / a.peak() - 1.0;
+            const bool pass = err <= reduced_tolerance_ && std::abs(peak) <= reduced_tolerance_;
+            ok = ok && pass;
+            checks.push_back({{"kind", g.kind}, {"condition", g.key}, {"curve_nrmse", err}, {"peak_difference", peak},
+                              {"passed", pass}});
+        }
+        reduced_note_ = {{"tolerance", reduced_tolerance_},
+                         {"checks", checks},
+                         {"used_for_fits", ok},
+                         {"note", ok ? "the reduced specimens reproduce the full ones within the tolerance at the "
+                                       "baseline: fits ran on them; the selected model is confirmed on the full specimens"
+                                     : "the reduced specimens differ from the full ones by more than the tolerance: "
+                                       "every fit ran on the full specimens"}};
+        return ok ? &reduced : &full;
+    }
+
+    ExtensionContext extension_context(TestSimulator& sim) {
+        ExtensionContext ctx;
+        const ConditionGroup& ref = data_.groups[data_.reference_group];
+        const SimulatedTest s = sim.simulate(data_, ref, baseline_, "discrepancy baseline @ " + ref.key);
+        const json& spec = s.summary.at("specimen");
+        const double gauge_mm = spec.value("gauge_length_mm", 0.0);
+        ctx.reference_strain_rate_per_s = io::physical_strain_rate_per_s(sim.job_for(data_, ref, baseline_), gauge_mm * 1e-3);
+        ctx.reference_temperature_C = ref.temperature_C;
+        // A yielded row of bonds carries the whole post-peak elongation (localisation), so its plastic elongation
+        // must reach (strain range after the peak) x gauge / sphere diameter; twice that, at least 1.
+        double range = 0;
+        for (const auto& t : data_.tests)
+            if (t.kind == "tensile" && t.curve) range = std::max(range, t.curve->x_end() - t.x_at_peak);
+        const double d_mm = spec.value("sphere_diameter_mm", 0.3);
+        ctx.plastic_elongation_limit = std::max(1.0, 2.0 * range * gauge_mm / d_mm);
+        return ctx;
+    }
+
+    json report(const Diagnosis& diag, const NoiseFloor& noise, const json& findings, const json& unexplained,
+                const std::vector<TestComparison>& base_cmp, const std::vector<TestComparison>& final_cmp,
+                const json& selected, const std::vector<AppliedExtension>& applied, const ExtensionContext& ctx,
+                const TestSimulator& sim) const {
+        json tests = json::array();
+        for (std::size_t i = 0; i < data_.tests.size(); ++i) {
+            const MeasuredTest& m = data_.tests[i];
+            const ConditionGroup& g = data_.groups[m.group];
+            json conditions = {{"kind", m.kind}, {"speed_mm_min", m.speed_mm_min}, {"temperature_C", m.temperature_C},
+                               {"thickness_mm", m.thickness_mm}};
+            if (!m.direction.empty()) conditions["direction"] = m.direction;
+            tests.push_back({{"id", m.id},
+                             {"condition", g.key},
+                             {"conditions", conditions},
+                             {"reference", m.group == data_.reference_group},
+                             {"baseline", comparison_json(base_cmp[i], m)},
+                             {"selected", comparison_json(final_cmp[i], m)}});
+        }
+        json names = json::array();
+        for (const auto& a : applied) names.push_back(effect_name(a.effect));
+        json kept_findings = json::array(), all = findings;
+        for (const auto& f : findings)
+            if (f["kept"].get<bool>()) kept_findings.push_back(f);
+        const auto rms = [](const std::vector<TestComparison>& v) {
+            double s = 0;
+            for (const auto& c : v) s += c.error * c.error;
+            return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+        };
+        const ConditionGroup& ref = data_.groups[data_.reference_group];
+        json r = {{"status", "completed"},
+                  {"kind", "discrepancy"},
+                  {"dataset", {{"name", data_.name}, {"tests", data_.tests.size()}, {"conditions", data_.groups.size()}}},
+                  {"reference_condition", ref.key},
+                  {"baseline", {{"parameters", baseline_}, {"source", baseline_source_}}},
+                  {"noise_floor", noise_json(noise)},
+                  {"diagnosis", diag.tested},
+                  {"findings", kept_findings},
+                  {"candidates", all},
+                  {"unexplained", unexplained},
+                  {"data_support", data_support(data_, noise)},
+                  {"tests", tests},
+                  {"error_rms", {{"baseline", rms(base_cmp)}, {"selected", rms(final_cmp)}}},
+                  {"selected", {{"effects", names},
+                                {"bond_law", selected.value("bond_law", std::string())},
+                                {"parameters", selected},
+                                {"reference_strain_rate_per_s", ctx.reference_strain_rate_per_s},
+                                {"reference_temperature_C", ctx.reference_temperature_C}}},
+                  {"parameter_set", {{"name", output_set_},
+                                     {"description", "selected by a discrepancy analysis of dataset '" + data_.name +
+                                                         "': baseline " +
+                                                         (start_set_ == "calibrate" ? std::string("calibrated on ") + ref.key
+                                                                                    : "set " + start_set_) +
+                                                         (names.empty() ? std::string(", no extension kept")
+                                                                        : ", extended with " + names.dump())},
+                                     {"source", "gmdem discrepancy job"},
+                                     {"parameters", selected}}},
+                  {"provenance", {{"dataset", dataset_ref_},
+                                  {"runs", runs_},
+                                  {"cache_hits", sim.cache_hits()},
+                                  {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()},
+                                  {"rules", {{"t_critical", dopts_.t_critical},
+                                             {"min_gain", min_gain_},
+                                             {"keep_rule", "held-out error (leave one condition out, the reference "
+                                                           "condition never held out) reduced by at least min_gain; "
+                                                           "where no condition can be held out, information criterion "
+                                                           "change <= -10"}}}}},
+                  {"notes", notes_}};
+        if (findings.empty() && unexplained.empty())
+            r["summary"] = "the baseline matches every test within the noise floor: no finding";
+        else
+            r["summary"] = std::to_string(kept_findings.size()) + " finding(s) kept of " + std::to_string(findings.size()) +
+                           " candidate(s); " + std::to_string(unexplained.size()) + " unexplained pattern(s)";
+        return r;
+    }
+
+    json overlays(TestSimulator& sim, const json& selected, bool same) const {
+        json tests = json::array();
+        for (const auto& m : data_.tests) {
+            const ConditionGroup& g = data_.groups[m.group];
+            const SimulatedTest b = sim.simulate(data_, g, baseline_, "discrepancy baseline @ " + g.key);
+            const SimulatedTest e = same ? b : sim.simulate(data_, g, selected, "discrepancy selected model @ " + g.key);
+            json mx = json::array(), my = json::array();
+            double x_end = m.x_at_peak * 1.5;
+            if (m.curve) {
+                const Curve& c = *m.curve;
+                const std::size_t stride = c.size() / 200 + 1;
+                for (std::size_t k = 0; k < c.size(); k += stride) {
+                    mx.push_back(c.x[k]);
+                    my.push_back(c.y[k]);
+                }
+                x_end = m.curve->x_end();
+            } else {
+                mx.push_back(m.x_at_peak);
+                my.push_back(m.peak);
+            }
+            x_end = std::max({x_end, b.curve.x_end(), e.curve.x_end()});
+            json gx = json::array(), gb = json::array(), ge = json::array();
+            for (int k = 0; k <= 80; ++k) {
+                const double xx = x_end * k / 80.0;
+                gx.push_back(xx);
+                gb.push_back(b.curve.at(xx, b.broke));
+                ge.push_back(e.curve.at(xx, e.broke));
+            }
+            tests.push_back({{"id", m.id},
+                             {"condition", g.key},
+                             {"x_label", m.kind == "tensile" ? "strain" : "displacement_mm"},
+                             {"y_label", m.kind == "tensile" ? "force_per_width_kN_per_m" : "force_N"},
+                             {"measured", {{"x", mx}, {"y", my}}},
+                             {"model_x", gx},
+                             {"baseline", gb},
+                             {"extended", ge}});
+        }
+        return {{"dataset", data_.name}, {"tests", tests}};
+    }
+
+    json table(const std::vector<TestComparison>& base_cmp, const std::vector<TestComparison>& final_cmp) const {
+        json rows = json::array();
+        for (std::size_t i = 0; i < data_.tests.size(); ++i) {
+            const MeasuredTest& m = data_.tests[i];
+            rows.push_back({static_cast<double>(i + 1), static_cast<double>(m.group + 1), m.speed_mm_min, m.temperature_C,
+                            m.direction == "XMD" ? 1.0 : 0.0, base_cmp[i].error, final_cmp[i].error,
+                            std::exp(-base_cmp[i].peak_log_ratio) - 1.0, std::exp(-final_cmp[i].peak_log_ratio) - 1.0});
+        }
+        return {{"columns", {"test", "condition", "speed_mm_min", "temperature_C", "xmd", "baseline_error",
+                             "selected_error", "baseline_peak_error", "selected_peak_error"}},
+                {"rows", rows}};
+    }
+};
+
+}  // namespace
+
+DiscrepancyOutcome run_discrepancy(const json& spec, const ChildPreparer& prepare, const CurveRunner& run,
+                                   const DiscrepancyHooks& hooks) {
+    Analysis a(spec, prepare, run, hooks);
+    try {
+        return a.analyse();
+    } catch (const io::JobError&) {
+        throw;
+    } catch (const io::JobCancelled&) {
+        throw;
+    } catch (const std::invalid_argument& e) {
+        throw io::JobError(std::string("discrepancy: ") + e.what());
+    }
+}
+
+}  // namespace gmdem::analysis

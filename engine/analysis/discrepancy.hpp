@@ -1,0 +1,54 @@
+#pragma once
+// The discrepancy analysis (issue 6 item 2): given measured index-test data, where does the calibrated
+// bonded-sphere model depart from it, which physical effect explains each departure, which bond-law
+// extension captures it, and how much does it gain on data it was not fitted to.
+//   a) baseline: the paper's calibration (calibration.hpp) on the reference tensile condition's tests
+//      (mean peak and strain at peak; no modulus: the secant), or a stored parameter set ("start");
+//   b) every test's condition simulated (test_simulation.hpp) and compared (test_comparison.hpp);
+//      replicates give the noise floor;
+//   c) diagnosis against the conditions and curve regions (discrepancy_diagnosis.hpp);
+//   d) each finding's extension (model_extension.hpp) fitted by DEM runs and validated by
+//      leave-one-condition-out (extension_fit.hpp); kept only when the held-out error falls by at least
+//      min_gain (or, where no fold can be held out, when the information criterion falls by 10);
+//   e) the kept extensions refitted together: the selected model, stored as a parameter-set revision;
+//   f) what stays structured is reported as unexplained, with where it is.
+//
+// Spec (schemas/job-discrepancy.schema.json):
+//   {"kind": "discrepancy", "label"?, "dataset": {"inline": DATASET, "resolved_from"?} | DATASET,
+//    "start"?: "calibrate" (default) | SET NAME, "parameters"?: the calibration's start set (default
+//    "meidani2017-hdpe"), "tensile"?: {specimen, loading, numerics} (default: the paper's 1-layer Type IV),
+//    "puncture"?: {specimen, loading, probe, numerics} (default: the paper's 1-layer disc),
+//    "fit_tensile"? / "fit_puncture"?: reduced specimens for the fits' inner loop,
+//    "options"?: {"effects": [...], "t_critical": 4, "min_gain": 0.2, "curve_points": 40,
+//                 "max_fit_iterations": 4, "reduced_tolerance": 0.05},
+//    "output_set"?: NAME}
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/analysis/child_preparation.hpp"
+#include "engine/analysis/test_simulation.hpp"
+
+namespace gmdem::analysis {
+
+struct DiscrepancyHooks {
+    // After each DEM run that was not a cache hit: (label, runs so far, phase: "calibration", "baseline",
+    // "fit <effect>", "held-out <effect>", "selected").
+    std::function<void(const std::string& label, int runs, const std::string& phase)> on_run;
+};
+
+struct DiscrepancyOutcome {
+    nlohmann::json result;    // the report (see discrepancy.cpp's header comment of build_report)
+    nlohmann::json overlays;  // {"tests": [{id, kind, x_label, y_label, x, measured, baseline, extended}]}
+    nlohmann::json table;     // {"columns", "rows"}: per test, baseline and selected-model errors
+};
+
+// Throws io::JobError with the reason (bad spec, a failed calibration or child), io::JobCancelled.
+DiscrepancyOutcome run_discrepancy(const nlohmann::json& spec, const ChildPreparer& prepare, const CurveRunner& run,
+                                   const DiscrepancyHooks& hooks = {});
+
+// The default tensile / puncture templates (the paper's 1-layer specimens; see schemas/examples).
+nlohmann::json default_discrepancy_templates();
+
+}  // namespace gmdem::analysis

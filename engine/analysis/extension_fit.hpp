@@ -1,0 +1,73 @@
+#pragma once
+// Fits an extension's few parameters by DEM runs and measures what it gains on data it was not fitted to
+// (issue 6 item 2e).
+//
+// Objective: the sum over the fit tests of each test's mean squared error (model - measured) / measured peak
+// over its measured curve (or, for a summary-only test, the relative peak error), so every test weighs the
+// same. An overall force scale (level: E_i, Cn and Cs together) is re-fitted in closed form at every trial
+// (variable projection), because a changed bond law moves the calibrated peak.
+// Search: Levenberg-Marquardt in the parameters scaled to their bounds, forward-difference Jacobian (each
+// column one DEM run per distinct simulated condition), at most max_iterations steps.
+// Held-out gain: leave-one-condition-out over every condition but the reference one (where the baseline was
+// calibrated, so it is never a fair hold-out): refit without the condition, predict it, and compare with the
+// baseline's error there. Folds in which the effect cannot be identified from the remaining tests (one speed
+// left for a rate law, one direction for anisotropy) are skipped and counted.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/analysis/measured_dataset.hpp"
+#include "engine/analysis/model_extension.hpp"
+#include "engine/analysis/test_comparison.hpp"
+#include "engine/analysis/test_simulation.hpp"
+
+namespace gmdem::analysis {
+
+struct FitSetup {
+    const MeasuredDataset* data = nullptr;
+    TestSimulator* simulator = nullptr;
+    nlohmann::json baseline;                 // the calibrated baseline parameters (complete set)
+    std::vector<AppliedExtension> fixed;     // other extensions, held at their values
+    ExtensionContext context;
+    std::size_t curve_points = 40;           // measured points per curve the objective uses
+    int max_iterations = 4;
+};
+
+struct FitResult {
+    AppliedExtension extension;
+    std::vector<double> sigma;   // one standard error per parameter (linearised, residual-scaled)
+    double level = 1;
+    double objective = 0;        // the objective at the fit
+    double baseline_objective = 0;
+    int evaluations = 0;
+    bool converged = false;
+    double aic_change = 0;       // n ln(SSE / SSE_baseline) + 2 k, k = parameters + level
+    std::vector<std::string> notes;
+};
+
+FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector<std::size_t>& fit_tests,
+                        const std::vector<double>* start = nullptr);
+
+// The model: baseline + fixed + the fit's extension, at the fit's level.
+nlohmann::json fitted_parameters(const FitSetup& s, const FitResult& r);
+
+// Simulates the tests' conditions with a parameter set and compares each test.
+std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulator& sim, const nlohmann::json& params,
+                                           const std::vector<std::size_t>& tests, const std::string& label);
+
+struct HeldOut {
+    int folds = 0, skipped = 0;
+    double before = 0, after = 0;  // RMS of the held-out tests' errors: baseline, extended
+    nlohmann::json detail = nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
+};
+
+// `baseline_cmp`: the baseline's comparison for every test of the dataset (indexed by test).
+HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const FitResult& full,
+                                const std::vector<TestComparison>& baseline_cmp);
+
+// True when the tests let the extension's parameter be identified (distinct speeds, temperatures, both
+// directions, curves past the peak...).
+bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::size_t>& tests);
+
+}  // namespace gmdem::analysis

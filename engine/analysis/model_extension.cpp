@@ -1,0 +1,128 @@
+#include "engine/analysis/model_extension.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace gmdem::analysis {
+
+using nlohmann::json;
+
+const char* effect_name(Effect e) {
+    switch (e) {
+        case Effect::PreYieldNonlinearity: return "pre_yield_nonlinearity";
+        case Effect::PostYieldDuctility: return "post_yield_ductility";
+        case Effect::RateDependence: return "rate_dependence";
+        case Effect::TemperatureDependence: return "temperature_dependence";
+        case Effect::Anisotropy: return "anisotropy";
+    }
+    return "?";
+}
+
+const std::vector<Effect>& all_effects() {
+    static const std::vector<Effect> all = {Effect::PreYieldNonlinearity, Effect::PostYieldDuctility,
+                                            Effect::RateDependence, Effect::TemperatureDependence, Effect::Anisotropy};
+    return all;
+}
+
+std::optional<Effect> effect_from_name(const std::string& name) {
+    for (const Effect e : all_effects())
+        if (name == effect_name(e)) return e;
+    return std::nullopt;
+}
+
+Extension extension_for(Effect e, double hint) {
+    Extension x;
+    x.effect = e;
+    auto clampi = [](double v, double lo, double hi) { return std::clamp(v, lo, hi); };
+    switch (e) {
+        case Effect::PreYieldNonlinearity:
+            x.law_component = "elastoplastic";
+            x.description = "elastoplastic bond with a curved pre-yield branch F = Fy (1 - (1 - e/u_y)^n) (Jeon & Yoo 1997)";
+            x.parameters = {{"nonlinearity_exponent", "-", 1.0, 8.0, clampi(hint, 1.2, 6.0)}};
+            break;
+        case Effect::PostYieldDuctility:
+            x.law_component = "elastoplastic";
+            x.description = "elastoplastic bond: yields at yield_fraction x Cn A, then follows hardening_ratio x Kn "
+                            "(< 0 softens) until its ultimate plastic elongation";
+            x.parameters = {{"yield_fraction", "-", 0.4, 1.0, clampi(hint, 0.5, 0.95)},
+                            {"hardening_ratio", "-", -0.5, 0.3, -0.05}};
+            break;
+        case Effect::RateDependence:
+            x.law_component = "rate-dependent";
+            x.description = "bond strength and stiffness x (rate / rate_ref)^m at the physical lab strain rate "
+                            "(power-law form of the Eyring law)";
+            x.parameters = {{"rate_exponent", "-", -0.1, 0.3, clampi(hint, -0.09, 0.25)}};
+            break;
+        case Effect::TemperatureDependence:
+            x.law_component = "rate-dependent";
+            x.description = "bond strength and stiffness x (1 + c (T - T_ref)), the linear shift of HDPE's yield "
+                            "stress near room temperature";
+            x.parameters = {{"temperature_coefficient_per_C", "1/C", -0.03, 0.03, clampi(hint, -0.025, 0.025)}};
+            break;
+        case Effect::Anisotropy:
+            x.law_component = "anisotropic";
+            x.description = "bond strength and stiffness x (1 + a cos 2 theta), theta from the machine direction";
+            x.parameters = {{"anisotropy", "-", -0.6, 0.6, clampi(hint, -0.5, 0.5)}};
+            break;
+    }
+    return x;
+}
+
+json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, const ExtensionContext& ctx,
+                      double level) {
+    bool elastoplastic = false, rate = false, aniso = false;
+    for (const auto& x : extensions) {
+        const auto& v = x.values;
+        auto need = [&](std::size_t n) {
+            if (v.size() != n) throw std::invalid_argument(std::string("extension ") + effect_name(x.effect) +
+                                                           " takes " + std::to_string(n) + " values");
+        };
+        switch (x.effect) {
+            case Effect::PreYieldNonlinearity:
+                need(1);
+                elastoplastic = true;
+                p["nonlinearity_exponent"] = v[0];
+                break;
+            case Effect::PostYieldDuctility:
+                need(2);
+                elastoplastic = true;
+                p["yield_fraction"] = v[0];
+                p["hardening_ratio"] = v[1];
+                p["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
+                break;
+            case Effect::RateDependence:
+                need(1);
+                rate = true;
+                p["rate_exponent_strength"] = v[0];
+                p["rate_exponent_stiffness"] = v[0];
+                p["reference_strain_rate_per_s"] = ctx.reference_strain_rate_per_s;
+                break;
+            case Effect::TemperatureDependence:
+                need(1);
+                rate = true;
+                p["temperature_coefficient_strength_per_C"] = v[0];
+                p["temperature_coefficient_stiffness_per_C"] = v[0];
+                p["reference_temperature_C"] = ctx.reference_temperature_C;
+                if (!p.contains("reference_strain_rate_per_s") || !(p["reference_strain_rate_per_s"].get<double>() > 0))
+                    p["reference_strain_rate_per_s"] = ctx.reference_strain_rate_per_s;
+                break;
+            case Effect::Anisotropy:
+                need(1);
+                aniso = true;
+                p["anisotropy_strength"] = v[0];
+                p["anisotropy_stiffness"] = v[0];
+                break;
+        }
+    }
+    std::string law;
+    for (const auto& [on, name] : {std::pair{elastoplastic, "elastoplastic"}, std::pair{rate, "rate-dependent"},
+                                   std::pair{aniso, "anisotropic"}})
+        if (on) law += (law.empty() ? "" : "+") + std::string(name);
+    p["bond_law"] = law.empty() ? "cohesive-brittle" : law;
+    if (level != 1.0)
+        for (const char* k : {"particle_modulus_Pa", "normal_cohesion_Pa", "shear_cohesion_Pa"})
+            p[k] = p.value(k, 0.0) * level;
+    return p;
+}
+
+}  // namespace gmdem::analysis

@@ -1,0 +1,53 @@
+#pragma once
+// How one simulated test departs from its measurement (issue 6 item 2b), and the noise floor the replicates
+// give. Every curve error is normalised by the measured peak.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/analysis/curve_features.hpp"
+#include "engine/analysis/measured_dataset.hpp"
+#include "engine/analysis/test_simulation.hpp"
+
+namespace gmdem::analysis {
+
+// Curve regions, in multiples of the measured abscissa at peak.
+struct Region {
+    const char* name;
+    double lo, hi;
+};
+inline constexpr Region kRegions[] = {{"initial", 0.0, 0.4}, {"pre_peak", 0.4, 1.0}, {"post_peak", 1.0, 1e300}};
+
+struct TestComparison {
+    std::size_t test = 0;
+    bool has_curve = false;
+    double nrmse = 0;             // over the measured curve range (curve tests)
+    double peak_log_ratio = 0;    // ln(measured peak / simulated peak)
+    double x_peak_log_ratio = 0;  // ln(measured / simulated abscissa at peak); 0 when not measured
+    // ln(k0/ksec measured) - ln(k0/ksec simulated): > 0 when the measurement is more curved before its peak
+    // than the model (k0: initial slope, ksec: secant to the peak).
+    double shape_log_ratio = 0;
+    double post_peak_excess = 0;  // measured - simulated mean force after the peak / measured peak (-1 flag: none)
+    bool has_post_peak = false;
+    double region_residual[3] = {0, 0, 0};  // mean (simulated - measured) / peak per kRegions entry
+    double error = 0;             // the test's error: nrmse for curves, |peak_log_ratio| for summaries
+};
+
+TestComparison compare_test(const MeasuredTest& m, std::size_t index, const SimulatedTest& sim);
+nlohmann::json comparison_json(const TestComparison& c, const MeasuredTest& m);
+
+// Scatter among replicates (tests of one condition group), pooled over the groups.
+struct NoiseFloor {
+    int dof = 0;                 // sum over groups of (replicates - 1)
+    bool assumed = false;        // no replicates: the values are assumptions (stated in the report)
+    double peak_log_sd = 0.05;   // sd of ln(peak)
+    double shape_log_sd = 0.10;  // sd of ln(k0 / ksec)
+    double post_peak_sd = 0.05;  // sd of the mean post-peak force / peak
+    double curve_nrmse = 0.05;   // RMS of a replicate's curve about its group mean, / peak
+};
+
+NoiseFloor noise_floor(const MeasuredDataset& d);
+nlohmann::json noise_json(const NoiseFloor& n);
+
+}  // namespace gmdem::analysis

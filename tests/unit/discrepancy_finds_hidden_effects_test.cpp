@@ -1,0 +1,186 @@
+// The discrepancy analysis, specified by what it must find (issue 6 item 4): synthetic measurements from an
+// analytic HDPE law independent of the DEM engine (tests/synthetic/synthetic_hdpe.hpp), each hiding one
+// effect (every other one off) in a realistic dataset (several conditions, 3 replicates, 1 % point noise,
+// 2 % replicate scatter). The analysis must name that effect and nothing else, recover its size, and its
+// extension must at least halve the held-out error. The DEM runs on a reduced specimen (3 mm x 8 mm strip).
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/synthetic/discrepancy_fixture.hpp"
+#include "tests/synthetic/synthetic_hdpe.hpp"
+
+namespace {
+
+using gmdem::testing::named_effects;
+using gmdem::testing::run_discrepancy_in_process;
+using gmdem::testing::SyntheticCondition;
+using gmdem::testing::SyntheticHdpe;
+using nlohmann::json;
+
+const std::vector<SyntheticCondition> kThreeSpeeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
+
+json analyse(const SyntheticHdpe& h, const std::vector<SyntheticCondition>& conditions) {
+    return run_discrepancy_in_process(gmdem::testing::discrepancy_job(gmdem::testing::synthetic_dataset(h, conditions)))
+        .result;
+}
+
+const json& finding(const json& report, const std::string& effect) {
+    for (const auto& f : report["findings"])
+        if (f["effect"] == effect) return f;
+    static const json none;
+    return none;
+}
+
+double parameter(const json& f, const std::string& name) {
+    for (const auto& p : f["parameters"])
+        if (p["name"] == name) return p["value"].get<double>();
+    return NAN;
+}
+
+// The extension at least halves the error on the conditions held out of its fit.
+void expect_halves_heldout_error(const json& f) {
+    ASSERT_TRUE(f.is_object());
+    ASSERT_GT(f["heldout_folds"].get<int>(), 0);
+    EXPECT_LE(f["heldout_error_after"].get<double>(), 0.5 * f["heldout_error_before"].get<double>())
+        << f["decision"].get<std::string>();
+}
+
+// The measured peak of each test, read off the synthetic curves directly (not through the analysis).
+std::vector<double> measured_peaks(const json& dataset) {
+    std::vector<double> out;
+    for (const auto& t : dataset["tests"]) {
+        double peak = 0;
+        for (const auto& r : t["curve"]["rows"]) peak = std::max(peak, r[1].get<double>());
+        out.push_back(peak);
+    }
+    return out;
+}
+
+TEST(Discrepancy, BaselineShapedDataWithNoiseGivesNoFinding) {
+    const json r = analyse(SyntheticHdpe{}, kThreeSpeeds);
+    EXPECT_TRUE(r["findings"].empty()) << r["findings"].dump(1);
+    EXPECT_TRUE(r["candidates"].empty()) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    // The replicate scatter is what the analysis measured as its noise floor.
+    EXPECT_FALSE(r["noise_floor"]["source"].get<std::string>().starts_with("assumed"));
+}
+
+TEST(Discrepancy, RateDependenceIsNamedAloneAndItsExponentRecovered) {
+    SyntheticHdpe h;
+    h.rate_exponent = 0.06;  // 15 % per decade of speed (HDPE-NOTES: m ~ 0.03 to 0.1)
+    const json r = analyse(h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}, {2, 23, "MD", 3}});
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"rate_dependence"}) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    const json& f = finding(r, "rate_dependence");
+    EXPECT_NEAR(parameter(f, "rate_exponent"), 0.06, 0.1 * 0.06);
+    expect_halves_heldout_error(f);
+    EXPECT_EQ(r["selected"]["bond_law"], "rate-dependent");
+}
+
+TEST(Discrepancy, TemperatureDependenceIsNamedAloneAndItsCoefficientRecovered) {
+    SyntheticHdpe h;
+    h.temperature_coefficient_per_C = -0.008;  // -0.8 % per C (Amjadi & Fatemi 2020: 0.5 to 1 %)
+    const json r = analyse(h, {{50, 0, "MD", 3}, {50, 23, "MD", 3}, {50, 40, "MD", 3}, {50, 60, "MD", 3}});
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"temperature_dependence"}) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    const json& f = finding(r, "temperature_dependence");
+    EXPECT_NEAR(parameter(f, "temperature_coefficient_per_C"), -0.008, 0.1 * 0.008);
+    expect_halves_heldout_error(f);
+}
+
+TEST(Discrepancy, AnisotropyIsNamedAloneAndTheMachineToCrossRatioRecovered) {
+    SyntheticHdpe h;
+    h.xmd_ratio = 0.85;  // XMD 15 % weaker than MD
+    std::vector<SyntheticCondition> c;
+    for (const char* dir : {"MD", "XMD"})
+        for (double v : {5.0, 50.0, 500.0}) c.push_back({v, 23, dir, 3});
+    const json dataset = gmdem::testing::synthetic_dataset(h, c);
+    const json r = run_discrepancy_in_process(gmdem::testing::discrepancy_job(dataset)).result;
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"anisotropy"}) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    expect_halves_heldout_error(finding(r, "anisotropy"));
+    // The bond-level a is not the macroscopic ratio (the lattice redistributes): check the model's XMD/MD peak
+    // ratio against the generator's 0.85.
+    const std::vector<double> peaks = measured_peaks(dataset);
+    double md = 0, xmd = 0;
+    for (std::size_t i = 0; i < peaks.size(); ++i) {
+        const double model_peak = (1.0 + r["tests"][i]["selected"]["peak_error"].get<double>()) * peaks[i];
+        (dataset["tests"][i]["direction"] == "XMD" ? xmd : md) += model_peak;
+    }
+    EXPECT_NEAR(xmd / md, 0.85, 0.03);
+}
+
+TEST(Discrepancy, PreYieldNonlinearityIsNamedAloneAndTheCurvatureRecovered) {
+    SyntheticHdpe h;
+    h.pre_yield_exponent = 3;  // initial tangent 3 x the secant to yield (Jeon & Yoo: n = 4 for HDPE)
+    const json r = analyse(h, kThreeSpeeds);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"pre_yield_nonlinearity"}) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    const json& f = finding(r, "pre_yield_nonlinearity");
+    EXPECT_NEAR(parameter(f, "nonlinearity_exponent"), 3.0, 0.2 * 3.0);
+    expect_halves_heldout_error(f);
+    for (const auto& t : r["tests"]) {  // the linear baseline runs below the curved branch; the extension follows it
+        EXPECT_LT(t["baseline"]["mean_residual_by_region"]["initial"].get<double>(), -0.1) << t.dump();
+        EXPECT_LT(std::abs(t["selected"]["mean_residual_by_region"]["initial"].get<double>()), 0.04) << t.dump();
+    }
+}
+
+TEST(Discrepancy, PostYieldDuctilityIsNamedAloneAndTheDrawingForceRecovered) {
+    SyntheticHdpe h;
+    h.drawing = true;  // draws at the yield force instead of breaking (yield drop off)
+    const json r = analyse(h, kThreeSpeeds);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"post_yield_ductility"}) << r["candidates"].dump(1);
+    EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
+    expect_halves_heldout_error(finding(r, "post_yield_ductility"));
+    for (const auto& t : r["tests"]) {  // the baseline snaps (no force after the peak), the extension draws
+        EXPECT_GT(std::abs(t["baseline"]["post_peak_force_error"].get<double>()), 0.8) << t.dump();
+        EXPECT_LT(std::abs(t["selected"]["post_peak_force_error"].get<double>()), 0.05) << t.dump();
+    }
+}
+
+TEST(Discrepancy, TwoHiddenEffectsAreBothNamed) {
+    SyntheticHdpe h;
+    h.rate_exponent = 0.06;
+    h.pre_yield_exponent = 3;
+    const json r = analyse(h, kThreeSpeeds);
+    EXPECT_EQ(named_effects(r), (std::vector<std::string>{"pre_yield_nonlinearity", "rate_dependence"}))
+        << r["candidates"].dump(1);
+    EXPECT_NEAR(parameter(finding(r, "rate_dependence"), "rate_exponent"), 0.06, 0.15 * 0.06);
+    EXPECT_EQ(r["selected"]["bond_law"], "elastoplastic+rate-dependent");
+    EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.25 * r["error_rms"]["baseline"].get<double>());
+}
+
+TEST(Discrepancy, AnEffectOutsideTheVocabularyComesBackUnexplainedWithWhereItIs) {
+    SyntheticHdpe h;
+    h.toe_strain = 0.02;  // grip slack: a concave-up start that no bond law of the vocabulary produces
+    const json r = analyse(h, kThreeSpeeds);
+    EXPECT_TRUE(r["findings"].empty()) << r["findings"].dump(1);
+    ASSERT_FALSE(r["unexplained"].empty());
+    const json& u = r["unexplained"][0];
+    EXPECT_EQ(u["where"]["region"], "initial");
+    EXPECT_GT(u["evidence"]["mean_residual_fraction_of_peak"].get<double>(), 0.0);  // the model is above the data
+    EXPECT_LT(u["where"]["to"].get<double>(), 0.12);                                 // before the yield point
+}
+
+TEST(Discrepancy, ThePapersThreeSummaryValuesCannotNameACause) {
+    std::ifstream in(std::string(GMDEM_SOURCE_DIR) + "/schemas/datasets/meidani2017-layfield-hdpe.json");
+    ASSERT_TRUE(in) << "the shipped dataset is missing";
+    const json dataset = json::parse(in);
+    json job = gmdem::testing::discrepancy_job(dataset);
+    job["puncture"] = json::parse(R"({
+      "specimen": {"shape": "astm-d4833-disc", "sphere_diameter_mm": 0.3, "layers": 1, "scale": 0.2},
+      "loading": {"numerical_speed_mm_s": 2000, "max_displacement_mm": 8, "stop_force_fraction": 0.3},
+      "probe": {"diameter_mm": 1.6, "chamfer_mm": 0.16}, "numerics": {"threads": 1}})");
+    const json r = run_discrepancy_in_process(job).result;
+    EXPECT_TRUE(r["findings"].empty()) << r["findings"].dump(1);
+    EXPECT_TRUE(r["noise_floor"]["source"].get<std::string>().starts_with("assumed"));
+    const std::string support = r["data_support"].dump();
+    for (const char* why : {"No replicates", "Summary values only", "rate_dependence cannot", "anisotropy cannot"})
+        EXPECT_NE(support.find(why), std::string::npos) << why << " missing from " << support;
+}
+
+}  // namespace
