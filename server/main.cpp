@@ -23,6 +23,7 @@
 #include "server/api/request_handler.hpp"
 #include "server/http/auth.hpp"
 #include "server/http/http_server.hpp"
+#include "server/jobs/child_jobs.hpp"
 #include "server/jobs/local_pool_executor.hpp"
 #include "server/jobs/seed_datasets.hpp"
 #include "server/jobs/seed_parameter_sets.hpp"
@@ -88,7 +89,11 @@ int main(int argc, char** argv) {
         register_builtin_kinds(kinds);
         Metrics metrics;
         JobLifecycle lifecycle(store, kinds, &metrics, {data / "artifacts", threads_per_job, std::chrono::milliseconds(250)});
+        // Sweep and calibration children are ordinary jobs; a sweep runs up to `workers` of them at once.
+        ChildJobs children(store, validator, workers);
+        lifecycle.set_child_jobs(&children);
         LocalPoolExecutor executor(lifecycle, workers);
+        children.set_executor(&executor);
 
         ApiContext context{store, kinds, validator, metrics};
         context.executor = &executor;

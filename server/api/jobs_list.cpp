@@ -26,7 +26,7 @@ Response bad_query(const std::string& detail) {
 }
 }  // namespace
 
-// GET /v1/jobs?status=&kind=&label=&page_size=&page_token=: newest first.
+// GET /v1/jobs?status=&kind=&label=&parent_id=&page_size=&page_token=: newest first.
 Response jobs_list(ApiContext& c, const Request& req, const PathParams&) {
     const auto q = req.query();
     JobFilter f;
@@ -34,6 +34,7 @@ Response jobs_list(ApiContext& c, const Request& req, const PathParams&) {
     f.status = get("status");
     f.kind = get("kind");
     f.label = get("label");
+    f.parent_id = get("parent_id");
     if (!f.status.empty() && f.status != kQueued && f.status != kRunning && f.status != kSucceeded &&
         f.status != kFailed && f.status != kCancelled)
         return bad_query("status must be one of queued, running, succeeded, failed, cancelled");

@@ -32,7 +32,8 @@ json job_view(const JobRecord& j, bool full) {
           {"events", self + "/events"},
           {"result", self + "/result"},
           {"curve", self + "/curve"},
-          {"artifacts", self + "/artifacts"}}},
+          {"artifacts", self + "/artifacts"},
+          {"children", "/v1/jobs?parent_id=" + j.id}}},
     };
     json params = {{"set", j.parameter_set.empty() ? json(nullptr) : json(j.parameter_set)},
                    {"revision", j.parameter_set_revision > 0 ? json(j.parameter_set_revision) : json(nullptr)}};
@@ -44,6 +45,7 @@ json job_view(const JobRecord& j, bool full) {
                         {"revision", from.is_object() ? from.value("revision", json()) : json()}};
     }
     if (!j.parent_id.empty()) v["parent_id"] = j.parent_id;
+    if (!j.child_key.empty()) v["child_key"] = j.child_key;
     if (full) v["job"] = j.job;
     if (!j.summary.is_null()) v["summary"] = j.summary;
     if (!j.problem.is_null()) v["problem"] = j.problem;

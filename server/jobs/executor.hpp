@@ -20,6 +20,13 @@ public:
     // Returns false if some job had not stopped by the deadline (the caller requeues it in the store).
     virtual bool shutdown(std::chrono::steady_clock::time_point deadline) = 0;
     virtual std::size_t running_jobs() const = 0;
+    // The running job job_id (a sweep, a calibration) now only waits for its child jobs: its worker slot goes
+    // to them, so that children run even with one worker. Called once per job (later calls return false);
+    // the slot is not given back to it. Default: not supported (false), the job keeps its slot.
+    virtual bool lend_slot(const std::string& job_id) {
+        (void)job_id;
+        return false;
+    }
 };
 
 }  // namespace gmdem::server

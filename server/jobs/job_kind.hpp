@@ -10,11 +10,21 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/job_runner.hpp"
+#include "server/store/records.hpp"
 
 namespace gmdem::server {
 
 using RunContext = gmdem::io::RunContext;
 using RunOutcome = gmdem::io::RunOutcome;
+
+class ChildJobs;  // server/jobs/child_jobs.hpp
+
+// What a kind that runs child jobs gets besides the job and the context: its own row (id, priority, attempts)
+// and the daemon's ChildJobs, to build a ChildJobRun whose runner() submits each child as an ordinary job.
+struct ParentRun {
+    const JobRecord& job;
+    ChildJobs& children;
+};
 
 struct JobKind {
     std::string name;         // the "kind" value, e.g. "tensile"
@@ -23,6 +33,11 @@ struct JobKind {
     // Runs one job; `job` has its parameters resolved into {"inline": {...}}. Throws io::JobError,
     // io::JobCancelled or anything else; the executor turns each into the job's final status.
     std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx)> run;
+    // Optional, for kinds whose work is child jobs (sweep, calibration, discrepancy): when set and the daemon
+    // has a ChildJobs service, the executor calls this instead of `run`, so every child is a job of its own
+    // (parent_id = this job). `run` stays the in-process fallback (tests, a store without the service).
+    std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx, const ParentRun& parent)> run_with_children =
+        nullptr;
 };
 
 class KindRegistry {
@@ -39,7 +54,7 @@ private:
 void register_builtin_kinds(KindRegistry& registry);
 void register_tensile_kind(KindRegistry& registry);
 void register_puncture_kind(KindRegistry& registry);
-void register_sweep_kind(KindRegistry& registry);        // children run in-process, one after another
-void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children in-process
+void register_sweep_kind(KindRegistry& registry);        // children as ordinary jobs, in parallel on the workers
+void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children as ordinary jobs
 
 }  // namespace gmdem::server

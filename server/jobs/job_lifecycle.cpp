@@ -4,6 +4,7 @@
 #include <new>
 
 #include "engine/version.hpp"
+#include "server/jobs/child_jobs.hpp"
 #include "server/util/clock.hpp"
 
 namespace gmdem::server {
@@ -24,6 +25,10 @@ json JobLifecycle::engine_job(const JobRecord& job) {
         resolved["resolved_from"] = {{"set", job.parameter_set}, {"revision", job.parameter_set_revision}};
         const json& given = job.job.contains("parameters") ? job.job["parameters"] : json();
         if (given.is_object() && given.contains("overrides")) resolved["resolved_from"]["overrides"] = given["overrides"];
+        // A child job is stored already resolved: keep the overrides its parent applied.
+        if (given.is_object() && given.contains("resolved_from") && given["resolved_from"].is_object() &&
+            given["resolved_from"].contains("overrides"))
+            resolved["resolved_from"]["overrides"] = given["resolved_from"]["overrides"];
     }
     j["parameters"] = resolved;
     return j;
@@ -35,6 +40,7 @@ void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, 
     f.status = kFailed;
     f.problem = {{"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
     store_.finish_job(job.id, f);
+    if (children_) children_->cancel_children(job.id);  // nothing of a failed parent keeps running
     std::cerr << "gmdemd: job " << job.id << " failed: " << detail << "\n";
     if (metrics_ && !job.started_at.empty()) {
         std::chrono::system_clock::time_point started;
@@ -59,9 +65,14 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
     ctx.cancel = &cancel;
     ctx.artifact_dir = artifact_dir;
     ctx.threads = options_.threads_per_job;
+    std::optional<gmdem::io::Progress> dropped;  // the last update the throttle skipped
     ctx.on_progress = [&](const gmdem::io::Progress& p) {
         const auto now = std::chrono::steady_clock::now();
-        if (now - last_write < options_.progress_interval) return;
+        if (now - last_write < options_.progress_interval) {
+            dropped = p;
+            return;
+        }
+        dropped.reset();
         last_write = now;
         try {
             store_.update_progress(job.id, p.fraction, static_cast<std::int64_t>(p.step), p.message);
@@ -77,7 +88,17 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
 
     JobFinish f;
     try {
-        RunOutcome out = kind->run(engine_job(job), ctx);
+        RunOutcome out = kind->run_with_children && children_
+                             ? kind->run_with_children(engine_job(job), ctx, ParentRun{job, *children_})
+                             : kind->run(engine_job(job), ctx);
+        // The job's last word on its progress (a sweep's "4/4 children done") is not lost to the throttle.
+        if (dropped) {
+            try {
+                store_.update_progress(job.id, dropped->fraction, static_cast<std::int64_t>(dropped->step), dropped->message);
+            } catch (const std::exception& e) {
+                std::cerr << "gmdemd: job " << job.id << ": progress not recorded: " << e.what() << "\n";
+            }
+        }
         f.status = kSucceeded;
         f.summary = std::move(out.summary);
         f.curve = std::move(out.curve);
@@ -112,6 +133,7 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         return;
     }
     store_.finish_job(job.id, f);
+    if (children_ && f.status == kCancelled) children_->cancel_children(job.id);
     if (metrics_)
         metrics_->observe_job_duration(
             job.kind, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());

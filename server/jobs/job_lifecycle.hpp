@@ -29,6 +29,9 @@ public:
     // The job as the engine gets it: parameters replaced by {"inline": resolved}, a dataset by its
     // resolved form {"inline": {...}, "resolved_from"?: {name, revision}}.
     static nlohmann::json engine_job(const JobRecord& job);
+    // Kinds with run_with_children submit their children through this service (main sets it; without it
+    // they run their children in-process).
+    void set_child_jobs(ChildJobs* children) { children_ = children; }
 
 private:
     void finish_failed(const JobRecord& job, const std::string& type, const std::string& title,
@@ -37,6 +40,7 @@ private:
     const KindRegistry& kinds_;
     Metrics* metrics_;
     LifecycleOptions options_;
+    ChildJobs* children_ = nullptr;
 };
 
 }  // namespace gmdem::server

@@ -9,56 +9,82 @@ LocalPoolExecutor::LocalPoolExecutor(JobLifecycle& lifecycle, int workers, std::
 
 LocalPoolExecutor::~LocalPoolExecutor() {
     shutdown(std::chrono::steady_clock::now() + std::chrono::seconds(30));
+    std::lock_guard lock(mutex_);
     for (auto& t : threads_)
         if (t.joinable()) t.detach();  // only reached if a job ignored its cancel flag for 30 s
 }
 
+void LocalPoolExecutor::spawn_locked() {
+    ++active_workers_;
+    threads_.emplace_back([this] { worker_loop(); });
+}
+
 void LocalPoolExecutor::start() {
     std::lock_guard lock(mutex_);
-    active_workers_ = workers_;
-    for (int i = 0; i < workers_; ++i) threads_.emplace_back([this] { worker_loop(); });
+    for (int i = 0; i < workers_; ++i) spawn_locked();
 }
 
 void LocalPoolExecutor::wake() {
     std::lock_guard lock(mutex_);
     ++wake_generation_;
-    wake_cv_.notify_all();
+    cv_.notify_all();
 }
 
 void LocalPoolExecutor::cancel(const std::string& job_id) {
     std::lock_guard lock(mutex_);
-    if (auto it = running_.find(job_id); it != running_.end()) *it->second = true;
+    if (auto it = running_.find(job_id); it != running_.end()) *it->second.cancel = true;
+}
+
+bool LocalPoolExecutor::lend_slot(const std::string& job_id) {
+    std::lock_guard lock(mutex_);
+    auto it = running_.find(job_id);
+    if (it == running_.end() || it->second.lent) return false;
+    it->second.lent = true;
+    --slots_in_use_;
+    // Enough idle threads for the free slots: a thread is idle when it runs no job.
+    const int idle = active_workers_ - static_cast<int>(running_.size());
+    if (!stopping_ && idle < workers_ - slots_in_use_) spawn_locked();
+    cv_.notify_all();
+    return true;
 }
 
 void LocalPoolExecutor::worker_loop() {
+    std::unique_lock lock(mutex_);
     while (!stopping_) {
+        if (slots_in_use_ >= workers_) {  // every slot taken: wait for one
+            cv_.wait(lock);
+            continue;
+        }
+        ++slots_in_use_;
+        const auto generation = wake_generation_;
+        lock.unlock();
         std::optional<JobRecord> job;
         try {
             job = lifecycle_.claim();
         } catch (const std::exception& e) {
             std::cerr << "gmdemd: claiming a job failed: " << e.what() << "\n";
         }
+        lock.lock();
         if (!job) {
-            std::unique_lock lock(mutex_);
-            const auto generation = wake_generation_;
-            wake_cv_.wait_for(lock, poll_interval_, [&] { return stopping_ || wake_generation_ != generation; });
+            --slots_in_use_;
+            cv_.wait_for(lock, poll_interval_, [&] { return stopping_ || wake_generation_ != generation; });
             continue;
         }
         auto flag = std::make_shared<std::atomic<bool>>(job->cancel_requested || stopping_);
-        {
-            std::lock_guard lock(mutex_);
-            running_[job->id] = flag;
-            if (stopping_) *flag = true;
-        }
+        running_[job->id] = Running{flag, false};
+        lock.unlock();
         try {
             lifecycle_.run_claimed_job(*job, *flag, stopping_);
         } catch (const std::exception& e) {  // a store error while finishing: the job stays for recovery
             std::cerr << "gmdemd: recording job " << job->id << " failed: " << e.what() << "\n";
         }
-        std::lock_guard lock(mutex_);
-        running_.erase(job->id);
+        lock.lock();
+        if (auto it = running_.find(job->id); it != running_.end()) {
+            if (!it->second.lent) --slots_in_use_;
+            running_.erase(it);
+        }
+        cv_.notify_all();  // a slot is free
     }
-    std::lock_guard lock(mutex_);
     --active_workers_;
     done_cv_.notify_all();
 }
@@ -66,14 +92,16 @@ void LocalPoolExecutor::worker_loop() {
 bool LocalPoolExecutor::shutdown(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock lock(mutex_);
     stopping_ = true;
-    for (auto& [id, flag] : running_) *flag = true;
-    wake_cv_.notify_all();
+    for (auto& [id, r] : running_) *r.cancel = true;
+    cv_.notify_all();
     const bool all_stopped = done_cv_.wait_until(lock, deadline, [&] { return active_workers_ == 0; });
+    if (!all_stopped) return false;
+    std::vector<std::thread> threads = std::move(threads_);
+    threads_.clear();
     lock.unlock();
-    if (all_stopped)
-        for (auto& t : threads_)
-            if (t.joinable()) t.join();
-    return all_stopped;
+    for (auto& t : threads)
+        if (t.joinable()) t.join();
+    return true;
 }
 
 std::size_t LocalPoolExecutor::running_jobs() const {
@@ -84,8 +112,13 @@ std::size_t LocalPoolExecutor::running_jobs() const {
 std::vector<std::string> LocalPoolExecutor::running_ids() const {
     std::lock_guard lock(mutex_);
     std::vector<std::string> ids;
-    for (const auto& [id, flag] : running_) ids.push_back(id);
+    for (const auto& [id, r] : running_) ids.push_back(id);
     return ids;
+}
+
+std::size_t LocalPoolExecutor::threads() const {
+    std::lock_guard lock(mutex_);
+    return threads_.size();
 }
 
 }  // namespace gmdem::server

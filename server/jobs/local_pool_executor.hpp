@@ -1,5 +1,7 @@
 #pragma once
-// Executor on this machine: N worker threads, each running one job at a time with T engine threads.
+// Executor on this machine: N worker slots, each running one job at a time with T engine threads. A job that
+// only waits for its children (a sweep, a calibration) lends its slot (lend_slot): another thread, started when
+// none is idle, takes the slot, so at most N jobs compute at once and a parent never blocks its own children.
 #include <atomic>
 #include <condition_variable>
 #include <map>
@@ -22,21 +24,29 @@ public:
     void cancel(const std::string& job_id) override;
     bool shutdown(std::chrono::steady_clock::time_point deadline) override;
     std::size_t running_jobs() const override;
+    bool lend_slot(const std::string& job_id) override;
     // Ids of the jobs the workers run now (shutdown requeues these if they do not stop in time).
     std::vector<std::string> running_ids() const;
+    std::size_t threads() const;  // worker threads started so far (workers + one per slot lent while all were busy)
 
 private:
+    struct Running {
+        std::shared_ptr<std::atomic<bool>> cancel;
+        bool lent = false;  // the job gave its slot to its children
+    };
     void worker_loop();
+    void spawn_locked();
     JobLifecycle& lifecycle_;
     int workers_;
     std::chrono::milliseconds poll_interval_;
     std::vector<std::thread> threads_;
     std::atomic<bool> stopping_{false};
     mutable std::mutex mutex_;
-    std::condition_variable wake_cv_, done_cv_;
+    std::condition_variable cv_, done_cv_;
     std::uint64_t wake_generation_ = 0;
-    int active_workers_ = 0;
-    std::map<std::string, std::shared_ptr<std::atomic<bool>>> running_;
+    int active_workers_ = 0;  // threads in worker_loop
+    int slots_in_use_ = 0;    // jobs (or claims in progress) holding a slot; at most workers_
+    std::map<std::string, Running> running_;
 };
 
 }  // namespace gmdem::server

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/parameter_resolution.hpp"
 #include "engine/io/schema_validator.hpp"
 #include "server/store/store.hpp"
 
@@ -18,6 +19,9 @@ struct ResolvedParameters {
     int revision = 0;           // 0 for inline parameters
     std::vector<gmdem::io::ValidationError> errors;  // non-empty: unresolved (pointer into the job body)
 };
+
+// The store as a parameter-set lookup (name, revision or latest): what child jobs are prepared against.
+gmdem::io::ParameterSetLookup store_parameter_set_lookup(Store& store);
 
 ResolvedParameters resolve_parameters(const nlohmann::json& spec, Store& store,
                                       const gmdem::io::SchemaRegistry* registry);

@@ -16,7 +16,7 @@ constexpr const char* kJobColumns =
     "created_seq, id, kind, label, priority, status, job_json, resolved_parameters_json, parameter_set, "
     "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
     "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, artifact_dir, "
-    "problem_json, cancel_requested, parent_id, resolved_dataset_json";
+    "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key";
 
 json parse_or_null(const sql::Statement& st, int col) {
     if (st.is_null(col)) return nullptr;
@@ -51,6 +51,7 @@ JobRecord read_job(const sql::Statement& st) {
     r.cancel_requested = st.integer(23) != 0;
     r.parent_id = st.text(24);
     r.resolved_dataset = parse_or_null(st, 25);
+    r.child_key = st.text(26);
     return r;
 }
 
@@ -86,12 +87,20 @@ InsertResult Store::insert_job(const NewJob& j) {
             return {same ? InsertOutcome::Replayed : InsertOutcome::KeyConflict, existing.value_or(JobRecord{})};
         }
     }
+    if (!j.child_key.empty() && !j.parent_id.empty()) {
+        sql::Statement st(*db_, "SELECT id FROM jobs WHERE parent_id = ?1 AND child_key = ?2");
+        st.bind(1, j.parent_id).bind(2, j.child_key);
+        if (st.step()) {
+            const std::string existing_id = st.text(0);
+            return {InsertOutcome::Replayed, select_job(*db_, existing_id).value_or(JobRecord{})};
+        }
+    }
     const std::string id = new_job_id();
     sql::Statement st(*db_,
                       "INSERT INTO jobs (id, kind, label, priority, status, job_json, resolved_parameters_json, "
                       "parameter_set, parameter_set_revision, max_attempts, created_at, idempotency_key, "
-                      "request_hash, parent_id, resolved_dataset_json) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, ?7, "
-                      "?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+                      "request_hash, parent_id, resolved_dataset_json, child_key) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, "
+                      "?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
     st.bind(1, id).bind(2, j.kind).bind(3, j.label).bind(4, j.priority).bind(5, j.job.dump());
     st.bind(6, j.resolved_parameters.dump());
     if (j.parameter_set.empty()) {
@@ -108,6 +117,10 @@ InsertResult Store::insert_job(const NewJob& j) {
         st.bind_null(14);
     else
         st.bind(14, j.resolved_dataset.dump());
+    if (j.child_key.empty())
+        st.bind_null(15);
+    else
+        st.bind(15, j.child_key);
     st.run();
     append_event_locked(id, "status", {{"status", kQueued}});
     auto created = select_job(*db_, id);
@@ -124,9 +137,9 @@ std::vector<JobRecord> Store::list_jobs(const JobFilter& f) {
     std::lock_guard lock(mutex_);
     sql::Statement st(*db_, std::string("SELECT ") + kJobColumns +
                                 " FROM jobs WHERE (?1 = '' OR status = ?1) AND (?2 = '' OR kind = ?2) AND "
-                                "(?3 = '' OR label = ?3) AND (?4 = 0 OR created_seq < ?4) "
-                                "ORDER BY created_seq DESC LIMIT ?5");
-    st.bind(1, f.status).bind(2, f.kind).bind(3, f.label).bind(4, f.before_seq).bind(5, f.limit);
+                                "(?3 = '' OR label = ?3) AND (?4 = 0 OR created_seq < ?4) AND "
+                                "(?6 = '' OR parent_id = ?6) ORDER BY created_seq DESC LIMIT ?5");
+    st.bind(1, f.status).bind(2, f.kind).bind(3, f.label).bind(4, f.before_seq).bind(5, f.limit).bind(6, f.parent_id);
     std::vector<JobRecord> out;
     while (st.step()) out.push_back(read_job(st));
     return out;
@@ -201,12 +214,43 @@ void Store::requeue_interrupted(const std::string& id) {
     tx.commit();
 }
 
-CancelOutcome Store::request_cancel(const std::string& id) {
+std::vector<std::string> Store::cancel_descendants_locked(const std::string& id) {
+    std::vector<std::pair<std::string, std::string>> open;  // id, status
+    {
+        sql::Statement st(*db_,
+                          "WITH RECURSIVE d(id) AS (SELECT id FROM jobs WHERE parent_id = ?1 UNION "
+                          "SELECT j.id FROM jobs j JOIN d ON j.parent_id = d.id) "
+                          "SELECT jobs.id, jobs.status FROM jobs JOIN d ON jobs.id = d.id "
+                          "WHERE jobs.status IN ('queued', 'running') ORDER BY jobs.created_seq");
+        st.bind(1, id);
+        while (st.step()) open.emplace_back(st.text(0), st.text(1));
+    }
+    std::vector<std::string> running;
+    const std::string now = now_rfc3339();
+    for (const auto& [child, status] : open) {
+        if (status == kQueued) {
+            sql::Statement st(*db_,
+                              "UPDATE jobs SET status = 'cancelled', cancel_requested = 1, finished_at = ?2 "
+                              "WHERE id = ?1");
+            st.bind(1, child).bind(2, now).run();
+            append_event_locked(child, "status", {{"status", kCancelled}, {"reason", "parent " + id + " cancelled"}});
+        } else {
+            sql::Statement st(*db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1");
+            st.bind(1, child).run();
+            running.push_back(child);
+        }
+    }
+    return running;
+}
+
+CancelOutcome Store::request_cancel(const std::string& id, std::vector<std::string>* running_descendants) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
     auto job = select_job(*db_, id);
     if (!job) return CancelOutcome::NotFound;
     if (is_terminal_status(job->status)) return CancelOutcome::AlreadyFinished;
+    auto running = cancel_descendants_locked(id);
+    if (running_descendants) running_descendants->insert(running_descendants->end(), running.begin(), running.end());
     if (job->status == kQueued) {
         sql::Statement st(*db_,
                           "UPDATE jobs SET status = 'cancelled', cancel_requested = 1, finished_at = ?2 "
@@ -220,6 +264,14 @@ CancelOutcome Store::request_cancel(const std::string& id) {
     st.bind(1, id).run();
     tx.commit();
     return CancelOutcome::RequestedRunning;
+}
+
+std::vector<std::string> Store::cancel_descendants(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    auto running = cancel_descendants_locked(id);
+    tx.commit();
+    return running;
 }
 
 bool Store::cancel_requested(const std::string& id) {

@@ -6,7 +6,7 @@
 namespace gmdem::server {
 
 namespace {
-constexpr std::array<const char*, 2> kMigrations = {
+constexpr std::array<const char*, 3> kMigrations = {
     // 1: jobs, parameter sets, events
     R"sql(
 CREATE TABLE jobs (
@@ -68,6 +68,12 @@ CREATE TABLE datasets (
   PRIMARY KEY (name, revision)
 );
 ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
+)sql",
+    // 3: child jobs (sweep, calibration) are found again by their parent and a key derived from the child job,
+    // so a parent that runs again after a crash reuses the children that already ran
+    R"sql(
+ALTER TABLE jobs ADD COLUMN child_key TEXT;
+CREATE UNIQUE INDEX jobs_child_key ON jobs(parent_id, child_key) WHERE child_key IS NOT NULL;
 )sql",
 };
 

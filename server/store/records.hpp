@@ -37,6 +37,7 @@ struct JobRecord {
     bool cancel_requested = false;
     std::string parent_id;
     nlohmann::json resolved_dataset;  // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
+    std::string child_key;            // a child job's key among its parent's children ("" for top-level jobs)
 };
 
 // What POST /v1/jobs commits.
@@ -52,6 +53,9 @@ struct NewJob {
     std::string request_hash;
     std::string parent_id;
     nlohmann::json resolved_dataset;  // null: the job names no dataset
+    // With parent_id: the child's key among its parent's children. A job with the same parent and key already
+    // stored is answered instead (InsertOutcome::Replayed, whatever its status), so nothing runs twice.
+    std::string child_key;
 };
 
 struct ParameterSetRecord {

@@ -21,6 +21,7 @@ class Connection;
 
 struct JobFilter {
     std::string status, kind, label;  // "" = any
+    std::string parent_id;            // "" = any; else only that job's children
     std::int64_t before_seq = 0;      // cursor: only jobs with created_seq < this (0 = from the newest)
     int limit = 50;
 };
@@ -64,7 +65,12 @@ public:
     void finish_job(const std::string& id, const JobFinish& finish);
     // Shutdown: back to queued without consuming the attempt.
     void requeue_interrupted(const std::string& id);
-    CancelOutcome request_cancel(const std::string& id);
+    // Cancelling a job cancels its descendants (children of a sweep, ...) too: queued ones at once, running
+    // ones asked to stop; their ids are added to running_descendants when given (the executor stops them).
+    CancelOutcome request_cancel(const std::string& id, std::vector<std::string>* running_descendants = nullptr);
+    // The same cascade for a parent that ended (failed, cancelled) with children unfinished; returns the ids
+    // of the running ones.
+    std::vector<std::string> cancel_descendants(const std::string& id);
     bool cancel_requested(const std::string& id);
     std::optional<nlohmann::json> curve(const std::string& id);
     // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how many.
@@ -94,6 +100,7 @@ public:
 
 private:
     void append_event_locked(const std::string& job_id, const std::string& type, const nlohmann::json& data);
+    std::vector<std::string> cancel_descendants_locked(const std::string& id);
     std::unique_ptr<sql::Connection> db_;
     std::mutex mutex_;
 };
