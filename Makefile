@@ -20,13 +20,13 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 test: build
-	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 600
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 600 -LE validate
 
 test-asan: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DGMDEM_SANITIZE=ON -DGMDEM_BUILD_BENCH=OFF
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 1800 -LE slow
+	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 1800 -LE 'slow|validate'
 
 bench: build
 	tests/bench/run-bench $(BUILD_DIR)
@@ -36,6 +36,7 @@ serve: build
 	$(BUILD_DIR)/server/gmdemd --listen $(LISTEN) --data-dir $(DATA_DIR)
 
 validate: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure --timeout 7200 -L validate
 	tests/validate/run-validate $(BUILD_DIR)
 
 fuzz:

@@ -15,6 +15,13 @@ function(gmdem_add_tests dir lib)
 endfunction()
 
 gmdem_add_tests(unit gmdem_engine)
+# The synthetic datasets of the discrepancy tests, as files (tests/validate/discrepancy_table.py runs them).
+add_executable(gmdem_synthetic_datasets synthetic/write_synthetic_datasets.cpp)
+target_include_directories(gmdem_synthetic_datasets PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(gmdem_synthetic_datasets PRIVATE nlohmann_json::nlohmann_json gmdem_warnings)
+
+# Long validations (label "validate"): make validate runs them, make test leaves them out.
+gmdem_add_tests(validate gmdem_engine)
 if(TARGET gmdem_server)
   gmdem_add_tests(integration gmdem_server)
 endif()

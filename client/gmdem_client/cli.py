@@ -387,6 +387,42 @@ def cmd_sweep(c: Client, args: argparse.Namespace, out: Out) -> int:
     return EXIT_OK
 
 
+def cmd_discrepancy(c: Client, args: argparse.Namespace, out: Out) -> int:
+    from .discrepancy import build_job, findings_table, plot_overlays
+
+    source: Any = args.source
+    if os.path.exists(args.source) or args.source == "-":
+        source = _load_json_file(args.source, "dataset or discrepancy job")
+    templates = {k: _load_json_file(getattr(args, k), k + " template") if getattr(args, k) else None
+                 for k in ("tensile", "puncture")}
+    try:
+        job = build_job(source, start=args.start, tensile=templates["tensile"], puncture=templates["puncture"],
+                        label=args.label)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    j = c.submit_job(job)
+    jid = j["id"]
+    if not out.as_json:
+        print(f"submitted discrepancy job {jid}", file=sys.stderr)
+    j = c.wait(jid, progress=_progress_on(args), timeout=args.timeout)
+    if j.get("status") != "succeeded":
+        out.emit(j, _status_text(j))
+        return _exit_for_job(j)
+    report = c.result(jid)
+    pngs: list[str] = []
+    if args.plot:
+        os.makedirs(args.plot, exist_ok=True)
+        path = os.path.join(args.plot, "overlays.json")
+        c.download_artifact(jid, "overlays.json", path)
+        with open(path, encoding="utf-8") as f:
+            pngs = plot_overlays(json.load(f), args.plot)
+        if not pngs and not out.as_json:
+            print(f"matplotlib is not importable: overlays saved as {path} only", file=sys.stderr)
+    out.emit({"job_id": jid, "report": report, "plots": pngs}, findings_table(report) +
+             (f"\nwrote {len(pngs)} overlay plots in {args.plot}" if pngs else ""))
+    return EXIT_OK
+
+
 def _pick(columns: list[str], wanted: str | None, preferred: Sequence[str]) -> int:
     if wanted:
         if wanted not in columns:
@@ -593,6 +629,17 @@ def build_parser() -> argparse.ArgumentParser:
     mx.add_argument("--client-side", action="store_true", help="submit the children from here")
     progress_opts(sp)
     sp.set_defaults(func=cmd_sweep)
+
+    sp = add("discrepancy", "compare measured data with the calibrated model: findings, extensions, held-out gain")
+    sp.add_argument("source", metavar="DATASET",
+                    help="a stored dataset's name, a dataset file (JSON) or a discrepancy job file")
+    sp.add_argument("--start", help="'calibrate' (default) or a parameter-set name to start from")
+    sp.add_argument("--tensile", metavar="FILE.json", help="tensile template {specimen, loading, numerics}")
+    sp.add_argument("--puncture", metavar="FILE.json", help="puncture template {specimen, loading, probe, numerics}")
+    sp.add_argument("--label", help="the job's label")
+    sp.add_argument("--plot", metavar="DIR", help="draw measured / baseline / extended curves per test as PNG in DIR")
+    progress_opts(sp)
+    sp.set_defaults(func=cmd_discrepancy)
 
     sp = add("plot", "draw a job's force-displacement curve as PNG (CSV if matplotlib is missing)")
     sp.add_argument("job", metavar="JOB")

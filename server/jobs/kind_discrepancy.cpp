@@ -1,0 +1,61 @@
+// The "discrepancy" job kind (engine/analysis/discrepancy.hpp): measured data against the calibrated model.
+// Its "dataset" member is resolved at submit time to the exact stored revision (server/api/jobs_create.cpp).
+// The summary is the report (findings, unexplained, data support, the selected parameter set under
+// "parameter_set", which the lifecycle stores as a new revision); the curve is the per-test error table;
+// overlays.json (measured, baseline and extended curves per test) is an artifact the client plots.
+// The DEM runs run in this worker, one after another (each is a fraction of a second to a minute; they are
+// many and short, and a run's curve is needed at once).
+#include <fstream>
+#include <memory>
+
+#include "engine/analysis/discrepancy.hpp"
+#include "engine/io/parameter_resolution.hpp"
+#include "server/jobs/job_kind.hpp"
+
+namespace gmdem::server {
+
+namespace {
+
+RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx, const analysis::ChildPreparer& prepare) {
+    analysis::InProcessRunnerOptions o;
+    o.threads = ctx.threads;
+    o.cancel = ctx.cancel;
+    analysis::DiscrepancyHooks hooks;
+    if (ctx.on_progress)
+        hooks.on_run = [&ctx](const std::string& label, int runs, const std::string& phase) {
+            io::Progress p;
+            // The number of runs is not known in advance: the fraction creeps towards 0.95.
+            p.fraction = std::min(0.95, 1.0 - 1.0 / (1.0 + runs / 40.0));
+            p.step = static_cast<std::uint64_t>(runs);
+            p.message = phase + ": " + label;
+            ctx.on_progress(p);
+        };
+    const analysis::DiscrepancyOutcome d = analysis::run_discrepancy(job, prepare, analysis::in_process_curve_runner(o), hooks);
+    RunOutcome outcome;
+    outcome.summary = d.result;
+    outcome.curve = d.table;
+    if (!ctx.artifact_dir.empty()) {
+        std::filesystem::create_directories(ctx.artifact_dir);
+        std::ofstream out(ctx.artifact_dir / "overlays.json", std::ios::binary);
+        out << d.overlays.dump() << "\n";
+        out.close();
+        if (!out) throw io::JobError("cannot write the overlays artifact");
+        outcome.artifacts.push_back("overlays.json");
+    }
+    return outcome;
+}
+
+}  // namespace
+
+void register_discrepancy_kind(KindRegistry& registry) {
+    static const auto schemas = std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
+    auto prepare = analysis::make_child_preparer(
+        schemas.get(), io::directory_parameter_sets(schemas->dir() / "parameter-sets", schemas.get()));
+    registry.add({"discrepancy", "job-discrepancy",
+                  "measured data against the calibrated model: findings named, extensions fitted, held-out gain",
+                  [prepare](const nlohmann::json& job, const RunContext& ctx) {
+                      return run_discrepancy_job(job, ctx, prepare);
+                  }});
+}
+
+}  // namespace gmdem::server

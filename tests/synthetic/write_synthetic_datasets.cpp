@@ -1,0 +1,89 @@
+// gmdem_synthetic_datasets DIR: writes the synthetic datasets the discrepancy tests use (one per hidden effect,
+// the null case, two effects together, and grip slack outside the vocabulary) as DIR/NAME.json, and a
+// discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem discrepancy` can be run on
+// them by hand (tests/validate/discrepancy_table.py prints the table the README quotes).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "tests/synthetic/synthetic_hdpe.hpp"
+
+int main(int argc, char** argv) {
+    using gmdem::testing::SyntheticCondition;
+    using gmdem::testing::SyntheticHdpe;
+    if (argc != 2) {
+        std::cerr << "usage: gmdem_synthetic_datasets DIR\n";
+        return 2;
+    }
+    const std::filesystem::path dir = argv[1];
+    std::filesystem::create_directories(dir);
+    const std::vector<SyntheticCondition> speeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
+    std::vector<SyntheticCondition> directions;
+    for (const char* d : {"MD", "XMD"})
+        for (double v : {5.0, 50.0, 500.0}) directions.push_back({v, 23, d, 3});
+    const std::vector<SyntheticCondition> temperatures = {{50, 0, "MD", 3}, {50, 23, "MD", 3}, {50, 40, "MD", 3}, {50, 60, "MD", 3}};
+    struct Case {
+        const char* name;
+        SyntheticHdpe h;
+        std::vector<SyntheticCondition> c;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"synthetic-null", {}, speeds});
+    {
+        SyntheticHdpe h;
+        h.rate_exponent = 0.06;
+        cases.push_back({"synthetic-rate", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.temperature_coefficient_per_C = -0.008;
+        cases.push_back({"synthetic-temperature", h, temperatures});
+    }
+    {
+        SyntheticHdpe h;
+        h.xmd_ratio = 0.85;
+        cases.push_back({"synthetic-anisotropy", h, directions});
+    }
+    {
+        SyntheticHdpe h;
+        h.pre_yield_exponent = 3;
+        cases.push_back({"synthetic-pre-yield", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.drawing = true;
+        cases.push_back({"synthetic-drawing", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.drawing = true;
+        h.yield_drop = 0.25;
+        cases.push_back({"synthetic-yield-drop", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.rate_exponent = 0.06;
+        h.pre_yield_exponent = 3;
+        cases.push_back({"synthetic-rate-and-pre-yield", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.toe_strain = 0.02;
+        cases.push_back({"synthetic-grip-slack", h, speeds});
+    }
+    const nlohmann::json strip = nlohmann::json::parse(R"({
+      "specimen": {"shape": "rectangle", "sphere_diameter_mm": 0.3, "layers": 1, "width_mm": 3, "length_mm": 8,
+                   "grip_length_mm": 1},
+      "loading": {"numerical_speed_mm_s": 2000, "stop_force_fraction": 0.1, "max_strain": 0.3}})");
+    for (const auto& c : cases) {
+        const nlohmann::json d = gmdem::testing::synthetic_dataset(c.h, c.c, c.name);
+        std::ofstream(dir / (std::string(c.name) + ".json")) << d.dump(1) << "\n";
+        const nlohmann::json job = {{"kind", "discrepancy"},
+                                    {"label", std::string("synthetic data, reduced strip: ") + c.name},
+                                    {"dataset", d},
+                                    {"tensile", strip}};
+        std::ofstream(dir / (std::string(c.name) + ".job.json")) << job.dump(1) << "\n";
+    }
+    std::cout << "wrote " << cases.size() << " datasets and jobs in " << dir << "\n";
+    return 0;
+}
