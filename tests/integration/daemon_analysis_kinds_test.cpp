@@ -1,5 +1,6 @@
 // The sweep and calibration kinds through the real gmdemd: a sweep's table has one row per child; a
-// calibration stores its parameter set as a new revision that later jobs can name.
+// calibration stores its parameter set as a new revision that later jobs can name, and each of its runs is a
+// child job.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -49,4 +50,17 @@ TEST(DaemonAnalysisKinds, CalibrationStoresANewParameterSetRevision) {
     ASSERT_EQ(set.status, 200) << set.body;
     EXPECT_EQ(set.json()["revision"], result["stored_parameter_set"]["revision"]);
     EXPECT_EQ(set.json()["parameters"]["particle_modulus_Pa"], result["parameter_set"]["parameters"]["particle_modulus_Pa"]);
+    // Every run of the calibration is an ordinary child job, named in the provenance.
+    const std::string id = job["id"];
+    const json kids = c.request("GET", "/v1/jobs?parent_id=" + id + "&page_size=100").json()["jobs"];
+    const json& runs = result["provenance"]["children"];
+    ASSERT_GE(runs.size(), 2u);
+    EXPECT_EQ(kids.size(), runs.size()) << kids.dump();
+    for (const auto& run : runs) {
+        ASSERT_TRUE(run.contains("job_id")) << run.dump();
+        const json kid = c.request("GET", "/v1/jobs/" + run["job_id"].get<std::string>()).json();
+        EXPECT_EQ(kid["parent_id"], id);
+        EXPECT_EQ(kid["status"], "succeeded");
+        EXPECT_EQ(kid["summary"]["peak_force_N"], run["summary"]["peak_force_N"]);
+    }
 }
