@@ -24,7 +24,7 @@ json default_discrepancy_templates() {
       "tensile": {
         "specimen": {"shape": "astm-d6693-iv", "sphere_diameter_mm": 0.3, "layers": 1, "lattice_angle_deg": 0,
                      "scale": 1.0, "nominal_thickness_mm": 0.3, "grip_length_modeled_mm": 2.5},
-        "loading": {"numerical_speed_mm_s": 4000, "stop_force_fraction": 0.1, "max_strain": 0.6},
+        "loading": {"numerical_speed_mm_s": 4000, "stop_force_fraction": 0.3, "max_strain": 0.6},
         "numerics": {"local_damping": 0.2, "timestep_safety": 0.5}
       },
       "puncture": {
@@ -320,8 +320,10 @@ private:
         double x_end = 0;
         for (const std::size_t t : ref.tests)
             x_end = std::max(x_end, data_.tests[t].curve ? data_.tests[t].curve->x_end() : 1.5 * data_.tests[t].x_at_peak);
-        // The calibration's trial points may break far beyond the measured range: room to break.
+        // The calibration's trial points may break far beyond the measured range: room to break; its brittle
+        // runs need only their peak, so they stop once the force has halved.
         base["loading"]["max_strain"] = std::max({base["loading"].value("max_strain", 0.0), 1.05 * x_end, 1.0});
+        base["loading"]["stop_force_fraction"] = std::max(base["loading"].value("stop_force_fraction", 0.0), 0.5);
         base["label"] = "discrepancy baseline calibration";
         const json cal = {{"kind", "calibration"},
                           {"label", "discrepancy " + data_.name + ": baseline"},

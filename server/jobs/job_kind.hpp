@@ -56,5 +56,6 @@ void register_tensile_kind(KindRegistry& registry);
 void register_puncture_kind(KindRegistry& registry);
 void register_sweep_kind(KindRegistry& registry);        // children as ordinary jobs, in parallel on the workers
 void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children as ordinary jobs
+void register_discrepancy_kind(KindRegistry& registry);  // measured data vs the model, DEM runs in-process
 
 }  // namespace gmdem::server

@@ -23,6 +23,7 @@ void register_builtin_kinds(KindRegistry& registry) {
     register_puncture_kind(registry);
     register_sweep_kind(registry);
     register_calibration_kind(registry);
+    register_discrepancy_kind(registry);
 }
 
 }  // namespace gmdem::server
