@@ -241,7 +241,8 @@ def cmd_cancel(c: Client, args: argparse.Namespace, out: Out) -> int:
 
 
 def cmd_list(c: Client, args: argparse.Namespace, out: Out) -> int:
-    jobs = list(c.list_jobs(status=args.status, kind=args.kind, label=args.label,
+    parent = job_id_of(args.parent) if args.parent else None
+    jobs = list(c.list_jobs(status=args.status, kind=args.kind, label=args.label, parent_id=parent,
                             page_size=min(args.limit, 1000) if args.limit else None, limit=args.limit or None))
     if out.as_json:
         out.json({"jobs": jobs})
@@ -560,6 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--status", choices=["queued", "running", "succeeded", "failed", "cancelled"])
     sp.add_argument("--kind")
     sp.add_argument("--label")
+    sp.add_argument("--parent", metavar="JOB", help="only the children of JOB (a sweep's or calibration's runs)")
     sp.add_argument("--limit", type=int, default=50, help="at most this many jobs (0 = all; default 50)")
     sp.set_defaults(func=cmd_list)
 

@@ -259,13 +259,16 @@ class Client:
         return self._request("GET", f"/v1/jobs/{_quote(job_id_of(job))}")
 
     def list_jobs(self, status: str | None = None, kind: str | None = None, label: str | None = None,
-                  page_size: int | None = None, limit: int | None = None) -> Iterator[dict[str, Any]]:
-        """GET /v1/jobs (newest first), following ``next_page_token`` until the end (or ``limit`` jobs)."""
+                  page_size: int | None = None, limit: int | None = None,
+                  parent_id: str | None = None) -> Iterator[dict[str, Any]]:
+        """GET /v1/jobs (newest first), following ``next_page_token`` until the end (or ``limit`` jobs);
+        ``parent_id``: only that job's children (a sweep's or a calibration's runs)."""
         token = None
         n = 0
         while True:
             page = self._request("GET", "/v1/jobs", query={
-                "status": status, "kind": kind, "label": label, "page_size": page_size, "page_token": token})
+                "status": status, "kind": kind, "label": label, "parent_id": parent_id, "page_size": page_size,
+                "page_token": token})
             for j in page.get("jobs", []):
                 yield j
                 n += 1

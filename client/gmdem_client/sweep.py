@@ -337,8 +337,8 @@ def _table_from_server(result: Any) -> tuple[list[str], list[list[Any]]] | None:
 
 
 def _children_of(client: Client, parent: dict[str, Any]) -> list[dict[str, Any]]:
-    """The child jobs of a server sweep: from the parent's own list when it has one, else the newest jobs
-    whose parent_id is the parent (children are created after it, so they are among the newest)."""
+    """The child jobs of a server sweep: from the parent's own list when it has one, else the jobs listed
+    with ``parent_id`` = the parent (a server without that filter lists every job: they are filtered here)."""
     ids = parent.get("children") or (parent.get("summary") or {}).get("children")
     if isinstance(ids, list) and ids:
         out = []
@@ -347,7 +347,8 @@ def _children_of(client: Client, parent: dict[str, Any]) -> list[dict[str, Any]]
             if cid:
                 out.append(client.get_job(cid))
         return out
-    return [j for j in client.list_jobs(page_size=200, limit=5000) if j.get("parent_id") == parent.get("id")]
+    pid = parent.get("id")
+    return [j for j in client.list_jobs(parent_id=pid, page_size=200, limit=20000) if j.get("parent_id") == pid]
 
 
 def run_sweep(client: Client, base: dict[str, Any], sets: Sequence[tuple[str, Sequence[Any]]], grid: bool = False,

@@ -288,6 +288,18 @@ class CliAgainstDaemonTest(DaemonTestCase):
         mod = [float(r["initial_modulus_MPa"] or r["secant_modulus_MPa"]) for r in recs]
         self.assertLess(mod[0], mod[1])
         self.assertLess(mod[1], mod[2])
+        # Server-side, each row is a child job of the sweep: listed by parent (client and CLI).
+        c = Client(self.url, token=None, retries=1)
+        kids = {r["job_id"]: c.get_job(r["job_id"]) for r in recs}
+        self.assertEqual(len(kids), 3)
+        parents = {k.get("parent_id") for k in kids.values()}
+        self.assertEqual(len(parents), 1, kids)
+        parent = parents.pop()
+        self.assertIsNotNone(parent)
+        self.assertEqual({j["id"] for j in c.list_jobs(parent_id=parent)}, set(kids))
+        p = self.cli("--json", "list", "--parent", parent)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual({j["id"] for j in json.loads(p.stdout)["jobs"]}, set(kids))
 
 
 if __name__ == "__main__":
