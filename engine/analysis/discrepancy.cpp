@@ -202,7 +202,7 @@ public:
 
         DiscrepancyOutcome out;
         out.result = report(diag, noise, findings, unexplained, base_cmp, final_cmp, selected, applied, ctx, sim);
-        if (fitter != &sim) out.result["fit_specimen"] = reduced_note_;
+        if (has_fit_templates_) out.result["fit_specimen"] = reduced_note_;
         out.overlays = overlays(sim, selected, applied.empty());
         out.table = table(base_cmp, final_cmp);
         return out;

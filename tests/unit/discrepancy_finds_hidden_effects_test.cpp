@@ -166,6 +166,26 @@ TEST(Discrepancy, AnEffectOutsideTheVocabularyComesBackUnexplainedWithWhereItIs)
     EXPECT_LT(u["where"]["to"].get<double>(), 0.12);                                 // before the yield point
 }
 
+TEST(Discrepancy, AReducedSpecimenRunsTheFitsOnlyWhenItReproducesTheFullOne) {
+    SyntheticHdpe h;
+    h.rate_exponent = 0.06;
+    const json dataset = gmdem::testing::synthetic_dataset(h, kThreeSpeeds);
+    json job = gmdem::testing::discrepancy_job(dataset);
+    job["tensile"]["specimen"]["length_mm"] = 12;  // the "full" specimen: a longer strip
+    job["fit_tensile"] = gmdem::testing::small_strip_template();
+    const json r = run_discrepancy_in_process(job).result;
+    ASSERT_TRUE(r.contains("fit_specimen"));
+    EXPECT_TRUE(r["fit_specimen"]["used_for_fits"].get<bool>()) << r["fit_specimen"].dump(1);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"rate_dependence"});
+    // A reduced specimen that does not reproduce the full one (half the width, so twice the edge effect) is
+    // refused, and every fit runs on the full specimen.
+    job["fit_tensile"]["specimen"]["width_mm"] = 1.0;
+    job["options"]["reduced_tolerance"] = 0.01;
+    const json refused = run_discrepancy_in_process(job).result;
+    EXPECT_FALSE(refused["fit_specimen"]["used_for_fits"].get<bool>()) << refused["fit_specimen"].dump(1);
+    EXPECT_EQ(named_effects(refused), std::vector<std::string>{"rate_dependence"});
+}
+
 TEST(Discrepancy, ThePapersThreeSummaryValuesCannotNameACause) {
     std::ifstream in(std::string(GMDEM_SOURCE_DIR) + "/schemas/datasets/meidani2017-layfield-hdpe.json");
     ASSERT_TRUE(in) << "the shipped dataset is missing";
