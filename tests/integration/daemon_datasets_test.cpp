@@ -138,3 +138,35 @@ TEST(DaemonDatasets, UnknownNamesAndRevisions) {
     EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=zero").status, 400);
     EXPECT_EQ(c.request("DELETE", "/v1/datasets").status, 405);
 }
+
+TEST(DaemonDatasets, AJobNamingADatasetIsResolvedAtSubmission) {
+    Fixture f;  // --workers 0: jobs are stored, never run
+    auto c = f.daemon.client();
+    json job = example_job("discrepancy-paper-dataset");
+    auto r = c.request("POST", "/v1/jobs", job.dump());
+    ASSERT_EQ(r.status, 201) << r.body;
+    EXPECT_EQ(r.json()["dataset"], json({{"name", kShipped}, {"revision", 1}}));
+
+    json doc = shipped();
+    doc["tests"].push_back(tensile_curve_test("tensile-curve-1"));
+    ASSERT_EQ(c.request("POST", "/v1/datasets", doc.dump()).status, 201);
+    r = c.request("POST", "/v1/jobs", job.dump());  // the name alone: the latest revision, now 2
+    ASSERT_EQ(r.status, 201) << r.body;
+    EXPECT_EQ(r.json()["dataset"]["revision"], 2);
+    job["dataset"] = {{"name", kShipped}, {"revision", 1}};
+    r = c.request("POST", "/v1/jobs", job.dump());
+    ASSERT_EQ(r.status, 201) << r.body;
+    EXPECT_EQ(r.json()["dataset"]["revision"], 1);
+    // The stored job keeps what was submitted; the revision it was resolved to is recorded beside it.
+    EXPECT_EQ(c.request("GET", "/v1/jobs/" + r.json()["id"].get<std::string>()).json()["job"]["dataset"], job["dataset"]);
+
+    job["dataset"] = "no-such-dataset";
+    r = c.request("POST", "/v1/jobs", job.dump());
+    ASSERT_EQ(r.status, 422) << r.body;
+    EXPECT_TRUE(errors_by_pointer(r.json()).count("/dataset")) << r.body;
+    job["dataset"] = {{"name", kShipped}, {"revision", 9}};
+    r = c.request("POST", "/v1/jobs", job.dump());
+    ASSERT_EQ(r.status, 422) << r.body;
+    EXPECT_TRUE(errors_by_pointer(r.json()).count("/dataset/revision")) << r.body;
+    EXPECT_EQ(c.request("GET", "/v1/jobs").json()["jobs"].size(), 3u);  // the refused ones were not stored
+}
