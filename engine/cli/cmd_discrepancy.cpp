@@ -81,6 +81,19 @@ int run_discrepancy_command(const DiscrepancyArgs& args) {
     const auto prepare = analysis::make_child_preparer(
         &registry, io::directory_parameter_sets(schema_dir / "parameter-sets", &registry), limits);
 
+    // Parameter sets named by start / parameters are bad input (exit 2), found before any run.
+    for (const char* member : {"start", "parameters"}) {
+        if (!job.contains(member) || job[member] == "calibrate") continue;
+        nlohmann::json probe = job.contains("tensile") ? job["tensile"] : analysis::default_discrepancy_templates()["tensile"];
+        probe["kind"] = "tensile";
+        probe["parameters"] = job[member];
+        try {
+            (void)prepare(probe);
+        } catch (const io::JobError& e) {
+            std::cerr << args.file << ": /" << member << ": " << e.what() << "\n";
+            return kExitBadInput;
+        }
+    }
     int out_error = kExitOk;
     std::unique_ptr<StagingDir> staging = open_out_dir(args, out_error);
     if (!staging) return out_error;
