@@ -6,8 +6,8 @@ tensile test and writes figure6_modulus_vs_Ei.csv (+ .png): E_i, initial and sec
 A linear-brittle bond network's modulus is proportional to E_i, so the plot is a straight line through the
 origin (the paper's figure 6 is near-linear too).
 
-    GMDEM_URL=http://127.0.0.1:8080 python3 client/examples/figure6_modulus_vs_Ei.py          # small strip
-    python3 client/examples/figure6_modulus_vs_Ei.py --full --values 1e9,2e9,3e9,4e9,5e9      # paper's specimen
+    GMDEM_URL=http://127.0.0.1:8080 /usr/bin/python3 client/examples/figure6_modulus_vs_Ei.py          # small strip
+    /usr/bin/python3 client/examples/figure6_modulus_vs_Ei.py --full --values 1e9,2e9,3e9,4e9,5e9      # paper's specimen
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ def main() -> int:
               f"{r['secant_modulus_MPa'] or float('nan'):15.4g} {r['peak_force_N']:10.4g}")
     plt = pyplot()
     if plt and ok:
-        fig, ax = plt.subplots(figsize=(5.5, 4), dpi=120)
+        fig, ax = plt.subplots(figsize=(5.5, 4), dpi=100)
         x = [r[P] / 1e9 for r in ok]
         ax.plot(x, [r["initial_modulus_MPa"] for r in ok], "o-", label="initial (tangent) modulus")
         ax.plot(x, [r["secant_modulus_MPa"] for r in ok], "s--", label="secant modulus to yield")
@@ -45,7 +45,14 @@ def main() -> int:
         ax.set_xlim(left=0)
         ax.set_ylim(bottom=0)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+        # The peak force should not follow E_i (strength is set by Cn, Cs): drawn on its own axis, from zero.
+        ax2 = ax.twinx()
+        ax2.plot(x, [r["peak_force_N"] for r in ok], "^:", color="C2", label="peak force (right axis)")
+        ax2.set_ylabel("peak force (N)", color="C2")
+        ax2.set_ylim(0, 1.5 * max(r["peak_force_N"] for r in ok))
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
         fig.tight_layout()
         png = os.path.join(args.out, "figure6_modulus_vs_Ei.png")
         fig.savefig(png)

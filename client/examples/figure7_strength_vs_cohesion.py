@@ -5,8 +5,8 @@ Sweeps parameters.overrides.normal_cohesion_Pa and shear_cohesion_Pa together (z
 paper does) and writes figure7_strength_vs_cohesion.csv (+ .png): Cn, peak stress (MPa, on the nominal
 thickness), yield strength (kN/m), elongation at yield, and modulus, which should barely move.
 
-    python3 client/examples/figure7_strength_vs_cohesion.py                     # small strip, seconds
-    python3 client/examples/figure7_strength_vs_cohesion.py --full              # paper's specimen, minutes
+    /usr/bin/python3 client/examples/figure7_strength_vs_cohesion.py                     # small strip, seconds
+    /usr/bin/python3 client/examples/figure7_strength_vs_cohesion.py --full              # paper's specimen, minutes
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def main() -> int:
               f"{r['elongation_at_yield']:13.4g} {r['secant_modulus_MPa'] or float('nan'):12.4g}")
     plt = pyplot()
     if plt and ok:
-        fig, ax = plt.subplots(figsize=(5.5, 4), dpi=120)
+        fig, ax = plt.subplots(figsize=(5.5, 4), dpi=100)
         x = [r[CN] / 1e9 for r in ok]
         ax.plot(x, [r["peak_stress_MPa"] for r in ok], "o-", color="C0", label="peak stress")
         ax.set_xlabel("bond strength $C_n = C_T$ (GPa)")
@@ -51,6 +51,9 @@ def main() -> int:
         ax.set_title("Figure 7: strength vs $C_n = C_T$" + (" (paper specimen)" if args.full else " (small strip)"),
                      fontsize=10)
         ax.grid(True, alpha=0.3)
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="lower right")
         fig.tight_layout()
         png = os.path.join(args.out, "figure7_strength_vs_cohesion.png")
         fig.savefig(png)
