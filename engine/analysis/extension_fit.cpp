@@ -144,6 +144,23 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
                                    .sse;
     }
     Evaluation cur = eval(u);
+    // Alternative starts (Extension::alternative_starts) when no start was given: the best one is the
+    // search's start, so a rugged objective (a bond that breaks or not within the range) is not
+    // searched from one side only.
+    if (!start)
+        for (const auto& alt : x.alternative_starts) {
+            if (alt.size() != np) continue;
+            Eigen::VectorXd ua(static_cast<Eigen::Index>(np));
+            for (std::size_t j = 0; j < np; ++j) {
+                const auto& p = x.parameters[j];
+                ua(static_cast<Eigen::Index>(j)) = std::clamp((alt[j] - p.lo) / (p.hi - p.lo), 0.0, 1.0);
+            }
+            const Evaluation ea = eval(ua);
+            if (ea.ok && (!cur.ok || ea.sse < cur.sse)) {
+                u = ua;
+                cur = ea;
+            }
+        }
     if (!cur.ok) throw io::JobError(std::string("the ") + effect_name(x.effect) + " extension cannot run at its start point " +
                                     values_label(x, to_values(u)));
     Eigen::MatrixXd J(cur.r.size(), static_cast<Eigen::Index>(np));

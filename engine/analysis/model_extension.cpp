@@ -46,6 +46,8 @@ Extension extension_for(Effect e, double hint) {
                             "(< 0 softens) until its ultimate plastic elongation";
             x.parameters = {{"yield_fraction", "-", 0.4, 1.0, clampi(hint, 0.5, 0.95)},
                             {"hardening_ratio", "-", -0.5, 0.3, -0.05}};
+            // Softening strong enough to drop after yield, and a yield at the peak that softens to the draw.
+            x.alternative_starts = {{clampi(hint, 0.5, 0.95), -0.2}, {1.0, -0.3}};
             break;
         case Effect::RateDependence:
             x.law_component = "rate-dependent";

@@ -36,6 +36,7 @@ struct Extension {
     std::string law_component;  // "elastoplastic", "rate-dependent", "anisotropic"
     std::string description;
     std::vector<ExtensionParameter> parameters;
+    std::vector<std::vector<double>> alternative_starts;  // other start points a fit also tries first
 };
 
 // What the extensions need to know of the reference condition and the specimen.
