@@ -8,7 +8,7 @@ LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
 
-.PHONY: deps build test test-asan bench serve validate fuzz format clean
+.PHONY: deps build test test-asan bench serve validate crosscheck fuzz format clean
 
 deps:
 	@scripts/install-deps
@@ -38,6 +38,11 @@ serve: build
 validate: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --timeout 7200 -L validate
 	tests/validate/run-validate $(BUILD_DIR)
+
+# Small cases in YADE 2023.02a and gmdem, compared (tests/crosscheck/README.md); never part of make test.
+crosscheck: build
+	@scripts/install-deps --with-yade
+	tests/crosscheck/run-crosscheck $(BUILD_DIR)
 
 fuzz:
 	@scripts/install-deps --with-fuzz
