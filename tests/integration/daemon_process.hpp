@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -107,10 +108,20 @@ private:
     pid_t pid_ = -1;
 };
 
-// Polls GET /v1/jobs/{id} until its status is one of `want` (comma-separated) or the limit passes.
+// How much longer a job takes in this build than in Release: GMDEM_TEST_TIME_SCALE (make test-asan sets it,
+// since an -O0 sanitized engine runs ~20x slower); 1 when unset. Only waits for a job's end are scaled.
+inline double test_time_scale() {
+    const char* v = std::getenv("GMDEM_TEST_TIME_SCALE");
+    const double s = v ? std::atof(v) : 1.0;
+    return s >= 1.0 ? s : 1.0;
+}
+
+// Polls GET /v1/jobs/{id} until its status is one of `want` (comma-separated) or the limit (times
+// test_time_scale()) passes.
 inline nlohmann::json wait_status(const HttpClient& c, const std::string& id, const std::string& want,
                                   std::chrono::seconds limit = std::chrono::seconds(120)) {
-    const auto end = std::chrono::steady_clock::now() + limit;
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(limit * test_time_scale());
     nlohmann::json job;
     while (std::chrono::steady_clock::now() < end) {
         job = c.request("GET", "/v1/jobs/" + id).json();
