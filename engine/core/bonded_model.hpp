@@ -9,20 +9,33 @@
 //   3. unbonded contacts and the probe, serially in a fixed order;
 //   4. integration with Cundall local damping: v_{n+1/2} = v_{n-1/2} + a dt, x_{n+1} = x_n + v_{n+1/2} dt;
 //      kinematic groups move at their prescribed velocity.
+//
+// Two implementations of that step (bond_kernel.hpp), bit-identical to each other:
+//   reference (step_reference): the bond list as given, per-bond force buffers, a CSR gather, a separate
+//     integration sweep;
+//   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
+//     spheres (AVX-512 for the brittle law family, bond_kernel_avx512.cpp, or the law's scalar compute), then
+//     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
+//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and are
+//     integrated after contacts and probe have added to it, serially, as in the reference.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include <omp.h>
 
+#include "engine/core/bond_kernel.hpp"
+#include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/contact_kinematics.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/particles.hpp"
 #include "engine/core/probe.hpp"
+#include "engine/core/slot_layout.hpp"
 #include "engine/core/unbonded_contacts.hpp"
 
 namespace gmdem {
@@ -44,16 +57,56 @@ struct ProbeState {
     double ks_N_m = 0;           // tangential penalty stiffness (friction only)
 };
 
+// Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
+// state structure-of-arrays, which the AVX-512 kernel loads 8 at a time.
+template <class State>
+struct SlotStates {
+    std::vector<State> s;
+    void assign(std::size_t n) { s.assign(n, State{}); }
+    State get(std::size_t i) const { return s[i]; }
+    void set(std::size_t i, const State& v) { s[i] = v; }
+    std::size_t memory_bytes() const { return s.capacity() * sizeof(State); }
+};
+
+template <>
+struct SlotStates<CohesiveBrittleLaw<false>::State> {
+    using State = CohesiveBrittleLaw<false>::State;
+    std::vector<double> sx, sy, sz;
+    std::vector<std::uint8_t> status;
+    void assign(std::size_t n) {
+        sx.assign(n, 0); sy.assign(n, 0); sz.assign(n, 0);
+        status.assign(n, static_cast<std::uint8_t>(BondStatus::Bonded));
+    }
+    State get(std::size_t i) const {
+        State v;
+        v.shear_force = {sx[i], sy[i], sz[i]};
+        v.status = static_cast<BondStatus>(status[i]);
+        return v;
+    }
+    void set(std::size_t i, const State& v) {
+        sx[i] = v.shear_force.x; sy[i] = v.shear_force.y; sz[i] = v.shear_force.z;
+        status[i] = static_cast<std::uint8_t>(v.status);
+    }
+    std::size_t memory_bytes() const { return (sx.capacity() + sy.capacity() + sz.capacity()) * sizeof(double) + status.capacity(); }
+};
+
+// Laws whose per-bond work is the paper's brittle law (CohesiveBrittleLaw<false>::compute: the law itself and
+// the wrappers that only change its constants): the AVX-512 kernel computes them.
+template <class Law>
+inline constexpr bool uses_brittle_compute =
+    std::is_same_v<Law, CohesiveBrittleLaw<false>> || std::is_base_of_v<CohesiveBrittleLaw<false>, Law>;
+
 template <class Law, bool Rotations>
 class BondedModel {
 public:
     using Constants = typename Law::Constants;
     using State = typename Law::State;
+    static constexpr bool kSimdCapable = !Rotations && uses_brittle_compute<Law> &&
+                                         std::is_same_v<State, CohesiveBrittleLaw<false>::State> &&
+                                         std::is_same_v<Constants, CohesiveBrittleLaw<false>::Constants>;
 
     Particles p;
     std::vector<std::uint32_t> bond_a, bond_b;
-    std::vector<Constants> bond_c;
-    std::vector<State> bond_s;
     Integration integ;
     ProbeState probe;
     std::vector<Vec3> group_velocity;   // prescribed velocity per kinematic group (index 0 unused)
@@ -66,22 +119,19 @@ public:
     double max_speed = 0;             // max |v| of the last step [m/s]
     double max_utilization = 0;       // largest load / strength of any intact bond at the last step
 
-    void init(const Material& m, int groups) {
+    // kernel: Auto resolves as bond_kernel.hpp says; Simd falls back to Scalar where it does not apply.
+    void init(const Material& m, int groups, BondKernel kernel = BondKernel::Auto) {
         const std::size_t n = p.size(), nb = bond_a.size();
-        bond_c.resize(nb);
-        bond_s.assign(nb, State{});
+        kernel = resolve_bond_kernel(kernel);
+        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported())) kernel = BondKernel::Scalar;
+        kernel_ = kernel;
+        simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
+        simd_sum_ = kernel_ == BondKernel::Simd && !Rotations;
+        std::vector<Constants> per_bond(nb);
         bool uniform = true;
         for (std::size_t k = 0; k < nb; ++k) {
-            bond_c[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
-            uniform = uniform && bond_c[k] == bond_c[0];
-        }
-        // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
-        if (uniform && nb > 0) bond_c.resize(1);
-        c_stride = uniform ? 0 : 1;
-        fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
-        if constexpr (Rotations) {
-            tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
-            tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
+            uniform = uniform && per_bond[k] == per_bond[0];
         }
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
         adj_offset.assign(n + 1, 0);
@@ -93,6 +143,36 @@ public:
             adj[fill[bond_a[k]]++] = static_cast<std::uint32_t>(k << 1);
             adj[fill[bond_b[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
         }
+        // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
+        c_stride = uniform ? 0 : 1;
+        if (kernel_ == BondKernel::Reference) {
+            bond_c = std::move(per_bond);
+            if (uniform && nb > 0) bond_c.resize(1);
+            bond_s.assign(nb, State{});
+            fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
+            if constexpr (Rotations) {
+                tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
+                tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+            }
+        } else {
+            layout.build(n, bond_a, bond_b);
+            const std::size_t ns = layout.slots();
+            if (uniform) {
+                bond_c.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
+            } else {
+                bond_c.assign(ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
+                for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
+            }
+            slot_s.assign(ns);
+            fbx.assign(ns, 0); fby.assign(ns, 0); fbz.assign(ns, 0);
+            if constexpr (Rotations) {
+                tax.assign(ns, 0); tay.assign(ns, 0); taz.assign(ns, 0);
+                tbx.assign(ns, 0); tby.assign(ns, 0); tbz.assign(ns, 0);
+            }
+            deferred_flag.assign(layout.n_pad, 0);
+            group_pad.assign(layout.n_pad, 0);
+            std::copy(p.group.begin(), p.group.end(), group_pad.begin());
+        }
         group_velocity.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_force.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_members.assign(static_cast<std::size_t>(groups) + 1, {});
@@ -100,6 +180,13 @@ public:
             if (p.group[i] > 0) group_members.at(p.group[i]).push_back(static_cast<std::uint32_t>(i));
         contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn, m);  // no direction: the isotropic mean
         contact_material = m;
+    }
+
+    BondKernel kernel() const { return kernel_; }
+    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512 sums).
+    const char* kernel_description() const {
+        if (kernel_ != BondKernel::Simd) return bond_kernel_name(kernel_);
+        return simd_bonds_ ? "simd" : "simd-sum";
     }
 
     // Critical time step of the explicit scheme, bounded with Gershgorin's theorem on the stiffness matrix:
@@ -125,21 +212,108 @@ public:
         return lam > 0 ? 2.0 / std::sqrt(lam) : std::numeric_limits<double>::infinity();
     }
 
-    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency.
+    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency, layout.
     std::size_t memory_bytes() const {
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         std::size_t b = 0;
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
                               &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
-        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s);
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
+        b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
     }
 
-    const Constants& constants(std::size_t k) const { return bond_c[k * c_stride]; }
+    // Constants and state of bond k (in the bond list's order).
+    const Constants& constants(std::size_t k) const {
+        if (kernel_ == BondKernel::Reference || c_stride == 0) return bond_c[k * c_stride];
+        return bond_c[layout.slot_of_bond[k]];
+    }
+    State bond_state(std::size_t k) const {
+        return kernel_ == BondKernel::Reference ? bond_s[k] : slot_s.get(layout.slot_of_bond[k]);
+    }
 
     void step() {
+        if (kernel_ == BondKernel::Reference) step_reference();
+        else step_slots();
+    }
+
+    double kinetic_energy() const {
+        double e = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p.group[i] > 0) continue;
+            e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+            if constexpr (Rotations)
+                e += 0.5 / p.inv_inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+        }
+        return e;
+    }
+
+    double elastic_energy() const {
+        double e = 0;
+        for (std::size_t k = 0; k < bond_a.size(); ++k) {
+            const std::uint32_t a = bond_a[k], b = bond_b[k];
+            const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
+            const double un = p.radius[a] + p.radius[b] - dist;
+            const State s = bond_state(k);
+            if (s.status != BondStatus::Bonded && un < 0) continue;
+            e += Law::elastic_energy(constants(k), s, constants(k).kn * un);
+        }
+        return e + contacts.elastic_energy(p) + probe_energy_J;
+    }
+
+    // Normal force of bond k at the current positions (> 0 in compression) and its shear force magnitude.
+    double bond_normal_force(std::size_t k) const {
+        const std::uint32_t a = bond_a[k], b = bond_b[k];
+        const State s = bond_state(k);
+        if (s.status == BondStatus::Separated) return 0;
+        const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
+        const double fn = constants(k).kn * (p.radius[a] + p.radius[b] - dist);
+        return (s.status == BondStatus::Touching && fn < 0) ? 0 : fn;
+    }
+    double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
+
+    // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
+    // tensile force transmitted through a section; positive when the section is in tension.
+    double section_force_x(double x_cut) const {
+        double s = 0;
+        for (std::size_t k = 0; k < bond_a.size(); ++k) {
+            const std::uint32_t a = bond_a[k], b = bond_b[k];
+            const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
+            if (a_left == b_left) continue;
+            const double f = fbx[kernel_ == BondKernel::Reference ? k : layout.slot_of_bond[k]];
+            s += a_left ? f : -f;
+        }
+        return s;
+    }
+
+private:
+    BondKernel kernel_ = BondKernel::Reference;
+    bool simd_bonds_ = false, simd_sum_ = false;
+    std::size_t c_stride = 1;
+    std::vector<Constants> bond_c;  // reference: per bond (or one); slots: per flat slot (or one)
+    std::vector<State> bond_s;      // reference kernel's states, per bond
+    SlotStates<State> slot_s;       // slot kernels' states, per flat slot
+    SlotLayout layout;
+    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // per bond (reference) or per flat slot
+    std::vector<std::uint32_t> adj_offset, adj;
+    std::vector<std::vector<std::uint32_t>> group_members;
+    std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
+    std::vector<std::uint32_t> deferred_list;
+    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1), deferred_probe_builds = static_cast<std::size_t>(-1);
+    UnbondedContacts contacts;
+    Material contact_material;
+    double probe_energy_J = 0;
+    std::vector<std::uint32_t> probe_candidates;
+    std::size_t probe_builds = 0;
+    double probe_skin_used = 1e300;
+    double probe_face_at_build = 0;
+
+    static constexpr std::size_t kBlockChunks = 32;  // OpenMP work unit of the slot sweeps: 256 spheres
+
+    // ---- reference kernel ----
+    void step_reference() {
         const double dt = integ.dt;
         const std::size_t nb = bond_a.size(), n = p.size();
         std::uint64_t broke_now = 0;
@@ -160,41 +334,199 @@ public:
                 }
                 const auto out = Law::template compute<Rotations>(bond_c[k * c_stride], bond_s[k], kin, dt);
                 fbx[k] = out.force_on_a.x; fby[k] = out.force_on_a.y; fbz[k] = out.force_on_a.z;
-                if constexpr (Rotations) {
-                    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments.
-                    const double dist = norm(kin.d);
-                    const Vec3 nrm = kin.d / dist;
-                    const double un = kin.ra + kin.rb - dist;
-                    const Vec3 ta = cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
-                    const Vec3 tb = cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
-                    tax[k] = ta.x; tay[k] = ta.y; taz[k] = ta.z;
-                    tbx[k] = tb.x; tby[k] = tb.y; tbz[k] = tb.z;
-                }
+                if constexpr (Rotations) store_torques(k, kin, out);
                 broke_now += out.broke_now ? 1 : 0;
                 util = std::max(util, out.utilization_sq);
             }
 #pragma omp for schedule(static)
             for (std::size_t i = 0; i < n; ++i) {
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) {
-                    const std::uint32_t k = adj[e] >> 1;
-                    if ((adj[e] & 1u) == 0) {
-                        sx += fbx[k]; sy += fby[k]; sz += fbz[k];
-                        if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
-                    } else {
-                        sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
-                        if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
-                    }
-                }
+                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
                 p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
                 if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
             }
         }
         broken_bonds += broke_now;
         max_utilization = std::sqrt(util);
+        contacts.prepare(p);
+        contacts.template apply<Rotations>(p, dt);
+        if (probe.present) { prepare_probe(); apply_probe(); }
+        group_reactions();
+        integrate();
+        finish_step();
+    }
+
+    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments; entry e of the buffers.
+    template <class Out>
+    void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
+        const double dist = norm(kin.d);
+        const Vec3 nrm = kin.d / dist;
+        const double un = kin.ra + kin.rb - dist;
+        const Vec3 ta = cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
+        const Vec3 tb = cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
+        tax[e] = ta.x; tay[e] = ta.y; taz[e] = ta.z;
+        tbx[e] = tb.x; tby[e] = tb.y; tbz[e] = tb.z;
+    }
+
+    // One incident entry ((buffer index << 1) | side) into a sphere's force and torque sums.
+    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy, double& qz) const {
+        const std::uint32_t k = entry >> 1;
+        if ((entry & 1u) == 0) {
+            sx += fbx[k]; sy += fby[k]; sz += fbz[k];
+            if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
+        } else {
+            sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
+            if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
+        }
+        (void)qx; (void)qy; (void)qz;
+    }
+
+    // ---- slot kernels ----
+    void step_slots() {
+        const double dt = integ.dt;
+        const std::size_t nb = bond_a.size(), n = p.size();
+        // Contacts and probe pick their candidates from x_n first: those spheres are integrated last.
+        contacts.prepare(p);
+        if (probe.present) prepare_probe();
+        refresh_deferred();
+        const std::size_t chunks = layout.n_pad / SlotLayout::kChunk;
+        const std::size_t blocks = (chunks + kBlockChunks - 1) / kBlockChunks;
+        const bool simd_bonds = simd_bonds_, simd_sum = simd_sum_;
+        std::uint64_t broke_now = 0;
+        double util = 0, vmax2 = 0;
+        simd::BrittleBondArgs ba{};
+        simd::SumIntegrateArgs sa{};
+        if (simd_bonds || simd_sum) fill_simd_args(ba, sa);
+#pragma omp parallel if (nb + n > 20000)
+        {
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
+            for (std::size_t blk = 0; blk < blocks; ++blk) {
+                const std::size_t cb = blk * kBlockChunks, ce = std::min(chunks, cb + kBlockChunks);
+                if constexpr (kSimdCapable) {
+                    if (simd_bonds) {
+                        simd::BondSweepStats st;
+                        simd::brittle_bond_sweep(ba, cb, ce, st);
+                        broke_now += st.broke;
+                        util = std::max(util, st.utilization_sq);
+                        continue;
+                    }
+                }
+                bond_sweep_scalar(cb * SlotLayout::kChunk, std::min(n, ce * SlotLayout::kChunk), dt, broke_now, util);
+            }
+#pragma omp for schedule(static) reduction(max : vmax2)
+            for (std::size_t blk = 0; blk < blocks; ++blk) {
+                const std::size_t cb = blk * kBlockChunks, ce = std::min(chunks, cb + kBlockChunks);
+                if constexpr (!Rotations) {
+                    if (simd_sum) {
+                        vmax2 = std::max(vmax2, simd::sum_and_integrate(sa, cb, ce));
+                        continue;
+                    }
+                }
+                vmax2 = std::max(vmax2, sum_integrate_scalar(cb * SlotLayout::kChunk, std::min(n, ce * SlotLayout::kChunk)));
+            }
+        }
+        broken_bonds += broke_now;
+        max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
         if (probe.present) apply_probe();
-        // Reaction of each kinematic group, summed in a fixed order.
+        group_reactions();
+        for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
+        max_speed = std::sqrt(vmax2);
+        finish_step();
+    }
+
+    void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
+        ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
+        ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
+        ba.radius = p.radius.data();
+        ba.n = p.size(); ba.n_pad = layout.n_pad; ba.owned_slots = layout.owned_slots;
+        ba.partner = layout.partner.data();
+        ba.constants = bond_c.data();
+        ba.uniform_constants = c_stride == 0;
+        if constexpr (kSimdCapable) {
+            ba.sx = slot_s.sx.data(); ba.sy = slot_s.sy.data(); ba.sz = slot_s.sz.data();
+            ba.status = slot_s.status.data();
+        }
+        ba.fx = fbx.data(); ba.fy = fby.data(); ba.fz = fbz.data();
+        ba.dt = integ.dt;
+        sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
+        sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
+        sa.fx = p.fx.data(); sa.fy = p.fy.data(); sa.fz = p.fz.data();
+        sa.inv_mass = p.inv_mass.data();
+        sa.group = group_pad.data();
+        sa.deferred = deferred_flag.data();
+        sa.group_velocity = group_velocity.data();
+        sa.n = p.size(); sa.n_pad = layout.n_pad; sa.incident_slots = layout.incident_slots;
+        sa.incident = layout.incident.data();
+        sa.bfx = fbx.data(); sa.bfy = fby.data(); sa.bfz = fbz.data();
+        sa.force_slots = fbx.size();
+        sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
+    }
+
+    // Bonds owned by spheres [i0, i1), each by the law's scalar compute (the reference kernel's arithmetic).
+    void bond_sweep_scalar(std::size_t i0, std::size_t i1, double dt, std::uint64_t& broke_now, double& util) {
+        const std::size_t np = layout.n_pad;
+        for (std::size_t r = 0; r < layout.owned_slots; ++r) {
+            for (std::size_t a = i0; a < i1; ++a) {
+                const std::size_t slot = r * np + a;
+                const std::uint32_t b = layout.partner[slot];
+                if (b == SlotLayout::kNone) continue;
+                PairKinematics kin;
+                kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
+                kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+                kin.ra = p.radius[a];
+                kin.rb = p.radius[b];
+                if constexpr (Rotations) {
+                    kin.wa = p.angular_velocity(a);
+                    kin.wb = p.angular_velocity(b);
+                }
+                State s = slot_s.get(slot);
+                const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
+                slot_s.set(slot, s);
+                fbx[slot] = out.force_on_a.x; fby[slot] = out.force_on_a.y; fbz[slot] = out.force_on_a.z;
+                if constexpr (Rotations) store_torques(slot, kin, out);
+                broke_now += out.broke_now ? 1 : 0;
+                util = std::max(util, out.utilization_sq);
+            }
+        }
+    }
+
+    // Force sums of spheres [i0, i1) in incident (= reference) order; integrates those not deferred.
+    double sum_integrate_scalar(std::size_t i0, std::size_t i1) {
+        const std::size_t np = layout.n_pad;
+        double vmax2 = 0;
+        for (std::size_t i = i0; i < i1; ++i) {
+            double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+            for (std::size_t q = 0; q < layout.incident_slots; ++q) {
+                const std::uint32_t e = layout.incident[q * np + i];
+                if (e == SlotLayout::kNone) break;
+                add_bond_force(e, sx, sy, sz, qx, qy, qz);
+            }
+            p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
+            if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+            if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
+        }
+        return vmax2;
+    }
+
+    // Spheres in a candidate contact pair or under the probe: their forces are completed serially.
+    void refresh_deferred() {
+        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds) return;
+        deferred_contacts_rebuilds = contacts.rebuilds();
+        deferred_probe_builds = probe_builds;
+        for (std::uint32_t i : deferred_list) deferred_flag[i] = 0;
+        deferred_list.clear();
+        contacts.collect_spheres(deferred_list);
+        if (probe.present) deferred_list.insert(deferred_list.end(), probe_candidates.begin(), probe_candidates.end());
+        std::sort(deferred_list.begin(), deferred_list.end());
+        deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
+        for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
+    }
+
+    // ---- shared by both kernels ----
+    // Reaction of each kinematic group, summed in a fixed order, and the work of the boundaries.
+    void group_reactions() {
+        const double dt = integ.dt;
         for (std::size_t g = 1; g < group_members.size(); ++g) {
             Vec3 s;
             for (std::uint32_t i : group_members[g]) s += Vec3{p.fx[i], p.fy[i], p.fz[i]};
@@ -203,7 +535,10 @@ public:
             external_work_J -= dot(s, group_velocity[g]) * dt;
         }
         if (probe.present) external_work_J += -probe.force_z * probe.velocity_z * dt;
-        integrate();
+    }
+
+    void finish_step() {
+        const double dt = integ.dt;
         if (probe.present) {
             probe.face_z += probe.velocity_z * dt;
             keep_out_of_probe();
@@ -213,67 +548,9 @@ public:
         contacts.advance(max_speed * dt);
     }
 
-    double kinetic_energy() const {
-        double e = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            if (p.group[i] > 0) continue;
-            e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-            if constexpr (Rotations)
-                e += 0.5 / p.inv_inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
-        }
-        return e;
-    }
-
-    double elastic_energy() const {
-        double e = 0;
-        for (std::size_t k = 0; k < bond_a.size(); ++k) {
-            const std::uint32_t a = bond_a[k], b = bond_b[k];
-            const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
-            const double un = p.radius[a] + p.radius[b] - dist;
-            const State& s = bond_s[k];
-            if (s.status != BondStatus::Bonded && un < 0) continue;
-            e += Law::elastic_energy(constants(k), s, constants(k).kn * un);
-        }
-        return e + contacts.elastic_energy(p) + probe_energy_J;
-    }
-
-    // Normal force of bond k at the current positions (> 0 in compression) and its shear force magnitude.
-    double bond_normal_force(std::size_t k) const {
-        const std::uint32_t a = bond_a[k], b = bond_b[k];
-        if (bond_s[k].status == BondStatus::Separated) return 0;
-        const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
-        const double fn = constants(k).kn * (p.radius[a] + p.radius[b] - dist);
-        return (bond_s[k].status == BondStatus::Touching && fn < 0) ? 0 : fn;
-    }
-    double bond_shear_force(std::size_t k) const { return norm(bond_s[k].shear_force); }
-
-    // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
-    // tensile force transmitted through a section; positive when the section is in tension.
-    double section_force_x(double x_cut) const {
-        double s = 0;
-        for (std::size_t k = 0; k < bond_a.size(); ++k) {
-            const std::uint32_t a = bond_a[k], b = bond_b[k];
-            const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
-            if (a_left == b_left) continue;
-            s += a_left ? fbx[k] : -fbx[k];
-        }
-        return s;
-    }
-
-private:
-    std::size_t c_stride = 1;
-    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;
-    std::vector<std::uint32_t> adj_offset, adj;
-    std::vector<std::vector<std::uint32_t>> group_members;
-    UnbondedContacts contacts;
-    Material contact_material;
-    double probe_energy_J = 0;
-    std::vector<std::uint32_t> probe_candidates;
-    double probe_skin_used = 1e300;
-    double probe_face_at_build = 0;
-
     void rebuild_probe_candidates() {
         probe_candidates.clear();
+        ++probe_builds;
         const double r_max = contacts.max_radius();
         const double skin = contacts.skin() + 2 * std::abs(probe.velocity_z) * integ.dt;  // + one step of probe travel
         const double reach = probe.geometry.radius_m + r_max + skin;
@@ -287,11 +564,14 @@ private:
         probe_face_at_build = probe.face_z;
     }
 
-    void apply_probe() {
-        // Rebuild the candidate list when the probe or any sphere may have moved half the skin.
+    // Rebuild the candidate list when the probe or any sphere may have moved half the skin.
+    void prepare_probe() {
         if (probe_skin_used + std::abs(probe.face_z - probe_face_at_build) > 0.5 * contacts.skin())
             rebuild_probe_candidates();
         probe_skin_used += max_speed * integ.dt;
+    }
+
+    void apply_probe() {
         double fz = 0, energy = 0;
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
@@ -333,41 +613,44 @@ private:
         }
     }
 
-    void integrate() {
+    // Leapfrog with Cundall local damping for sphere i (kinematic: its group's velocity); returns |v|^2.
+    double integrate_particle(std::size_t i) {
         const double dt = integ.dt, lambda = integ.local_damping, c_visc = integ.viscous_damping_per_s;
-        const std::size_t n = p.size();
-        double vmax2 = 0;
         auto damp = [&](double a, double v) {  // YADE NewtonIntegrator::cundallDamping2nd
             const double s = a * (v + 0.5 * dt * a);
             const double sign = static_cast<double>(s > 0) - static_cast<double>(s < 0);  // branch-free sign
             return a * (1 - lambda * sign);
         };
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint8_t g = p.group[i];
-            if (g == 0) {
-                const double im = p.inv_mass[i];
-                double ax = p.fx[i] * im - c_visc * p.vx[i];
-                double ay = p.fy[i] * im - c_visc * p.vy[i];
-                double az = p.fz[i] * im - c_visc * p.vz[i];
-                if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
-                p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
-                if constexpr (Rotations) {
-                    const double ii = p.inv_inertia[i];
-                    double bx = p.tx[i] * ii - c_visc * p.wx[i];
-                    double by = p.ty[i] * ii - c_visc * p.wy[i];
-                    double bz = p.tz[i] * ii - c_visc * p.wz[i];
-                    if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
-                    p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
-                }
-            } else {
-                const Vec3& v = group_velocity[g];
-                p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
-                if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
+        const std::uint8_t g = p.group[i];
+        if (g == 0) {
+            const double im = p.inv_mass[i];
+            double ax = p.fx[i] * im - c_visc * p.vx[i];
+            double ay = p.fy[i] * im - c_visc * p.vy[i];
+            double az = p.fz[i] * im - c_visc * p.vz[i];
+            if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
+            p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
+            if constexpr (Rotations) {
+                const double ii = p.inv_inertia[i];
+                double bx = p.tx[i] * ii - c_visc * p.wx[i];
+                double by = p.ty[i] * ii - c_visc * p.wy[i];
+                double bz = p.tz[i] * ii - c_visc * p.wz[i];
+                if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
+                p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
             }
-            p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
-            vmax2 = std::max(vmax2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+        } else {
+            const Vec3& v = group_velocity[g];
+            p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
+            if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
         }
+        p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
+        return p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    }
+
+    void integrate() {
+        const std::size_t n = p.size();
+        double vmax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
+        for (std::size_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
     }
 };

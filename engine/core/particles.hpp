@@ -28,10 +28,11 @@ struct Particles {
     Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
     Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
 
-    void resize(std::size_t n) {
-        for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &wx, &wy, &wz, &tx, &ty, &tz, &radius, &mass,
-                        &inv_mass, &inv_inertia, &x0, &y0, &z0})
+    // rotations = false leaves the angular velocity and torque arrays empty (nothing reads them then).
+    void resize(std::size_t n, bool rotations = true) {
+        for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass, &inv_inertia, &x0, &y0, &z0})
             v->assign(n, 0.0);
+        for (auto* v : {&wx, &wy, &wz, &tx, &ty, &tz}) v->assign(rotations ? n : 0, 0.0);
         group.assign(n, 0);
     }
 };

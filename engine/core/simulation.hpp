@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/bond_kernel.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/particles.hpp"
@@ -23,6 +24,7 @@ struct SimulationOptions {
     double timestep_safety = 0.7;  // dt = safety * Gershgorin bound on the critical step
     double mass_scaling = 1.0;     // uniform density scaling
     int threads = 0;               // 0: leave OpenMP's default
+    BondKernel kernel = BondKernel::Auto;  // bond_kernel.hpp: all give the same result; auto is the fastest
     // Puncture probe (absent for tensile).
     bool probe = false;
     ProbeGeometry probe_geometry;
@@ -68,6 +70,7 @@ public:
     virtual std::string law_name() const = 0;
     virtual bool finite() const = 0;  // every position and velocity is a finite number
     virtual std::size_t memory_bytes() const = 0;  // engine state held for this simulation
+    virtual std::string kernel_name() const = 0;    // the step kernel that runs (bond_kernel.hpp)
 };
 
 std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,

@@ -15,7 +15,7 @@ public:
     SimulationImpl(const Material& m, const specimen::Specimen& s, const SimulationOptions& o) {
         const std::size_t n = s.size();
         auto& p = model_.p;
-        p.resize(n);
+        p.resize(n, Rotations);
         for (std::size_t i = 0; i < n; ++i) {
             p.x[i] = p.x0[i] = s.x[i];
             p.y[i] = p.y0[i] = s.y[i];
@@ -35,7 +35,7 @@ public:
         }
         model_.bond_a = s.bond_i;
         model_.bond_b = s.bond_j;
-        model_.init(m, 2);
+        model_.init(m, 2, o.kernel);
         model_.integ.local_damping = o.local_damping;
         model_.integ.viscous_damping_per_s = o.viscous_damping_per_s;
         if (o.probe) {
@@ -88,7 +88,7 @@ public:
         for (std::size_t k = 0; k < nb; ++k) {
             out.normal_N[k] = static_cast<float>(model_.bond_normal_force(k));
             out.shear_N[k] = static_cast<float>(model_.bond_shear_force(k));
-            out.broken[k] = model_.bond_s[k].status == BondStatus::Bonded ? 0 : 1;
+            out.broken[k] = model_.bond_state(k).status == BondStatus::Bonded ? 0 : 1;
         }
         return out;
     }
@@ -100,6 +100,7 @@ public:
     }
 
     std::size_t memory_bytes() const override { return model_.memory_bytes(); }
+    std::string kernel_name() const override { return model_.kernel_description(); }
 
     BondedModel<Law, Rotations>& model() { return model_; }
 

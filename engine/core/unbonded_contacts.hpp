@@ -38,9 +38,14 @@ public:
     double max_radius() const { return r_max_; }
     void advance(double max_displacement) { used_skin_ += max_displacement; }
 
+    // Rebuilds the candidate list when some sphere may have moved half the skin; call before apply().
+    void prepare(const Particles& p) {
+        if (used_skin_ > 0.5 * skin_) rebuild(p);
+    }
+
+    // Adds the contact forces of the candidate pairs to p's forces (prepare() first).
     template <bool Rotations>
     void apply(Particles& p, double dt) {
-        if (used_skin_ > 0.5 * skin_) rebuild(p);
         for (Pair& c : pairs_) {
             PairKinematics k;
             k.d = {p.x[c.b] - p.x[c.a], p.y[c.b] - p.y[c.a], p.z[c.b] - p.z[c.a]};
@@ -83,6 +88,10 @@ public:
         return e;
     }
     std::size_t candidate_pairs() const { return pairs_.size(); }
+    // Both spheres of every candidate pair (with repeats).
+    void collect_spheres(std::vector<std::uint32_t>& out) const {
+        for (const Pair& c : pairs_) { out.push_back(c.a); out.push_back(c.b); }
+    }
     std::size_t rebuilds() const { return rebuilds_; }
 
 private:

@@ -47,7 +47,7 @@ struct TwoSpheresPull {
     }
     double kn() const { return m.particle_modulus_Pa * kR; }  // eq. 6 for equal spheres
     double fn_max() const { return m.normal_cohesion_Pa * kR * kR; }
-    double up() const { return sim->model().bond_s[0].plastic_elongation_m; }
+    double up() const { return sim->model().bond_state(0).plastic_elongation_m; }
     // Returns false when the bond broke.
     bool run(double v, const std::function<bool(const Sample&)>& stop, int max_steps = 5'000'000) {
         sim->set_group_velocity(kMoving, {v, 0, 0});

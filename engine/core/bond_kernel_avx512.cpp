@@ -1,0 +1,342 @@
+// AVX-512 kernels of the slot layout (bond_kernel.hpp, slot_layout.hpp), selected at run time: the default
+// build targets x86-64-v2, so only these functions carry the AVX-512 target and they run only where
+// simd_kernels_supported() says the CPU has it.
+//
+// They repeat the scalar code's operations in the same order on 8 bonds or spheres at a time, with no fused
+// multiply-add (this file is compiled with -ffp-contract=off, engine/CMakeLists.txt), so every lane gives the
+// scalar result bit for bit: IEEE add, multiply, divide and square root are correctly rounded in both.
+// Bonds that are not intact-and-holding this step (breaking now, broken and touching) go to the law's
+// scalar compute, lane by lane; broken bonds whose spheres are apart are handled in the vector path.
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd() (a self-initialised variable), which its
+// -Wuninitialized reports once inlined (a known false positive); nothing in this file reads an undefined lane.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include "engine/core/bond_kernel.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/core/bond_law_cohesive_brittle.hpp"
+#include "engine/core/slot_layout.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GMDEM_AVX512_KERNELS 1
+#include <immintrin.h>
+#define GMDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,avx,popcnt,bmi,bmi2")))
+#endif
+
+namespace gmdem {
+
+#if GMDEM_AVX512_KERNELS
+
+bool simd_kernels_supported() {
+    static const bool ok = [] {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+    }();
+    return ok;
+}
+
+namespace simd {
+namespace {
+
+using Brittle = CohesiveBrittleLaw<false>;
+using BrittleConstants = Brittle::Constants;
+constexpr std::size_t kConstantsDoubles = sizeof(BrittleConstants) / sizeof(double);
+static_assert(sizeof(BrittleConstants) % sizeof(double) == 0, "Constants must be an array of doubles");
+static_assert(offsetof(BrittleConstants, kn) == 0 && offsetof(BrittleConstants, ks) == 8 &&
+                  offsetof(BrittleConstants, fn_max) == 32 && offsetof(BrittleConstants, fs_max) == 40 &&
+                  offsetof(BrittleConstants, tan_phi) == 64,
+              "the AVX-512 kernel reads CohesiveBrittleLaw<false>::Constants by offset");
+constexpr std::size_t kKn = 0, kKs = 1, kFnMax = 4, kFsMax = 5, kTanPhi = 8;
+
+// Indices of 8 lanes into a particle (or slot) array: a unit-stride run when the lattice gives one.
+struct Lanes {
+    __m256i idx;
+    __mmask8 valid;
+    bool contiguous;
+    std::int64_t base;
+};
+
+GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, std::size_t limit) {
+    Lanes l;
+    l.idx = idx;
+    l.valid = _mm256_cmpneq_epu32_mask(idx, _mm256_set1_epi32(-1));
+    l.contiguous = false;
+    l.base = 0;
+    if (l.valid) {
+        const int first = std::countr_zero(static_cast<unsigned>(l.valid));
+        const std::uint32_t at_first = static_cast<std::uint32_t>(
+            _mm256_cvtsi256_si32(_mm256_permutexvar_epi32(_mm256_set1_epi32(first), idx)));
+        const std::int64_t base = static_cast<std::int64_t>(at_first) - first;
+        const __m256i expect = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(base)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        l.contiguous = base >= 0 && static_cast<std::size_t>(base) + 8 <= limit &&
+                       _mm256_mask_cmpeq_epi32_mask(l.valid, idx, expect) == l.valid;
+        l.base = base;
+    }
+    return l;
+}
+
+GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit) {
+    return lanes_of(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), limit);
+}
+
+// Values of arr at the lanes' indices (0 in invalid lanes).
+GMDEM_AVX512 inline __m512d load_lanes(const double* arr, const Lanes& l) {
+    if (l.contiguous) return _mm512_maskz_loadu_pd(l.valid, arr + l.base);
+    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), l.valid, l.idx, arr, 8);
+}
+
+GMDEM_AVX512 inline __mmask8 tail_mask(std::size_t i0, std::size_t n) {
+    return i0 + 8 <= n ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << (n - i0)) - 1u);
+}
+
+struct Vec8 {
+    __m512d x, y, z;
+};
+
+GMDEM_AVX512 inline __m512d dot8(const Vec8& a, const Vec8& b) {
+    return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a.x, b.x), _mm512_mul_pd(a.y, b.y)), _mm512_mul_pd(a.z, b.z));
+}
+
+// cross(a, b) = {a.y b.z - a.z b.y, a.z b.x - a.x b.z, a.x b.y - a.y b.x} (vec3.hpp)
+GMDEM_AVX512 inline Vec8 cross8(const Vec8& a, const Vec8& b) {
+    return {_mm512_sub_pd(_mm512_mul_pd(a.y, b.z), _mm512_mul_pd(a.z, b.y)),
+            _mm512_sub_pd(_mm512_mul_pd(a.z, b.x), _mm512_mul_pd(a.x, b.z)),
+            _mm512_sub_pd(_mm512_mul_pd(a.x, b.y), _mm512_mul_pd(a.y, b.x))};
+}
+
+// YADE cundallDamping2nd as BondedModel::integrate_particle: a (1 - lambda sign(a (v + (0.5 dt) a))).
+GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m512d lambda) {
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512d s = _mm512_mul_pd(acc, _mm512_add_pd(v, _mm512_mul_pd(half_dt, acc)));
+    __m512d sign = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(s, zero, _CMP_GT_OQ), one);
+    sign = _mm512_mask_mov_pd(sign, _mm512_cmp_pd_mask(s, zero, _CMP_LT_OQ), _mm512_set1_pd(-1.0));
+    return _mm512_mul_pd(acc, _mm512_sub_pd(one, _mm512_mul_pd(lambda, sign)));
+}
+
+// One lane by the law's own scalar code (what the scalar kernel does for every bond).
+GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
+                              const BrittleConstants& c, BondSweepStats& out) {
+    PairKinematics kin;
+    kin.d = {a.x[ib] - a.x[ia], a.y[ib] - a.y[ia], a.z[ib] - a.z[ia]};
+    kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
+    kin.ra = a.radius[ia];
+    kin.rb = a.radius[ib];
+    Brittle::State s;
+    s.shear_force = {a.sx[slot], a.sy[slot], a.sz[slot]};
+    s.status = static_cast<BondStatus>(a.status[slot]);
+    const Brittle::Output o = Brittle::compute<false>(c, s, kin, a.dt);
+    a.sx[slot] = s.shear_force.x; a.sy[slot] = s.shear_force.y; a.sz[slot] = s.shear_force.z;
+    a.status[slot] = static_cast<std::uint8_t>(s.status);
+    a.fx[slot] = o.force_on_a.x; a.fy[slot] = o.force_on_a.y; a.fz[slot] = o.force_on_a.z;
+    out.broke += o.broke_now ? 1 : 0;
+    out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
+}
+
+}  // namespace
+
+GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end,
+                                     BondSweepStats& out) {
+    const auto* cst = static_cast<const BrittleConstants*>(a.constants);
+    const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512d sign_bit = _mm512_set1_pd(-0.0);
+    // Uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation quotients are the
+    // same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly: track the
+    // numerators per lane and divide once at the end.
+    const bool lazy_util = a.uniform_constants && cst[0].tan_phi == 0;
+    __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
+    __m512d kn = zero, ks = zero, fn_max = zero, fs_max = zero, tan_phi = zero;
+    if (a.uniform_constants) {
+        kn = _mm512_set1_pd(cst[0].kn); ks = _mm512_set1_pd(cst[0].ks);
+        fn_max = _mm512_set1_pd(cst[0].fn_max); fs_max = _mm512_set1_pd(cst[0].fs_max);
+        tan_phi = _mm512_set1_pd(cst[0].tan_phi);
+    }
+    const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
+    for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
+        const std::size_t i0 = c * 8;
+        if (i0 >= a.n) break;
+        const __mmask8 own = tail_mask(i0, a.n);
+        const __m512d xa = _mm512_maskz_loadu_pd(own, a.x + i0), ya = _mm512_maskz_loadu_pd(own, a.y + i0),
+                      za = _mm512_maskz_loadu_pd(own, a.z + i0);
+        const __m512d vxa = _mm512_maskz_loadu_pd(own, a.vx + i0), vya = _mm512_maskz_loadu_pd(own, a.vy + i0),
+                      vza = _mm512_maskz_loadu_pd(own, a.vz + i0);
+        const __m512d ra = _mm512_maskz_loadu_pd(own, a.radius + i0);
+        for (std::size_t r = 0; r < a.owned_slots; ++r) {
+            const std::size_t slot0 = r * a.n_pad + i0;
+            const Lanes b = lanes_at(a.partner + slot0, a.n);
+            if (!b.valid) continue;
+            if (!a.uniform_constants) {
+                const double* base = reinterpret_cast<const double*>(cst + slot0);
+                kn = _mm512_i64gather_pd(iota9, base + kKn, 8);
+                ks = _mm512_i64gather_pd(iota9, base + kKs, 8);
+                fn_max = _mm512_i64gather_pd(iota9, base + kFnMax, 8);
+                fs_max = _mm512_i64gather_pd(iota9, base + kFsMax, 8);
+                tan_phi = _mm512_i64gather_pd(iota9, base + kTanPhi, 8);
+            }
+            // pair_frame (contact_kinematics.hpp), rotations blocked.
+            const Vec8 d{_mm512_sub_pd(load_lanes(a.x, b), xa), _mm512_sub_pd(load_lanes(a.y, b), ya),
+                         _mm512_sub_pd(load_lanes(a.z, b), za)};
+            const Vec8 dv{_mm512_sub_pd(load_lanes(a.vx, b), vxa), _mm512_sub_pd(load_lanes(a.vy, b), vya),
+                          _mm512_sub_pd(load_lanes(a.vz, b), vza)};
+            const __m512d rb = load_lanes(a.radius, b);
+            const __m512d dist = _mm512_sqrt_pd(dot8(d, d));
+            const __m512d inv = _mm512_div_pd(one, dist);
+            const Vec8 n{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
+            const __m512d un = _mm512_sub_pd(_mm512_add_pd(ra, rb), dist);
+            const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)), _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
+                          _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
+            const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));
+            const Vec8 np{_mm512_mul_pd(dp.x, invp), _mm512_mul_pd(dp.y, invp), _mm512_mul_pd(dp.z, invp)};
+            const __m512d ndv = dot8(n, dv);
+            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(dv.x, _mm512_mul_pd(n.x, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(dv.y, _mm512_mul_pd(n.y, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(dv.z, _mm512_mul_pd(n.z, ndv)), dt)};
+            // Status: Bonded = 0, Separated = 2.
+            const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0));
+            const __mmask8 bonded = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b.valid);
+            const __mmask8 separated = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) & b.valid);
+            // Shear history: rotate into the current plane, add the increment (eq. 3).
+            Vec8 s{_mm512_loadu_pd(a.sx + slot0), _mm512_loadu_pd(a.sy + slot0), _mm512_loadu_pd(a.sz + slot0)};
+            const Vec8 rot = cross8(s, cross8(np, n));
+            s = {_mm512_sub_pd(s.x, rot.x), _mm512_sub_pd(s.y, rot.y), _mm512_sub_pd(s.z, rot.z)};
+            s = {_mm512_sub_pd(s.x, _mm512_mul_pd(dus.x, ks)), _mm512_sub_pd(s.y, _mm512_mul_pd(dus.y, ks)),
+                 _mm512_sub_pd(s.z, _mm512_mul_pd(dus.z, ks))};
+            const __m512d fn = _mm512_mul_pd(kn, un);
+            const __m512d fs2 = dot8(s, s);
+            // Breakage (eqs. 10-11): -fn > Cn A, or |Fs|^2 > max(0, Cs A + fn tan phi)^2.
+            const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
+            const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);  // std::max(0.0, x): x if x > 0, else 0
+            const __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn, sign_bit), fn_max, _CMP_GT_OQ) |
+                                    _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+            const __mmask8 holds = static_cast<__mmask8>(bonded & ~breaks);
+            const __mmask8 apart = static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
+            // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ? |Fs|^2 / max_fs^2 : 0).
+            const __mmask8 tension = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ) &
+                                                           _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
+            const __mmask8 shear_ok = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
+            if (lazy_util) {
+                max_un_num = _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn, fn), max_un_num);
+                max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2, max_us_num);
+            } else if (holds) {
+                const __m512d un_sq = _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
+                const __m512d us_sq = _mm512_maskz_div_pd(shear_ok, fs2, _mm512_mul_pd(max_fs, max_fs));
+                // std::max(un_sq, us_sq) = un_sq < us_sq ? us_sq : un_sq
+                const __m512d u = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(un_sq, us_sq, _CMP_LT_OQ), un_sq, us_sq);
+                max_util = _mm512_mask_max_pd(max_util, holds, u, max_util);
+            }
+            // Force on the owner: -(n fn) - Fs; zero for a broken pair that is apart.
+            const __m512d fx = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.x, fn), sign_bit), s.x);
+            const __m512d fy = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.y, fn), sign_bit), s.y);
+            const __m512d fz = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.z, fn), sign_bit), s.z);
+            _mm512_mask_storeu_pd(a.sx + slot0, holds, s.x);
+            _mm512_mask_storeu_pd(a.sy + slot0, holds, s.y);
+            _mm512_mask_storeu_pd(a.sz + slot0, holds, s.z);
+            const __mmask8 written = static_cast<__mmask8>(holds | apart);
+            _mm512_mask_storeu_pd(a.fx + slot0, written, _mm512_maskz_mov_pd(holds, fx));
+            _mm512_mask_storeu_pd(a.fy + slot0, written, _mm512_maskz_mov_pd(holds, fy));
+            _mm512_mask_storeu_pd(a.fz + slot0, written, _mm512_maskz_mov_pd(holds, fz));
+            unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
+            while (rest) {
+                const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
+                rest &= rest - 1;
+                const std::size_t slot = slot0 + l;
+                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot], cst[a.uniform_constants ? 0 : slot], out);
+            }
+        }
+    }
+    double util = _mm512_reduce_max_pd(max_util);
+    if (lazy_util) {
+        const double un_den = cst[0].fn_max * cst[0].fn_max, us_den = cst[0].fs_max * cst[0].fs_max;
+        const double un_max = _mm512_reduce_max_pd(max_un_num), us_max = _mm512_reduce_max_pd(max_us_num);
+        if (un_max > 0 && un_den > 0) util = std::max(util, un_max / un_den);
+        if (us_max > 0 && us_den > 0) util = std::max(util, us_max / us_den);
+    }
+    out.utilization_sq = std::max(out.utilization_sq, util);
+}
+
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chunk_begin, std::size_t chunk_end) {
+    const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
+    const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
+    const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
+    const bool damping = a.local_damping != 0;
+    __m512d vmax2 = zero;
+    for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
+        const std::size_t i0 = c * 8;
+        if (i0 >= a.n) break;
+        const __mmask8 own = tail_mask(i0, a.n);
+        __m512d sx = zero, sy = zero, sz = zero;
+        for (std::size_t q = 0; q < a.incident_slots; ++q) {
+            const std::uint32_t* e = a.incident + q * a.n_pad + i0;
+            const __m256i ev = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e));
+            const __mmask8 valid = _mm256_cmpneq_epu32_mask(ev, _mm256_set1_epi32(-1));
+            if (!valid) break;  // lists are filled in order: no sphere of the chunk has more
+            const __mmask8 minus = static_cast<__mmask8>(_mm256_test_epi32_mask(ev, _mm256_set1_epi32(1)) & valid);
+            const __mmask8 plus = static_cast<__mmask8>(valid & ~minus);
+            const Lanes sl = lanes_of(_mm256_mask_blend_epi32(valid, _mm256_set1_epi32(-1), _mm256_srli_epi32(ev, 1)), a.force_slots);
+            const __m512d bx = load_lanes(a.bfx, sl), by = load_lanes(a.bfy, sl), bz = load_lanes(a.bfz, sl);
+            sx = _mm512_mask_add_pd(sx, plus, sx, bx); sx = _mm512_mask_sub_pd(sx, minus, sx, bx);
+            sy = _mm512_mask_add_pd(sy, plus, sy, by); sy = _mm512_mask_sub_pd(sy, minus, sy, by);
+            sz = _mm512_mask_add_pd(sz, plus, sz, bz); sz = _mm512_mask_sub_pd(sz, minus, sz, bz);
+        }
+        _mm512_mask_storeu_pd(a.fx + i0, own, sx);
+        _mm512_mask_storeu_pd(a.fy + i0, own, sy);
+        _mm512_mask_storeu_pd(a.fz + i0, own, sz);
+        // Integration (BondedModel::integrate_particle), spheres that are not deferred.
+        const __m128i g8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.group + i0));
+        const __m128i d8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.deferred + i0));
+        const __mmask8 go = static_cast<__mmask8>(own & _mm_cmpeq_epi8_mask(d8, _mm_setzero_si128()));
+        if (!go) continue;
+        const __mmask8 free = static_cast<__mmask8>(go & _mm_cmpeq_epi8_mask(g8, _mm_setzero_si128()));
+        const __mmask8 kinematic = static_cast<__mmask8>(go & ~free);
+        __m512d vx = _mm512_maskz_loadu_pd(own, a.vx + i0), vy = _mm512_maskz_loadu_pd(own, a.vy + i0),
+                vz = _mm512_maskz_loadu_pd(own, a.vz + i0);
+        if (free) {
+            const __m512d im = _mm512_maskz_loadu_pd(own, a.inv_mass + i0);
+            __m512d ax = _mm512_sub_pd(_mm512_mul_pd(sx, im), _mm512_mul_pd(c_visc, vx));
+            __m512d ay = _mm512_sub_pd(_mm512_mul_pd(sy, im), _mm512_mul_pd(c_visc, vy));
+            __m512d az = _mm512_sub_pd(_mm512_mul_pd(sz, im), _mm512_mul_pd(c_visc, vz));
+            if (damping) {
+                ax = damp8(ax, vx, half_dt, lambda); ay = damp8(ay, vy, half_dt, lambda); az = damp8(az, vz, half_dt, lambda);
+            }
+            vx = _mm512_mask_add_pd(vx, free, vx, _mm512_mul_pd(ax, dt));
+            vy = _mm512_mask_add_pd(vy, free, vy, _mm512_mul_pd(ay, dt));
+            vz = _mm512_mask_add_pd(vz, free, vz, _mm512_mul_pd(az, dt));
+        }
+        if (kinematic) {
+            const __m256i gi = _mm256_mullo_epi32(_mm256_cvtepu8_epi32(g8), _mm256_set1_epi32(3));
+            const double* gv = reinterpret_cast<const double*>(a.group_velocity);
+            vx = _mm512_mask_i32gather_pd(vx, kinematic, gi, gv + 0, 8);
+            vy = _mm512_mask_i32gather_pd(vy, kinematic, gi, gv + 1, 8);
+            vz = _mm512_mask_i32gather_pd(vz, kinematic, gi, gv + 2, 8);
+        }
+        const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.x + i0), _mm512_mul_pd(vx, dt));
+        const __m512d y = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.y + i0), _mm512_mul_pd(vy, dt));
+        const __m512d z = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.z + i0), _mm512_mul_pd(vz, dt));
+        _mm512_mask_storeu_pd(a.vx + i0, go, vx); _mm512_mask_storeu_pd(a.vy + i0, go, vy); _mm512_mask_storeu_pd(a.vz + i0, go, vz);
+        _mm512_mask_storeu_pd(a.x + i0, go, x); _mm512_mask_storeu_pd(a.y + i0, go, y); _mm512_mask_storeu_pd(a.z + i0, go, z);
+        const __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
+        vmax2 = _mm512_mask_max_pd(vmax2, go, v2, vmax2);
+    }
+    return _mm512_reduce_max_pd(vmax2);
+}
+
+}  // namespace simd
+
+#else  // no AVX-512 kernels in this build: the model never calls them
+
+bool simd_kernels_supported() { return false; }
+
+namespace simd {
+void brittle_bond_sweep(const BrittleBondArgs&, std::size_t, std::size_t, BondSweepStats&) {}
+double sum_and_integrate(const SumIntegrateArgs&, std::size_t, std::size_t) { return 0; }
+}  // namespace simd
+
+#endif
+
+}  // namespace gmdem

@@ -1,0 +1,246 @@
+// The fast step kernels (engine/core/bond_kernel.hpp: "scalar", the slot layout with each law's scalar compute,
+// and "simd", its AVX-512 kernels) against the reference kernel (the original bond-list loop), for every
+// registered bond law, with rotations blocked and free, with and without friction: after a run that breaks
+// bonds, every position, velocity, bond state and reported force must be the same number, bit for bit. The
+// kernels do the same floating-point operations in the same order (no FMA), so any difference is a bug.
+// A second case covers the probe and unbonded contacts (the spheres whose forces the slot kernels complete
+// after the parallel sweep).
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/core/bond_kernel.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/specimen/build.hpp"
+#include "physics_fixtures.hpp"
+
+using namespace gmdem;
+using namespace gmdem::testing;
+
+namespace {
+
+struct Trace {
+    std::string kernel;
+    std::vector<double> values;  // positions, velocities, forces, energies, bond outputs, per recorded step
+    std::uint64_t broken = 0;
+    std::size_t touching_or_apart = 0;
+};
+
+void record(const Simulation& sim, Trace& t) {
+    const Particles& p = sim.particles();
+    for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz}) t.values.insert(t.values.end(), v->begin(), v->end());
+    for (const auto* v : {&p.wx, &p.wy, &p.wz, &p.tx, &p.ty, &p.tz}) t.values.insert(t.values.end(), v->begin(), v->end());
+    for (int g = 1; g <= 2; ++g) {
+        const Vec3 f = sim.group_force(g);
+        t.values.insert(t.values.end(), {f.x, f.y, f.z});
+    }
+    t.values.insert(t.values.end(), {sim.max_bond_utilization(), sim.elastic_energy(), sim.kinetic_energy(),
+                                     sim.external_work(), sim.probe_force_z(), static_cast<double>(sim.broken_bonds())});
+    const BondForces bf = sim.bond_forces();
+    for (std::size_t k = 0; k < bf.normal_N.size(); ++k)
+        t.values.insert(t.values.end(), {static_cast<double>(bf.normal_N[k]), static_cast<double>(bf.shear_N[k]),
+                                         static_cast<double>(bf.broken[k])});
+}
+
+Material law_material(const std::string& law, double friction_rad) {
+    Material m = paper_material();
+    m.normal_cohesion_Pa = m.shear_cohesion_Pa = 2e8;  // weak bonds: many break within the run
+    m.friction_angle_rad = friction_rad;
+    if (law == "cohesive-brittle+moments") {
+        m.bond_law = "cohesive-brittle";
+        m.moment_transfer = true;
+        m.rolling_stiffness_beta = m.twisting_stiffness_beta = 0.5;
+    } else {
+        m.bond_law = law;
+    }
+    if (law.find("elastoplastic") != std::string::npos) {
+        m.yield_fraction = 0.6;
+        m.hardening_ratio = 0.1;
+        m.ultimate_plastic_strain = 0.01;
+        m.nonlinearity_exponent = 2;
+    }
+    if (law.find("rate-dependent") != std::string::npos) {
+        m.rate_exponent_strength = 0.05;
+        m.rate_exponent_stiffness = 0.03;
+        m.temperature_coefficient_strength_per_C = -0.007;
+        m.conditions.physical_strain_rate_per_s = 0.25;
+        m.conditions.temperature_C = 30;
+    }
+    if (law.find("anisotropic") != std::string::npos) {
+        m.anisotropy_stiffness = 0.2;
+        m.anisotropy_strength = 0.3;  // per-bond constants: the AVX-512 kernel's gather path
+        m.conditions.machine_direction_rad = 0.4;
+        m.conditions.direction_known = true;
+    }
+    return m;
+}
+
+// A 2-layer strip pulled fast enough to break bonds (a fracture front, broken pairs touching and apart).
+Trace run_strip(const Material& m, bool rotations, BondKernel kernel, int threads) {
+    omp_set_num_threads(threads);
+    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 3.3}, {"length_mm", 9}, {"grip_length_mm", 1.5}, {"layers", 2}};
+    const specimen::Specimen s = specimen::build_specimen("tensile", sj);
+    Material mm = m;
+    mm.rotations = rotations || m.moment_transfer;
+    SimulationOptions o;
+    o.kernel = kernel;
+    auto sim = make_simulation(mm, s, o);
+    sim->set_group_velocity(kMoving, {30.0, 2.0, 1.0});
+    Trace t;
+    t.kernel = sim->kernel_name();
+    for (int i = 1; i <= 1500; ++i) {
+        sim->step();
+        if (i % 500 == 0) record(*sim, t);
+    }
+    t.broken = sim->broken_bonds();
+    const BondForces bf = sim->bond_forces();
+    for (auto b : bf.broken) t.touching_or_apart += b;
+    return t;
+}
+
+std::size_t mismatches(const Trace& a, const Trace& b) {
+    if (a.values.size() != b.values.size()) return a.values.size() + b.values.size();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.values.size(); ++i) n += !(a.values[i] == b.values[i]);
+    return n;
+}
+
+struct LawCase {
+    std::string law;
+    bool rotations;
+    double friction_rad;
+};
+
+void PrintTo(const LawCase& c, std::ostream* os) {
+    *os << c.law << (c.rotations ? ", rotations" : ", no rotations") << ", friction " << c.friction_rad;
+}
+
+class KernelEquivalence : public ::testing::TestWithParam<LawCase> {};
+
+TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
+    const LawCase c = GetParam();
+    const Material m = law_material(c.law, c.friction_rad);
+    const Trace ref = run_strip(m, c.rotations, BondKernel::Reference, 1);
+    ASSERT_EQ(ref.kernel, "reference");
+    EXPECT_GT(ref.broken, 20u) << "the run must break bonds so the test covers breakage";
+    for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd}) {
+        const Trace t = run_strip(m, c.rotations, k, 1);
+        EXPECT_EQ(mismatches(ref, t), 0u) << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
+        EXPECT_EQ(t.broken, ref.broken) << t.kernel;
+    }
+    // Which kernel ran: the AVX-512 bond kernel for the brittle family with rotations blocked.
+    const Trace simd = run_strip(m, c.rotations, BondKernel::Simd, 1);
+    const bool brittle_family = c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
+    if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
+        EXPECT_EQ(simd.kernel, "scalar");
+    else
+        EXPECT_EQ(simd.kernel, brittle_family ? "simd" : "simd-sum");
+}
+
+std::vector<LawCase> law_cases() {
+    std::vector<LawCase> out;
+    for (const std::string& law : bond_law_names()) {
+        for (double phi : {0.0, 0.3}) {
+            if (law != "cohesive-brittle+moments") out.push_back({law, false, phi});
+            out.push_back({law, true, phi});
+        }
+    }
+    return out;
+}
+
+std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
+    std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") + (info.param.friction_rad > 0 ? "_friction" : "");
+    for (char& ch : s)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllLaws, KernelEquivalence, ::testing::ValuesIn(law_cases()), case_name);
+
+// Two layers with no bond between them, the probe pressing the top one: the layers interact only through
+// unbonded contacts, so the probe's force reaches the bottom layer only if those contacts work.
+Trace run_probe_on_unbonded_layers(BondKernel kernel, int threads) {
+    omp_set_num_threads(threads);
+    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 6}, {"length_mm", 8}, {"grip_length_mm", 1}, {"layers", 2}};
+    specimen::Specimen s = specimen::build_specimen("tensile", sj);
+    specimen::Specimen cut = s;
+    cut.bond_i.clear();
+    cut.bond_j.clear();
+    for (std::size_t k = 0; k < s.bonds(); ++k) {
+        if (s.layer[s.bond_i[k]] != s.layer[s.bond_j[k]]) continue;
+        cut.bond_i.push_back(s.bond_i[k]);
+        cut.bond_j.push_back(s.bond_j[k]);
+    }
+    Material m = paper_material();
+    m.normal_cohesion_Pa = m.shear_cohesion_Pa = 3e8;
+    m.friction_angle_rad = 0.4;
+    SimulationOptions o;
+    o.kernel = kernel;
+    o.probe = true;
+    o.probe_geometry.radius_m = 1.5e-3;
+    o.probe_geometry.chamfer_m = 0.3e-3;
+    o.probe_geometry.axis_x = 0.5 * 8e-3;
+    o.probe_geometry.axis_y = 0.5 * 6e-3;
+    o.probe_friction_angle_rad = 0.2;
+    auto sim = make_simulation(m, cut, o);
+    double top = -1e300;
+    for (std::size_t i = 0; i < cut.size(); ++i) top = std::max(top, cut.z[i] + cut.radius[i]);
+    sim->set_probe(top, -20.0);
+    Trace t;
+    t.kernel = sim->kernel_name();
+    for (int i = 1; i <= 3000; ++i) {
+        sim->step();
+        if (i % 1000 == 0) record(*sim, t);
+    }
+    t.broken = sim->broken_bonds();
+    // The bottom layer must have been pushed down (through the contacts).
+    double bottom_dz = 0;
+    for (std::size_t i = 0; i < cut.size(); ++i)
+        if (cut.layer[i] == 0) bottom_dz = std::min(bottom_dz, sim->particles().z[i] - cut.z[i]);
+    t.values.push_back(bottom_dz);
+    return t;
+}
+
+}  // namespace
+
+TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
+    const Trace ref = run_probe_on_unbonded_layers(BondKernel::Reference, 1);
+    ASSERT_LT(ref.values.back(), -1e-6) << "the probe's push must reach the unbonded bottom layer";
+    EXPECT_GT(ref.broken, 0u);
+    for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd}) {
+        const Trace t = run_probe_on_unbonded_layers(k, 1);
+        EXPECT_EQ(mismatches(ref, t), 0u) << t.kernel;
+    }
+}
+
+// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel.
+TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
+    const Material m = law_material("cohesive-brittle", 0.0);
+    auto run = [&](BondKernel k, int threads) {
+        omp_set_num_threads(threads);
+        nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
+        const specimen::Specimen s = specimen::build_specimen("tensile", sj);
+        EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
+        SimulationOptions o;
+        o.kernel = k;
+        auto sim = make_simulation(m, s, o);
+        sim->set_group_velocity(kMoving, {20.0, 0, 0});
+        Trace t;
+        for (int i = 1; i <= 800; ++i) {
+            sim->step();
+            if (i % 400 == 0) record(*sim, t);
+        }
+        t.broken = sim->broken_bonds();
+        return t;
+    };
+    const Trace ref1 = run(BondKernel::Reference, 1);
+    EXPECT_GT(ref1.broken, 0u);
+    for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
+        const Trace t2 = run(k, 2);
+        EXPECT_EQ(mismatches(ref1, t2), 0u) << bond_kernel_name(k) << " on 2 threads vs the reference on 1";
+    }
+}
