@@ -26,17 +26,19 @@ bool simd_kernels_supported();
 
 namespace simd {
 
-// Constants of the paper's brittle law as the AVX-512 kernel reads them (a copy of CohesiveBrittleLaw<false>::
-// Constants' first members; static_asserts in bond_kernel_avx512.cpp keep the two in step).
+// The slot layout (slot_layout.hpp) as the AVX-512 kernels read it. Indices are chunk-major: slot arrays are
+// [chunk][slot][lane], 3-vector arrays [chunk][slot][x|y|z][lane].
 struct BrittleBondArgs {
     const double *x, *y, *z, *vx, *vy, *vz, *radius;
-    std::size_t n = 0, n_pad = 0, owned_slots = 0;
-    const std::uint32_t* partner = nullptr;
-    const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per flat slot
+    std::size_t n = 0, owned_slots = 0;
+    const std::uint32_t* partner = nullptr;     // per slot
+    const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
+    const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
     bool uniform_constants = true;
-    double *sx, *sy, *sz;            // shear force history per flat slot
-    std::uint8_t* status = nullptr;  // BondStatus per flat slot
-    double *fx, *fy, *fz;            // force on the owner per flat slot (written)
+    double* shear = nullptr;          // shear force history, 3-vector per slot
+    std::uint8_t* status = nullptr;   // BondStatus per slot
+    double* f_own = nullptr;          // force on the owner, 3-vector per slot (written)
+    double* f_back = nullptr;         // minus that force, at the partner's back entry (written)
     double dt = 0;
 };
 
@@ -45,23 +47,23 @@ struct BondSweepStats {
     double utilization_sq = 0;
 };
 
-// Bonds owned by spheres [8 chunk_begin, 8 chunk_end).
-void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end, BondSweepStats& out);
+// Bonds owned by spheres [8 chunk_begin, 8 chunk_end) whose partner is in [partner_lo, partner_hi).
+void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end, std::uint32_t partner_lo,
+                        std::uint32_t partner_hi, BondSweepStats& out);
 
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
     const double* inv_mass = nullptr;
-    const std::uint8_t* group = nullptr;     // kinematic group, 0 = free
-    const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe
+    const std::uint8_t* group = nullptr;     // kinematic group, 0 = free (n_pad long)
+    const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
-    std::size_t n = 0, n_pad = 0, incident_slots = 0;
-    const std::uint32_t* incident = nullptr;
-    const double *bfx, *bfy, *bfz;  // per flat slot force on the owner
-    std::size_t force_slots = 0;    // length of bfx, bfy, bfz
+    std::size_t n = 0, owned_slots = 0, back_slots = 0;
+    const double* f_own = nullptr;   // 3-vector per slot
+    const double* f_back = nullptr;  // 3-vector per back entry
     double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
 };
 
-// Sums each sphere's bond forces in incident order into f, integrates the spheres that are not deferred;
+// Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
 // returns the largest |v|^2 among the integrated spheres.
 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chunk_begin, std::size_t chunk_end);
 

@@ -63,10 +63,10 @@ struct Lanes {
     std::int64_t base;
 };
 
-GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, std::size_t limit) {
+GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, __mmask8 valid, std::size_t limit) {
     Lanes l;
     l.idx = idx;
-    l.valid = _mm256_cmpneq_epu32_mask(idx, _mm256_set1_epi32(-1));
+    l.valid = valid;
     l.contiguous = false;
     l.base = 0;
     if (l.valid) {
@@ -82,8 +82,12 @@ GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, std::size_t limit) {
     return l;
 }
 
-GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit) {
-    return lanes_of(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), limit);
+// Lanes whose index is in [lo, hi) (kNone is never: hi <= kNone).
+GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit, std::uint32_t lo, std::uint32_t hi) {
+    const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+    const __mmask8 valid = static_cast<__mmask8>(_mm256_cmpge_epu32_mask(idx, _mm256_set1_epi32(static_cast<int>(lo))) &
+                                                 _mm256_cmplt_epu32_mask(idx, _mm256_set1_epi32(static_cast<int>(hi))));
+    return lanes_of(idx, valid, limit);
 }
 
 // Values of arr at the lanes' indices (0 in invalid lanes).
@@ -120,6 +124,29 @@ GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m51
     return _mm512_mul_pd(acc, _mm512_sub_pd(one, _mm512_mul_pd(lambda, sign)));
 }
 
+// Stores 3 components of 8 lanes at base[dst_l], base[dst_l + 8], base[dst_l + 16]: as at most two
+// unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered.
+GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy, __m512d vz) {
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (int piece = 0; piece < 2 && lanes; ++piece) {
+        const int first = std::countr_zero(static_cast<unsigned>(lanes));
+        const std::int64_t d0 = static_cast<std::int64_t>(static_cast<std::uint32_t>(
+                                    _mm256_cvtsi256_si32(_mm256_permutexvar_epi32(_mm256_set1_epi32(first), dst)))) - first;
+        if (d0 < 0) break;
+        const __mmask8 run = _mm256_mask_cmpeq_epi32_mask(lanes, dst, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(d0)), iota));
+        double* p = base + d0;
+        _mm512_mask_storeu_pd(p, run, vx);
+        _mm512_mask_storeu_pd(p + 8, run, vy);
+        _mm512_mask_storeu_pd(p + 16, run, vz);
+        lanes = static_cast<__mmask8>(lanes & ~run);
+    }
+    if (lanes) {
+        _mm512_mask_i32scatter_pd(base, lanes, dst, vx, 8);
+        _mm512_mask_i32scatter_pd(base, lanes, _mm256_add_epi32(dst, _mm256_set1_epi32(8)), vy, 8);
+        _mm512_mask_i32scatter_pd(base, lanes, _mm256_add_epi32(dst, _mm256_set1_epi32(16)), vz, 8);
+    }
+}
+
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
 GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
                               const BrittleConstants& c, BondSweepStats& out) {
@@ -128,13 +155,15 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
     kin.ra = a.radius[ia];
     kin.rb = a.radius[ib];
+    const std::size_t v = SlotLayout::vec3_of_slot(slot), w = a.back_entry[slot];
     Brittle::State s;
-    s.shear_force = {a.sx[slot], a.sy[slot], a.sz[slot]};
+    s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
     const Brittle::Output o = Brittle::compute<false>(c, s, kin, a.dt);
-    a.sx[slot] = s.shear_force.x; a.sy[slot] = s.shear_force.y; a.sz[slot] = s.shear_force.z;
+    a.shear[v] = s.shear_force.x; a.shear[v + 8] = s.shear_force.y; a.shear[v + 16] = s.shear_force.z;
     a.status[slot] = static_cast<std::uint8_t>(s.status);
-    a.fx[slot] = o.force_on_a.x; a.fy[slot] = o.force_on_a.y; a.fz[slot] = o.force_on_a.z;
+    a.f_own[v] = o.force_on_a.x; a.f_own[v + 8] = o.force_on_a.y; a.f_own[v + 16] = o.force_on_a.z;
+    a.f_back[w] = -o.force_on_a.x; a.f_back[w + 8] = -o.force_on_a.y; a.f_back[w + 16] = -o.force_on_a.z;
     out.broke += o.broke_now ? 1 : 0;
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
 }
@@ -142,10 +171,13 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end,
-                                     BondSweepStats& out) {
+                                     std::uint32_t partner_lo, std::uint32_t partner_hi, BondSweepStats& out) {
     const auto* cst = static_cast<const BrittleConstants*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
+    const std::size_t n = a.n, S = a.owned_slots;
+    const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
+    double *shear = a.shear, *f_own = a.f_own, *f_back = a.f_back;
     // Uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation quotients are the
     // same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly: track the
     // numerators per lane and divide once at the end.
@@ -160,16 +192,16 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
     const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
     for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
         const std::size_t i0 = c * 8;
-        if (i0 >= a.n) break;
-        const __mmask8 own = tail_mask(i0, a.n);
-        const __m512d xa = _mm512_maskz_loadu_pd(own, a.x + i0), ya = _mm512_maskz_loadu_pd(own, a.y + i0),
-                      za = _mm512_maskz_loadu_pd(own, a.z + i0);
-        const __m512d vxa = _mm512_maskz_loadu_pd(own, a.vx + i0), vya = _mm512_maskz_loadu_pd(own, a.vy + i0),
-                      vza = _mm512_maskz_loadu_pd(own, a.vz + i0);
-        const __m512d ra = _mm512_maskz_loadu_pd(own, a.radius + i0);
-        for (std::size_t r = 0; r < a.owned_slots; ++r) {
-            const std::size_t slot0 = r * a.n_pad + i0;
-            const Lanes b = lanes_at(a.partner + slot0, a.n);
+        if (i0 >= n) break;
+        const __mmask8 own = tail_mask(i0, n);
+        const __m512d xa = _mm512_maskz_loadu_pd(own, px + i0), ya = _mm512_maskz_loadu_pd(own, py + i0),
+                      za = _mm512_maskz_loadu_pd(own, pz + i0);
+        const __m512d vxa = _mm512_maskz_loadu_pd(own, pvx + i0), vya = _mm512_maskz_loadu_pd(own, pvy + i0),
+                      vza = _mm512_maskz_loadu_pd(own, pvz + i0);
+        const __m512d ra = _mm512_maskz_loadu_pd(own, prad + i0);
+        for (std::size_t r = 0; r < S; ++r) {
+            const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
+            const Lanes b = lanes_at(a.partner + slot0, n, partner_lo, partner_hi);
             if (!b.valid) continue;
             if (!a.uniform_constants) {
                 const double* base = reinterpret_cast<const double*>(cst + slot0);
@@ -180,30 +212,30 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
                 tan_phi = _mm512_i64gather_pd(iota9, base + kTanPhi, 8);
             }
             // pair_frame (contact_kinematics.hpp), rotations blocked.
-            const Vec8 d{_mm512_sub_pd(load_lanes(a.x, b), xa), _mm512_sub_pd(load_lanes(a.y, b), ya),
-                         _mm512_sub_pd(load_lanes(a.z, b), za)};
-            const Vec8 dv{_mm512_sub_pd(load_lanes(a.vx, b), vxa), _mm512_sub_pd(load_lanes(a.vy, b), vya),
-                          _mm512_sub_pd(load_lanes(a.vz, b), vza)};
-            const __m512d rb = load_lanes(a.radius, b);
+            const Vec8 d{_mm512_sub_pd(load_lanes(px, b), xa), _mm512_sub_pd(load_lanes(py, b), ya),
+                         _mm512_sub_pd(load_lanes(pz, b), za)};
+            const Vec8 dv{_mm512_sub_pd(load_lanes(pvx, b), vxa), _mm512_sub_pd(load_lanes(pvy, b), vya),
+                          _mm512_sub_pd(load_lanes(pvz, b), vza)};
+            const __m512d rb = load_lanes(prad, b);
             const __m512d dist = _mm512_sqrt_pd(dot8(d, d));
             const __m512d inv = _mm512_div_pd(one, dist);
-            const Vec8 n{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
+            const Vec8 n8{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
             const __m512d un = _mm512_sub_pd(_mm512_add_pd(ra, rb), dist);
             const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)), _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
                           _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
             const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));
             const Vec8 np{_mm512_mul_pd(dp.x, invp), _mm512_mul_pd(dp.y, invp), _mm512_mul_pd(dp.z, invp)};
-            const __m512d ndv = dot8(n, dv);
-            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(dv.x, _mm512_mul_pd(n.x, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(dv.y, _mm512_mul_pd(n.y, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(dv.z, _mm512_mul_pd(n.z, ndv)), dt)};
+            const __m512d ndv = dot8(n8, dv);
+            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(dv.x, _mm512_mul_pd(n8.x, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(dv.y, _mm512_mul_pd(n8.y, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(dv.z, _mm512_mul_pd(n8.z, ndv)), dt)};
             // Status: Bonded = 0, Separated = 2.
             const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0));
             const __mmask8 bonded = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b.valid);
             const __mmask8 separated = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) & b.valid);
             // Shear history: rotate into the current plane, add the increment (eq. 3).
-            Vec8 s{_mm512_loadu_pd(a.sx + slot0), _mm512_loadu_pd(a.sy + slot0), _mm512_loadu_pd(a.sz + slot0)};
-            const Vec8 rot = cross8(s, cross8(np, n));
+            Vec8 s{_mm512_load_pd(shear + v0), _mm512_load_pd(shear + v0 + 8), _mm512_load_pd(shear + v0 + 16)};
+            const Vec8 rot = cross8(s, cross8(np, n8));
             s = {_mm512_sub_pd(s.x, rot.x), _mm512_sub_pd(s.y, rot.y), _mm512_sub_pd(s.z, rot.z)};
             s = {_mm512_sub_pd(s.x, _mm512_mul_pd(dus.x, ks)), _mm512_sub_pd(s.y, _mm512_mul_pd(dus.y, ks)),
                  _mm512_sub_pd(s.z, _mm512_mul_pd(dus.z, ks))};
@@ -230,17 +262,19 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
                 const __m512d u = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(un_sq, us_sq, _CMP_LT_OQ), un_sq, us_sq);
                 max_util = _mm512_mask_max_pd(max_util, holds, u, max_util);
             }
-            // Force on the owner: -(n fn) - Fs; zero for a broken pair that is apart.
-            const __m512d fx = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.x, fn), sign_bit), s.x);
-            const __m512d fy = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.y, fn), sign_bit), s.y);
-            const __m512d fz = _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n.z, fn), sign_bit), s.z);
-            _mm512_mask_storeu_pd(a.sx + slot0, holds, s.x);
-            _mm512_mask_storeu_pd(a.sy + slot0, holds, s.y);
-            _mm512_mask_storeu_pd(a.sz + slot0, holds, s.z);
+            // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus it.
+            const __m512d fx = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.x, fn), sign_bit), s.x));
+            const __m512d fy = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.y, fn), sign_bit), s.y));
+            const __m512d fz = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.z, fn), sign_bit), s.z));
+            _mm512_mask_store_pd(shear + v0, holds, s.x);
+            _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
+            _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
             const __mmask8 written = static_cast<__mmask8>(holds | apart);
-            _mm512_mask_storeu_pd(a.fx + slot0, written, _mm512_maskz_mov_pd(holds, fx));
-            _mm512_mask_storeu_pd(a.fy + slot0, written, _mm512_maskz_mov_pd(holds, fy));
-            _mm512_mask_storeu_pd(a.fz + slot0, written, _mm512_maskz_mov_pd(holds, fz));
+            _mm512_mask_store_pd(f_own + v0, written, fx);
+            _mm512_mask_store_pd(f_own + v0 + 8, written, fy);
+            _mm512_mask_store_pd(f_own + v0 + 16, written, fz);
+            store_vec3_lanes(f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
+                             _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
             unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
             while (rest) {
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
@@ -265,24 +299,24 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chu
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
     const bool damping = a.local_damping != 0;
+    const std::size_t n = a.n, S = a.owned_slots, Q = a.back_slots;
+    const double *f_own = a.f_own, *f_back = a.f_back;
     __m512d vmax2 = zero;
     for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
         const std::size_t i0 = c * 8;
-        if (i0 >= a.n) break;
-        const __mmask8 own = tail_mask(i0, a.n);
+        if (i0 >= n) break;
+        const __mmask8 own = tail_mask(i0, n);
+        // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are +0).
         __m512d sx = zero, sy = zero, sz = zero;
-        for (std::size_t q = 0; q < a.incident_slots; ++q) {
-            const std::uint32_t* e = a.incident + q * a.n_pad + i0;
-            const __m256i ev = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e));
-            const __mmask8 valid = _mm256_cmpneq_epu32_mask(ev, _mm256_set1_epi32(-1));
-            if (!valid) break;  // lists are filled in order: no sphere of the chunk has more
-            const __mmask8 minus = static_cast<__mmask8>(_mm256_test_epi32_mask(ev, _mm256_set1_epi32(1)) & valid);
-            const __mmask8 plus = static_cast<__mmask8>(valid & ~minus);
-            const Lanes sl = lanes_of(_mm256_mask_blend_epi32(valid, _mm256_set1_epi32(-1), _mm256_srli_epi32(ev, 1)), a.force_slots);
-            const __m512d bx = load_lanes(a.bfx, sl), by = load_lanes(a.bfy, sl), bz = load_lanes(a.bfz, sl);
-            sx = _mm512_mask_add_pd(sx, plus, sx, bx); sx = _mm512_mask_sub_pd(sx, minus, sx, bx);
-            sy = _mm512_mask_add_pd(sy, plus, sy, by); sy = _mm512_mask_sub_pd(sy, minus, sy, by);
-            sz = _mm512_mask_add_pd(sz, plus, sz, bz); sz = _mm512_mask_sub_pd(sz, minus, sz, bz);
+        for (const double* e = f_back + c * Q * 24; e < f_back + (c + 1) * Q * 24; e += 24) {
+            sx = _mm512_add_pd(sx, _mm512_load_pd(e));
+            sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
+            sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
+        }
+        for (const double* e = f_own + c * S * 24; e < f_own + (c + 1) * S * 24; e += 24) {
+            sx = _mm512_add_pd(sx, _mm512_load_pd(e));
+            sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
+            sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
         }
         _mm512_mask_storeu_pd(a.fx + i0, own, sx);
         _mm512_mask_storeu_pd(a.fy + i0, own, sy);
@@ -333,7 +367,7 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chu
 bool simd_kernels_supported() { return false; }
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, std::size_t, std::size_t, BondSweepStats&) {}
+void brittle_bond_sweep(const BrittleBondArgs&, std::size_t, std::size_t, std::uint32_t, std::uint32_t, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, std::size_t, std::size_t) { return 0; }
 }  // namespace simd
 

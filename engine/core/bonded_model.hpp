@@ -28,6 +28,7 @@
 
 #include <omp.h>
 
+#include "engine/core/aligned_vector.hpp"
 #include "engine/core/bond_kernel.hpp"
 #include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_status.hpp"
@@ -58,10 +59,11 @@ struct ProbeState {
 };
 
 // Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
-// state structure-of-arrays, which the AVX-512 kernel loads 8 at a time.
+// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status as
+// bytes, which the AVX-512 kernel loads 8 at a time.
 template <class State>
 struct SlotStates {
-    std::vector<State> s;
+    KernelVector<State> s;
     void assign(std::size_t n) { s.assign(n, State{}); }
     State get(std::size_t i) const { return s[i]; }
     void set(std::size_t i, const State& v) { s[i] = v; }
@@ -71,23 +73,25 @@ struct SlotStates {
 template <>
 struct SlotStates<CohesiveBrittleLaw<false>::State> {
     using State = CohesiveBrittleLaw<false>::State;
-    std::vector<double> sx, sy, sz;
-    std::vector<std::uint8_t> status;
+    KernelVector<double> shear;
+    KernelVector<std::uint8_t> status;
     void assign(std::size_t n) {
-        sx.assign(n, 0); sy.assign(n, 0); sz.assign(n, 0);
+        shear.assign(3 * n, 0);
         status.assign(n, static_cast<std::uint8_t>(BondStatus::Bonded));
     }
     State get(std::size_t i) const {
-        State v;
-        v.shear_force = {sx[i], sy[i], sz[i]};
-        v.status = static_cast<BondStatus>(status[i]);
-        return v;
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        State st;
+        st.shear_force = {shear[v], shear[v + 8], shear[v + 16]};
+        st.status = static_cast<BondStatus>(status[i]);
+        return st;
     }
-    void set(std::size_t i, const State& v) {
-        sx[i] = v.shear_force.x; sy[i] = v.shear_force.y; sz[i] = v.shear_force.z;
-        status[i] = static_cast<std::uint8_t>(v.status);
+    void set(std::size_t i, const State& st) {
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        shear[v] = st.shear_force.x; shear[v + 8] = st.shear_force.y; shear[v + 16] = st.shear_force.z;
+        status[i] = static_cast<std::uint8_t>(st.status);
     }
-    std::size_t memory_bytes() const { return (sx.capacity() + sy.capacity() + sz.capacity()) * sizeof(double) + status.capacity(); }
+    std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
 };
 
 // Laws whose per-bond work is the paper's brittle law (CohesiveBrittleLaw<false>::compute: the law itself and
@@ -123,6 +127,10 @@ public:
     void init(const Material& m, int groups, BondKernel kernel = BondKernel::Auto) {
         const std::size_t n = p.size(), nb = bond_a.size();
         kernel = resolve_bond_kernel(kernel);
+        if (kernel != BondKernel::Reference) {
+            layout.build(n, bond_a, bond_b);
+            if (!layout.usable) kernel = BondKernel::Reference;  // a bond list not sorted by (a, b), a < b
+        }
         if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported())) kernel = BondKernel::Scalar;
         kernel_ = kernel;
         simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
@@ -155,7 +163,6 @@ public:
                 tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
             }
         } else {
-            layout.build(n, bond_a, bond_b);
             const std::size_t ns = layout.slots();
             if (uniform) {
                 bond_c.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
@@ -164,10 +171,11 @@ public:
                 for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
             }
             slot_s.assign(ns);
-            fbx.assign(ns, 0); fby.assign(ns, 0); fbz.assign(ns, 0);
+            f_own.assign(3 * ns, 0);
+            f_back.assign(3 * layout.back_entries(), 0);
             if constexpr (Rotations) {
-                tax.assign(ns, 0); tay.assign(ns, 0); taz.assign(ns, 0);
-                tbx.assign(ns, 0); tby.assign(ns, 0); tbz.assign(ns, 0);
+                t_own.assign(3 * ns, 0);
+                t_back.assign(3 * layout.back_entries(), 0);
             }
             deferred_flag.assign(layout.n_pad, 0);
             group_pad.assign(layout.n_pad, 0);
@@ -221,8 +229,27 @@ public:
             b += bytes(*v);
         b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
+        for (const auto* v : {&f_own, &f_back, &t_own, &t_back}) b += bytes(*v);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
+    }
+
+    // Lower bound of the memory traffic of one step [bytes]: every array that persists between steps and is
+    // read (indices, constants, radii, masses, states, positions, velocities) or written (states, positions,
+    // velocities, forces) counted once per access, as STREAM counts its arrays; transient buffers that a kernel
+    // could keep in cache (per-bond forces) are not counted. The roofline figure of bench/step_bench.cpp.
+    std::size_t step_traffic_bytes() const {
+        const std::size_t n = p.size();
+        auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+        const std::size_t rot = Rotations ? 2 : 1;  // + angular velocity and torque
+        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) + 1);  // x, v r/w; f (t) w; radius, 1/m; group
+        b += bytes(bond_c);
+        if (kernel_ == BondKernel::Reference) {
+            b += bytes(bond_a) + bytes(bond_b) + bytes(adj) + bytes(adj_offset) + 2 * bytes(bond_s);
+        } else {
+            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
+        }
+        return b;
     }
 
     // Constants and state of bond k (in the bond list's order).
@@ -282,7 +309,7 @@ public:
             const std::uint32_t a = bond_a[k], b = bond_b[k];
             const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
             if (a_left == b_left) continue;
-            const double f = fbx[kernel_ == BondKernel::Reference ? k : layout.slot_of_bond[k]];
+            const double f = kernel_ == BondKernel::Reference ? fbx[k] : f_own[SlotLayout::vec3_of_slot(layout.slot_of_bond[k])];
             s += a_left ? f : -f;
         }
         return s;
@@ -296,7 +323,8 @@ private:
     std::vector<State> bond_s;      // reference kernel's states, per bond
     SlotStates<State> slot_s;       // slot kernels' states, per flat slot
     SlotLayout layout;
-    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // per bond (reference) or per flat slot
+    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
+    KernelVector<double> f_own, f_back, t_own, t_back;  // slot kernels: force and torque on the owner per slot, on the partner per back entry
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
@@ -356,14 +384,24 @@ private:
         finish_step();
     }
 
-    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments; entry e of the buffers.
+    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments.
     template <class Out>
-    void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
+    static Vec3 torque_on_a(const PairKinematics& kin, const Out& out) {
         const double dist = norm(kin.d);
         const Vec3 nrm = kin.d / dist;
         const double un = kin.ra + kin.rb - dist;
-        const Vec3 ta = cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
-        const Vec3 tb = cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
+        return cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
+    }
+    template <class Out>
+    static Vec3 torque_on_b(const PairKinematics& kin, const Out& out) {
+        const double dist = norm(kin.d);
+        const Vec3 nrm = kin.d / dist;
+        const double un = kin.ra + kin.rb - dist;
+        return cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
+    }
+    template <class Out>
+    void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
+        const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
         tax[e] = ta.x; tay[e] = ta.y; taz[e] = ta.z;
         tbx[e] = tb.x; tby[e] = tb.y; tbz[e] = tb.z;
     }
@@ -382,6 +420,43 @@ private:
     }
 
     // ---- slot kernels ----
+    // Work of one step on T threads: T contiguous ranges of chunks; the bonds from one range into a later one
+    // ("tail" bonds, read spheres another thread integrates) are computed first, shared among the threads.
+    struct TailItem {
+        std::size_t chunk_begin, chunk_end;
+        std::uint32_t partner_lo;  // the tail bonds of these chunks: partner >= partner_lo
+    };
+    struct Schedule {
+        int threads = 0;
+        std::vector<std::size_t> range;  // T + 1 chunk boundaries
+        std::vector<TailItem> tail;
+    };
+    Schedule schedule_;
+
+    const Schedule& schedule_for(int threads) {
+        if (schedule_.threads == threads) return schedule_;
+        Schedule s;
+        s.threads = threads;
+        const std::size_t chunks = layout.chunks, T = static_cast<std::size_t>(threads);
+        for (std::size_t r = 0; r <= T; ++r) s.range.push_back(chunks * r / T);
+        for (std::size_t r = 0; r + 1 < T; ++r) {
+            const std::size_t end = s.range[r + 1] * SlotLayout::kChunk;
+            std::size_t first = s.range[r + 1];
+            for (std::size_t i = s.range[r] * SlotLayout::kChunk; i < end && first == s.range[r + 1]; ++i)
+                for (std::size_t q = 0; q < layout.owned_slots; ++q) {
+                    const std::uint32_t b = layout.partner[layout.slot(i, q)];
+                    if (b != SlotLayout::kNone && b >= end) { first = i / SlotLayout::kChunk; break; }
+                }
+            for (std::size_t cb = first; cb < s.range[r + 1]; cb += kBlockChunks)
+                s.tail.push_back({cb, std::min(s.range[r + 1], cb + kBlockChunks), static_cast<std::uint32_t>(end)});
+        }
+        schedule_ = std::move(s);
+        return schedule_;
+    }
+
+    // One pass in sphere order: a block's bonds (their partners come later in the order: the layout requires
+    // a < b), then the sums and integration of its spheres, while their data is in cache. Each thread takes
+    // one range; the bonds reaching into a later range are computed first, before any sphere moves.
     void step_slots() {
         const double dt = integ.dt;
         const std::size_t nb = bond_a.size(), n = p.size();
@@ -389,40 +464,46 @@ private:
         contacts.prepare(p);
         if (probe.present) prepare_probe();
         refresh_deferred();
-        const std::size_t chunks = layout.n_pad / SlotLayout::kChunk;
-        const std::size_t blocks = (chunks + kBlockChunks - 1) / kBlockChunks;
-        const bool simd_bonds = simd_bonds_, simd_sum = simd_sum_;
+        const bool parallel = nb + n > 20000;
+        const Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
+        const std::size_t ranges = sched.range.size() - 1;
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
         simd::BrittleBondArgs ba{};
         simd::SumIntegrateArgs sa{};
-        if (simd_bonds || simd_sum) fill_simd_args(ba, sa);
-#pragma omp parallel if (nb + n > 20000)
+        if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
+        auto bonds = [&](std::size_t cb, std::size_t ce, std::uint32_t lo, std::uint32_t hi, std::uint64_t& broke, double& u) {
+            if constexpr (kSimdCapable) {
+                if (simd_bonds_) {
+                    simd::BondSweepStats st;
+                    simd::brittle_bond_sweep(ba, cb, ce, lo, hi, st);
+                    broke += st.broke;
+                    u = std::max(u, st.utilization_sq);
+                    return;
+                }
+            }
+            bond_sweep_scalar(cb, ce, lo, hi, dt, broke, u);
+        };
+        auto sums = [&](std::size_t cb, std::size_t ce) {
+            if constexpr (!Rotations) {
+                if (simd_sum_) return simd::sum_and_integrate(sa, cb, ce);
+            }
+            return sum_integrate_scalar(cb, ce);
+        };
+        constexpr std::uint32_t all = SlotLayout::kNone;
+#pragma omp parallel if (parallel)
         {
 #pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
-            for (std::size_t blk = 0; blk < blocks; ++blk) {
-                const std::size_t cb = blk * kBlockChunks, ce = std::min(chunks, cb + kBlockChunks);
-                if constexpr (kSimdCapable) {
-                    if (simd_bonds) {
-                        simd::BondSweepStats st;
-                        simd::brittle_bond_sweep(ba, cb, ce, st);
-                        broke_now += st.broke;
-                        util = std::max(util, st.utilization_sq);
-                        continue;
-                    }
+            for (std::size_t t = 0; t < sched.tail.size(); ++t)
+                bonds(sched.tail[t].chunk_begin, sched.tail[t].chunk_end, sched.tail[t].partner_lo, all, broke_now, util);
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util, vmax2)
+            for (std::size_t r = 0; r < ranges; ++r) {
+                const std::uint32_t hi = r + 1 < ranges ? static_cast<std::uint32_t>(sched.range[r + 1] * SlotLayout::kChunk) : all;
+                for (std::size_t cb = sched.range[r]; cb < sched.range[r + 1]; cb += kBlockChunks) {
+                    const std::size_t ce = std::min(sched.range[r + 1], cb + kBlockChunks);
+                    bonds(cb, ce, 0, hi, broke_now, util);
+                    vmax2 = std::max(vmax2, sums(cb, ce));
                 }
-                bond_sweep_scalar(cb * SlotLayout::kChunk, std::min(n, ce * SlotLayout::kChunk), dt, broke_now, util);
-            }
-#pragma omp for schedule(static) reduction(max : vmax2)
-            for (std::size_t blk = 0; blk < blocks; ++blk) {
-                const std::size_t cb = blk * kBlockChunks, ce = std::min(chunks, cb + kBlockChunks);
-                if constexpr (!Rotations) {
-                    if (simd_sum) {
-                        vmax2 = std::max(vmax2, simd::sum_and_integrate(sa, cb, ce));
-                        continue;
-                    }
-                }
-                vmax2 = std::max(vmax2, sum_integrate_scalar(cb * SlotLayout::kChunk, std::min(n, ce * SlotLayout::kChunk)));
             }
         }
         broken_bonds += broke_now;
@@ -439,15 +520,16 @@ private:
         ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
         ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
         ba.radius = p.radius.data();
-        ba.n = p.size(); ba.n_pad = layout.n_pad; ba.owned_slots = layout.owned_slots;
+        ba.n = p.size(); ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
+        ba.back_entry = layout.back_entry.data();
         ba.constants = bond_c.data();
         ba.uniform_constants = c_stride == 0;
         if constexpr (kSimdCapable) {
-            ba.sx = slot_s.sx.data(); ba.sy = slot_s.sy.data(); ba.sz = slot_s.sz.data();
+            ba.shear = slot_s.shear.data();
             ba.status = slot_s.status.data();
         }
-        ba.fx = fbx.data(); ba.fy = fby.data(); ba.fz = fbz.data();
+        ba.f_own = f_own.data(); ba.f_back = f_back.data();
         ba.dt = integ.dt;
         sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
         sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
@@ -456,21 +538,22 @@ private:
         sa.group = group_pad.data();
         sa.deferred = deferred_flag.data();
         sa.group_velocity = group_velocity.data();
-        sa.n = p.size(); sa.n_pad = layout.n_pad; sa.incident_slots = layout.incident_slots;
-        sa.incident = layout.incident.data();
-        sa.bfx = fbx.data(); sa.bfy = fby.data(); sa.bfz = fbz.data();
-        sa.force_slots = fbx.size();
+        sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
+        sa.f_own = f_own.data(); sa.f_back = f_back.data();
         sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
-    // Bonds owned by spheres [i0, i1), each by the law's scalar compute (the reference kernel's arithmetic).
-    void bond_sweep_scalar(std::size_t i0, std::size_t i1, double dt, std::uint64_t& broke_now, double& util) {
-        const std::size_t np = layout.n_pad;
-        for (std::size_t r = 0; r < layout.owned_slots; ++r) {
-            for (std::size_t a = i0; a < i1; ++a) {
-                const std::size_t slot = r * np + a;
+    // Bonds owned by the spheres of chunks [cb, ce) with partner in [lo, hi), each by the law's scalar compute
+    // (the reference kernel's arithmetic).
+    void bond_sweep_scalar(std::size_t cb, std::size_t ce, std::uint32_t lo, std::uint32_t hi, double dt,
+                           std::uint64_t& broke_now, double& util) {
+        const std::size_t n = p.size();
+        for (std::size_t a = cb * SlotLayout::kChunk; a < std::min(n, ce * SlotLayout::kChunk); ++a) {
+            for (std::size_t r = 0; r < layout.owned_slots; ++r) {
+                const std::size_t slot = layout.slot(a, r);
                 const std::uint32_t b = layout.partner[slot];
-                if (b == SlotLayout::kNone) continue;
+                if (b == SlotLayout::kNone) break;  // slots are filled in order
+                if (b < lo || b >= hi) continue;
                 PairKinematics kin;
                 kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
                 kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
@@ -483,24 +566,37 @@ private:
                 State s = slot_s.get(slot);
                 const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
                 slot_s.set(slot, s);
-                fbx[slot] = out.force_on_a.x; fby[slot] = out.force_on_a.y; fbz[slot] = out.force_on_a.z;
-                if constexpr (Rotations) store_torques(slot, kin, out);
+                const std::size_t v = SlotLayout::vec3_of_slot(slot), w = layout.back_entry[slot];
+                f_own[v] = out.force_on_a.x; f_own[v + 8] = out.force_on_a.y; f_own[v + 16] = out.force_on_a.z;
+                f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
+                if constexpr (Rotations) {
+                    const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
+                    t_own[v] = ta.x; t_own[v + 8] = ta.y; t_own[v + 16] = ta.z;
+                    t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
+                }
                 broke_now += out.broke_now ? 1 : 0;
                 util = std::max(util, out.utilization_sq);
             }
         }
     }
 
-    // Force sums of spheres [i0, i1) in incident (= reference) order; integrates those not deferred.
-    double sum_integrate_scalar(std::size_t i0, std::size_t i1) {
-        const std::size_t np = layout.n_pad;
+    // Force sums of the spheres of chunks [cb, ce) (back entries, then own slots: the reference order);
+    // integrates those not deferred.
+    double sum_integrate_scalar(std::size_t cb, std::size_t ce) {
+        const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
-        for (std::size_t i = i0; i < i1; ++i) {
+        for (std::size_t i = cb * SlotLayout::kChunk; i < std::min(n, ce * SlotLayout::kChunk); ++i) {
+            const std::size_t c = i / SlotLayout::kChunk, l = i % SlotLayout::kChunk;
             double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-            for (std::size_t q = 0; q < layout.incident_slots; ++q) {
-                const std::uint32_t e = layout.incident[q * np + i];
-                if (e == SlotLayout::kNone) break;
-                add_bond_force(e, sx, sy, sz, qx, qy, qz);
+            for (std::size_t q = 0; q < Q; ++q) {
+                const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
+                sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
+                if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
+            }
+            for (std::size_t r = 0; r < S; ++r) {
+                const std::size_t e = (c * S + r) * 3 * SlotLayout::kChunk + l;
+                sx += f_own[e]; sy += f_own[e + 8]; sz += f_own[e + 16];
+                if constexpr (Rotations) { qx += t_own[e]; qy += t_own[e + 8]; qz += t_own[e + 16]; }
             }
             p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
             if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }

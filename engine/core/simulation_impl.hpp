@@ -101,6 +101,7 @@ public:
 
     std::size_t memory_bytes() const override { return model_.memory_bytes(); }
     std::string kernel_name() const override { return model_.kernel_description(); }
+    std::size_t step_traffic_bytes() const override { return model_.step_traffic_bytes(); }
 
     BondedModel<Law, Rotations>& model() { return model_; }
 

@@ -1,10 +1,12 @@
-// make bench: engine step cost per bond (ns per bond-step), steps per second, memory per bond + sphere, and a
-// STREAM-like triad so the kernels can be placed against the machine's memory bandwidth.
+// make bench: engine step cost per bond (ns per bond-step), steps per second, memory per bond + sphere, the
+// step's memory traffic against a STREAM-like triad (roofline), for the reference kernel and the fast one in
+// the same run (engine/core/bond_kernel.hpp), and the cost's growth with size (10^4 to 10^6 bonds).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <vector>
 
+#include "engine/core/openmp_defaults.hpp"
 #include "step_timing.hpp"
 
 using namespace gmdem;
@@ -21,23 +23,37 @@ const std::vector<bench::BenchCase>& cases() {
     return c;
 }
 
-void BM_Step(benchmark::State& state) {
-    const auto& c = cases().at(static_cast<std::size_t>(state.range(0)));
-    const int threads = static_cast<int>(state.range(1));
-    auto p = bench::prepare(c, threads);
-    for (int i = 0; i < 20; ++i) p.sim->step();  // warm caches, load the bonds
-    for (auto _ : state) p.sim->step();
+// Benchmark argument -> kernel: 0 reference (the original scalar loop), 1 scalar (slot layout), 2 simd.
+BondKernel kernel_arg(std::int64_t k) {
+    return k == 0 ? BondKernel::Reference : k == 1 ? BondKernel::Scalar : BondKernel::Simd;
+}
+
+void report(benchmark::State& state, const bench::Prepared& p, int threads) {
     const double bonds = static_cast<double>(p.spec.bonds());
-    state.SetLabel(c.name);
+    const double iters = static_cast<double>(state.iterations());
+    state.SetLabel(p.sim->kernel_name());
     state.counters["bonds"] = bonds;
     state.counters["particles"] = static_cast<double>(p.spec.size());
     state.counters["threads"] = threads;
     state.counters["ns_per_bond_step"] =
-        benchmark::Counter(bonds * static_cast<double>(state.iterations()) * 1e-9,
-                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-    state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+        benchmark::Counter(bonds * iters * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["steps_per_s"] = benchmark::Counter(iters, benchmark::Counter::kIsRate);
     state.counters["bytes_per_bond_plus_sphere"] =
         static_cast<double>(p.sim->memory_bytes()) / (bonds + static_cast<double>(p.spec.size()));
+    // Roofline: the step's compulsory traffic (BondedModel::step_traffic_bytes) per bond and as a bandwidth.
+    const double traffic = static_cast<double>(p.sim->step_traffic_bytes());
+    state.counters["traffic_bytes_per_bond_step"] = traffic / bonds;
+    state.counters["GB_per_s"] = benchmark::Counter(traffic * iters * 1e-9, benchmark::Counter::kIsRate);
+}
+
+void BM_Step(benchmark::State& state) {
+    const auto& c = cases().at(static_cast<std::size_t>(state.range(0)));
+    const int threads = static_cast<int>(state.range(1));
+    auto p = bench::prepare(c, threads, kernel_arg(state.range(2)));
+    for (int i = 0; i < 20; ++i) p.sim->step();  // warm caches, load the bonds
+    for (auto _ : state) p.sim->step();
+    report(state, p, threads);
+    state.SetLabel(c.name + " " + p.sim->kernel_name());
 }
 
 // Cost growth with size: square 1-layer sheets from ~10^4 to ~10^6 bonds.
@@ -46,17 +62,10 @@ void BM_StepScaling(benchmark::State& state) {
     const int threads = static_cast<int>(state.range(1));
     bench::BenchCase c{"sheet", "tensile",
                        {{"shape", "rectangle"}, {"width_mm", side_mm}, {"length_mm", side_mm}, {"grip_length_mm", 1}}};
-    auto p = bench::prepare(c, threads);
+    auto p = bench::prepare(c, threads, kernel_arg(state.range(2)));
     for (int i = 0; i < 10; ++i) p.sim->step();
     for (auto _ : state) p.sim->step();
-    const double bonds = static_cast<double>(p.spec.bonds());
-    state.counters["bonds"] = bonds;
-    state.counters["threads"] = threads;
-    state.counters["ns_per_bond_step"] =
-        benchmark::Counter(bonds * static_cast<double>(state.iterations()) * 1e-9,
-                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-    state.counters["bytes_per_bond_plus_sphere"] =
-        static_cast<double>(p.sim->memory_bytes()) / (bonds + static_cast<double>(p.spec.size()));
+    report(state, p, threads);
 }
 
 // STREAM triad a = b + s c on arrays far larger than the caches: the machine's sustainable bandwidth.
@@ -77,7 +86,21 @@ void BM_Triad(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Step)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_StepScaling)->ArgsProduct({{6, 18, 54, 108}, {2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+// Args: case, threads, kernel (0 reference, 2 simd; 1 scalar on request: --benchmark_filter='BM_Step/./././1').
+BENCHMARK(BM_Step)->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+// Args: side [mm] (~10^4 .. 10^6 bonds), threads, kernel.
+BENCHMARK(BM_StepScaling)
+    ->ArgsProduct({{16, 24, 36, 52, 76, 110, 162}, {1, 2}, {0, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.5);
 BENCHMARK(BM_Triad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();
+
+int main(int argc, char** argv) {
+    prefer_passive_openmp_wait();  // as gmdem and gmdemd do (openmp_defaults.hpp)
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -32,11 +32,12 @@ struct Prepared {
     std::unique_ptr<Simulation> sim;
 };
 
-inline Prepared prepare(const BenchCase& c, int threads) {
+inline Prepared prepare(const BenchCase& c, int threads, BondKernel kernel = BondKernel::Auto) {
     Prepared p;
     p.spec = specimen::build_specimen(c.kind, c.specimen);
     SimulationOptions o;
     o.threads = threads;
+    o.kernel = kernel;
     o.probe = c.kind == "puncture";
     p.sim = make_simulation(table3_material(), p.spec, o);
     // A loaded state: pull the moving grip / push the probe a little so bonds carry force.

@@ -127,13 +127,14 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
     const Trace ref = run_strip(m, c.rotations, BondKernel::Reference, 1);
     ASSERT_EQ(ref.kernel, "reference");
     EXPECT_GT(ref.broken, 20u) << "the run must break bonds so the test covers breakage";
+    Trace simd;
     for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd}) {
         const Trace t = run_strip(m, c.rotations, k, 1);
         EXPECT_EQ(mismatches(ref, t), 0u) << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
+        if (k == BondKernel::Simd) simd = t;
     }
     // Which kernel ran: the AVX-512 bond kernel for the brittle family with rotations blocked.
-    const Trace simd = run_strip(m, c.rotations, BondKernel::Simd, 1);
     const bool brittle_family = c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
     if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
         EXPECT_EQ(simd.kernel, "scalar");
