@@ -66,8 +66,9 @@ struct CohesiveBrittleLaw {
         return c;
     }
 
+    // Inlined into every kernel loop (engine/core/bonded_model.hpp): a call per bond costs more than the law.
     template <bool Rotations>
-    static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
+    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
         Output out;
         const PairFrame f = pair_frame<Rotations>(k, dt);
         if (s.status == BondStatus::Separated) {

@@ -90,7 +90,7 @@ struct ElastoplasticLaw {
     }
 
     template <bool Rotations>
-    static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
+    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
         Output out;
         const PairFrame f = pair_frame<Rotations>(k, dt);
         if (s.status == BondStatus::Separated) {

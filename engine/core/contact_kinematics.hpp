@@ -27,7 +27,7 @@ struct PairFrame {
 // Leapfrog positions satisfy x_n = x_{n-1} + v_{n-1/2} dt, so the previous normal is recovered from the
 // current velocities instead of being stored: d_prev = d - dv dt.
 template <bool Rotations>
-inline PairFrame pair_frame(const PairKinematics& k, double dt) {
+[[gnu::always_inline]] inline PairFrame pair_frame(const PairKinematics& k, double dt) {
     PairFrame f;
     f.dist = norm(k.d);
     f.n = k.d * (1.0 / f.dist);  // one division, three products

@@ -56,13 +56,14 @@ void BM_Step(benchmark::State& state) {
     state.SetLabel(c.name + " " + p.sim->kernel_name());
 }
 
-// Cost growth with size: square 1-layer sheets from ~10^4 to ~10^6 bonds.
+// Cost growth with size: square sheets of 1 or 6 layers from ~10^4 to ~10^6 bonds.
 void BM_StepScaling(benchmark::State& state) {
     const double side_mm = static_cast<double>(state.range(0));
-    const int threads = static_cast<int>(state.range(1));
+    const int layers = static_cast<int>(state.range(1));
+    const int threads = static_cast<int>(state.range(2));
     bench::BenchCase c{"sheet", "tensile",
-                       {{"shape", "rectangle"}, {"width_mm", side_mm}, {"length_mm", side_mm}, {"grip_length_mm", 1}}};
-    auto p = bench::prepare(c, threads, kernel_arg(state.range(2)));
+                       {{"shape", "rectangle"}, {"width_mm", side_mm}, {"length_mm", side_mm}, {"grip_length_mm", 1}, {"layers", layers}}};
+    auto p = bench::prepare(c, threads, kernel_arg(state.range(3)));
     for (int i = 0; i < 10; ++i) p.sim->step();
     for (auto _ : state) p.sim->step();
     report(state, p, threads);
@@ -88,9 +89,10 @@ void BM_Triad(benchmark::State& state) {
 
 // Args: case, threads, kernel (0 reference, 2 simd; 1 scalar on request: --benchmark_filter='BM_Step/./././1').
 BENCHMARK(BM_Step)->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-// Args: side [mm] (~10^4 .. 10^6 bonds), threads, kernel.
+// Args: side [mm], layers, threads, kernel: 1 layer 16 .. 162 mm and 6 layers 7 .. 66 mm are ~10^4 .. 10^6 bonds.
 BENCHMARK(BM_StepScaling)
-    ->ArgsProduct({{16, 24, 36, 52, 76, 110, 162}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{16, 24, 36, 52, 76, 110, 162}, {1}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{7, 10, 15, 21, 31, 45, 66}, {6}, {1, 2}, {0, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);
