@@ -37,8 +37,7 @@ struct BrittleBondArgs {
     bool uniform_constants = true;
     double* shear = nullptr;          // shear force history, 3-vector per slot
     std::uint8_t* status = nullptr;   // BondStatus per slot
-    double* f_own = nullptr;          // force on the owner, 3-vector per slot (written)
-    double* f_back = nullptr;         // minus that force, at the partner's back entry (written)
+    double* f_back = nullptr;         // minus the force on the owner, at the partner's back entry (written)
     double dt = 0;
 };
 
@@ -47,9 +46,12 @@ struct BondSweepStats {
     double utilization_sq = 0;
 };
 
-// Bonds owned by spheres [8 chunk_begin, 8 chunk_end) whose partner is in [partner_lo, partner_hi).
-void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end, std::uint32_t partner_lo,
-                        std::uint32_t partner_hi, BondSweepStats& out);
+// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per chunk and slot, bit l for
+// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot r,
+// goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
+// that stays in cache until the sums read it.
+void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                        const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out);
 
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
@@ -58,14 +60,18 @@ struct SumIntegrateArgs {
     const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
-    const double* f_own = nullptr;   // 3-vector per slot
     const double* f_back = nullptr;  // 3-vector per back entry
+    // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
+    // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
+    const double* cross_f = nullptr;
+    const std::int32_t* cross_index = nullptr;
+    const std::uint8_t* cross_mask = nullptr;
     double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
 };
 
-// Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
-// returns the largest |v|^2 among the integrated spheres.
-double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chunk_begin, std::size_t chunk_end);
+// Sums each sphere's back entries then own slots (own: as brittle_bond_sweep wrote it for the same list) into
+// f, integrates the spheres that are not deferred; returns the largest |v|^2 among the integrated spheres.
+double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own);
 
 }  // namespace simd
 }  // namespace gmdem

@@ -82,11 +82,10 @@ GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, __mmask8 valid, std::size_t limi
     return l;
 }
 
-// Lanes whose index is in [lo, hi) (kNone is never: hi <= kNone).
-GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit, std::uint32_t lo, std::uint32_t hi) {
-    const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-    const __mmask8 valid = static_cast<__mmask8>(_mm256_cmpge_epu32_mask(idx, _mm256_set1_epi32(static_cast<int>(lo))) &
-                                                 _mm256_cmplt_epu32_mask(idx, _mm256_set1_epi32(static_cast<int>(hi))));
+// Lanes with a bond (index not kNone) among `select`.
+GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit, __mmask8 select) {
+    const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+    const __mmask8 valid = static_cast<__mmask8>(_mm256_cmpneq_epu32_mask(idx, _mm256_set1_epi32(-1)) & select);
     return lanes_of(idx, valid, limit);
 }
 
@@ -149,7 +148,7 @@ GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 la
 
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
 GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
-                              const BrittleConstants& c, BondSweepStats& out) {
+                              const BrittleConstants& c, double* own, BondSweepStats& out) {
     PairKinematics kin;
     kin.d = {a.x[ib] - a.x[ia], a.y[ib] - a.y[ia], a.z[ib] - a.z[ia]};
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
@@ -162,7 +161,7 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     const Brittle::Output o = Brittle::compute<false>(c, s, kin, a.dt);
     a.shear[v] = s.shear_force.x; a.shear[v + 8] = s.shear_force.y; a.shear[v + 16] = s.shear_force.z;
     a.status[slot] = static_cast<std::uint8_t>(s.status);
-    a.f_own[v] = o.force_on_a.x; a.f_own[v + 8] = o.force_on_a.y; a.f_own[v + 16] = o.force_on_a.z;
+    own[0] = o.force_on_a.x; own[8] = o.force_on_a.y; own[16] = o.force_on_a.z;
     a.f_back[w] = -o.force_on_a.x; a.f_back[w + 8] = -o.force_on_a.y; a.f_back[w + 16] = -o.force_on_a.z;
     out.broke += o.broke_now ? 1 : 0;
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
@@ -170,14 +169,14 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
 
 }  // namespace
 
-GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk_begin, std::size_t chunk_end,
-                                     std::uint32_t partner_lo, std::uint32_t partner_hi, BondSweepStats& out) {
+GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                                     const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out) {
     const auto* cst = static_cast<const BrittleConstants*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
     const std::size_t n = a.n, S = a.owned_slots;
     const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
-    double *shear = a.shear, *f_own = a.f_own, *f_back = a.f_back;
+    double *shear = a.shear, *f_back = a.f_back;
     // Uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation quotients are the
     // same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly: track the
     // numerators per lane and divide once at the end.
@@ -190,19 +189,24 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
         tan_phi = _mm512_set1_pd(cst[0].tan_phi);
     }
     const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
-    for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
-        const std::size_t i0 = c * 8;
-        if (i0 >= n) break;
-        const __mmask8 own = tail_mask(i0, n);
-        const __m512d xa = _mm512_maskz_loadu_pd(own, px + i0), ya = _mm512_maskz_loadu_pd(own, py + i0),
-                      za = _mm512_maskz_loadu_pd(own, pz + i0);
-        const __m512d vxa = _mm512_maskz_loadu_pd(own, pvx + i0), vya = _mm512_maskz_loadu_pd(own, pvy + i0),
-                      vza = _mm512_maskz_loadu_pd(own, pvz + i0);
-        const __m512d ra = _mm512_maskz_loadu_pd(own, prad + i0);
+    for (std::size_t ci = 0; ci < count; ++ci) {
+        const std::size_t c = chunks[ci], i0 = c * 8;
+        const __mmask8 live = tail_mask(i0, n);
+        const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0), ya = _mm512_maskz_loadu_pd(live, py + i0),
+                      za = _mm512_maskz_loadu_pd(live, pz + i0);
+        const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0), vya = _mm512_maskz_loadu_pd(live, pvy + i0),
+                      vza = _mm512_maskz_loadu_pd(live, pvz + i0);
+        const __m512d ra = _mm512_maskz_loadu_pd(live, prad + i0);
         for (std::size_t r = 0; r < S; ++r) {
             const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
-            const Lanes b = lanes_at(a.partner + slot0, n, partner_lo, partner_hi);
-            if (!b.valid) continue;
+            const __mmask8 select = lane_mask == nullptr ? static_cast<__mmask8>(0xFF)
+                                    : static_cast<__mmask8>(want ? lane_mask[c * S + r] : ~lane_mask[c * S + r]);
+            const Lanes b = lanes_at(a.partner + slot0, n, select);
+            double* own_r = own + (ci * S + r) * 24;
+            if (!b.valid) {
+                _mm512_store_pd(own_r, zero); _mm512_store_pd(own_r + 8, zero); _mm512_store_pd(own_r + 16, zero);
+                continue;
+            }
             if (!a.uniform_constants) {
                 const double* base = reinterpret_cast<const double*>(cst + slot0);
                 kn = _mm512_i64gather_pd(iota9, base + kKn, 8);
@@ -270,9 +274,9 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
             _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
             _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
             const __mmask8 written = static_cast<__mmask8>(holds | apart);
-            _mm512_mask_store_pd(f_own + v0, written, fx);
-            _mm512_mask_store_pd(f_own + v0 + 8, written, fy);
-            _mm512_mask_store_pd(f_own + v0 + 16, written, fz);
+            _mm512_store_pd(own_r, fx);  // 0 where no bond holds (lanes computed below overwrite theirs)
+            _mm512_store_pd(own_r + 8, fy);
+            _mm512_store_pd(own_r + 16, fz);
             store_vec3_lanes(f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
                              _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
             unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
@@ -280,7 +284,7 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
                 rest &= rest - 1;
                 const std::size_t slot = slot0 + l;
-                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot], cst[a.uniform_constants ? 0 : slot], out);
+                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot], cst[a.uniform_constants ? 0 : slot], own_r + l, out);
             }
         }
     }
@@ -294,18 +298,17 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, std::size_t chunk
     out.utilization_sq = std::max(out.utilization_sq, util);
 }
 
-GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chunk_begin, std::size_t chunk_end) {
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
     const bool damping = a.local_damping != 0;
     const std::size_t n = a.n, S = a.owned_slots, Q = a.back_slots;
-    const double *f_own = a.f_own, *f_back = a.f_back;
+    const double* f_back = a.f_back;
     __m512d vmax2 = zero;
-    for (std::size_t c = chunk_begin; c < chunk_end; ++c) {
-        const std::size_t i0 = c * 8;
-        if (i0 >= n) break;
-        const __mmask8 own = tail_mask(i0, n);
+    for (std::size_t ci = 0; ci < count; ++ci) {
+        const std::size_t c = chunks[ci], i0 = c * 8;
+        const __mmask8 live = tail_mask(i0, n);
         // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are +0).
         __m512d sx = zero, sy = zero, sz = zero;
         for (const double* e = f_back + c * Q * 24; e < f_back + (c + 1) * Q * 24; e += 24) {
@@ -313,25 +316,33 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chu
             sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
             sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
         }
-        for (const double* e = f_own + c * S * 24; e < f_own + (c + 1) * S * 24; e += 24) {
-            sx = _mm512_add_pd(sx, _mm512_load_pd(e));
-            sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
-            sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
+        const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
+        for (std::size_t r = 0; r < S; ++r) {
+            const double* e = own + (ci * S + r) * 24;
+            __m512d ox = _mm512_load_pd(e), oy = _mm512_load_pd(e + 8), oz = _mm512_load_pd(e + 16);
+            if (xi >= 0) {
+                const __mmask8 m = a.cross_mask[c * S + r];
+                const double* x = a.cross_f + (static_cast<std::size_t>(xi) * S + r) * 24;
+                ox = _mm512_mask_load_pd(ox, m, x); oy = _mm512_mask_load_pd(oy, m, x + 8); oz = _mm512_mask_load_pd(oz, m, x + 16);
+            }
+            sx = _mm512_add_pd(sx, ox);
+            sy = _mm512_add_pd(sy, oy);
+            sz = _mm512_add_pd(sz, oz);
         }
-        _mm512_mask_storeu_pd(a.fx + i0, own, sx);
-        _mm512_mask_storeu_pd(a.fy + i0, own, sy);
-        _mm512_mask_storeu_pd(a.fz + i0, own, sz);
+        _mm512_mask_storeu_pd(a.fx + i0, live, sx);
+        _mm512_mask_storeu_pd(a.fy + i0, live, sy);
+        _mm512_mask_storeu_pd(a.fz + i0, live, sz);
         // Integration (BondedModel::integrate_particle), spheres that are not deferred.
         const __m128i g8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.group + i0));
         const __m128i d8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.deferred + i0));
-        const __mmask8 go = static_cast<__mmask8>(own & _mm_cmpeq_epi8_mask(d8, _mm_setzero_si128()));
+        const __mmask8 go = static_cast<__mmask8>(live & _mm_cmpeq_epi8_mask(d8, _mm_setzero_si128()));
         if (!go) continue;
         const __mmask8 free = static_cast<__mmask8>(go & _mm_cmpeq_epi8_mask(g8, _mm_setzero_si128()));
         const __mmask8 kinematic = static_cast<__mmask8>(go & ~free);
-        __m512d vx = _mm512_maskz_loadu_pd(own, a.vx + i0), vy = _mm512_maskz_loadu_pd(own, a.vy + i0),
-                vz = _mm512_maskz_loadu_pd(own, a.vz + i0);
+        __m512d vx = _mm512_maskz_loadu_pd(live, a.vx + i0), vy = _mm512_maskz_loadu_pd(live, a.vy + i0),
+                vz = _mm512_maskz_loadu_pd(live, a.vz + i0);
         if (free) {
-            const __m512d im = _mm512_maskz_loadu_pd(own, a.inv_mass + i0);
+            const __m512d im = _mm512_maskz_loadu_pd(live, a.inv_mass + i0);
             __m512d ax = _mm512_sub_pd(_mm512_mul_pd(sx, im), _mm512_mul_pd(c_visc, vx));
             __m512d ay = _mm512_sub_pd(_mm512_mul_pd(sy, im), _mm512_mul_pd(c_visc, vy));
             __m512d az = _mm512_sub_pd(_mm512_mul_pd(sz, im), _mm512_mul_pd(c_visc, vz));
@@ -349,9 +360,9 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chu
             vy = _mm512_mask_i32gather_pd(vy, kinematic, gi, gv + 1, 8);
             vz = _mm512_mask_i32gather_pd(vz, kinematic, gi, gv + 2, 8);
         }
-        const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.x + i0), _mm512_mul_pd(vx, dt));
-        const __m512d y = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.y + i0), _mm512_mul_pd(vy, dt));
-        const __m512d z = _mm512_add_pd(_mm512_maskz_loadu_pd(own, a.z + i0), _mm512_mul_pd(vz, dt));
+        const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.x + i0), _mm512_mul_pd(vx, dt));
+        const __m512d y = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.y + i0), _mm512_mul_pd(vy, dt));
+        const __m512d z = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.z + i0), _mm512_mul_pd(vz, dt));
         _mm512_mask_storeu_pd(a.vx + i0, go, vx); _mm512_mask_storeu_pd(a.vy + i0, go, vy); _mm512_mask_storeu_pd(a.vz + i0, go, vz);
         _mm512_mask_storeu_pd(a.x + i0, go, x); _mm512_mask_storeu_pd(a.y + i0, go, y); _mm512_mask_storeu_pd(a.z + i0, go, z);
         const __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
@@ -367,8 +378,8 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, std::size_t chu
 bool simd_kernels_supported() { return false; }
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, std::size_t, std::size_t, std::uint32_t, std::uint32_t, BondSweepStats&) {}
-double sum_and_integrate(const SumIntegrateArgs&, std::size_t, std::size_t) { return 0; }
+void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool, double*, BondSweepStats&) {}
+double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*) { return 0; }
 }  // namespace simd
 
 #endif

@@ -171,13 +171,11 @@ public:
                 for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
             }
             slot_s.assign(ns);
-            f_own.assign(3 * ns, 0);
             f_back.assign(3 * layout.back_entries(), 0);
-            if constexpr (Rotations) {
-                t_own.assign(3 * ns, 0);
-                t_back.assign(3 * layout.back_entries(), 0);
-            }
+            if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
             deferred_flag.assign(layout.n_pad, 0);
+            chunk_ids_.resize(layout.chunks);
+            for (std::size_t c = 0; c < layout.chunks; ++c) chunk_ids_[c] = static_cast<std::uint32_t>(c);
             group_pad.assign(layout.n_pad, 0);
             std::copy(p.group.begin(), p.group.end(), group_pad.begin());
         }
@@ -229,7 +227,10 @@ public:
             b += bytes(*v);
         b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
-        for (const auto* v : {&f_own, &f_back, &t_own, &t_back}) b += bytes(*v);
+        for (const auto* v : {&f_back, &t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        for (const auto& v : schedule_.own_f) b += bytes(v);
+        for (const auto& v : schedule_.own_t) b += bytes(v);
+        b += bytes(schedule_.cross) + bytes(chunk_ids_);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
     }
@@ -309,7 +310,7 @@ public:
             const std::uint32_t a = bond_a[k], b = bond_b[k];
             const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
             if (a_left == b_left) continue;
-            const double f = kernel_ == BondKernel::Reference ? fbx[k] : f_own[SlotLayout::vec3_of_slot(layout.slot_of_bond[k])];
+            const double f = kernel_ == BondKernel::Reference ? fbx[k] : -f_back[layout.back_entry[layout.slot_of_bond[k]]];
             s += a_left ? f : -f;
         }
         return s;
@@ -324,7 +325,7 @@ private:
     SlotStates<State> slot_s;       // slot kernels' states, per flat slot
     SlotLayout layout;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
-    KernelVector<double> f_own, f_back, t_own, t_back;  // slot kernels: force and torque on the owner per slot, on the partner per back entry
+    KernelVector<double> f_back, t_back;  // slot kernels: force and torque on the partner, per back entry
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
@@ -420,43 +421,62 @@ private:
     }
 
     // ---- slot kernels ----
-    // Work of one step on T threads: T contiguous ranges of chunks; the bonds from one range into a later one
-    // ("tail" bonds, read spheres another thread integrates) are computed first, shared among the threads.
-    struct TailItem {
-        std::size_t chunk_begin, chunk_end;
-        std::uint32_t partner_lo;  // the tail bonds of these chunks: partner >= partner_lo
-    };
+    // ---- slot kernels ----
+    // One pass in sphere order, block by block: a block's bonds (their partners come later: the layout
+    // requires a < b), then at once the sums and integration of its spheres, while their data is in cache;
+    // the forces on the owners live only in a block-sized buffer. No sphere moves before every bond that reads
+    // it is computed. On T threads the chunks are cut into T ranges; the "cross" bonds, from one range into a
+    // later one, are computed first, before any sphere moves, their owner forces kept in a small buffer.
+    // Every bond's result and every sum's order are independent of T: bit-identical on any thread count.
     struct Schedule {
         int threads = 0;
-        std::vector<std::size_t> range;  // T + 1 chunk boundaries
-        std::vector<TailItem> tail;
+        std::vector<std::size_t> range;     // T + 1 chunk boundaries
+        KernelVector<std::uint8_t> cross;   // per chunk and slot: lanes whose bond joins two ranges (empty: none)
+        std::vector<std::uint32_t> cross_chunks;  // chunks with cross lanes
+        std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
+        KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
+        std::vector<KernelVector<double>> own_f, own_t;  // per range: the block buffer of owner forces (torques)
     };
     Schedule schedule_;
+    std::vector<std::uint32_t> chunk_ids_;  // 0, 1, 2, ...: the kernels take lists of chunks
 
-    const Schedule& schedule_for(int threads) {
+    Schedule& schedule_for(int threads) {
         if (schedule_.threads == threads) return schedule_;
         Schedule s;
         s.threads = threads;
-        const std::size_t chunks = layout.chunks, T = static_cast<std::size_t>(threads);
+        const std::size_t chunks = layout.chunks, S = layout.owned_slots, T = static_cast<std::size_t>(threads);
+        const std::size_t block_values = kBlockChunks * S * 3 * SlotLayout::kChunk;
+        std::vector<std::uint32_t> home(chunks);
         for (std::size_t r = 0; r <= T; ++r) s.range.push_back(chunks * r / T);
-        for (std::size_t r = 0; r + 1 < T; ++r) {
-            const std::size_t end = s.range[r + 1] * SlotLayout::kChunk;
-            std::size_t first = s.range[r + 1];
-            for (std::size_t i = s.range[r] * SlotLayout::kChunk; i < end && first == s.range[r + 1]; ++i)
-                for (std::size_t q = 0; q < layout.owned_slots; ++q) {
-                    const std::uint32_t b = layout.partner[layout.slot(i, q)];
-                    if (b != SlotLayout::kNone && b >= end) { first = i / SlotLayout::kChunk; break; }
-                }
-            for (std::size_t cb = first; cb < s.range[r + 1]; cb += kBlockChunks)
-                s.tail.push_back({cb, std::min(s.range[r + 1], cb + kBlockChunks), static_cast<std::uint32_t>(end)});
+        for (std::size_t r = 0; r < T; ++r)
+            for (std::size_t c = s.range[r]; c < s.range[r + 1]; ++c) home[c] = static_cast<std::uint32_t>(r);
+        s.cross_index.assign(T > 1 ? chunks : 0, -1);
+        if (T > 1) {
+            s.cross.assign(chunks * S, 0);
+            for (std::size_t c = 0; c < chunks; ++c) {
+                bool any = false;
+                for (std::size_t r = 0; r < S; ++r)
+                    for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
+                        const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
+                        if (b == SlotLayout::kNone || home[b / SlotLayout::kChunk] == home[c]) continue;
+                        s.cross[c * S + r] = static_cast<std::uint8_t>(s.cross[c * S + r] | (1u << l));
+                        any = true;
+                    }
+                if (!any) continue;
+                s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
+                s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
+            }
+        }
+        s.cross_f.assign(s.cross_chunks.size() * S * 3 * SlotLayout::kChunk, 0);
+        s.own_f.assign(T, KernelVector<double>(block_values, 0));
+        if constexpr (Rotations) {
+            s.cross_t.assign(s.cross_f.size(), 0);
+            s.own_t.assign(T, KernelVector<double>(block_values, 0));
         }
         schedule_ = std::move(s);
         return schedule_;
     }
 
-    // One pass in sphere order: a block's bonds (their partners come later in the order: the layout requires
-    // a < b), then the sums and integration of its spheres, while their data is in cache. Each thread takes
-    // one range; the bonds reaching into a later range are computed first, before any sphere moves.
     void step_slots() {
         const double dt = integ.dt;
         const std::size_t nb = bond_a.size(), n = p.size();
@@ -465,44 +485,57 @@ private:
         if (probe.present) prepare_probe();
         refresh_deferred();
         const bool parallel = nb + n > 20000;
-        const Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
-        const std::size_t ranges = sched.range.size() - 1;
+        Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
+        const std::size_t ranges = sched.range.size() - 1, S = layout.owned_slots;
+        const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
+        const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
         simd::BrittleBondArgs ba{};
         simd::SumIntegrateArgs sa{};
         if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
-        auto bonds = [&](std::size_t cb, std::size_t ce, std::uint32_t lo, std::uint32_t hi, std::uint64_t& broke, double& u) {
+        sa.cross_f = sched.cross_f.data();
+        sa.cross_index = cross ? sched.cross_index.data() : nullptr;
+        sa.cross_mask = cross;
+        // own/own_t: owner force (torque) buffers for the listed chunks, indexed by list position.
+        auto bonds = [&](const std::uint32_t* list, std::size_t count, bool want_cross, double* own, double* own_t,
+                         std::uint64_t& broke, double& u) {
             if constexpr (kSimdCapable) {
                 if (simd_bonds_) {
                     simd::BondSweepStats st;
-                    simd::brittle_bond_sweep(ba, cb, ce, lo, hi, st);
+                    simd::brittle_bond_sweep(ba, list, count, cross, want_cross, own, st);
                     broke += st.broke;
                     u = std::max(u, st.utilization_sq);
                     return;
                 }
             }
-            bond_sweep_scalar(cb, ce, lo, hi, dt, broke, u);
+            bond_sweep_scalar(list, count, cross, want_cross, own, own_t, dt, broke, u);
         };
-        auto sums = [&](std::size_t cb, std::size_t ce) {
+        auto sums = [&](const std::uint32_t* list, std::size_t count, const double* own, const double* own_t) {
             if constexpr (!Rotations) {
-                if (simd_sum_) return simd::sum_and_integrate(sa, cb, ce);
+                if (simd_sum_) return simd::sum_and_integrate(sa, list, count, own);
             }
-            return sum_integrate_scalar(cb, ce);
+            return sum_integrate_scalar(list, count, own, own_t, sched);
         };
-        constexpr std::uint32_t all = SlotLayout::kNone;
+        const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
 #pragma omp parallel if (parallel)
         {
+            if (cross_pieces > 0) {
 #pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
-            for (std::size_t t = 0; t < sched.tail.size(); ++t)
-                bonds(sched.tail[t].chunk_begin, sched.tail[t].chunk_end, sched.tail[t].partner_lo, all, broke_now, util);
+                for (std::size_t t = 0; t < cross_pieces; ++t) {
+                    const std::size_t b = t * kBlockChunks, e = std::min(sched.cross_chunks.size(), b + kBlockChunks);
+                    bonds(sched.cross_chunks.data() + b, e - b, true, sched.cross_f.data() + b * per_chunk,
+                          Rotations ? sched.cross_t.data() + b * per_chunk : nullptr, broke_now, util);
+                }
+            }
 #pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util, vmax2)
             for (std::size_t r = 0; r < ranges; ++r) {
-                const std::uint32_t hi = r + 1 < ranges ? static_cast<std::uint32_t>(sched.range[r + 1] * SlotLayout::kChunk) : all;
+                double* own = sched.own_f[r].data();
+                double* own_t = Rotations ? sched.own_t[r].data() : nullptr;
                 for (std::size_t cb = sched.range[r]; cb < sched.range[r + 1]; cb += kBlockChunks) {
-                    const std::size_t ce = std::min(sched.range[r + 1], cb + kBlockChunks);
-                    bonds(cb, ce, 0, hi, broke_now, util);
-                    vmax2 = std::max(vmax2, sums(cb, ce));
+                    const std::size_t count = std::min(sched.range[r + 1], cb + kBlockChunks) - cb;
+                    bonds(chunk_ids_.data() + cb, count, false, own, own_t, broke_now, util);
+                    vmax2 = std::max(vmax2, sums(chunk_ids_.data() + cb, count, own, own_t));
                 }
             }
         }
@@ -529,7 +562,7 @@ private:
             ba.shear = slot_s.shear.data();
             ba.status = slot_s.status.data();
         }
-        ba.f_own = f_own.data(); ba.f_back = f_back.data();
+        ba.f_back = f_back.data();
         ba.dt = integ.dt;
         sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
         sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
@@ -539,68 +572,86 @@ private:
         sa.deferred = deferred_flag.data();
         sa.group_velocity = group_velocity.data();
         sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
-        sa.f_own = f_own.data(); sa.f_back = f_back.data();
+        sa.f_back = f_back.data();
         sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
-    // Bonds owned by the spheres of chunks [cb, ce) with partner in [lo, hi), each by the law's scalar compute
-    // (the reference kernel's arithmetic).
-    void bond_sweep_scalar(std::size_t cb, std::size_t ce, std::uint32_t lo, std::uint32_t hi, double dt,
-                           std::uint64_t& broke_now, double& util) {
-        const std::size_t n = p.size();
-        for (std::size_t a = cb * SlotLayout::kChunk; a < std::min(n, ce * SlotLayout::kChunk); ++a) {
-            for (std::size_t r = 0; r < layout.owned_slots; ++r) {
-                const std::size_t slot = layout.slot(a, r);
-                const std::uint32_t b = layout.partner[slot];
-                if (b == SlotLayout::kNone) break;  // slots are filled in order
-                if (b < lo || b >= hi) continue;
-                PairKinematics kin;
-                kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
-                kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
-                kin.ra = p.radius[a];
-                kin.rb = p.radius[b];
-                if constexpr (Rotations) {
-                    kin.wa = p.angular_velocity(a);
-                    kin.wb = p.angular_velocity(b);
+    // Bonds owned by the spheres of the listed chunks (lanes as brittle_bond_sweep selects them), each by the
+    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by list
+    // position, as brittle_bond_sweep.
+    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask, bool want,
+                           double* own, double* own_t, double dt, std::uint64_t& broke_now, double& util) {
+        const std::size_t n = p.size(), S = layout.owned_slots, per_chunk = S * 3 * SlotLayout::kChunk;
+        std::fill(own, own + count * per_chunk, 0.0);
+        if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        for (std::size_t ci = 0; ci < count; ++ci) {
+            const std::size_t c = list[ci];
+            for (std::size_t a = c * SlotLayout::kChunk; a < std::min(n, (c + 1) * SlotLayout::kChunk); ++a) {
+                const std::size_t l = a % SlotLayout::kChunk;
+                for (std::size_t r = 0; r < S; ++r) {
+                    const std::size_t slot = layout.slot(a, r);
+                    const std::uint32_t b = layout.partner[slot];
+                    if (b == SlotLayout::kNone) break;  // slots are filled in order
+                    if (lane_mask != nullptr && (((lane_mask[c * S + r] >> l) & 1u) != 0) != want) continue;
+                    PairKinematics kin;
+                    kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
+                    kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+                    kin.ra = p.radius[a];
+                    kin.rb = p.radius[b];
+                    if constexpr (Rotations) {
+                        kin.wa = p.angular_velocity(a);
+                        kin.wb = p.angular_velocity(b);
+                    }
+                    State s = slot_s.get(slot);
+                    const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
+                    slot_s.set(slot, s);
+                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = layout.back_entry[slot];
+                    own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
+                    f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
+                    if constexpr (Rotations) {
+                        const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
+                        own_t[v] = ta.x; own_t[v + 8] = ta.y; own_t[v + 16] = ta.z;
+                        t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
+                    }
+                    broke_now += out.broke_now ? 1 : 0;
+                    util = std::max(util, out.utilization_sq);
                 }
-                State s = slot_s.get(slot);
-                const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
-                slot_s.set(slot, s);
-                const std::size_t v = SlotLayout::vec3_of_slot(slot), w = layout.back_entry[slot];
-                f_own[v] = out.force_on_a.x; f_own[v + 8] = out.force_on_a.y; f_own[v + 16] = out.force_on_a.z;
-                f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
-                if constexpr (Rotations) {
-                    const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
-                    t_own[v] = ta.x; t_own[v + 8] = ta.y; t_own[v + 16] = ta.z;
-                    t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
-                }
-                broke_now += out.broke_now ? 1 : 0;
-                util = std::max(util, out.utilization_sq);
             }
         }
     }
 
-    // Force sums of the spheres of chunks [cb, ce) (back entries, then own slots: the reference order);
+    // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
     // integrates those not deferred.
-    double sum_integrate_scalar(std::size_t cb, std::size_t ce) {
+    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
+                                const Schedule& sched) {
         const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
-        for (std::size_t i = cb * SlotLayout::kChunk; i < std::min(n, ce * SlotLayout::kChunk); ++i) {
-            const std::size_t c = i / SlotLayout::kChunk, l = i % SlotLayout::kChunk;
-            double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-            for (std::size_t q = 0; q < Q; ++q) {
-                const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
-                sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
-                if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
+        for (std::size_t ci = 0; ci < count; ++ci) {
+            const std::size_t c = list[ci];
+            const std::int32_t xi = sched.cross_index.empty() ? -1 : sched.cross_index[c];
+            for (std::size_t i = c * SlotLayout::kChunk; i < std::min(n, (c + 1) * SlotLayout::kChunk); ++i) {
+                const std::size_t l = i % SlotLayout::kChunk;
+                double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+                for (std::size_t q = 0; q < Q; ++q) {
+                    const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
+                    sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
+                    if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
+                }
+                for (std::size_t r = 0; r < S; ++r) {
+                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;
+                    const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                              : own + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                    sx += f[0]; sy += f[8]; sz += f[16];
+                    if constexpr (Rotations) {
+                        const double* t = crossed ? sched.cross_t.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                                  : own_t + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                        qx += t[0]; qy += t[8]; qz += t[16];
+                    }
+                }
+                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
+                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+                if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
             }
-            for (std::size_t r = 0; r < S; ++r) {
-                const std::size_t e = (c * S + r) * 3 * SlotLayout::kChunk + l;
-                sx += f_own[e]; sy += f_own[e + 8]; sz += f_own[e + 16];
-                if constexpr (Rotations) { qx += t_own[e]; qy += t_own[e + 8]; qz += t_own[e + 16]; }
-            }
-            p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
-            if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
-            if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
         }
         return vmax2;
     }

@@ -22,6 +22,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/core/aligned_vector.hpp"
+
 namespace gmdem {
 
 struct SlotLayout {
@@ -32,8 +34,8 @@ struct SlotLayout {
     std::size_t owned_slots = 0;  // S: most bonds one sphere owns
     std::size_t back_slots = 0;   // Q: most bonds one sphere is the partner of
     bool usable = true;           // the bond list is sorted by (a, b) with a < b: these kernels apply
-    std::vector<std::uint32_t> partner;       // [slot(a, r)]: b, or kNone
-    std::vector<std::uint32_t> back_entry;    // [slot(a, r)]: index of the x component of b's back entry
+    KernelVector<std::uint32_t> partner;      // [slot(a, r)]: b, or kNone
+    KernelVector<std::uint32_t> back_entry;   // [slot(a, r)]: index of the x component of b's back entry
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
     std::size_t slot(std::size_t a, std::size_t r) const { return ((a / kChunk) * owned_slots + r) * kChunk + a % kChunk; }
