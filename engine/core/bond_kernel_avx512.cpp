@@ -54,6 +54,7 @@ static_assert(offsetof(BrittleConstants, kn) == 0 && offsetof(BrittleConstants, 
                   offsetof(BrittleConstants, tan_phi) == 64,
               "the AVX-512 kernel reads CohesiveBrittleLaw<false>::Constants by offset");
 constexpr std::size_t kKn = 0, kKs = 1, kFnMax = 4, kFsMax = 5, kTanPhi = 8;
+constexpr std::size_t kAhead = 8;  // software prefetch distance of the bond sweep [chunks]
 
 // Indices of 8 lanes into a particle (or slot) array: a unit-stride run when the lattice gives one.
 struct Lanes {
@@ -203,6 +204,20 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                                     : static_cast<__mmask8>(want ? lane_mask[c * S + r] : ~lane_mask[c * S + r]);
             const Lanes b = lanes_at(a.partner + slot0, n, select);
             double* own_r = own + (ci * S + r) * 24;
+            if (ci + kAhead < count) {  // the partner data and force entries of the same slot kAhead chunks on
+                const std::size_t ahead = (static_cast<std::size_t>(chunks[ci + kAhead]) * S + r) * 8;
+                const std::uint32_t pb = a.partner[ahead];
+                if (pb != SlotLayout::kNone) {
+                    for (const double* arr : {px, py, pz, pvx, pvy, pvz}) {
+                        _mm_prefetch(reinterpret_cast<const char*>(arr + pb), _MM_HINT_T0);
+                        _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
+                    }
+                    const double* fb = f_back + a.back_entry[ahead];
+                    _mm_prefetch(reinterpret_cast<const char*>(fb), _MM_HINT_T0);
+                    _mm_prefetch(reinterpret_cast<const char*>(fb + 8), _MM_HINT_T0);
+                    _mm_prefetch(reinterpret_cast<const char*>(fb + 16), _MM_HINT_T0);
+                }
+            }
             if (!b.valid) {
                 _mm512_store_pd(own_r, zero); _mm512_store_pd(own_r + 8, zero); _mm512_store_pd(own_r + 16, zero);
                 continue;

@@ -720,8 +720,13 @@ private:
 
     void apply_probe() {
         double fz = 0, energy = 0;
+        // A centre more than its radius below the face plane is farther than that from the whole rod (every
+        // surface point is at or above the plane), and so is the computed distance: skip it without computing
+        // it (the margin covers the rounding of h^2). Exactly the spheres the full test would skip.
+        const double below = probe.face_z;
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
+            if (below - p.z[i] > p.radius[i] * (1 + 1e-9)) continue;
             const Vec3 c{p.x[i], p.y[i], p.z[i]};
             const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             const double r = p.radius[i];
@@ -749,6 +754,7 @@ private:
     void keep_out_of_probe() {
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
+            if (p.z[i] < probe.face_z) continue;  // below the face plane (h < 0): outside the rod
             const Vec3 c{p.x[i], p.y[i], p.z[i]};
             const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             if (pd.signed_distance >= 0) continue;
