@@ -31,6 +31,7 @@ namespace simd {
 struct BrittleBondArgs {
     const double *x, *y, *z, *vx, *vy, *vz, *radius;
     std::size_t n = 0, owned_slots = 0;
+    bool uniform_radius = false;                // every sphere has radius[0]
     const std::uint32_t* partner = nullptr;     // per slot
     const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
     const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot

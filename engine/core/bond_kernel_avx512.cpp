@@ -193,11 +193,6 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
-        const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0), ya = _mm512_maskz_loadu_pd(live, py + i0),
-                      za = _mm512_maskz_loadu_pd(live, pz + i0);
-        const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0), vya = _mm512_maskz_loadu_pd(live, pvy + i0),
-                      vza = _mm512_maskz_loadu_pd(live, pvz + i0);
-        const __m512d ra = _mm512_maskz_loadu_pd(live, prad + i0);
         for (std::size_t r = 0; r < S; ++r) {
             const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
             const __mmask8 select = lane_mask == nullptr ? static_cast<__mmask8>(0xFF)
@@ -230,16 +225,23 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                 fs_max = _mm512_i64gather_pd(iota9, base + kFsMax, 8);
                 tan_phi = _mm512_i64gather_pd(iota9, base + kTanPhi, 8);
             }
-            // pair_frame (contact_kinematics.hpp), rotations blocked.
+            // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot (L1):
+            // holding it across the slots would spill the registers the arithmetic needs.
+            const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0), ya = _mm512_maskz_loadu_pd(live, py + i0),
+                          za = _mm512_maskz_loadu_pd(live, pz + i0);
+            const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0), vya = _mm512_maskz_loadu_pd(live, pvy + i0),
+                          vza = _mm512_maskz_loadu_pd(live, pvz + i0);
             const Vec8 d{_mm512_sub_pd(load_lanes(px, b), xa), _mm512_sub_pd(load_lanes(py, b), ya),
                          _mm512_sub_pd(load_lanes(pz, b), za)};
             const Vec8 dv{_mm512_sub_pd(load_lanes(pvx, b), vxa), _mm512_sub_pd(load_lanes(pvy, b), vya),
                           _mm512_sub_pd(load_lanes(pvz, b), vza)};
-            const __m512d rb = load_lanes(prad, b);
+            // ra + rb: one constant when every sphere has the same radius (r + r, the same number).
+            const __m512d rsum = a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
+                                                  : _mm512_add_pd(_mm512_maskz_loadu_pd(live, prad + i0), load_lanes(prad, b));
             const __m512d dist = _mm512_sqrt_pd(dot8(d, d));
             const __m512d inv = _mm512_div_pd(one, dist);
             const Vec8 n8{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
-            const __m512d un = _mm512_sub_pd(_mm512_add_pd(ra, rb), dist);
+            const __m512d un = _mm512_sub_pd(rsum, dist);
             const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)), _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
                           _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
             const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));

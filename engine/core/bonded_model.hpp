@@ -174,6 +174,7 @@ public:
             f_back.assign(3 * layout.back_entries(), 0);
             if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
             deferred_flag.assign(layout.n_pad, 0);
+            uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
             chunk_ids_.resize(layout.chunks);
             for (std::size_t c = 0; c < layout.chunks; ++c) chunk_ids_[c] = static_cast<std::uint32_t>(c);
             group_pad.assign(layout.n_pad, 0);
@@ -318,7 +319,7 @@ public:
 
 private:
     BondKernel kernel_ = BondKernel::Reference;
-    bool simd_bonds_ = false, simd_sum_ = false;
+    bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
     std::size_t c_stride = 1;
     std::vector<Constants> bond_c;  // reference: per bond (or one); slots: per flat slot (or one)
     std::vector<State> bond_s;      // reference kernel's states, per bond
@@ -553,6 +554,7 @@ private:
         ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
         ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
         ba.radius = p.radius.data();
+        ba.uniform_radius = uniform_radius_;
         ba.n = p.size(); ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
         ba.back_entry = layout.back_entry.data();
