@@ -340,7 +340,9 @@ private:
     double probe_skin_used = 1e300;
     double probe_face_at_build = 0;
 
-    static constexpr std::size_t kBlockChunks = 32;  // OpenMP work unit of the slot sweeps: 256 spheres
+    static constexpr std::size_t kBlockChunks = 32;  // blocks of the slot kernels' pass: 256 spheres
+    // Below this many spheres + bonds a step runs on one thread: waking a second costs more than it saves.
+    static constexpr std::size_t kParallelFrom = 20000;
 
     // ---- reference kernel ----
     void step_reference() {
@@ -348,7 +350,7 @@ private:
         const std::size_t nb = bond_a.size(), n = p.size();
         std::uint64_t broke_now = 0;
         double util = 0;
-#pragma omp parallel if (nb + n > 20000)
+#pragma omp parallel if (nb + n > kParallelFrom)
         {
 #pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
             for (std::size_t k = 0; k < nb; ++k) {
@@ -485,7 +487,7 @@ private:
         contacts.prepare(p);
         if (probe.present) prepare_probe();
         refresh_deferred();
-        const bool parallel = nb + n > 20000;
+        const bool parallel = nb + n > kParallelFrom;
         Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
         const std::size_t ranges = sched.range.size() - 1, S = layout.owned_slots;
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
@@ -804,7 +806,7 @@ private:
     void integrate() {
         const std::size_t n = p.size();
         double vmax2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > kParallelFrom)
         for (std::size_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
     }

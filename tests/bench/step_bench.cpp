@@ -87,8 +87,13 @@ void BM_Triad(benchmark::State& state) {
 
 }  // namespace
 
-// Args: case, threads, kernel (0 reference, 2 simd; 1 scalar on request: --benchmark_filter='BM_Step/./././1').
-BENCHMARK(BM_Step)->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+// Args: case, threads, kernel (0 reference, 1 scalar slot kernel, 2 simd).
+BENCHMARK(BM_Step)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{0, 1}, {1}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 // Args: side [mm], layers, threads, kernel: 1 layer 16 .. 162 mm and 6 layers 7 .. 66 mm are ~10^4 .. 10^6 bonds.
 BENCHMARK(BM_StepScaling)
     ->ArgsProduct({{16, 24, 36, 52, 76, 110, 162}, {1}, {1, 2}, {0, 2}})
