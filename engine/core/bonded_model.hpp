@@ -236,10 +236,12 @@ public:
         return b + bytes(adj_offset) + bytes(adj);
     }
 
-    // Lower bound of the memory traffic of one step [bytes]: every array that persists between steps and is
-    // read (indices, constants, radii, masses, states, positions, velocities) or written (states, positions,
-    // velocities, forces) counted once per access, as STREAM counts its arrays; transient buffers that a kernel
-    // could keep in cache (per-bond forces) are not counted. The roofline figure of bench/step_bench.cpp.
+    // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as
+    // STREAM counts its arrays (a read or a write of each element once): the persistent arrays (indices,
+    // constants, radii, masses, states, positions, velocities, forces) and the buffers that carry each bond's
+    // force to its spheres (reference: per bond, written once, read by both spheres; slot kernels: the
+    // partner's back entry, written once, read once; the owner's block buffer stays in cache and is not
+    // counted). The roofline figure of bench/step_bench.cpp.
     std::size_t step_traffic_bytes() const {
         const std::size_t n = p.size();
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
@@ -248,8 +250,11 @@ public:
         b += bytes(bond_c);
         if (kernel_ == BondKernel::Reference) {
             b += bytes(bond_a) + bytes(bond_b) + bytes(adj) + bytes(adj_offset) + 2 * bytes(bond_s);
+            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);                  // written, read by a and b
+            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz}) b += 2 * bytes(*v);  // written, read by one
         } else {
             b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
+            b += 2 * (bytes(f_back) + bytes(t_back));
         }
         return b;
     }
