@@ -9,20 +9,34 @@
 //   3. unbonded contacts and the probe, serially in a fixed order;
 //   4. integration with Cundall local damping: v_{n+1/2} = v_{n-1/2} + a dt, x_{n+1} = x_n + v_{n+1/2} dt;
 //      kinematic groups move at their prescribed velocity.
+//
+// Two implementations of that step (bond_kernel.hpp), bit-identical to each other:
+//   reference (step_reference): the bond list as given, per-bond force buffers, a CSR gather, a separate
+//     integration sweep;
+//   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
+//     spheres (AVX-512 for the brittle law family, bond_kernel_avx512.cpp, or the law's scalar compute), then
+//     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
+//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and are
+//     integrated after contacts and probe have added to it, serially, as in the reference.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include <omp.h>
 
+#include "engine/core/aligned_vector.hpp"
+#include "engine/core/bond_kernel.hpp"
+#include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/contact_kinematics.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/particles.hpp"
 #include "engine/core/probe.hpp"
+#include "engine/core/slot_layout.hpp"
 #include "engine/core/unbonded_contacts.hpp"
 
 namespace gmdem {
@@ -44,16 +58,59 @@ struct ProbeState {
     double ks_N_m = 0;           // tangential penalty stiffness (friction only)
 };
 
+// Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
+// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status as
+// bytes, which the AVX-512 kernel loads 8 at a time.
+template <class State>
+struct SlotStates {
+    KernelVector<State> s;
+    void assign(std::size_t n) { s.assign(n, State{}); }
+    State get(std::size_t i) const { return s[i]; }
+    void set(std::size_t i, const State& v) { s[i] = v; }
+    std::size_t memory_bytes() const { return s.capacity() * sizeof(State); }
+};
+
+template <>
+struct SlotStates<CohesiveBrittleLaw<false>::State> {
+    using State = CohesiveBrittleLaw<false>::State;
+    KernelVector<double> shear;
+    KernelVector<std::uint8_t> status;
+    void assign(std::size_t n) {
+        shear.assign(3 * n, 0);
+        status.assign(n, static_cast<std::uint8_t>(BondStatus::Bonded));
+    }
+    State get(std::size_t i) const {
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        State st;
+        st.shear_force = {shear[v], shear[v + 8], shear[v + 16]};
+        st.status = static_cast<BondStatus>(status[i]);
+        return st;
+    }
+    void set(std::size_t i, const State& st) {
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        shear[v] = st.shear_force.x; shear[v + 8] = st.shear_force.y; shear[v + 16] = st.shear_force.z;
+        status[i] = static_cast<std::uint8_t>(st.status);
+    }
+    std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
+};
+
+// Laws whose per-bond work is the paper's brittle law (CohesiveBrittleLaw<false>::compute: the law itself and
+// the wrappers that only change its constants): the AVX-512 kernel computes them.
+template <class Law>
+inline constexpr bool uses_brittle_compute =
+    std::is_same_v<Law, CohesiveBrittleLaw<false>> || std::is_base_of_v<CohesiveBrittleLaw<false>, Law>;
+
 template <class Law, bool Rotations>
 class BondedModel {
 public:
     using Constants = typename Law::Constants;
     using State = typename Law::State;
+    static constexpr bool kSimdCapable = !Rotations && uses_brittle_compute<Law> &&
+                                         std::is_same_v<State, CohesiveBrittleLaw<false>::State> &&
+                                         std::is_same_v<Constants, CohesiveBrittleLaw<false>::Constants>;
 
     Particles p;
     std::vector<std::uint32_t> bond_a, bond_b;
-    std::vector<Constants> bond_c;
-    std::vector<State> bond_s;
     Integration integ;
     ProbeState probe;
     std::vector<Vec3> group_velocity;   // prescribed velocity per kinematic group (index 0 unused)
@@ -66,22 +123,23 @@ public:
     double max_speed = 0;             // max |v| of the last step [m/s]
     double max_utilization = 0;       // largest load / strength of any intact bond at the last step
 
-    void init(const Material& m, int groups) {
+    // kernel: Auto resolves as bond_kernel.hpp says; Simd falls back to Scalar where it does not apply.
+    void init(const Material& m, int groups, BondKernel kernel = BondKernel::Auto) {
         const std::size_t n = p.size(), nb = bond_a.size();
-        bond_c.resize(nb);
-        bond_s.assign(nb, State{});
+        kernel = resolve_bond_kernel(kernel);
+        if (kernel != BondKernel::Reference) {
+            layout.build(n, bond_a, bond_b);
+            if (!layout.usable) kernel = BondKernel::Reference;  // a bond list not sorted by (a, b), a < b
+        }
+        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported())) kernel = BondKernel::Scalar;
+        kernel_ = kernel;
+        simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
+        simd_sum_ = kernel_ == BondKernel::Simd && !Rotations;
+        std::vector<Constants> per_bond(nb);
         bool uniform = true;
         for (std::size_t k = 0; k < nb; ++k) {
-            bond_c[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
-            uniform = uniform && bond_c[k] == bond_c[0];
-        }
-        // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
-        if (uniform && nb > 0) bond_c.resize(1);
-        c_stride = uniform ? 0 : 1;
-        fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
-        if constexpr (Rotations) {
-            tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
-            tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
+            uniform = uniform && per_bond[k] == per_bond[0];
         }
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
         adj_offset.assign(n + 1, 0);
@@ -93,6 +151,35 @@ public:
             adj[fill[bond_a[k]]++] = static_cast<std::uint32_t>(k << 1);
             adj[fill[bond_b[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
         }
+        // Equal spheres of one material share their constants: keep one copy (stride 0), saving bandwidth.
+        c_stride = uniform ? 0 : 1;
+        if (kernel_ == BondKernel::Reference) {
+            bond_c = std::move(per_bond);
+            if (uniform && nb > 0) bond_c.resize(1);
+            bond_s.assign(nb, State{});
+            fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
+            if constexpr (Rotations) {
+                tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
+                tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+            }
+        } else {
+            const std::size_t ns = layout.slots();
+            if (uniform) {
+                bond_c.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
+            } else {
+                bond_c.assign(ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
+                for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
+            }
+            slot_s.assign(ns);
+            f_back.assign(3 * layout.back_entries(), 0);
+            if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
+            deferred_flag.assign(layout.n_pad, 0);
+            uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
+            chunk_ids_.resize(layout.chunks);
+            for (std::size_t c = 0; c < layout.chunks; ++c) chunk_ids_[c] = static_cast<std::uint32_t>(c);
+            group_pad.assign(layout.n_pad, 0);
+            std::copy(p.group.begin(), p.group.end(), group_pad.begin());
+        }
         group_velocity.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_force.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_members.assign(static_cast<std::size_t>(groups) + 1, {});
@@ -100,6 +187,13 @@ public:
             if (p.group[i] > 0) group_members.at(p.group[i]).push_back(static_cast<std::uint32_t>(i));
         contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn, m);  // no direction: the isotropic mean
         contact_material = m;
+    }
+
+    BondKernel kernel() const { return kernel_; }
+    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512 sums).
+    const char* kernel_description() const {
+        if (kernel_ != BondKernel::Simd) return bond_kernel_name(kernel_);
+        return simd_bonds_ ? "simd" : "simd-sum";
     }
 
     // Critical time step of the explicit scheme, bounded with Gershgorin's theorem on the stiffness matrix:
@@ -125,92 +219,58 @@ public:
         return lam > 0 ? 2.0 / std::sqrt(lam) : std::numeric_limits<double>::infinity();
     }
 
-    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency.
+    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency, layout.
     std::size_t memory_bytes() const {
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         std::size_t b = 0;
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
                               &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
-        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s);
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
+        for (const auto* v : {&f_back, &t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        for (const auto& v : schedule_.own_f) b += bytes(v);
+        for (const auto& v : schedule_.own_t) b += bytes(v);
+        b += bytes(schedule_.cross) + bytes(chunk_ids_);
+        b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
     }
 
-    const Constants& constants(std::size_t k) const { return bond_c[k * c_stride]; }
+    // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as
+    // STREAM counts its arrays (a read or a write of each element once): the persistent arrays (indices,
+    // constants, radii, masses, states, positions, velocities, forces) and the buffers that carry each bond's
+    // force to its spheres (reference: per bond, written once, read by both spheres; slot kernels: the
+    // partner's back entry, written once, read once; the owner's block buffer stays in cache and is not
+    // counted). The roofline figure of bench/step_bench.cpp.
+    std::size_t step_traffic_bytes() const {
+        const std::size_t n = p.size();
+        auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+        const std::size_t rot = Rotations ? 2 : 1;  // + angular velocity and torque
+        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) + 1);  // x, v r/w; f (t) w; radius, 1/m; group
+        b += bytes(bond_c);
+        if (kernel_ == BondKernel::Reference) {
+            b += bytes(bond_a) + bytes(bond_b) + bytes(adj) + bytes(adj_offset) + 2 * bytes(bond_s);
+            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);                  // written, read by a and b
+            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz}) b += 2 * bytes(*v);  // written, read by one
+        } else {
+            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
+            b += 2 * (bytes(f_back) + bytes(t_back));
+        }
+        return b;
+    }
+
+    // Constants and state of bond k (in the bond list's order).
+    const Constants& constants(std::size_t k) const {
+        if (kernel_ == BondKernel::Reference || c_stride == 0) return bond_c[k * c_stride];
+        return bond_c[layout.slot_of_bond[k]];
+    }
+    State bond_state(std::size_t k) const {
+        return kernel_ == BondKernel::Reference ? bond_s[k] : slot_s.get(layout.slot_of_bond[k]);
+    }
 
     void step() {
-        const double dt = integ.dt;
-        const std::size_t nb = bond_a.size(), n = p.size();
-        std::uint64_t broke_now = 0;
-        double util = 0;
-#pragma omp parallel if (nb + n > 20000)
-        {
-#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
-            for (std::size_t k = 0; k < nb; ++k) {
-                const std::uint32_t a = bond_a[k], b = bond_b[k];
-                PairKinematics kin;
-                kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
-                kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
-                kin.ra = p.radius[a];
-                kin.rb = p.radius[b];
-                if constexpr (Rotations) {
-                    kin.wa = p.angular_velocity(a);
-                    kin.wb = p.angular_velocity(b);
-                }
-                const auto out = Law::template compute<Rotations>(bond_c[k * c_stride], bond_s[k], kin, dt);
-                fbx[k] = out.force_on_a.x; fby[k] = out.force_on_a.y; fbz[k] = out.force_on_a.z;
-                if constexpr (Rotations) {
-                    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments.
-                    const double dist = norm(kin.d);
-                    const Vec3 nrm = kin.d / dist;
-                    const double un = kin.ra + kin.rb - dist;
-                    const Vec3 ta = cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
-                    const Vec3 tb = cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
-                    tax[k] = ta.x; tay[k] = ta.y; taz[k] = ta.z;
-                    tbx[k] = tb.x; tby[k] = tb.y; tbz[k] = tb.z;
-                }
-                broke_now += out.broke_now ? 1 : 0;
-                util = std::max(util, out.utilization_sq);
-            }
-#pragma omp for schedule(static)
-            for (std::size_t i = 0; i < n; ++i) {
-                double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) {
-                    const std::uint32_t k = adj[e] >> 1;
-                    if ((adj[e] & 1u) == 0) {
-                        sx += fbx[k]; sy += fby[k]; sz += fbz[k];
-                        if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
-                    } else {
-                        sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
-                        if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
-                    }
-                }
-                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
-                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
-            }
-        }
-        broken_bonds += broke_now;
-        max_utilization = std::sqrt(util);
-        contacts.template apply<Rotations>(p, dt);
-        if (probe.present) apply_probe();
-        // Reaction of each kinematic group, summed in a fixed order.
-        for (std::size_t g = 1; g < group_members.size(); ++g) {
-            Vec3 s;
-            for (std::uint32_t i : group_members[g]) s += Vec3{p.fx[i], p.fy[i], p.fz[i]};
-            group_force[g] = s;
-            // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
-            external_work_J -= dot(s, group_velocity[g]) * dt;
-        }
-        if (probe.present) external_work_J += -probe.force_z * probe.velocity_z * dt;
-        integrate();
-        if (probe.present) {
-            probe.face_z += probe.velocity_z * dt;
-            keep_out_of_probe();
-        }
-        time_s += dt;
-        ++step_count;
-        contacts.advance(max_speed * dt);
+        if (kernel_ == BondKernel::Reference) step_reference();
+        else step_slots();
     }
 
     double kinetic_energy() const {
@@ -230,7 +290,7 @@ public:
             const std::uint32_t a = bond_a[k], b = bond_b[k];
             const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
             const double un = p.radius[a] + p.radius[b] - dist;
-            const State& s = bond_s[k];
+            const State s = bond_state(k);
             if (s.status != BondStatus::Bonded && un < 0) continue;
             e += Law::elastic_energy(constants(k), s, constants(k).kn * un);
         }
@@ -240,12 +300,13 @@ public:
     // Normal force of bond k at the current positions (> 0 in compression) and its shear force magnitude.
     double bond_normal_force(std::size_t k) const {
         const std::uint32_t a = bond_a[k], b = bond_b[k];
-        if (bond_s[k].status == BondStatus::Separated) return 0;
+        const State s = bond_state(k);
+        if (s.status == BondStatus::Separated) return 0;
         const double dist = norm(Vec3{p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]});
         const double fn = constants(k).kn * (p.radius[a] + p.radius[b] - dist);
-        return (bond_s[k].status == BondStatus::Touching && fn < 0) ? 0 : fn;
+        return (s.status == BondStatus::Touching && fn < 0) ? 0 : fn;
     }
-    double bond_shear_force(std::size_t k) const { return norm(bond_s[k].shear_force); }
+    double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
 
     // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
     // tensile force transmitted through a section; positive when the section is in tension.
@@ -255,25 +316,397 @@ public:
             const std::uint32_t a = bond_a[k], b = bond_b[k];
             const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
             if (a_left == b_left) continue;
-            s += a_left ? fbx[k] : -fbx[k];
+            const double f = kernel_ == BondKernel::Reference ? fbx[k] : -f_back[layout.back_entry[layout.slot_of_bond[k]]];
+            s += a_left ? f : -f;
         }
         return s;
     }
 
 private:
+    BondKernel kernel_ = BondKernel::Reference;
+    bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
     std::size_t c_stride = 1;
-    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;
+    std::vector<Constants> bond_c;  // reference: per bond (or one); slots: per flat slot (or one)
+    std::vector<State> bond_s;      // reference kernel's states, per bond
+    SlotStates<State> slot_s;       // slot kernels' states, per flat slot
+    SlotLayout layout;
+    std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
+    KernelVector<double> f_back, t_back;  // slot kernels: force and torque on the partner, per back entry
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
+    std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
+    std::vector<std::uint32_t> deferred_list;
+    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1), deferred_probe_builds = static_cast<std::size_t>(-1);
     UnbondedContacts contacts;
     Material contact_material;
     double probe_energy_J = 0;
     std::vector<std::uint32_t> probe_candidates;
+    std::size_t probe_builds = 0;
     double probe_skin_used = 1e300;
     double probe_face_at_build = 0;
 
+    static constexpr std::size_t kBlockChunks = 32;  // blocks of the slot kernels' pass: 256 spheres
+    // Below this many spheres + bonds a step runs on one thread: waking a second costs more than it saves.
+    static constexpr std::size_t kParallelFrom = 20000;
+
+    // ---- reference kernel ----
+    void step_reference() {
+        const double dt = integ.dt;
+        const std::size_t nb = bond_a.size(), n = p.size();
+        std::uint64_t broke_now = 0;
+        double util = 0;
+#pragma omp parallel if (nb + n > kParallelFrom)
+        {
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
+            for (std::size_t k = 0; k < nb; ++k) {
+                const std::uint32_t a = bond_a[k], b = bond_b[k];
+                PairKinematics kin;
+                kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
+                kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+                kin.ra = p.radius[a];
+                kin.rb = p.radius[b];
+                if constexpr (Rotations) {
+                    kin.wa = p.angular_velocity(a);
+                    kin.wb = p.angular_velocity(b);
+                }
+                const auto out = Law::template compute<Rotations>(bond_c[k * c_stride], bond_s[k], kin, dt);
+                fbx[k] = out.force_on_a.x; fby[k] = out.force_on_a.y; fbz[k] = out.force_on_a.z;
+                if constexpr (Rotations) store_torques(k, kin, out);
+                broke_now += out.broke_now ? 1 : 0;
+                util = std::max(util, out.utilization_sq);
+            }
+#pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i) {
+                double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
+                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
+                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+            }
+        }
+        broken_bonds += broke_now;
+        max_utilization = std::sqrt(util);
+        contacts.prepare(p);
+        contacts.template apply<Rotations>(p, dt);
+        if (probe.present) { prepare_probe(); apply_probe(); }
+        group_reactions();
+        integrate();
+        finish_step();
+    }
+
+    // Torques of the contact force about each centre (lever r - un/2 along n), plus moments.
+    template <class Out>
+    static Vec3 torque_on_a(const PairKinematics& kin, const Out& out) {
+        const double dist = norm(kin.d);
+        const Vec3 nrm = kin.d / dist;
+        const double un = kin.ra + kin.rb - dist;
+        return cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
+    }
+    template <class Out>
+    static Vec3 torque_on_b(const PairKinematics& kin, const Out& out) {
+        const double dist = norm(kin.d);
+        const Vec3 nrm = kin.d / dist;
+        const double un = kin.ra + kin.rb - dist;
+        return cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
+    }
+    template <class Out>
+    void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
+        const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
+        tax[e] = ta.x; tay[e] = ta.y; taz[e] = ta.z;
+        tbx[e] = tb.x; tby[e] = tb.y; tbz[e] = tb.z;
+    }
+
+    // One incident entry ((buffer index << 1) | side) into a sphere's force and torque sums.
+    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy, double& qz) const {
+        const std::uint32_t k = entry >> 1;
+        if ((entry & 1u) == 0) {
+            sx += fbx[k]; sy += fby[k]; sz += fbz[k];
+            if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
+        } else {
+            sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
+            if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
+        }
+        (void)qx; (void)qy; (void)qz;
+    }
+
+    // ---- slot kernels ----
+    // ---- slot kernels ----
+    // One pass in sphere order, block by block: a block's bonds (their partners come later: the layout
+    // requires a < b), then at once the sums and integration of its spheres, while their data is in cache;
+    // the forces on the owners live only in a block-sized buffer. No sphere moves before every bond that reads
+    // it is computed. On T threads the chunks are cut into T ranges; the "cross" bonds, from one range into a
+    // later one, are computed first, before any sphere moves, their owner forces kept in a small buffer.
+    // Every bond's result and every sum's order are independent of T: bit-identical on any thread count.
+    struct Schedule {
+        int threads = 0;
+        std::vector<std::size_t> range;     // T + 1 chunk boundaries
+        KernelVector<std::uint8_t> cross;   // per chunk and slot: lanes whose bond joins two ranges (empty: none)
+        std::vector<std::uint32_t> cross_chunks;  // chunks with cross lanes
+        std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
+        KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
+        std::vector<KernelVector<double>> own_f, own_t;  // per range: the block buffer of owner forces (torques)
+    };
+    Schedule schedule_;
+    std::vector<std::uint32_t> chunk_ids_;  // 0, 1, 2, ...: the kernels take lists of chunks
+
+    Schedule& schedule_for(int threads) {
+        if (schedule_.threads == threads) return schedule_;
+        Schedule s;
+        s.threads = threads;
+        const std::size_t chunks = layout.chunks, S = layout.owned_slots, T = static_cast<std::size_t>(threads);
+        const std::size_t block_values = kBlockChunks * S * 3 * SlotLayout::kChunk;
+        std::vector<std::uint32_t> home(chunks);
+        for (std::size_t r = 0; r <= T; ++r) s.range.push_back(chunks * r / T);
+        for (std::size_t r = 0; r < T; ++r)
+            for (std::size_t c = s.range[r]; c < s.range[r + 1]; ++c) home[c] = static_cast<std::uint32_t>(r);
+        s.cross_index.assign(T > 1 ? chunks : 0, -1);
+        if (T > 1) {
+            s.cross.assign(chunks * S, 0);
+            for (std::size_t c = 0; c < chunks; ++c) {
+                bool any = false;
+                for (std::size_t r = 0; r < S; ++r)
+                    for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
+                        const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
+                        if (b == SlotLayout::kNone || home[b / SlotLayout::kChunk] == home[c]) continue;
+                        s.cross[c * S + r] = static_cast<std::uint8_t>(s.cross[c * S + r] | (1u << l));
+                        any = true;
+                    }
+                if (!any) continue;
+                s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
+                s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
+            }
+        }
+        s.cross_f.assign(s.cross_chunks.size() * S * 3 * SlotLayout::kChunk, 0);
+        s.own_f.assign(T, KernelVector<double>(block_values, 0));
+        if constexpr (Rotations) {
+            s.cross_t.assign(s.cross_f.size(), 0);
+            s.own_t.assign(T, KernelVector<double>(block_values, 0));
+        }
+        schedule_ = std::move(s);
+        return schedule_;
+    }
+
+    void step_slots() {
+        const double dt = integ.dt;
+        const std::size_t nb = bond_a.size(), n = p.size();
+        // Contacts and probe pick their candidates from x_n first: those spheres are integrated last.
+        contacts.prepare(p);
+        if (probe.present) prepare_probe();
+        refresh_deferred();
+        const bool parallel = nb + n > kParallelFrom;
+        Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
+        const std::size_t ranges = sched.range.size() - 1, S = layout.owned_slots;
+        const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
+        const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
+        std::uint64_t broke_now = 0;
+        double util = 0, vmax2 = 0;
+        simd::BrittleBondArgs ba{};
+        simd::SumIntegrateArgs sa{};
+        if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
+        sa.cross_f = sched.cross_f.data();
+        sa.cross_index = cross ? sched.cross_index.data() : nullptr;
+        sa.cross_mask = cross;
+        // own/own_t: owner force (torque) buffers for the listed chunks, indexed by list position.
+        auto bonds = [&](const std::uint32_t* list, std::size_t count, bool want_cross, double* own, double* own_t,
+                         std::uint64_t& broke, double& u) {
+            if constexpr (kSimdCapable) {
+                if (simd_bonds_) {
+                    simd::BondSweepStats st;
+                    simd::brittle_bond_sweep(ba, list, count, cross, want_cross, own, st);
+                    broke += st.broke;
+                    u = std::max(u, st.utilization_sq);
+                    return;
+                }
+            }
+            bond_sweep_scalar(list, count, cross, want_cross, own, own_t, dt, broke, u);
+        };
+        auto sums = [&](const std::uint32_t* list, std::size_t count, const double* own, const double* own_t) {
+            if constexpr (!Rotations) {
+                if (simd_sum_) return simd::sum_and_integrate(sa, list, count, own);
+            }
+            return sum_integrate_scalar(list, count, own, own_t, sched);
+        };
+        const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
+#pragma omp parallel if (parallel)
+        {
+            if (cross_pieces > 0) {
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
+                for (std::size_t t = 0; t < cross_pieces; ++t) {
+                    const std::size_t b = t * kBlockChunks, e = std::min(sched.cross_chunks.size(), b + kBlockChunks);
+                    bonds(sched.cross_chunks.data() + b, e - b, true, sched.cross_f.data() + b * per_chunk,
+                          Rotations ? sched.cross_t.data() + b * per_chunk : nullptr, broke_now, util);
+                }
+            }
+#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util, vmax2)
+            for (std::size_t r = 0; r < ranges; ++r) {
+                double* own = sched.own_f[r].data();
+                double* own_t = Rotations ? sched.own_t[r].data() : nullptr;
+                for (std::size_t cb = sched.range[r]; cb < sched.range[r + 1]; cb += kBlockChunks) {
+                    const std::size_t count = std::min(sched.range[r + 1], cb + kBlockChunks) - cb;
+                    bonds(chunk_ids_.data() + cb, count, false, own, own_t, broke_now, util);
+                    vmax2 = std::max(vmax2, sums(chunk_ids_.data() + cb, count, own, own_t));
+                }
+            }
+        }
+        broken_bonds += broke_now;
+        max_utilization = std::sqrt(util);
+        contacts.template apply<Rotations>(p, dt);
+        if (probe.present) apply_probe();
+        group_reactions();
+        for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
+        max_speed = std::sqrt(vmax2);
+        finish_step();
+    }
+
+    void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
+        ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
+        ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
+        ba.radius = p.radius.data();
+        ba.uniform_radius = uniform_radius_;
+        ba.n = p.size(); ba.owned_slots = layout.owned_slots;
+        ba.partner = layout.partner.data();
+        ba.back_entry = layout.back_entry.data();
+        ba.constants = bond_c.data();
+        ba.uniform_constants = c_stride == 0;
+        if constexpr (kSimdCapable) {
+            ba.shear = slot_s.shear.data();
+            ba.status = slot_s.status.data();
+        }
+        ba.f_back = f_back.data();
+        ba.dt = integ.dt;
+        sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
+        sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
+        sa.fx = p.fx.data(); sa.fy = p.fy.data(); sa.fz = p.fz.data();
+        sa.inv_mass = p.inv_mass.data();
+        sa.group = group_pad.data();
+        sa.deferred = deferred_flag.data();
+        sa.group_velocity = group_velocity.data();
+        sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
+        sa.f_back = f_back.data();
+        sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
+    }
+
+    // Bonds owned by the spheres of the listed chunks (lanes as brittle_bond_sweep selects them), each by the
+    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by list
+    // position, as brittle_bond_sweep.
+    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask, bool want,
+                           double* own, double* own_t, double dt, std::uint64_t& broke_now, double& util) {
+        const std::size_t n = p.size(), S = layout.owned_slots, per_chunk = S * 3 * SlotLayout::kChunk;
+        std::fill(own, own + count * per_chunk, 0.0);
+        if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        for (std::size_t ci = 0; ci < count; ++ci) {
+            const std::size_t c = list[ci];
+            for (std::size_t a = c * SlotLayout::kChunk; a < std::min(n, (c + 1) * SlotLayout::kChunk); ++a) {
+                const std::size_t l = a % SlotLayout::kChunk;
+                for (std::size_t r = 0; r < S; ++r) {
+                    const std::size_t slot = layout.slot(a, r);
+                    const std::uint32_t b = layout.partner[slot];
+                    if (b == SlotLayout::kNone) break;  // slots are filled in order
+                    if (lane_mask != nullptr && (((lane_mask[c * S + r] >> l) & 1u) != 0) != want) continue;
+                    PairKinematics kin;
+                    kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
+                    kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+                    kin.ra = p.radius[a];
+                    kin.rb = p.radius[b];
+                    if constexpr (Rotations) {
+                        kin.wa = p.angular_velocity(a);
+                        kin.wb = p.angular_velocity(b);
+                    }
+                    State s = slot_s.get(slot);
+                    const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
+                    slot_s.set(slot, s);
+                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = layout.back_entry[slot];
+                    own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
+                    f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
+                    if constexpr (Rotations) {
+                        const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
+                        own_t[v] = ta.x; own_t[v + 8] = ta.y; own_t[v + 16] = ta.z;
+                        t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
+                    }
+                    broke_now += out.broke_now ? 1 : 0;
+                    util = std::max(util, out.utilization_sq);
+                }
+            }
+        }
+    }
+
+    // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
+    // integrates those not deferred.
+    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
+                                const Schedule& sched) {
+        const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
+        double vmax2 = 0;
+        for (std::size_t ci = 0; ci < count; ++ci) {
+            const std::size_t c = list[ci];
+            const std::int32_t xi = sched.cross_index.empty() ? -1 : sched.cross_index[c];
+            for (std::size_t i = c * SlotLayout::kChunk; i < std::min(n, (c + 1) * SlotLayout::kChunk); ++i) {
+                const std::size_t l = i % SlotLayout::kChunk;
+                double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
+                for (std::size_t q = 0; q < Q; ++q) {
+                    const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
+                    sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
+                    if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
+                }
+                for (std::size_t r = 0; r < S; ++r) {
+                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;
+                    const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                              : own + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                    sx += f[0]; sy += f[8]; sz += f[16];
+                    if constexpr (Rotations) {
+                        const double* t = crossed ? sched.cross_t.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                                  : own_t + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                        qx += t[0]; qy += t[8]; qz += t[16];
+                    }
+                }
+                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
+                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+                if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
+            }
+        }
+        return vmax2;
+    }
+
+    // Spheres in a candidate contact pair or under the probe: their forces are completed serially.
+    void refresh_deferred() {
+        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds) return;
+        deferred_contacts_rebuilds = contacts.rebuilds();
+        deferred_probe_builds = probe_builds;
+        for (std::uint32_t i : deferred_list) deferred_flag[i] = 0;
+        deferred_list.clear();
+        contacts.collect_spheres(deferred_list);
+        if (probe.present) deferred_list.insert(deferred_list.end(), probe_candidates.begin(), probe_candidates.end());
+        std::sort(deferred_list.begin(), deferred_list.end());
+        deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
+        for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
+    }
+
+    // ---- shared by both kernels ----
+    // Reaction of each kinematic group, summed in a fixed order, and the work of the boundaries.
+    void group_reactions() {
+        const double dt = integ.dt;
+        for (std::size_t g = 1; g < group_members.size(); ++g) {
+            Vec3 s;
+            for (std::uint32_t i : group_members[g]) s += Vec3{p.fx[i], p.fy[i], p.fz[i]};
+            group_force[g] = s;
+            // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
+            external_work_J -= dot(s, group_velocity[g]) * dt;
+        }
+        if (probe.present) external_work_J += -probe.force_z * probe.velocity_z * dt;
+    }
+
+    void finish_step() {
+        const double dt = integ.dt;
+        if (probe.present) {
+            probe.face_z += probe.velocity_z * dt;
+            keep_out_of_probe();
+        }
+        time_s += dt;
+        ++step_count;
+        contacts.advance(max_speed * dt);
+    }
+
     void rebuild_probe_candidates() {
         probe_candidates.clear();
+        ++probe_builds;
         const double r_max = contacts.max_radius();
         const double skin = contacts.skin() + 2 * std::abs(probe.velocity_z) * integ.dt;  // + one step of probe travel
         const double reach = probe.geometry.radius_m + r_max + skin;
@@ -287,14 +720,22 @@ private:
         probe_face_at_build = probe.face_z;
     }
 
-    void apply_probe() {
-        // Rebuild the candidate list when the probe or any sphere may have moved half the skin.
+    // Rebuild the candidate list when the probe or any sphere may have moved half the skin.
+    void prepare_probe() {
         if (probe_skin_used + std::abs(probe.face_z - probe_face_at_build) > 0.5 * contacts.skin())
             rebuild_probe_candidates();
         probe_skin_used += max_speed * integ.dt;
+    }
+
+    void apply_probe() {
         double fz = 0, energy = 0;
+        // A centre more than its radius below the face plane is farther than that from the whole rod (every
+        // surface point is at or above the plane), and so is the computed distance: skip it without computing
+        // it (the margin covers the rounding of h^2). Exactly the spheres the full test would skip.
+        const double below = probe.face_z;
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
+            if (below - p.z[i] > p.radius[i] * (1 + 1e-9)) continue;
             const Vec3 c{p.x[i], p.y[i], p.z[i]};
             const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             const double r = p.radius[i];
@@ -322,6 +763,7 @@ private:
     void keep_out_of_probe() {
         for (std::uint32_t i : probe_candidates) {
             if (p.group[i] > 0) continue;
+            if (p.z[i] < probe.face_z) continue;  // below the face plane (h < 0): outside the rod
             const Vec3 c{p.x[i], p.y[i], p.z[i]};
             const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             if (pd.signed_distance >= 0) continue;
@@ -333,41 +775,44 @@ private:
         }
     }
 
-    void integrate() {
+    // Leapfrog with Cundall local damping for sphere i (kinematic: its group's velocity); returns |v|^2.
+    double integrate_particle(std::size_t i) {
         const double dt = integ.dt, lambda = integ.local_damping, c_visc = integ.viscous_damping_per_s;
-        const std::size_t n = p.size();
-        double vmax2 = 0;
         auto damp = [&](double a, double v) {  // YADE NewtonIntegrator::cundallDamping2nd
             const double s = a * (v + 0.5 * dt * a);
             const double sign = static_cast<double>(s > 0) - static_cast<double>(s < 0);  // branch-free sign
             return a * (1 - lambda * sign);
         };
-#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > 20000)
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint8_t g = p.group[i];
-            if (g == 0) {
-                const double im = p.inv_mass[i];
-                double ax = p.fx[i] * im - c_visc * p.vx[i];
-                double ay = p.fy[i] * im - c_visc * p.vy[i];
-                double az = p.fz[i] * im - c_visc * p.vz[i];
-                if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
-                p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
-                if constexpr (Rotations) {
-                    const double ii = p.inv_inertia[i];
-                    double bx = p.tx[i] * ii - c_visc * p.wx[i];
-                    double by = p.ty[i] * ii - c_visc * p.wy[i];
-                    double bz = p.tz[i] * ii - c_visc * p.wz[i];
-                    if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
-                    p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
-                }
-            } else {
-                const Vec3& v = group_velocity[g];
-                p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
-                if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
+        const std::uint8_t g = p.group[i];
+        if (g == 0) {
+            const double im = p.inv_mass[i];
+            double ax = p.fx[i] * im - c_visc * p.vx[i];
+            double ay = p.fy[i] * im - c_visc * p.vy[i];
+            double az = p.fz[i] * im - c_visc * p.vz[i];
+            if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
+            p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
+            if constexpr (Rotations) {
+                const double ii = p.inv_inertia[i];
+                double bx = p.tx[i] * ii - c_visc * p.wx[i];
+                double by = p.ty[i] * ii - c_visc * p.wy[i];
+                double bz = p.tz[i] * ii - c_visc * p.wz[i];
+                if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
+                p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
             }
-            p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
-            vmax2 = std::max(vmax2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+        } else {
+            const Vec3& v = group_velocity[g];
+            p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
+            if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
         }
+        p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
+        return p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    }
+
+    void integrate() {
+        const std::size_t n = p.size();
+        double vmax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (n > kParallelFrom)
+        for (std::size_t i = 0; i < n; ++i) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
     }
 };

@@ -1,0 +1,78 @@
+#pragma once
+// Which kernel advances a BondedModel (issue 7). All three give bit-identical results (same operations in the
+// same order, no fused multiply-add); they differ in speed only:
+//   reference: the original scalar loop over the bond list, per-bond force buffers, CSR gather, integration;
+//   scalar:    the slot layout (slot_layout.hpp), each bond by its law's scalar compute, the force sum fused
+//              with the integration;
+//   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the paper's
+//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise scalar.
+// auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks, checks).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "engine/core/vec3.hpp"
+
+namespace gmdem {
+
+enum class BondKernel { Auto, Reference, Scalar, Simd };
+
+const char* bond_kernel_name(BondKernel k);
+BondKernel parse_bond_kernel(const std::string& name);  // throws std::invalid_argument
+// Auto -> GMDEM_KERNEL if set, else Simd; any other value is returned unchanged.
+BondKernel resolve_bond_kernel(BondKernel requested);
+// The CPU runs the AVX-512 kernels (AVX-512 F/DQ/VL/BW) and they were compiled in.
+bool simd_kernels_supported();
+
+namespace simd {
+
+// The slot layout (slot_layout.hpp) as the AVX-512 kernels read it. Indices are chunk-major: slot arrays are
+// [chunk][slot][lane], 3-vector arrays [chunk][slot][x|y|z][lane].
+struct BrittleBondArgs {
+    const double *x, *y, *z, *vx, *vy, *vz, *radius;
+    std::size_t n = 0, owned_slots = 0;
+    bool uniform_radius = false;                // every sphere has radius[0]
+    const std::uint32_t* partner = nullptr;     // per slot
+    const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
+    const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
+    bool uniform_constants = true;
+    double* shear = nullptr;          // shear force history, 3-vector per slot
+    std::uint8_t* status = nullptr;   // BondStatus per slot
+    double* f_back = nullptr;         // minus the force on the owner, at the partner's back entry (written)
+    double dt = 0;
+};
+
+struct BondSweepStats {
+    std::uint64_t broke = 0;
+    double utilization_sq = 0;
+};
+
+// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per chunk and slot, bit l for
+// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot r,
+// goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
+// that stays in cache until the sums read it.
+void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                        const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out);
+
+struct SumIntegrateArgs {
+    double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
+    const double* inv_mass = nullptr;
+    const std::uint8_t* group = nullptr;     // kinematic group, 0 = free (n_pad long)
+    const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
+    const Vec3* group_velocity = nullptr;
+    std::size_t n = 0, owned_slots = 0, back_slots = 0;
+    const double* f_back = nullptr;  // 3-vector per back entry
+    // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
+    // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
+    const double* cross_f = nullptr;
+    const std::int32_t* cross_index = nullptr;
+    const std::uint8_t* cross_mask = nullptr;
+    double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
+};
+
+// Sums each sphere's back entries then own slots (own: as brittle_bond_sweep wrote it for the same list) into
+// f, integrates the spheres that are not deferred; returns the largest |v|^2 among the integrated spheres.
+double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own);
+
+}  // namespace simd
+}  // namespace gmdem
