@@ -34,14 +34,18 @@ struct KernelAllocator {
 #endif
             return static_cast<T*>(p);
         }
-        return static_cast<T*>(::operator new(bytes, std::align_val_t{kAlign}));
+        return static_cast<T*>(::operator new (bytes, std::align_val_t{kAlign}));
     }
     void deallocate(T* p, std::size_t n) {
-        if (n * sizeof(T) >= kHugeFrom) std::free(p);
-        else ::operator delete(p, std::align_val_t{kAlign});
+        if (n * sizeof(T) >= kHugeFrom)
+            std::free(p);
+        else
+            ::operator delete (p, std::align_val_t{kAlign});
     }
     template <class U>
-    bool operator==(const KernelAllocator<U>&) const { return true; }
+    bool operator==(const KernelAllocator<U>&) const {
+        return true;
+    }
 };
 
 template <class T>

@@ -7,10 +7,14 @@ namespace gmdem {
 
 const char* bond_kernel_name(BondKernel k) {
     switch (k) {
-        case BondKernel::Auto: return "auto";
-        case BondKernel::Reference: return "reference";
-        case BondKernel::Scalar: return "scalar";
-        case BondKernel::Simd: return "simd";
+        case BondKernel::Auto:
+            return "auto";
+        case BondKernel::Reference:
+            return "reference";
+        case BondKernel::Scalar:
+            return "scalar";
+        case BondKernel::Simd:
+            return "simd";
     }
     return "auto";
 }

@@ -4,9 +4,12 @@
 //   reference: the original scalar loop over the bond list, per-bond force buffers, CSR gather, integration;
 //   scalar:    the slot layout (slot_layout.hpp), each bond by its law's scalar compute, the force sum fused
 //              with the integration;
-//   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the paper's
-//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise scalar.
-// auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks, checks).
+//   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the
+//   paper's
+//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise
+//              scalar.
+// auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks,
+// checks).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -36,9 +39,9 @@ struct BrittleBondArgs {
     const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
     const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
     bool uniform_constants = true;
-    double* shear = nullptr;          // shear force history, 3-vector per slot
-    std::uint8_t* status = nullptr;   // BondStatus per slot
-    double* f_back = nullptr;         // minus the force on the owner, at the partner's back entry (written)
+    double* shear = nullptr;         // shear force history, 3-vector per slot
+    std::uint8_t* status = nullptr;  // BondStatus per slot
+    double* f_back = nullptr;        // minus the force on the owner, at the partner's back entry (written)
     double dt = 0;
 };
 
@@ -48,8 +51,8 @@ struct BondSweepStats {
 };
 
 // The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per chunk and slot, bit l for
-// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot r,
-// goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
+// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot
+// r, goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
 // that stays in cache until the sums read it.
 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
                         const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out);
@@ -57,8 +60,9 @@ void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, s
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
     const double* inv_mass = nullptr;
-    const std::uint8_t* group = nullptr;     // kinematic group, 0 = free (n_pad long)
-    const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
+    const std::uint8_t* group = nullptr;  // kinematic group, 0 = free (n_pad long)
+    const std::uint8_t* deferred =
+        nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
     const double* f_back = nullptr;  // 3-vector per back entry
@@ -72,7 +76,8 @@ struct SumIntegrateArgs {
 
 // Sums each sphere's back entries then own slots (own: as brittle_bond_sweep wrote it for the same list) into
 // f, integrates the spheres that are not deferred; returns the largest |v|^2 among the integrated spheres.
-double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own);
+double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
+                         const double* own);
 
 }  // namespace simd
 }  // namespace gmdem

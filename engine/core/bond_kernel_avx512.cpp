@@ -9,7 +9,8 @@
 // scalar compute, lane by lane; broken bonds whose spheres are apart are handled in the vector path.
 #if defined(__GNUC__) && !defined(__clang__)
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd() (a self-initialised variable), which its
-// -Wuninitialized reports once inlined (a known false positive); nothing in this file reads an undefined lane.
+// -Wuninitialized reports once inlined (a known false positive); nothing in this file reads an undefined
+// lane.
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
@@ -26,7 +27,7 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GMDEM_AVX512_KERNELS 1
 #include <immintrin.h>
-#define GMDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,avx,popcnt,bmi,bmi2")))
+#define GMDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,avx,popcnt,bmi,bmi2,prfchw")))
 #endif
 
 namespace gmdem {
@@ -75,7 +76,8 @@ GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, __mmask8 valid, std::size_t limi
         const std::uint32_t at_first = static_cast<std::uint32_t>(
             _mm256_cvtsi256_si32(_mm256_permutexvar_epi32(_mm256_set1_epi32(first), idx)));
         const std::int64_t base = static_cast<std::int64_t>(at_first) - first;
-        const __m256i expect = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(base)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        const __m256i expect = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(base)),
+                                                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
         l.contiguous = base >= 0 && static_cast<std::size_t>(base) + 8 <= limit &&
                        _mm256_mask_cmpeq_epi32_mask(l.valid, idx, expect) == l.valid;
         l.base = base;
@@ -86,7 +88,8 @@ GMDEM_AVX512 inline Lanes lanes_of(__m256i idx, __mmask8 valid, std::size_t limi
 // Lanes with a bond (index not kNone) among `select`.
 GMDEM_AVX512 inline Lanes lanes_at(const std::uint32_t* p, std::size_t limit, __mmask8 select) {
     const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-    const __mmask8 valid = static_cast<__mmask8>(_mm256_cmpneq_epu32_mask(idx, _mm256_set1_epi32(-1)) & select);
+    const __mmask8 valid =
+        static_cast<__mmask8>(_mm256_cmpneq_epu32_mask(idx, _mm256_set1_epi32(-1)) & select);
     return lanes_of(idx, valid, limit);
 }
 
@@ -105,7 +108,8 @@ struct Vec8 {
 };
 
 GMDEM_AVX512 inline __m512d dot8(const Vec8& a, const Vec8& b) {
-    return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a.x, b.x), _mm512_mul_pd(a.y, b.y)), _mm512_mul_pd(a.z, b.z));
+    return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(a.x, b.x), _mm512_mul_pd(a.y, b.y)),
+                         _mm512_mul_pd(a.z, b.z));
 }
 
 // cross(a, b) = {a.y b.z - a.z b.y, a.z b.x - a.x b.z, a.x b.y - a.y b.x} (vec3.hpp)
@@ -126,14 +130,17 @@ GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m51
 
 // Stores 3 components of 8 lanes at base[dst_l], base[dst_l + 8], base[dst_l + 16]: as at most two
 // unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered.
-GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy, __m512d vz) {
+GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy,
+                                          __m512d vz) {
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     for (int piece = 0; piece < 2 && lanes; ++piece) {
         const int first = std::countr_zero(static_cast<unsigned>(lanes));
-        const std::int64_t d0 = static_cast<std::int64_t>(static_cast<std::uint32_t>(
-                                    _mm256_cvtsi256_si32(_mm256_permutexvar_epi32(_mm256_set1_epi32(first), dst)))) - first;
+        const std::int64_t d0 = static_cast<std::int64_t>(static_cast<std::uint32_t>(_mm256_cvtsi256_si32(
+                                    _mm256_permutexvar_epi32(_mm256_set1_epi32(first), dst)))) -
+                                first;
         if (d0 < 0) break;
-        const __mmask8 run = _mm256_mask_cmpeq_epi32_mask(lanes, dst, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(d0)), iota));
+        const __mmask8 run = _mm256_mask_cmpeq_epi32_mask(
+            lanes, dst, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(d0)), iota));
         double* p = base + d0;
         _mm512_mask_storeu_pd(p, run, vx);
         _mm512_mask_storeu_pd(p + 8, run, vy);
@@ -160,10 +167,16 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
     const Brittle::Output o = Brittle::compute<false>(c, s, kin, a.dt);
-    a.shear[v] = s.shear_force.x; a.shear[v + 8] = s.shear_force.y; a.shear[v + 16] = s.shear_force.z;
+    a.shear[v] = s.shear_force.x;
+    a.shear[v + 8] = s.shear_force.y;
+    a.shear[v + 16] = s.shear_force.z;
     a.status[slot] = static_cast<std::uint8_t>(s.status);
-    own[0] = o.force_on_a.x; own[8] = o.force_on_a.y; own[16] = o.force_on_a.z;
-    a.f_back[w] = -o.force_on_a.x; a.f_back[w + 8] = -o.force_on_a.y; a.f_back[w + 16] = -o.force_on_a.z;
+    own[0] = o.force_on_a.x;
+    own[8] = o.force_on_a.y;
+    own[16] = o.force_on_a.z;
+    a.f_back[w] = -o.force_on_a.x;
+    a.f_back[w + 8] = -o.force_on_a.y;
+    a.f_back[w + 16] = -o.force_on_a.z;
     out.broke += o.broke_now ? 1 : 0;
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
 }
@@ -171,7 +184,8 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                     const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out) {
+                                     const std::uint8_t* lane_mask, bool want, double* own,
+                                     BondSweepStats& out) {
     const auto* cst = static_cast<const BrittleConstants*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
@@ -185,21 +199,27 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
     __m512d kn = zero, ks = zero, fn_max = zero, fs_max = zero, tan_phi = zero;
     if (a.uniform_constants) {
-        kn = _mm512_set1_pd(cst[0].kn); ks = _mm512_set1_pd(cst[0].ks);
-        fn_max = _mm512_set1_pd(cst[0].fn_max); fs_max = _mm512_set1_pd(cst[0].fs_max);
+        kn = _mm512_set1_pd(cst[0].kn);
+        ks = _mm512_set1_pd(cst[0].ks);
+        fn_max = _mm512_set1_pd(cst[0].fn_max);
+        fs_max = _mm512_set1_pd(cst[0].fs_max);
         tan_phi = _mm512_set1_pd(cst[0].tan_phi);
     }
-    const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
+    const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                             _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
         for (std::size_t r = 0; r < S; ++r) {
             const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
-            const __mmask8 select = lane_mask == nullptr ? static_cast<__mmask8>(0xFF)
-                                    : static_cast<__mmask8>(want ? lane_mask[c * S + r] : ~lane_mask[c * S + r]);
+            const __mmask8 select =
+                lane_mask == nullptr
+                    ? static_cast<__mmask8>(0xFF)
+                    : static_cast<__mmask8>(want ? lane_mask[c * S + r] : ~lane_mask[c * S + r]);
             const Lanes b = lanes_at(a.partner + slot0, n, select);
             double* own_r = own + (ci * S + r) * 24;
-            if (ci + kAhead < count) {  // the partner data and force entries of the same slot kAhead chunks on
+            if (ci + kAhead <
+                count) {  // the partner data and force entries of the same slot kAhead chunks on
                 const std::size_t ahead = (static_cast<std::size_t>(chunks[ci + kAhead]) * S + r) * 8;
                 const std::uint32_t pb = a.partner[ahead];
                 if (pb != SlotLayout::kNone) {
@@ -208,13 +228,13 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
                     }
                     const double* fb = f_back + a.back_entry[ahead];
-                    _mm_prefetch(reinterpret_cast<const char*>(fb), _MM_HINT_T0);
-                    _mm_prefetch(reinterpret_cast<const char*>(fb + 8), _MM_HINT_T0);
-                    _mm_prefetch(reinterpret_cast<const char*>(fb + 16), _MM_HINT_T0);
+                    for (int k : {0, 8, 16, 23}) _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
                 }
             }
             if (!b.valid) {
-                _mm512_store_pd(own_r, zero); _mm512_store_pd(own_r + 8, zero); _mm512_store_pd(own_r + 16, zero);
+                _mm512_store_pd(own_r, zero);
+                _mm512_store_pd(own_r + 8, zero);
+                _mm512_store_pd(own_r + 16, zero);
                 continue;
             }
             if (!a.uniform_constants) {
@@ -225,24 +245,28 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                 fs_max = _mm512_i64gather_pd(iota9, base + kFsMax, 8);
                 tan_phi = _mm512_i64gather_pd(iota9, base + kTanPhi, 8);
             }
-            // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot (L1):
-            // holding it across the slots would spill the registers the arithmetic needs.
-            const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0), ya = _mm512_maskz_loadu_pd(live, py + i0),
+            // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot
+            // (L1): holding it across the slots would spill the registers the arithmetic needs.
+            const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0),
+                          ya = _mm512_maskz_loadu_pd(live, py + i0),
                           za = _mm512_maskz_loadu_pd(live, pz + i0);
-            const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0), vya = _mm512_maskz_loadu_pd(live, pvy + i0),
+            const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0),
+                          vya = _mm512_maskz_loadu_pd(live, pvy + i0),
                           vza = _mm512_maskz_loadu_pd(live, pvz + i0);
             const Vec8 d{_mm512_sub_pd(load_lanes(px, b), xa), _mm512_sub_pd(load_lanes(py, b), ya),
                          _mm512_sub_pd(load_lanes(pz, b), za)};
             const Vec8 dv{_mm512_sub_pd(load_lanes(pvx, b), vxa), _mm512_sub_pd(load_lanes(pvy, b), vya),
                           _mm512_sub_pd(load_lanes(pvz, b), vza)};
             // ra + rb: one constant when every sphere has the same radius (r + r, the same number).
-            const __m512d rsum = a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
-                                                  : _mm512_add_pd(_mm512_maskz_loadu_pd(live, prad + i0), load_lanes(prad, b));
+            const __m512d rsum =
+                a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
+                                 : _mm512_add_pd(_mm512_maskz_loadu_pd(live, prad + i0), load_lanes(prad, b));
             const __m512d dist = _mm512_sqrt_pd(dot8(d, d));
             const __m512d inv = _mm512_div_pd(one, dist);
             const Vec8 n8{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
             const __m512d un = _mm512_sub_pd(rsum, dist);
-            const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)), _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
+            const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)),
+                          _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
                           _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
             const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));
             const Vec8 np{_mm512_mul_pd(dp.x, invp), _mm512_mul_pd(dp.y, invp), _mm512_mul_pd(dp.z, invp)};
@@ -252,10 +276,13 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                            _mm512_mul_pd(_mm512_sub_pd(dv.z, _mm512_mul_pd(n8.z, ndv)), dt)};
             // Status: Bonded = 0, Separated = 2.
             const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0));
-            const __mmask8 bonded = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b.valid);
-            const __mmask8 separated = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) & b.valid);
+            const __mmask8 bonded =
+                static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b.valid);
+            const __mmask8 separated = static_cast<__mmask8>(
+                _mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) & b.valid);
             // Shear history: rotate into the current plane, add the increment (eq. 3).
-            Vec8 s{_mm512_load_pd(shear + v0), _mm512_load_pd(shear + v0 + 8), _mm512_load_pd(shear + v0 + 16)};
+            Vec8 s{_mm512_load_pd(shear + v0), _mm512_load_pd(shear + v0 + 8),
+                   _mm512_load_pd(shear + v0 + 16)};
             const Vec8 rot = cross8(s, cross8(np, n8));
             s = {_mm512_sub_pd(s.x, rot.x), _mm512_sub_pd(s.y, rot.y), _mm512_sub_pd(s.z, rot.z)};
             s = {_mm512_sub_pd(s.x, _mm512_mul_pd(dus.x, ks)), _mm512_sub_pd(s.y, _mm512_mul_pd(dus.y, ks)),
@@ -268,25 +295,34 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             const __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn, sign_bit), fn_max, _CMP_GT_OQ) |
                                     _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
             const __mmask8 holds = static_cast<__mmask8>(bonded & ~breaks);
-            const __mmask8 apart = static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
-            // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ? |Fs|^2 / max_fs^2 : 0).
+            const __mmask8 apart =
+                static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
+            // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
+            // |Fs|^2 / max_fs^2 : 0).
             const __mmask8 tension = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ) &
                                                            _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
-            const __mmask8 shear_ok = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
+            const __mmask8 shear_ok =
+                static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
             if (lazy_util) {
                 max_un_num = _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn, fn), max_un_num);
                 max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2, max_us_num);
             } else if (holds) {
-                const __m512d un_sq = _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
+                const __m512d un_sq =
+                    _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
                 const __m512d us_sq = _mm512_maskz_div_pd(shear_ok, fs2, _mm512_mul_pd(max_fs, max_fs));
                 // std::max(un_sq, us_sq) = un_sq < us_sq ? us_sq : un_sq
-                const __m512d u = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(un_sq, us_sq, _CMP_LT_OQ), un_sq, us_sq);
+                const __m512d u =
+                    _mm512_mask_blend_pd(_mm512_cmp_pd_mask(un_sq, us_sq, _CMP_LT_OQ), un_sq, us_sq);
                 max_util = _mm512_mask_max_pd(max_util, holds, u, max_util);
             }
-            // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus it.
-            const __m512d fx = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.x, fn), sign_bit), s.x));
-            const __m512d fy = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.y, fn), sign_bit), s.y));
-            const __m512d fz = _mm512_maskz_mov_pd(holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.z, fn), sign_bit), s.z));
+            // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus
+            // it.
+            const __m512d fx = _mm512_maskz_mov_pd(
+                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.x, fn), sign_bit), s.x));
+            const __m512d fy = _mm512_maskz_mov_pd(
+                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.y, fn), sign_bit), s.y));
+            const __m512d fz = _mm512_maskz_mov_pd(
+                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.z, fn), sign_bit), s.z));
             _mm512_mask_store_pd(shear + v0, holds, s.x);
             _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
             _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
@@ -294,14 +330,16 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             _mm512_store_pd(own_r, fx);  // 0 where no bond holds (lanes computed below overwrite theirs)
             _mm512_store_pd(own_r + 8, fy);
             _mm512_store_pd(own_r + 16, fz);
-            store_vec3_lanes(f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
-                             _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
+            store_vec3_lanes(
+                f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
+                _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
             unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
             while (rest) {
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
                 rest &= rest - 1;
                 const std::size_t slot = slot0 + l;
-                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot], cst[a.uniform_constants ? 0 : slot], own_r + l, out);
+                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot],
+                            cst[a.uniform_constants ? 0 : slot], own_r + l, out);
             }
         }
     }
@@ -315,7 +353,8 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     out.utilization_sq = std::max(out.utilization_sq, util);
 }
 
-GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own) {
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
+                                      std::size_t count, const double* own) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
@@ -326,7 +365,8 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
-        // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are +0).
+        // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are
+        // +0).
         __m512d sx = zero, sy = zero, sz = zero;
         for (const double* e = f_back + c * Q * 24; e < f_back + (c + 1) * Q * 24; e += 24) {
             sx = _mm512_add_pd(sx, _mm512_load_pd(e));
@@ -340,7 +380,9 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             if (xi >= 0) {
                 const __mmask8 m = a.cross_mask[c * S + r];
                 const double* x = a.cross_f + (static_cast<std::size_t>(xi) * S + r) * 24;
-                ox = _mm512_mask_load_pd(ox, m, x); oy = _mm512_mask_load_pd(oy, m, x + 8); oz = _mm512_mask_load_pd(oz, m, x + 16);
+                ox = _mm512_mask_load_pd(ox, m, x);
+                oy = _mm512_mask_load_pd(oy, m, x + 8);
+                oz = _mm512_mask_load_pd(oz, m, x + 16);
             }
             sx = _mm512_add_pd(sx, ox);
             sy = _mm512_add_pd(sy, oy);
@@ -364,7 +406,9 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             __m512d ay = _mm512_sub_pd(_mm512_mul_pd(sy, im), _mm512_mul_pd(c_visc, vy));
             __m512d az = _mm512_sub_pd(_mm512_mul_pd(sz, im), _mm512_mul_pd(c_visc, vz));
             if (damping) {
-                ax = damp8(ax, vx, half_dt, lambda); ay = damp8(ay, vy, half_dt, lambda); az = damp8(az, vz, half_dt, lambda);
+                ax = damp8(ax, vx, half_dt, lambda);
+                ay = damp8(ay, vy, half_dt, lambda);
+                az = damp8(az, vz, half_dt, lambda);
             }
             vx = _mm512_mask_add_pd(vx, free, vx, _mm512_mul_pd(ax, dt));
             vy = _mm512_mask_add_pd(vy, free, vy, _mm512_mul_pd(ay, dt));
@@ -380,9 +424,14 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.x + i0), _mm512_mul_pd(vx, dt));
         const __m512d y = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.y + i0), _mm512_mul_pd(vy, dt));
         const __m512d z = _mm512_add_pd(_mm512_maskz_loadu_pd(live, a.z + i0), _mm512_mul_pd(vz, dt));
-        _mm512_mask_storeu_pd(a.vx + i0, go, vx); _mm512_mask_storeu_pd(a.vy + i0, go, vy); _mm512_mask_storeu_pd(a.vz + i0, go, vz);
-        _mm512_mask_storeu_pd(a.x + i0, go, x); _mm512_mask_storeu_pd(a.y + i0, go, y); _mm512_mask_storeu_pd(a.z + i0, go, z);
-        const __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
+        _mm512_mask_storeu_pd(a.vx + i0, go, vx);
+        _mm512_mask_storeu_pd(a.vy + i0, go, vy);
+        _mm512_mask_storeu_pd(a.vz + i0, go, vz);
+        _mm512_mask_storeu_pd(a.x + i0, go, x);
+        _mm512_mask_storeu_pd(a.y + i0, go, y);
+        _mm512_mask_storeu_pd(a.z + i0, go, z);
+        const __m512d v2 =
+            _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
         vmax2 = _mm512_mask_max_pd(vmax2, go, v2, vmax2);
     }
     return _mm512_reduce_max_pd(vmax2);
@@ -392,11 +441,16 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
 
 #else  // no AVX-512 kernels in this build: the model never calls them
 
-bool simd_kernels_supported() { return false; }
+bool simd_kernels_supported() {
+    return false;
+}
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool, double*, BondSweepStats&) {}
-double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*) { return 0; }
+void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
+                        double*, BondSweepStats&) {}
+double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*) {
+    return 0;
+}
 }  // namespace simd
 
 #endif

@@ -1,7 +1,7 @@
 #pragma once
-// Bond layout of the fast kernels (issue 7). Each bond k is owned by its sphere a = bond_a[k] and lives in one
-// slot of a: slot r of a is a's r-th own bond in bond order. Spheres are grouped in chunks of 8 (one AVX-512
-// vector of doubles) and a chunk's data is contiguous, slot after slot ("chunk-major"):
+// Bond layout of the fast kernels (issue 7). Each bond k is owned by its sphere a = bond_a[k] and lives in
+// one slot of a: slot r of a is a's r-th own bond in bond order. Spheres are grouped in chunks of 8 (one
+// AVX-512 vector of doubles) and a chunk's data is contiguous, slot after slot ("chunk-major"):
 //   slot (a, r)        -> ((a / 8) S + r) 8 + a % 8           partner, status, per-slot constants
 //   vector (a, r, x|y|z) -> ((a / 8) S + r) 24 + {0, 8, 16} + a % 8   shear history, force on the owner
 // so one chunk's bonds are a single stream of memory, whatever the number of slots S.
@@ -31,21 +31,24 @@ struct SlotLayout {
     static constexpr std::size_t kChunk = 8;  // spheres per SIMD chunk (8 doubles of AVX-512)
 
     std::size_t n = 0, n_pad = 0, chunks = 0;
-    std::size_t owned_slots = 0;  // S: most bonds one sphere owns
-    std::size_t back_slots = 0;   // Q: most bonds one sphere is the partner of
-    bool usable = true;           // the bond list is sorted by (a, b) with a < b: these kernels apply
-    KernelVector<std::uint32_t> partner;      // [slot(a, r)]: b, or kNone
+    std::size_t owned_slots = 0;          // S: most bonds one sphere owns
+    std::size_t back_slots = 0;           // Q: most bonds one sphere is the partner of
+    bool usable = true;                   // the bond list is sorted by (a, b) with a < b: these kernels apply
+    KernelVector<std::uint32_t> partner;  // [slot(a, r)]: b, or kNone
     KernelVector<std::uint32_t> back_entry;   // [slot(a, r)]: index of the x component of b's back entry
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
-    std::size_t slot(std::size_t a, std::size_t r) const { return ((a / kChunk) * owned_slots + r) * kChunk + a % kChunk; }
+    std::size_t slot(std::size_t a, std::size_t r) const {
+        return ((a / kChunk) * owned_slots + r) * kChunk + a % kChunk;
+    }
     // Index of component 0 (x) of slot s's 3-vector; y and z follow at +8 and +16.
     static std::size_t vec3_of_slot(std::size_t s) { return (s / kChunk) * 3 * kChunk + s % kChunk; }
     std::size_t slots() const { return chunks * owned_slots * kChunk; }
     std::size_t back_entries() const { return chunks * back_slots * kChunk; }
 
     // Sets usable = false (and builds nothing) when the list is not sorted with a < b.
-    void build(std::size_t n_particles, const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+    void build(std::size_t n_particles, const std::vector<std::uint32_t>& a,
+               const std::vector<std::uint32_t>& b) {
         n = n_particles;
         n_pad = (n + kChunk - 1) / kChunk * kChunk;
         chunks = n_pad / kChunk;
@@ -78,7 +81,8 @@ struct SlotLayout {
             const std::size_t s = slot(ia, owned[ia]++);
             const std::size_t q = backs[ib]++;
             partner[s] = ib;
-            back_entry[s] = static_cast<std::uint32_t>(((ib / kChunk) * back_slots + q) * 3 * kChunk + ib % kChunk);
+            back_entry[s] =
+                static_cast<std::uint32_t>(((ib / kChunk) * back_slots + q) * 3 * kChunk + ib % kChunk);
             slot_of_bond[k] = static_cast<std::uint32_t>(s);
         }
     }

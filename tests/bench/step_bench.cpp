@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "engine/core/openmp_defaults.hpp"
@@ -28,7 +30,19 @@ BondKernel kernel_arg(std::int64_t k) {
     return k == 0 ? BondKernel::Reference : k == 1 ? BondKernel::Scalar : BondKernel::Simd;
 }
 
-void report(benchmark::State& state, const bench::Prepared& p, int threads) {
+// Steps the simulation once per benchmark iteration, keeping each step's wall time: on a shared machine the
+// fastest steps (10th percentile) are the ones no other process interrupted.
+std::vector<double> timed_steps(benchmark::State& state, Simulation& sim) {
+    std::vector<double> seconds;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        sim.step();
+        seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return seconds;
+}
+
+void report(benchmark::State& state, const bench::Prepared& p, int threads, std::vector<double> step_seconds) {
     const double bonds = static_cast<double>(p.spec.bonds());
     const double iters = static_cast<double>(state.iterations());
     state.SetLabel(p.sim->kernel_name());
@@ -44,6 +58,12 @@ void report(benchmark::State& state, const bench::Prepared& p, int threads) {
     const double traffic = static_cast<double>(p.sim->step_traffic_bytes());
     state.counters["traffic_bytes_per_bond_step"] = traffic / bonds;
     state.counters["GB_per_s"] = benchmark::Counter(traffic * iters * 1e-9, benchmark::Counter::kIsRate);
+    if (!step_seconds.empty()) {
+        std::sort(step_seconds.begin(), step_seconds.end());
+        auto at = [&](double q) { return step_seconds[static_cast<std::size_t>(q * static_cast<double>(step_seconds.size() - 1))]; };
+        state.counters["p10_ns_per_bond_step"] = at(0.1) * 1e9 / bonds;
+        state.counters["p50_ns_per_bond_step"] = at(0.5) * 1e9 / bonds;
+    }
 }
 
 void BM_Step(benchmark::State& state) {
@@ -51,8 +71,7 @@ void BM_Step(benchmark::State& state) {
     const int threads = static_cast<int>(state.range(1));
     auto p = bench::prepare(c, threads, kernel_arg(state.range(2)));
     for (int i = 0; i < 20; ++i) p.sim->step();  // warm caches, load the bonds
-    for (auto _ : state) p.sim->step();
-    report(state, p, threads);
+    report(state, p, threads, timed_steps(state, *p.sim));
     state.SetLabel(c.name + " " + p.sim->kernel_name());
 }
 
@@ -65,8 +84,7 @@ void BM_StepScaling(benchmark::State& state) {
                        {{"shape", "rectangle"}, {"width_mm", side_mm}, {"length_mm", side_mm}, {"grip_length_mm", 1}, {"layers", layers}}};
     auto p = bench::prepare(c, threads, kernel_arg(state.range(3)));
     for (int i = 0; i < 10; ++i) p.sim->step();
-    for (auto _ : state) p.sim->step();
-    report(state, p, threads);
+    report(state, p, threads, timed_steps(state, *p.sim));
 }
 
 // STREAM triad a = b + s c on arrays far larger than the caches: the machine's sustainable bandwidth.

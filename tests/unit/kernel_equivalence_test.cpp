@@ -1,8 +1,8 @@
-// The fast step kernels (engine/core/bond_kernel.hpp: "scalar", the slot layout with each law's scalar compute,
-// and "simd", its AVX-512 kernels) against the reference kernel (the original bond-list loop), for every
-// registered bond law, with rotations blocked and free, with and without friction: after a run that breaks
-// bonds, every position, velocity, bond state and reported force must be the same number, bit for bit. The
-// kernels do the same floating-point operations in the same order (no FMA), so any difference is a bug.
+// The fast step kernels (engine/core/bond_kernel.hpp: "scalar", the slot layout with each law's scalar
+// compute, and "simd", its AVX-512 kernels) against the reference kernel (the original bond-list loop), for
+// every registered bond law, with rotations blocked and free, with and without friction: after a run that
+// breaks bonds, every position, velocity, bond state and reported force must be the same number, bit for bit.
+// The kernels do the same floating-point operations in the same order (no FMA), so any difference is a bug.
 // A second case covers the probe and unbonded contacts (the spheres whose forces the slot kernels complete
 // after the parallel sweep).
 #include <gtest/gtest.h>
@@ -32,18 +32,22 @@ struct Trace {
 
 void record(const Simulation& sim, Trace& t) {
     const Particles& p = sim.particles();
-    for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz}) t.values.insert(t.values.end(), v->begin(), v->end());
-    for (const auto* v : {&p.wx, &p.wy, &p.wz, &p.tx, &p.ty, &p.tz}) t.values.insert(t.values.end(), v->begin(), v->end());
+    for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz})
+        t.values.insert(t.values.end(), v->begin(), v->end());
+    for (const auto* v : {&p.wx, &p.wy, &p.wz, &p.tx, &p.ty, &p.tz})
+        t.values.insert(t.values.end(), v->begin(), v->end());
     for (int g = 1; g <= 2; ++g) {
         const Vec3 f = sim.group_force(g);
         t.values.insert(t.values.end(), {f.x, f.y, f.z});
     }
-    t.values.insert(t.values.end(), {sim.max_bond_utilization(), sim.elastic_energy(), sim.kinetic_energy(),
-                                     sim.external_work(), sim.probe_force_z(), static_cast<double>(sim.broken_bonds())});
+    t.values.insert(t.values.end(),
+                    {sim.max_bond_utilization(), sim.elastic_energy(), sim.kinetic_energy(),
+                     sim.external_work(), sim.probe_force_z(), static_cast<double>(sim.broken_bonds())});
     const BondForces bf = sim.bond_forces();
     for (std::size_t k = 0; k < bf.normal_N.size(); ++k)
-        t.values.insert(t.values.end(), {static_cast<double>(bf.normal_N[k]), static_cast<double>(bf.shear_N[k]),
-                                         static_cast<double>(bf.broken[k])});
+        t.values.insert(t.values.end(),
+                        {static_cast<double>(bf.normal_N[k]), static_cast<double>(bf.shear_N[k]),
+                         static_cast<double>(bf.broken[k])});
 }
 
 Material law_material(const std::string& law, double friction_rad) {
@@ -82,7 +86,8 @@ Material law_material(const std::string& law, double friction_rad) {
 // A 2-layer strip pulled fast enough to break bonds (a fracture front, broken pairs touching and apart).
 Trace run_strip(const Material& m, bool rotations, BondKernel kernel, int threads) {
     omp_set_num_threads(threads);
-    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 3.3}, {"length_mm", 9}, {"grip_length_mm", 1.5}, {"layers", 2}};
+    nlohmann::json sj = {
+        {"shape", "rectangle"}, {"width_mm", 3.3}, {"length_mm", 9}, {"grip_length_mm", 1.5}, {"layers", 2}};
     const specimen::Specimen s = specimen::build_specimen("tensile", sj);
     Material mm = m;
     mm.rotations = rotations || m.moment_transfer;
@@ -130,12 +135,14 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
     Trace simd;
     for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd}) {
         const Trace t = run_strip(m, c.rotations, k, 1);
-        EXPECT_EQ(mismatches(ref, t), 0u) << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
+        EXPECT_EQ(mismatches(ref, t), 0u)
+            << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
         if (k == BondKernel::Simd) simd = t;
     }
     // Which kernel ran: the AVX-512 bond kernel for the brittle family with rotations blocked.
-    const bool brittle_family = c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
+    const bool brittle_family =
+        c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
     if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
         EXPECT_EQ(simd.kernel, "scalar");
     else
@@ -154,7 +161,8 @@ std::vector<LawCase> law_cases() {
 }
 
 std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
-    std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") + (info.param.friction_rad > 0 ? "_friction" : "");
+    std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") +
+                    (info.param.friction_rad > 0 ? "_friction" : "");
     for (char& ch : s)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
     return s;
@@ -166,7 +174,8 @@ INSTANTIATE_TEST_SUITE_P(AllLaws, KernelEquivalence, ::testing::ValuesIn(law_cas
 // unbonded contacts, so the probe's force reaches the bottom layer only if those contacts work.
 Trace run_probe_on_unbonded_layers(BondKernel kernel, int threads) {
     omp_set_num_threads(threads);
-    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 6}, {"length_mm", 8}, {"grip_length_mm", 1}, {"layers", 2}};
+    nlohmann::json sj = {
+        {"shape", "rectangle"}, {"width_mm", 6}, {"length_mm", 8}, {"grip_length_mm", 1}, {"layers", 2}};
     specimen::Specimen s = specimen::build_specimen("tensile", sj);
     specimen::Specimen cut = s;
     cut.bond_i.clear();
@@ -223,7 +232,8 @@ TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
     const Material m = law_material("cohesive-brittle", 0.0);
     auto run = [&](BondKernel k, int threads) {
         omp_set_num_threads(threads);
-        nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
+        nlohmann::json sj = {
+            {"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
         const specimen::Specimen s = specimen::build_specimen("tensile", sj);
         EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
         SimulationOptions o;
