@@ -74,10 +74,11 @@ struct SumIntegrateArgs {
     double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
 };
 
-// Sums each sphere's back entries then own slots (own: as brittle_bond_sweep wrote it for the same list) into
-// f, integrates the spheres that are not deferred; returns the largest |v|^2 among the integrated spheres.
+// Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
+// returns the largest |v|^2 among the integrated spheres. The owner forces of list entry i are at own + e S 24
+// (the layout brittle_bond_sweep writes) with e = own_entry[i].
 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
-                         const double* own);
+                         const double* own, const std::uint32_t* own_entry);
 
 }  // namespace simd
 }  // namespace gmdem

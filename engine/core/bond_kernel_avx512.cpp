@@ -128,6 +128,11 @@ GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m51
     return _mm512_mul_pd(acc, _mm512_sub_pd(one, _mm512_mul_pd(lambda, sign)));
 }
 
+template <class T>
+GMDEM_AVX512 inline void prefetch(const T* p) {
+    _mm_prefetch(reinterpret_cast<const char*>(p), _MM_HINT_T0);
+}
+
 // Stores 3 components of 8 lanes at base[dst_l], base[dst_l + 8], base[dst_l + 16]: as at most two
 // unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered.
 GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy,
@@ -210,6 +215,19 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
+        if (ci + kAhead < count) {  // the own data and bond state of the chunk kAhead entries on (the list may jump)
+            const std::size_t ca = chunks[ci + kAhead];
+            for (const double* arr : {px, py, pz, pvx, pvy, pvz}) {
+                prefetch(arr + ca * 8);
+                prefetch(arr + ca * 8 + 7);
+            }
+            for (std::size_t k = 0; k < S * 24; k += 8) prefetch(shear + ca * S * 24 + k);
+            prefetch(a.partner + ca * S * 8);
+            prefetch(a.partner + ca * S * 8 + S * 8 - 1);
+            prefetch(a.back_entry + ca * S * 8);
+            prefetch(a.back_entry + ca * S * 8 + S * 8 - 1);
+            prefetch(a.status + ca * S * 8);
+        }
         for (std::size_t r = 0; r < S; ++r) {
             const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
             const __mmask8 select =
@@ -353,8 +371,8 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     out.utilization_sq = std::max(out.utilization_sq, util);
 }
 
-GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
-                                      std::size_t count, const double* own) {
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
+                                      const double* own, const std::uint32_t* own_entry) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
@@ -365,6 +383,10 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
+        if (ci + kAhead < count) {
+            const std::size_t ca = chunks[ci + kAhead];
+            for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ca * Q * 24 + k);
+        }
         // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are
         // +0).
         __m512d sx = zero, sy = zero, sz = zero;
@@ -375,7 +397,7 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
         for (std::size_t r = 0; r < S; ++r) {
-            const double* e = own + (ci * S + r) * 24;
+            const double* e = own + (own_entry[ci] * S + r) * 24;
             __m512d ox = _mm512_load_pd(e), oy = _mm512_load_pd(e + 8), oz = _mm512_load_pd(e + 16);
             if (xi >= 0) {
                 const __mmask8 m = a.cross_mask[c * S + r];
@@ -448,7 +470,8 @@ bool simd_kernels_supported() {
 namespace simd {
 void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
                         double*, BondSweepStats&) {}
-double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*) {
+double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
+                         const std::uint32_t*) {
     return 0;
 }
 }  // namespace simd

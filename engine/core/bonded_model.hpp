@@ -175,8 +175,7 @@ public:
             if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
             deferred_flag.assign(layout.n_pad, 0);
             uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
-            chunk_ids_.resize(layout.chunks);
-            for (std::size_t c = 0; c < layout.chunks; ++c) chunk_ids_[c] = static_cast<std::uint32_t>(c);
+            compute_order();
             group_pad.assign(layout.n_pad, 0);
             std::copy(p.group.begin(), p.group.end(), group_pad.begin());
         }
@@ -231,7 +230,7 @@ public:
         for (const auto* v : {&f_back, &t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
         for (const auto& v : schedule_.own_f) b += bytes(v);
         for (const auto& v : schedule_.own_t) b += bytes(v);
-        b += bytes(schedule_.cross) + bytes(chunk_ids_);
+        b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
     }
@@ -429,57 +428,127 @@ private:
     }
 
     // ---- slot kernels ----
-    // ---- slot kernels ----
-    // One pass in sphere order, block by block: a block's bonds (their partners come later: the layout
-    // requires a < b), then at once the sums and integration of its spheres, while their data is in cache;
-    // the forces on the owners live only in a block-sized buffer. No sphere moves before every bond that reads
-    // it is computed. On T threads the chunks are cut into T ranges; the "cross" bonds, from one range into a
-    // later one, are computed first, before any sphere moves, their owner forces kept in a small buffer.
-    // Every bond's result and every sum's order are independent of T: bit-identical on any thread count.
+    // One pass over the chunks in `order_`, block by block: a block's bonds, then the sums and integration of
+    // the chunks whose last bond that was (a chunk is summed right after the last chunk owning one of its
+    // bonds, so no sphere moves before every bond that reads it is computed). `order_` is sphere order, except
+    // that the layers of a multi-layer sheet (numbered one layer after another) are interleaved by rows, so a
+    // bond into the next layer finds its partner's data and force entries still in cache. The forces on the
+    // owners live only in a ring of recent chunks that stays in cache. On T threads `order_` is cut into T
+    // ranges; the "cross" bonds, between chunks of different ranges, are computed first, before any sphere
+    // moves, their owner forces kept in a small buffer. Every bond's result and every sum's order are
+    // independent of T and of the order: bit-identical on any thread count.
+    struct Block {
+        std::uint32_t bond_begin, bond_end;  // positions in order_
+        std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry
+    };
     struct Schedule {
         int threads = 0;
-        std::vector<std::size_t> range;     // T + 1 chunk boundaries
+        std::vector<std::vector<Block>> blocks;  // per range
+        std::vector<std::uint32_t> sum_order;    // chunks, in the order their sums run
+        std::vector<std::uint32_t> sum_entry;    // their entries in the owner-force ring
+        std::size_t ring = 0;                    // ring length [chunks], a multiple of kBlockChunks
         KernelVector<std::uint8_t> cross;   // per chunk and slot: lanes whose bond joins two ranges (empty: none)
         std::vector<std::uint32_t> cross_chunks;  // chunks with cross lanes
         std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
         KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
-        std::vector<KernelVector<double>> own_f, own_t;  // per range: the block buffer of owner forces (torques)
+        std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
     };
     Schedule schedule_;
-    std::vector<std::uint32_t> chunk_ids_;  // 0, 1, 2, ...: the kernels take lists of chunks
+    std::vector<std::uint32_t> order_;
+
+    // order_: chunks sorted by (fraction of the way through their layer, layer) when the spheres are numbered
+    // layer after layer (a few distinct initial heights, each a contiguous run of spheres); else sphere order.
+    void compute_order() {
+        const std::size_t n = p.size(), chunks = layout.chunks;
+        order_.resize(chunks);
+        for (std::size_t c = 0; c < chunks; ++c) order_[c] = static_cast<std::uint32_t>(c);
+        std::vector<double> zs(p.z0.begin(), p.z0.end());
+        std::sort(zs.begin(), zs.end());
+        zs.erase(std::unique(zs.begin(), zs.end()), zs.end());
+        if (zs.size() < 2 || zs.size() > 64) return;
+        auto layer_of = [&](std::size_t i) {
+            return static_cast<std::size_t>(std::lower_bound(zs.begin(), zs.end(), p.z0[i]) - zs.begin());
+        };
+        std::vector<std::size_t> begin(zs.size(), n), size(zs.size(), 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t l = layer_of(i);
+            if (i > 0 && l < layer_of(i - 1)) return;  // not layer after layer
+            begin[l] = std::min(begin[l], i);
+            ++size[l];
+        }
+        std::vector<double> key(chunks);
+        std::vector<std::size_t> layer(chunks);
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const std::size_t i = c * SlotLayout::kChunk, l = layer_of(i);
+            layer[c] = l;
+            key[c] = static_cast<double>(i - begin[l]) / static_cast<double>(size[l]);
+        }
+        std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t u, std::uint32_t v) {
+            return key[u] != key[v] ? key[u] < key[v] : layer[u] < layer[v];
+        });
+    }
 
     Schedule& schedule_for(int threads) {
         if (schedule_.threads == threads) return schedule_;
         Schedule s;
         s.threads = threads;
         const std::size_t chunks = layout.chunks, S = layout.owned_slots, T = static_cast<std::size_t>(threads);
-        const std::size_t block_values = kBlockChunks * S * 3 * SlotLayout::kChunk;
-        std::vector<std::uint32_t> home(chunks);
-        for (std::size_t r = 0; r <= T; ++r) s.range.push_back(chunks * r / T);
+        std::vector<std::uint32_t> pos(chunks), home(chunks), last(chunks);
+        std::vector<std::size_t> range(T + 1);
+        for (std::size_t r = 0; r <= T; ++r) range[r] = chunks * r / T;
         for (std::size_t r = 0; r < T; ++r)
-            for (std::size_t c = s.range[r]; c < s.range[r + 1]; ++c) home[c] = static_cast<std::uint32_t>(r);
+            for (std::size_t q = range[r]; q < range[r + 1]; ++q) {
+                pos[order_[q]] = static_cast<std::uint32_t>(q);
+                home[order_[q]] = static_cast<std::uint32_t>(r);
+            }
+        for (std::size_t c = 0; c < chunks; ++c) last[c] = pos[c];
+        if (T > 1) s.cross.assign(chunks * S, 0);
         s.cross_index.assign(T > 1 ? chunks : 0, -1);
-        if (T > 1) {
-            s.cross.assign(chunks * S, 0);
-            for (std::size_t c = 0; c < chunks; ++c) {
-                bool any = false;
-                for (std::size_t r = 0; r < S; ++r)
-                    for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
-                        const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
-                        if (b == SlotLayout::kNone || home[b / SlotLayout::kChunk] == home[c]) continue;
+        for (std::size_t c = 0; c < chunks; ++c) {
+            bool any = false;
+            for (std::size_t r = 0; r < S; ++r)
+                for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
+                    const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
+                    if (b == SlotLayout::kNone) continue;
+                    const std::size_t cb = b / SlotLayout::kChunk;
+                    if (home[cb] != home[c]) {
                         s.cross[c * S + r] = static_cast<std::uint8_t>(s.cross[c * S + r] | (1u << l));
                         any = true;
+                    } else {
+                        last[cb] = std::max(last[cb], pos[c]);
                     }
-                if (!any) continue;
-                s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
-                s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
-            }
+                }
+            if (!any) continue;
+            s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
+            s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
         }
-        s.cross_f.assign(s.cross_chunks.size() * S * 3 * SlotLayout::kChunk, 0);
-        s.own_f.assign(T, KernelVector<double>(block_values, 0));
+        // A chunk's owner forces wait in the ring from its position to its sum: the ring must outlast that.
+        std::size_t delay = 0;
+        for (std::size_t c = 0; c < chunks; ++c) delay = std::max<std::size_t>(delay, last[c] - pos[c]);
+        s.ring = (delay + 2 * kBlockChunks) / kBlockChunks * kBlockChunks;
+        std::vector<std::vector<std::uint32_t>> due(chunks);
+        for (std::size_t c = 0; c < chunks; ++c) due[last[c]].push_back(static_cast<std::uint32_t>(c));
+        s.blocks.resize(T);
+        for (std::size_t r = 0; r < T; ++r)
+            for (std::size_t q = range[r]; q < range[r + 1]; q += kBlockChunks) {
+                Block b;
+                b.bond_begin = static_cast<std::uint32_t>(q);
+                b.bond_end = static_cast<std::uint32_t>(std::min(range[r + 1], q + kBlockChunks));
+                b.sum_begin = static_cast<std::uint32_t>(s.sum_order.size());
+                for (std::size_t t = b.bond_begin; t < b.bond_end; ++t)
+                    for (std::uint32_t c : due[t]) {
+                        s.sum_order.push_back(c);
+                        s.sum_entry.push_back(static_cast<std::uint32_t>((pos[c] - range[r]) % s.ring));
+                    }
+                b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
+                s.blocks[r].push_back(b);
+            }
+        const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
+        s.cross_f.assign(s.cross_chunks.size() * per_chunk, 0);
+        s.own_f.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
         if constexpr (Rotations) {
             s.cross_t.assign(s.cross_f.size(), 0);
-            s.own_t.assign(T, KernelVector<double>(block_values, 0));
+            s.own_t.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
         }
         schedule_ = std::move(s);
         return schedule_;
@@ -494,7 +563,7 @@ private:
         refresh_deferred();
         const bool parallel = nb + n > kParallelFrom;
         Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
-        const std::size_t ranges = sched.range.size() - 1, S = layout.owned_slots;
+        const std::size_t ranges = sched.blocks.size(), S = layout.owned_slots;
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
         const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
         std::uint64_t broke_now = 0;
@@ -519,11 +588,13 @@ private:
             }
             bond_sweep_scalar(list, count, cross, want_cross, own, own_t, dt, broke, u);
         };
-        auto sums = [&](const std::uint32_t* list, std::size_t count, const double* own, const double* own_t) {
+        auto sums = [&](std::size_t b, std::size_t e, const double* own, const double* own_t) {
+            const std::uint32_t* list = sched.sum_order.data() + b;
+            const std::uint32_t* entry = sched.sum_entry.data() + b;
             if constexpr (!Rotations) {
-                if (simd_sum_) return simd::sum_and_integrate(sa, list, count, own);
+                if (simd_sum_) return simd::sum_and_integrate(sa, list, e - b, own, entry);
             }
-            return sum_integrate_scalar(list, count, own, own_t, sched);
+            return sum_integrate_scalar(list, e - b, own, own_t, entry, sched);
         };
         const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
 #pragma omp parallel if (parallel)
@@ -540,10 +611,12 @@ private:
             for (std::size_t r = 0; r < ranges; ++r) {
                 double* own = sched.own_f[r].data();
                 double* own_t = Rotations ? sched.own_t[r].data() : nullptr;
-                for (std::size_t cb = sched.range[r]; cb < sched.range[r + 1]; cb += kBlockChunks) {
-                    const std::size_t count = std::min(sched.range[r + 1], cb + kBlockChunks) - cb;
-                    bonds(chunk_ids_.data() + cb, count, false, own, own_t, broke_now, util);
-                    vmax2 = std::max(vmax2, sums(chunk_ids_.data() + cb, count, own, own_t));
+                const std::size_t start = sched.blocks[r].empty() ? 0 : sched.blocks[r].front().bond_begin;
+                for (const Block& blk : sched.blocks[r]) {
+                    const std::size_t at = (blk.bond_begin - start) % sched.ring * per_chunk;
+                    bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin, false, own + at,
+                          Rotations ? own_t + at : nullptr, broke_now, util);
+                    vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
             }
         }
@@ -632,7 +705,7 @@ private:
     // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
     // integrates those not deferred.
     double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
-                                const Schedule& sched) {
+                                const std::uint32_t* own_entry, const Schedule& sched) {
         const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
         for (std::size_t ci = 0; ci < count; ++ci) {
@@ -649,11 +722,11 @@ private:
                 for (std::size_t r = 0; r < S; ++r) {
                     const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;
                     const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                              : own + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                                              : own + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
                     sx += f[0]; sy += f[8]; sz += f[16];
                     if constexpr (Rotations) {
                         const double* t = crossed ? sched.cross_t.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                                  : own_t + (ci * S + r) * 3 * SlotLayout::kChunk + l;
+                                                  : own_t + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
                         qx += t[0]; qy += t[8]; qz += t[16];
                     }
                 }
