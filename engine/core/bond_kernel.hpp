@@ -36,7 +36,7 @@ struct BrittleBondArgs {
     std::size_t n = 0, owned_slots = 0;
     bool uniform_radius = false;                // every sphere has radius[0]
     const std::uint32_t* partner = nullptr;     // per slot
-    const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
+    const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
     const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
     bool uniform_constants = true;
     double* shear = nullptr;         // shear force history, 3-vector per slot
@@ -65,7 +65,7 @@ struct SumIntegrateArgs {
         nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
-    const double* f_back = nullptr;  // 3-vector per back entry
+    double* f_back = nullptr;  // 3-vector per back entry: read, then zeroed for the ring's next chunk
     // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
     // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
     const double* cross_f = nullptr;
@@ -75,10 +75,11 @@ struct SumIntegrateArgs {
 };
 
 // Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
-// returns the largest |v|^2 among the integrated spheres. The owner forces of list entry i are at own + e S 24
-// (the layout brittle_bond_sweep writes) with e = own_entry[i].
+// returns the largest |v|^2 among the integrated spheres. For list entry i the owner forces are at
+// own + own_entry[i] S 24 (the layout brittle_bond_sweep writes), the back entries at
+// f_back + back_entry[i] Q 24 (zeroed once read).
 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
-                         const double* own, const std::uint32_t* own_entry);
+                         const double* own, const std::uint32_t* own_entry, const std::uint32_t* back_entry);
 
 }  // namespace simd
 }  // namespace gmdem

@@ -372,28 +372,32 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
 }
 
 GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                      const double* own, const std::uint32_t* own_entry) {
+                                      const double* own, const std::uint32_t* own_entry,
+                                      const std::uint32_t* back_entry) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
     const bool damping = a.local_damping != 0;
     const std::size_t n = a.n, S = a.owned_slots, Q = a.back_slots;
-    const double* f_back = a.f_back;
+    double* f_back = a.f_back;
     __m512d vmax2 = zero;
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
         if (ci + kAhead < count) {
-            const std::size_t ca = chunks[ci + kAhead];
-            for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ca * Q * 24 + k);
+            const std::size_t ba = back_entry[ci + kAhead];
+            for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ba * Q * 24 + k);
         }
         // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are
         // +0).
         __m512d sx = zero, sy = zero, sz = zero;
-        for (const double* e = f_back + c * Q * 24; e < f_back + (c + 1) * Q * 24; e += 24) {
+        for (double* e = f_back + back_entry[ci] * Q * 24; e < f_back + (back_entry[ci] + 1) * Q * 24; e += 24) {
             sx = _mm512_add_pd(sx, _mm512_load_pd(e));
             sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
             sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
+            _mm512_store_pd(e, zero);  // the ring's next chunk starts from +0 entries
+            _mm512_store_pd(e + 8, zero);
+            _mm512_store_pd(e + 16, zero);
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
         for (std::size_t r = 0; r < S; ++r) {
@@ -471,7 +475,7 @@ namespace simd {
 void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
                         double*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
-                         const std::uint32_t*) {
+                         const std::uint32_t*, const std::uint32_t*) {
     return 0;
 }
 }  // namespace simd

@@ -171,8 +171,6 @@ public:
                 for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
             }
             slot_s.assign(ns);
-            f_back.assign(3 * layout.back_entries(), 0);
-            if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
             deferred_flag.assign(layout.n_pad, 0);
             uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
             compute_order();
@@ -227,7 +225,8 @@ public:
             b += bytes(*v);
         b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
-        for (const auto* v : {&f_back, &t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        for (const auto* v : {&schedule_.f_back, &schedule_.t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        b += bytes(schedule_.back_entry) + bytes(schedule_.sum_back);
         for (const auto& v : schedule_.own_f) b += bytes(v);
         for (const auto& v : schedule_.own_t) b += bytes(v);
         b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
@@ -238,9 +237,9 @@ public:
     // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as
     // STREAM counts its arrays (a read or a write of each element once): the persistent arrays (indices,
     // constants, radii, masses, states, positions, velocities, forces) and the buffers that carry each bond's
-    // force to its spheres (reference: per bond, written once, read by both spheres; slot kernels: the
-    // partner's back entry, written once, read once; the owner's block buffer stays in cache and is not
-    // counted). The roofline figure of bench/step_bench.cpp.
+    // force to its spheres where they are as large as the bond list (reference: per bond, written once, read
+    // by both spheres). The slot kernels' force buffers are rings of recent chunks that stay in cache and are
+    // not counted. The roofline figure of bench/step_bench.cpp.
     std::size_t step_traffic_bytes() const {
         const std::size_t n = p.size();
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
@@ -253,7 +252,7 @@ public:
             for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz}) b += 2 * bytes(*v);  // written, read by one
         } else {
             b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
-            b += 2 * (bytes(f_back) + bytes(t_back));
+            b += bytes(schedule_.back_entry);
         }
         return b;
     }
@@ -307,20 +306,6 @@ public:
     }
     double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
 
-    // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
-    // tensile force transmitted through a section; positive when the section is in tension.
-    double section_force_x(double x_cut) const {
-        double s = 0;
-        for (std::size_t k = 0; k < bond_a.size(); ++k) {
-            const std::uint32_t a = bond_a[k], b = bond_b[k];
-            const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
-            if (a_left == b_left) continue;
-            const double f = kernel_ == BondKernel::Reference ? fbx[k] : -f_back[layout.back_entry[layout.slot_of_bond[k]]];
-            s += a_left ? f : -f;
-        }
-        return s;
-    }
-
 private:
     BondKernel kernel_ = BondKernel::Reference;
     bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
@@ -330,7 +315,6 @@ private:
     SlotStates<State> slot_s;       // slot kernels' states, per flat slot
     SlotLayout layout;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
-    KernelVector<double> f_back, t_back;  // slot kernels: force and torque on the partner, per back entry
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
@@ -430,10 +414,9 @@ private:
     // ---- slot kernels ----
     // One pass over the chunks in `order_`, block by block: a block's bonds, then the sums and integration of
     // the chunks whose last bond that was (a chunk is summed right after the last chunk owning one of its
-    // bonds, so no sphere moves before every bond that reads it is computed). `order_` is sphere order, except
-    // that the layers of a multi-layer sheet (numbered one layer after another) are interleaved by rows, so a
-    // bond into the next layer finds its partner's data and force entries still in cache. The forces on the
-    // owners live only in a ring of recent chunks that stays in cache. On T threads `order_` is cut into T
+    // bonds, so no sphere moves before every bond that reads it is computed). The forces on the owners and on
+    // the partners ("back entries") live only in rings of recent chunks that stay in cache (a block for the
+    // owners; about one row, or one layer of a multi-layer sheet, for the partners). On T threads `order_` is cut into T
     // ranges; the "cross" bonds, between chunks of different ranges, are computed first, before any sphere
     // moves, their owner forces kept in a small buffer. Every bond's result and every sum's order are
     // independent of T and of the order: bit-identical on any thread count.
@@ -452,40 +435,20 @@ private:
         std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
         KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
         std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
+        // The partners' back entries, in a ring of back_ring chunks per range (all ranges in one array):
+        std::size_t back_ring = 0;
+        KernelVector<std::uint32_t> back_entry;  // per slot: index in f_back of the x of its partner's entry
+        std::vector<std::uint32_t> sum_back;     // per sum_order entry: its ring block
+        KernelVector<double> f_back, t_back;     // minus the owner's force; the torque on the partner
     };
     Schedule schedule_;
     std::vector<std::uint32_t> order_;
 
-    // order_: chunks sorted by (fraction of the way through their layer, layer) when the spheres are numbered
-    // layer after layer (a few distinct initial heights, each a contiguous run of spheres); else sphere order.
+    // order_: sphere order. The schedule is correct for any order; interleaving the layers of a multi-layer
+    // sheet row by row (shorter reuse distances) measured slower than sphere order (more memory streams).
     void compute_order() {
-        const std::size_t n = p.size(), chunks = layout.chunks;
-        order_.resize(chunks);
-        for (std::size_t c = 0; c < chunks; ++c) order_[c] = static_cast<std::uint32_t>(c);
-        std::vector<double> zs(p.z0.begin(), p.z0.end());
-        std::sort(zs.begin(), zs.end());
-        zs.erase(std::unique(zs.begin(), zs.end()), zs.end());
-        if (zs.size() < 2 || zs.size() > 64) return;
-        auto layer_of = [&](std::size_t i) {
-            return static_cast<std::size_t>(std::lower_bound(zs.begin(), zs.end(), p.z0[i]) - zs.begin());
-        };
-        std::vector<std::size_t> begin(zs.size(), n), size(zs.size(), 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t l = layer_of(i);
-            if (i > 0 && l < layer_of(i - 1)) return;  // not layer after layer
-            begin[l] = std::min(begin[l], i);
-            ++size[l];
-        }
-        std::vector<double> key(chunks);
-        std::vector<std::size_t> layer(chunks);
-        for (std::size_t c = 0; c < chunks; ++c) {
-            const std::size_t i = c * SlotLayout::kChunk, l = layer_of(i);
-            layer[c] = l;
-            key[c] = static_cast<double>(i - begin[l]) / static_cast<double>(size[l]);
-        }
-        std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t u, std::uint32_t v) {
-            return key[u] != key[v] ? key[u] < key[v] : layer[u] < layer[v];
-        });
+        order_.resize(layout.chunks);
+        for (std::size_t c = 0; c < layout.chunks; ++c) order_[c] = static_cast<std::uint32_t>(c);
     }
 
     Schedule& schedule_for(int threads) {
@@ -522,10 +485,37 @@ private:
             s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
             s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
         }
-        // A chunk's owner forces wait in the ring from its position to its sum: the ring must outlast that.
-        std::size_t delay = 0;
-        for (std::size_t c = 0; c < chunks; ++c) delay = std::max<std::size_t>(delay, last[c] - pos[c]);
-        s.ring = (delay + 2 * kBlockChunks) / kBlockChunks * kBlockChunks;
+        // A chunk's owner forces wait in the ring from its position to its sum; its back entries from its
+        // first owner's position (or the start of the range, for cross bonds) to its sum. The rings must
+        // outlast that, with a block of margin (a block computes its bonds before it sums).
+        std::vector<std::uint32_t> first(pos);
+        for (std::size_t c = 0; c < chunks; ++c)
+            for (std::size_t r = 0; r < S; ++r)
+                for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
+                    const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
+                    if (b == SlotLayout::kNone) continue;
+                    const std::size_t cb = b / SlotLayout::kChunk;
+                    first[cb] = std::min(first[cb], home[cb] == home[c] ? pos[c] : static_cast<std::uint32_t>(range[home[cb]]));
+                }
+        std::size_t delay = 0, lead = 0;
+        for (std::size_t c = 0; c < chunks; ++c) {
+            delay = std::max<std::size_t>(delay, last[c] - pos[c]);
+            lead = std::max<std::size_t>(lead, pos[c] - first[c]);
+        }
+        auto round_up = [](std::size_t v) { return (v + kBlockChunks - 1) / kBlockChunks * kBlockChunks; };
+        s.ring = round_up(delay + 2 * kBlockChunks);
+        s.back_ring = round_up(delay + lead + 2 * kBlockChunks);
+        auto back_block = [&](std::size_t c) { return home[c] * s.back_ring + (pos[c] - range[home[c]]) % s.back_ring; };
+        const std::size_t Q = layout.back_slots;
+        s.back_entry.assign(chunks * S * SlotLayout::kChunk, 0);
+        for (std::size_t sl = 0; sl < s.back_entry.size(); ++sl) {
+            const std::uint32_t b = layout.partner[sl];
+            if (b == SlotLayout::kNone) continue;
+            s.back_entry[sl] = static_cast<std::uint32_t>((back_block(b / SlotLayout::kChunk) * Q + layout.back_rank[sl]) * 3 *
+                                                              SlotLayout::kChunk + b % SlotLayout::kChunk);
+        }
+        s.f_back.assign(T * s.back_ring * Q * 3 * SlotLayout::kChunk, 0);
+        if constexpr (Rotations) s.t_back.assign(s.f_back.size(), 0);
         std::vector<std::vector<std::uint32_t>> due(chunks);
         for (std::size_t c = 0; c < chunks; ++c) due[last[c]].push_back(static_cast<std::uint32_t>(c));
         s.blocks.resize(T);
@@ -539,6 +529,7 @@ private:
                     for (std::uint32_t c : due[t]) {
                         s.sum_order.push_back(c);
                         s.sum_entry.push_back(static_cast<std::uint32_t>((pos[c] - range[r]) % s.ring));
+                        s.sum_back.push_back(static_cast<std::uint32_t>(back_block(c)));
                     }
                 b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
                 s.blocks[r].push_back(b);
@@ -571,6 +562,9 @@ private:
         simd::BrittleBondArgs ba{};
         simd::SumIntegrateArgs sa{};
         if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
+        ba.back_entry = sched.back_entry.data();
+        ba.f_back = sched.f_back.data();
+        sa.f_back = sched.f_back.data();
         sa.cross_f = sched.cross_f.data();
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
@@ -591,10 +585,11 @@ private:
         auto sums = [&](std::size_t b, std::size_t e, const double* own, const double* own_t) {
             const std::uint32_t* list = sched.sum_order.data() + b;
             const std::uint32_t* entry = sched.sum_entry.data() + b;
+            const std::uint32_t* back = sched.sum_back.data() + b;
             if constexpr (!Rotations) {
-                if (simd_sum_) return simd::sum_and_integrate(sa, list, e - b, own, entry);
+                if (simd_sum_) return simd::sum_and_integrate(sa, list, e - b, own, entry, back);
             }
-            return sum_integrate_scalar(list, e - b, own, own_t, entry, sched);
+            return sum_integrate_scalar(list, e - b, own, own_t, entry, back, sched);
         };
         const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
 #pragma omp parallel if (parallel)
@@ -637,14 +632,12 @@ private:
         ba.uniform_radius = uniform_radius_;
         ba.n = p.size(); ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
-        ba.back_entry = layout.back_entry.data();
         ba.constants = bond_c.data();
         ba.uniform_constants = c_stride == 0;
         if constexpr (kSimdCapable) {
             ba.shear = slot_s.shear.data();
             ba.status = slot_s.status.data();
         }
-        ba.f_back = f_back.data();
         ba.dt = integ.dt;
         sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
         sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
@@ -654,7 +647,6 @@ private:
         sa.deferred = deferred_flag.data();
         sa.group_velocity = group_velocity.data();
         sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
-        sa.f_back = f_back.data();
         sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
@@ -687,13 +679,15 @@ private:
                     State s = slot_s.get(slot);
                     const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
                     slot_s.set(slot, s);
-                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = layout.back_entry[slot];
+                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = schedule_.back_entry[slot];
                     own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
-                    f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
+                    double* fb = schedule_.f_back.data() + w;
+                    fb[0] = -out.force_on_a.x; fb[8] = -out.force_on_a.y; fb[16] = -out.force_on_a.z;
                     if constexpr (Rotations) {
                         const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
                         own_t[v] = ta.x; own_t[v + 8] = ta.y; own_t[v + 16] = ta.z;
-                        t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
+                        double* t = schedule_.t_back.data() + w;
+                        t[0] = tb.x; t[8] = tb.y; t[16] = tb.z;
                     }
                     broke_now += out.broke_now ? 1 : 0;
                     util = std::max(util, out.utilization_sq);
@@ -705,7 +699,7 @@ private:
     // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
     // integrates those not deferred.
     double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
-                                const std::uint32_t* own_entry, const Schedule& sched) {
+                                const std::uint32_t* own_entry, const std::uint32_t* back_entry, Schedule& sched) {
         const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
         for (std::size_t ci = 0; ci < count; ++ci) {
@@ -714,10 +708,16 @@ private:
             for (std::size_t i = c * SlotLayout::kChunk; i < std::min(n, (c + 1) * SlotLayout::kChunk); ++i) {
                 const std::size_t l = i % SlotLayout::kChunk;
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::size_t q = 0; q < Q; ++q) {
-                    const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
-                    sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
-                    if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
+                for (std::size_t q = 0; q < Q; ++q) {  // read, then zeroed for the ring's next chunk
+                    const std::size_t e = (back_entry[ci] * Q + q) * 3 * SlotLayout::kChunk + l;
+                    double* f = sched.f_back.data() + e;
+                    sx += f[0]; sy += f[8]; sz += f[16];
+                    f[0] = f[8] = f[16] = 0;
+                    if constexpr (Rotations) {
+                        double* t = sched.t_back.data() + e;
+                        qx += t[0]; qy += t[8]; qz += t[16];
+                        t[0] = t[8] = t[16] = 0;
+                    }
                 }
                 for (std::size_t r = 0; r < S; ++r) {
                     const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;

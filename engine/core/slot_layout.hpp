@@ -7,8 +7,9 @@
 // so one chunk's bonds are a single stream of memory, whatever the number of slots S.
 //
 // The force a bond puts on its partner b goes to b's own "back" entries, (b, q) for the q-th bond b is the
-// partner of, at ((b / 8) Q + q) 24 + {0, 8, 16} + b % 8, already negated. A sphere's force is then the sum
-// of its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
+// partner of (back_rank), at (block of b's chunk) Q 24 + q 24 + {0, 8, 16} + b % 8, already negated, in a
+// ring of recent chunks the kernels' schedule places (bonded_model.hpp). A sphere's force is then the sum of
+// its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
 // (a, b), a < b (the specimens' order), that is the reference kernel's order (all bonds in ascending bond
 // index) exactly, so the fast kernels are bit-identical to it. Missing bonds leave +0 entries, which change
 // no sum (a sum that starts at +0 is never -0).
@@ -35,7 +36,7 @@ struct SlotLayout {
     std::size_t back_slots = 0;           // Q: most bonds one sphere is the partner of
     bool usable = true;                   // the bond list is sorted by (a, b) with a < b: these kernels apply
     KernelVector<std::uint32_t> partner;  // [slot(a, r)]: b, or kNone
-    KernelVector<std::uint32_t> back_entry;   // [slot(a, r)]: index of the x component of b's back entry
+    KernelVector<std::uint8_t> back_rank;     // [slot(a, r)]: q, the bond's rank among b's back entries
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
     std::size_t slot(std::size_t a, std::size_t r) const {
@@ -60,7 +61,7 @@ struct SlotLayout {
             usable = usable && a[k] < b[k] && sorted;
         }
         partner.clear();
-        back_entry.clear();
+        back_rank.clear();
         slot_of_bond.clear();
         owned_slots = back_slots = 0;
         if (!usable) return;
@@ -69,10 +70,15 @@ struct SlotLayout {
             owned_slots = std::max<std::size_t>(owned_slots, ++owned[a[k]]);
             back_slots = std::max<std::size_t>(back_slots, ++backs[b[k]]);
         }
+        if (back_slots > 255) {  // ranks are bytes; no lattice comes near
+            usable = false;
+            owned_slots = back_slots = 0;
+            return;
+        }
         if (static_cast<double>(std::max(slots(), back_entries())) * 3.0 >= 4294967295.0)
             throw std::invalid_argument("specimen too large for the slot layout");
         partner.assign(slots(), kNone);
-        back_entry.assign(slots(), 0);
+        back_rank.assign(slots(), 0);
         slot_of_bond.assign(nb, 0);
         std::fill(owned.begin(), owned.end(), 0);
         std::fill(backs.begin(), backs.end(), 0);
@@ -81,14 +87,13 @@ struct SlotLayout {
             const std::size_t s = slot(ia, owned[ia]++);
             const std::size_t q = backs[ib]++;
             partner[s] = ib;
-            back_entry[s] =
-                static_cast<std::uint32_t>(((ib / kChunk) * back_slots + q) * 3 * kChunk + ib % kChunk);
+            back_rank[s] = static_cast<std::uint8_t>(q);
             slot_of_bond[k] = static_cast<std::uint32_t>(s);
         }
     }
 
     std::size_t memory_bytes() const {
-        return (partner.capacity() + back_entry.capacity() + slot_of_bond.capacity()) * sizeof(std::uint32_t);
+        return (partner.capacity() + slot_of_bond.capacity()) * sizeof(std::uint32_t) + back_rank.capacity();
     }
 };
 
