@@ -215,19 +215,6 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
-        if (ci + kAhead < count) {  // the own data and bond state of the chunk kAhead entries on (the list may jump)
-            const std::size_t ca = chunks[ci + kAhead];
-            for (const double* arr : {px, py, pz, pvx, pvy, pvz}) {
-                prefetch(arr + ca * 8);
-                prefetch(arr + ca * 8 + 7);
-            }
-            for (std::size_t k = 0; k < S * 24; k += 8) prefetch(shear + ca * S * 24 + k);
-            prefetch(a.partner + ca * S * 8);
-            prefetch(a.partner + ca * S * 8 + S * 8 - 1);
-            prefetch(a.back_entry + ca * S * 8);
-            prefetch(a.back_entry + ca * S * 8 + S * 8 - 1);
-            prefetch(a.status + ca * S * 8);
-        }
         for (std::size_t r = 0; r < S; ++r) {
             const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
             const __mmask8 select =
