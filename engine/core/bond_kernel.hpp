@@ -50,12 +50,14 @@ struct BondSweepStats {
     double utilization_sq = 0;
 };
 
-// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per chunk and slot, bit l for
-// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot
-// r, goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
-// that stays in cache until the sums read it.
+// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per list entry and slot, bit
+// l for lane l), only the lanes whose bit equals want. The force on the owner of the bond in list entry i,
+// slot r, goes to own[(e S + r) 24 + {0, 8, 16} + lane] with e = own_entry[i], or e = i without own_entry
+// (then every lane is written, 0 without a computed bond: a block-sized buffer that stays in cache; with
+// own_entry only the computed lanes are written, as several threads share those entries).
 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                        const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out);
+                        const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
+                        BondSweepStats& out);
 
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;

@@ -189,7 +189,7 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                     const std::uint8_t* lane_mask, bool want, double* own,
+                                     const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
                                      BondSweepStats& out) {
     const auto* cst = static_cast<const BrittleConstants*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
@@ -220,9 +220,12 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             const __mmask8 select =
                 lane_mask == nullptr
                     ? static_cast<__mmask8>(0xFF)
-                    : static_cast<__mmask8>(want ? lane_mask[c * S + r] : ~lane_mask[c * S + r]);
+                    : static_cast<__mmask8>(want ? lane_mask[ci * S + r] : ~lane_mask[ci * S + r]);
             const Lanes b = lanes_at(a.partner + slot0, n, select);
-            double* own_r = own + (ci * S + r) * 24;
+            // A list with own_entry (cross bonds) shares its owner entries with other threads: it writes only its
+            // lanes. Otherwise the entries are the list's own and every lane is written (0 without a bond).
+            double* own_r = own + ((own_entry ? own_entry[ci] : ci) * S + r) * 24;
+            const __mmask8 own_lanes = own_entry ? b.valid : static_cast<__mmask8>(0xFF);
             if (ci + kAhead <
                 count) {  // the partner data and force entries of the same slot kAhead chunks on
                 const std::size_t ahead = (static_cast<std::size_t>(chunks[ci + kAhead]) * S + r) * 8;
@@ -237,9 +240,9 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                 }
             }
             if (!b.valid) {
-                _mm512_store_pd(own_r, zero);
-                _mm512_store_pd(own_r + 8, zero);
-                _mm512_store_pd(own_r + 16, zero);
+                _mm512_mask_store_pd(own_r, own_lanes, zero);
+                _mm512_mask_store_pd(own_r + 8, own_lanes, zero);
+                _mm512_mask_store_pd(own_r + 16, own_lanes, zero);
                 continue;
             }
             if (!a.uniform_constants) {
@@ -332,9 +335,9 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
             _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
             const __mmask8 written = static_cast<__mmask8>(holds | apart);
-            _mm512_store_pd(own_r, fx);  // 0 where no bond holds (lanes computed below overwrite theirs)
-            _mm512_store_pd(own_r + 8, fy);
-            _mm512_store_pd(own_r + 16, fz);
+            _mm512_mask_store_pd(own_r, own_lanes, fx);  // 0 where no bond holds (lanes done below overwrite theirs)
+            _mm512_mask_store_pd(own_r + 8, own_lanes, fy);
+            _mm512_mask_store_pd(own_r + 16, own_lanes, fz);
             store_vec3_lanes(
                 f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
                 _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
@@ -459,8 +462,8 @@ bool simd_kernels_supported() {
 }
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
-                        double*, BondSweepStats&) {}
+void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool, double*,
+                        const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
                          const std::uint32_t*, const std::uint32_t*) {
     return 0;

@@ -19,10 +19,13 @@
 //     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and are
 //     integrated after contacts and probe have added to it, serially, as in the reference.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -227,6 +230,7 @@ public:
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
         for (const auto* v : {&schedule_.f_back, &schedule_.t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
         b += bytes(schedule_.back_entry) + bytes(schedule_.sum_back);
+        for (const auto& in : schedule_.cross_in) b += bytes(in.chunks) + bytes(in.lanes) + bytes(in.entry);
         for (const auto& v : schedule_.own_f) b += bytes(v);
         for (const auto& v : schedule_.own_t) b += bytes(v);
         b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
@@ -412,33 +416,45 @@ private:
     }
 
     // ---- slot kernels ----
-    // One pass over the chunks in `order_`, block by block: a block's bonds, then the sums and integration of
-    // the chunks whose last bond that was (a chunk is summed right after the last chunk owning one of its
-    // bonds, so no sphere moves before every bond that reads it is computed). The forces on the owners and on
-    // the partners ("back entries") live only in rings of recent chunks that stay in cache (a block for the
-    // owners; about one row, or one layer of a multi-layer sheet, for the partners). On T threads `order_` is cut into T
-    // ranges; the "cross" bonds, between chunks of different ranges, are computed first, before any sphere
-    // moves, their owner forces kept in a small buffer. Every bond's result and every sum's order are
-    // independent of T and of the order: bit-identical on any thread count.
+    // One pass over the chunks in `order_` (sphere order), block by block: a block's bonds, then the sums and
+    // integration of the chunks whose last bond that was (a chunk is summed right after the last chunk owning
+    // one of its bonds, so no sphere moves before every bond that reads it is computed). The forces on the
+    // owners and on the partners ("back entries") live only in rings of recent chunks that stay in cache (a
+    // block for the owners; about one row, or one layer of a multi-layer sheet, for the partners).
+    // On T threads `order_` is cut into T ranges of equal work. A "cross" bond joins two ranges: the thread of
+    // its partner's range computes it first thing, before its own spheres move, and flags that it is done;
+    // the thread of its owner's range waits for that flag (set long before, normally) before its first block
+    // holding such an owner. No barrier inside a step. Every bond's result and every sum's order are
+    // independent of T: bit-identical on any thread count.
     struct Block {
         std::uint32_t bond_begin, bond_end;  // positions in order_
-        std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry
+        std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
+        bool wait;                           // holds owners of cross bonds: wait for their threads first
+    };
+    struct CrossIn {                         // the cross bonds one range's thread computes
+        std::vector<std::uint32_t> chunks;   // their owners' chunks
+        KernelVector<std::uint8_t> lanes;    // per entry and slot: the lanes whose partner is in this range
+        std::vector<std::uint32_t> entry;    // per entry: the owner chunk's entry in cross_f
+    };
+    struct alignas(64) DoneFlag {
+        std::atomic<std::uint64_t> step{~std::uint64_t{0}};
     };
     struct Schedule {
         int threads = 0;
+        std::vector<std::size_t> range;          // T + 1 positions
         std::vector<std::vector<Block>> blocks;  // per range
         std::vector<std::uint32_t> sum_order;    // chunks, in the order their sums run
         std::vector<std::uint32_t> sum_entry;    // their entries in the owner-force ring
-        std::size_t ring = 0;                    // ring length [chunks], a multiple of kBlockChunks
-        KernelVector<std::uint8_t> cross;   // per chunk and slot: lanes whose bond joins two ranges (empty: none)
-        std::vector<std::uint32_t> cross_chunks;  // chunks with cross lanes
-        std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
-        KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
+        std::vector<std::uint32_t> sum_back;     // their blocks in the back-entry ring
+        std::size_t ring = 0, back_ring = 0;     // ring lengths [chunks], multiples of kBlockChunks
+        KernelVector<std::uint8_t> cross;        // per position and slot: cross lanes (empty: none)
+        std::vector<std::int32_t> cross_index;   // per chunk: its entry in cross_f, or -1
+        std::vector<CrossIn> cross_in;           // per range
+        std::vector<std::vector<std::uint32_t>> wait_for;  // per range: the ranges computing its cross bonds
+        std::unique_ptr<DoneFlag[]> done;        // per range: the step its cross-in bonds are done for
+        KernelVector<double> cross_f, cross_t;   // owner forces (torques) of the cross bonds
         std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
-        // The partners' back entries, in a ring of back_ring chunks per range (all ranges in one array):
-        std::size_t back_ring = 0;
         KernelVector<std::uint32_t> back_entry;  // per slot: index in f_back of the x of its partner's entry
-        std::vector<std::uint32_t> sum_back;     // per sum_order entry: its ring block
         KernelVector<double> f_back, t_back;     // minus the owner's force; the torque on the partner
     };
     Schedule schedule_;
@@ -455,48 +471,75 @@ private:
         if (schedule_.threads == threads) return schedule_;
         Schedule s;
         s.threads = threads;
-        const std::size_t chunks = layout.chunks, S = layout.owned_slots, T = static_cast<std::size_t>(threads);
+        const std::size_t chunks = layout.chunks, S = layout.owned_slots, Q = layout.back_slots;
+        const std::size_t T = static_cast<std::size_t>(threads), K = SlotLayout::kChunk, per_chunk = S * 3 * K;
+        auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) { return layout.partner[(c * S + r) * K + l]; };
+        // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own.
+        std::vector<double> work(chunks, 0);
+        for (std::size_t c = 0; c < chunks; ++c) {
+            work[c] += 0.4 * static_cast<double>(std::min(K, p.size() - c * K));
+            for (std::size_t r = 0; r < S; ++r)
+                for (std::size_t l = 0; l < K; ++l)
+                    if (const std::uint32_t b = partner_of(c, r, l); b != SlotLayout::kNone) work[b / K] += 1;
+        }
+        double total = 0;
+        for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
+        s.range.assign(T + 1, chunks);
+        s.range[0] = 0;
+        double acc = 0;
+        for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
+            acc += work[order_[q]];
+            while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T)) s.range[t++] = q + 1;
+        }
         std::vector<std::uint32_t> pos(chunks), home(chunks), last(chunks);
-        std::vector<std::size_t> range(T + 1);
-        for (std::size_t r = 0; r <= T; ++r) range[r] = chunks * r / T;
         for (std::size_t r = 0; r < T; ++r)
-            for (std::size_t q = range[r]; q < range[r + 1]; ++q) {
+            for (std::size_t q = s.range[r]; q < s.range[r + 1]; ++q) {
                 pos[order_[q]] = static_cast<std::uint32_t>(q);
                 home[order_[q]] = static_cast<std::uint32_t>(r);
             }
         for (std::size_t c = 0; c < chunks; ++c) last[c] = pos[c];
+        // Cross bonds, and the position of each chunk's last in-range bond and of its first back entry.
+        std::vector<std::uint32_t> first(pos);
+        s.cross_index.assign(chunks, -1);
+        s.cross_in.resize(T);
+        s.wait_for.resize(T);
         if (T > 1) s.cross.assign(chunks * S, 0);
-        s.cross_index.assign(T > 1 ? chunks : 0, -1);
+        std::size_t n_cross = 0;
         for (std::size_t c = 0; c < chunks; ++c) {
+            std::vector<std::uint8_t> lanes(T * S, 0);
             bool any = false;
             for (std::size_t r = 0; r < S; ++r)
-                for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
-                    const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
+                for (std::size_t l = 0; l < K; ++l) {
+                    const std::uint32_t b = partner_of(c, r, l);
                     if (b == SlotLayout::kNone) continue;
-                    const std::size_t cb = b / SlotLayout::kChunk;
-                    if (home[cb] != home[c]) {
-                        s.cross[c * S + r] = static_cast<std::uint8_t>(s.cross[c * S + r] | (1u << l));
-                        any = true;
-                    } else {
+                    const std::size_t cb = b / K, t = home[cb];
+                    if (t == home[c]) {
                         last[cb] = std::max(last[cb], pos[c]);
+                        first[cb] = std::min(first[cb], pos[c]);
+                        continue;
                     }
+                    first[cb] = std::min(first[cb], static_cast<std::uint32_t>(s.range[t]));  // before the pass
+                    lanes[t * S + r] = static_cast<std::uint8_t>(lanes[t * S + r] | (1u << l));
+                    s.cross[pos[c] * S + r] = static_cast<std::uint8_t>(s.cross[pos[c] * S + r] | (1u << l));
+                    any = true;
                 }
             if (!any) continue;
-            s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
-            s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
+            s.cross_index[c] = static_cast<std::int32_t>(n_cross++);
+            for (std::size_t t = 0; t < T; ++t) {
+                if (std::all_of(lanes.begin() + t * S, lanes.begin() + (t + 1) * S, [](std::uint8_t m) { return m == 0; }))
+                    continue;
+                CrossIn& in = s.cross_in[t];
+                in.chunks.push_back(static_cast<std::uint32_t>(c));
+                in.lanes.insert(in.lanes.end(), lanes.begin() + t * S, lanes.begin() + (t + 1) * S);
+                in.entry.push_back(static_cast<std::uint32_t>(s.cross_index[c]));
+                auto& w = s.wait_for[home[c]];
+                if (std::find(w.begin(), w.end(), t) == w.end()) w.push_back(static_cast<std::uint32_t>(t));
+            }
         }
-        // A chunk's owner forces wait in the ring from its position to its sum; its back entries from its
-        // first owner's position (or the start of the range, for cross bonds) to its sum. The rings must
-        // outlast that, with a block of margin (a block computes its bonds before it sums).
-        std::vector<std::uint32_t> first(pos);
-        for (std::size_t c = 0; c < chunks; ++c)
-            for (std::size_t r = 0; r < S; ++r)
-                for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
-                    const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
-                    if (b == SlotLayout::kNone) continue;
-                    const std::size_t cb = b / SlotLayout::kChunk;
-                    first[cb] = std::min(first[cb], home[cb] == home[c] ? pos[c] : static_cast<std::uint32_t>(range[home[cb]]));
-                }
+        s.done = std::make_unique<DoneFlag[]>(T);
+        // A chunk's owner forces wait in their ring from its position to its sum, its back entries from its
+        // first owner (or the start of the pass, for cross bonds) to its sum: the rings outlast that, with a
+        // block of margin (a block computes its bonds before it sums).
         std::size_t delay = 0, lead = 0;
         for (std::size_t c = 0; c < chunks; ++c) {
             delay = std::max<std::size_t>(delay, last[c] - pos[c]);
@@ -505,41 +548,42 @@ private:
         auto round_up = [](std::size_t v) { return (v + kBlockChunks - 1) / kBlockChunks * kBlockChunks; };
         s.ring = round_up(delay + 2 * kBlockChunks);
         s.back_ring = round_up(delay + lead + 2 * kBlockChunks);
-        auto back_block = [&](std::size_t c) { return home[c] * s.back_ring + (pos[c] - range[home[c]]) % s.back_ring; };
-        const std::size_t Q = layout.back_slots;
-        s.back_entry.assign(chunks * S * SlotLayout::kChunk, 0);
+        auto back_block = [&](std::size_t c) { return home[c] * s.back_ring + (pos[c] - s.range[home[c]]) % s.back_ring; };
+        s.back_entry.assign(chunks * S * K, 0);
         for (std::size_t sl = 0; sl < s.back_entry.size(); ++sl) {
             const std::uint32_t b = layout.partner[sl];
             if (b == SlotLayout::kNone) continue;
-            s.back_entry[sl] = static_cast<std::uint32_t>((back_block(b / SlotLayout::kChunk) * Q + layout.back_rank[sl]) * 3 *
-                                                              SlotLayout::kChunk + b % SlotLayout::kChunk);
+            s.back_entry[sl] = static_cast<std::uint32_t>((back_block(b / K) * Q + layout.back_rank[sl]) * 3 * K + b % K);
         }
-        s.f_back.assign(T * s.back_ring * Q * 3 * SlotLayout::kChunk, 0);
-        if constexpr (Rotations) s.t_back.assign(s.f_back.size(), 0);
         std::vector<std::vector<std::uint32_t>> due(chunks);
         for (std::size_t c = 0; c < chunks; ++c) due[last[c]].push_back(static_cast<std::uint32_t>(c));
         s.blocks.resize(T);
-        for (std::size_t r = 0; r < T; ++r)
-            for (std::size_t q = range[r]; q < range[r + 1]; q += kBlockChunks) {
+        for (std::size_t r = 0; r < T; ++r) {
+            bool waited = false;
+            for (std::size_t q = s.range[r]; q < s.range[r + 1]; q += kBlockChunks) {
                 Block b;
                 b.bond_begin = static_cast<std::uint32_t>(q);
-                b.bond_end = static_cast<std::uint32_t>(std::min(range[r + 1], q + kBlockChunks));
+                b.bond_end = static_cast<std::uint32_t>(std::min(s.range[r + 1], q + kBlockChunks));
                 b.sum_begin = static_cast<std::uint32_t>(s.sum_order.size());
                 for (std::size_t t = b.bond_begin; t < b.bond_end; ++t)
                     for (std::uint32_t c : due[t]) {
                         s.sum_order.push_back(c);
-                        s.sum_entry.push_back(static_cast<std::uint32_t>((pos[c] - range[r]) % s.ring));
+                        s.sum_entry.push_back(static_cast<std::uint32_t>((pos[c] - s.range[r]) % s.ring));
                         s.sum_back.push_back(static_cast<std::uint32_t>(back_block(c)));
                     }
                 b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
+                b.wait = false;
+                for (std::size_t t = b.bond_begin; t < b.bond_end && !waited; ++t) b.wait = waited = s.cross_index[order_[t]] >= 0;
                 s.blocks[r].push_back(b);
             }
-        const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
-        s.cross_f.assign(s.cross_chunks.size() * per_chunk, 0);
+        }
+        s.cross_f.assign(n_cross * per_chunk, 0);
         s.own_f.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
+        s.f_back.assign(T * s.back_ring * Q * 3 * K, 0);
         if constexpr (Rotations) {
             s.cross_t.assign(s.cross_f.size(), 0);
             s.own_t.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
+            s.t_back.assign(s.f_back.size(), 0);
         }
         schedule_ = std::move(s);
         return schedule_;
@@ -557,6 +601,7 @@ private:
         const std::size_t ranges = sched.blocks.size(), S = layout.owned_slots;
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
         const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
+        const std::uint64_t epoch = step_count;
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
         simd::BrittleBondArgs ba{};
@@ -568,19 +613,19 @@ private:
         sa.cross_f = sched.cross_f.data();
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
-        // own/own_t: owner force (torque) buffers for the listed chunks, indexed by list position.
-        auto bonds = [&](const std::uint32_t* list, std::size_t count, bool want_cross, double* own, double* own_t,
-                         std::uint64_t& broke, double& u) {
+        // The bonds of list entries; lanes by mask (indexed by list entry), owner forces as brittle_bond_sweep.
+        auto bonds = [&](const std::uint32_t* list, std::size_t count, const std::uint8_t* mask, bool want, double* own,
+                         double* own_t, const std::uint32_t* own_entry, std::uint64_t& broke, double& u) {
             if constexpr (kSimdCapable) {
                 if (simd_bonds_) {
                     simd::BondSweepStats st;
-                    simd::brittle_bond_sweep(ba, list, count, cross, want_cross, own, st);
+                    simd::brittle_bond_sweep(ba, list, count, mask, want, own, own_entry, st);
                     broke += st.broke;
                     u = std::max(u, st.utilization_sq);
                     return;
                 }
             }
-            bond_sweep_scalar(list, count, cross, want_cross, own, own_t, dt, broke, u);
+            bond_sweep_scalar(list, count, mask, want, own, own_t, own_entry, dt, broke, u);
         };
         auto sums = [&](std::size_t b, std::size_t e, const double* own, const double* own_t) {
             const std::uint32_t* list = sched.sum_order.data() + b;
@@ -591,26 +636,30 @@ private:
             }
             return sum_integrate_scalar(list, e - b, own, own_t, entry, back, sched);
         };
-        const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
-#pragma omp parallel if (parallel)
+#pragma omp parallel if (parallel) reduction(+ : broke_now) reduction(max : util, vmax2)
         {
-            if (cross_pieces > 0) {
-#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
-                for (std::size_t t = 0; t < cross_pieces; ++t) {
-                    const std::size_t b = t * kBlockChunks, e = std::min(sched.cross_chunks.size(), b + kBlockChunks);
-                    bonds(sched.cross_chunks.data() + b, e - b, true, sched.cross_f.data() + b * per_chunk,
-                          Rotations ? sched.cross_t.data() + b * per_chunk : nullptr, broke_now, util);
-                }
+            const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+            const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+            const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
+            for (std::size_t r = r0; r < r1; ++r) {  // the cross bonds into my ranges, before any of my spheres moves
+                const CrossIn& in = sched.cross_in[r];
+                if (!in.chunks.empty())
+                    bonds(in.chunks.data(), in.chunks.size(), in.lanes.data(), true, sched.cross_f.data(),
+                          Rotations ? sched.cross_t.data() : nullptr, in.entry.data(), broke_now, util);
+                sched.done[r].step.store(epoch, std::memory_order_release);
             }
-#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util, vmax2)
-            for (std::size_t r = 0; r < ranges; ++r) {
+            for (std::size_t r = r0; r < r1; ++r) {
                 double* own = sched.own_f[r].data();
                 double* own_t = Rotations ? sched.own_t[r].data() : nullptr;
-                const std::size_t start = sched.blocks[r].empty() ? 0 : sched.blocks[r].front().bond_begin;
+                const std::size_t start = sched.range[r];
                 for (const Block& blk : sched.blocks[r]) {
+                    if (blk.wait) {
+                        for (std::uint32_t t : sched.wait_for[r]) wait_for_flag(sched.done[t].step, epoch);
+                    }
                     const std::size_t at = (blk.bond_begin - start) % sched.ring * per_chunk;
-                    bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin, false, own + at,
-                          Rotations ? own_t + at : nullptr, broke_now, util);
+                    bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin,
+                          cross ? cross + blk.bond_begin * S : nullptr, false, own + at, Rotations ? own_t + at : nullptr,
+                          nullptr, broke_now, util);
                     vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
             }
@@ -623,6 +672,19 @@ private:
         for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
         finish_step();
+    }
+
+    // Waits (spinning briefly, then yielding the core) until another thread has published this step's flag.
+    static void wait_for_flag(const std::atomic<std::uint64_t>& flag, std::uint64_t epoch) {
+        for (unsigned spins = 0; flag.load(std::memory_order_acquire) != epoch; ++spins) {
+            if (spins < 4096) {
+#if defined(__x86_64__)
+                __builtin_ia32_pause();
+#endif
+            } else {
+                std::this_thread::yield();
+            }
+        }
     }
 
     void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
@@ -654,10 +716,13 @@ private:
     // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by list
     // position, as brittle_bond_sweep.
     void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask, bool want,
-                           double* own, double* own_t, double dt, std::uint64_t& broke_now, double& util) {
+                           double* own, double* own_t, const std::uint32_t* own_entry, double dt,
+                           std::uint64_t& broke_now, double& util) {
         const std::size_t n = p.size(), S = layout.owned_slots, per_chunk = S * 3 * SlotLayout::kChunk;
-        std::fill(own, own + count * per_chunk, 0.0);
-        if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        if (own_entry == nullptr) {  // the list's own buffer: every lane written (0 without a bond)
+            std::fill(own, own + count * per_chunk, 0.0);
+            if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        }
         for (std::size_t ci = 0; ci < count; ++ci) {
             const std::size_t c = list[ci];
             for (std::size_t a = c * SlotLayout::kChunk; a < std::min(n, (c + 1) * SlotLayout::kChunk); ++a) {
@@ -666,7 +731,7 @@ private:
                     const std::size_t slot = layout.slot(a, r);
                     const std::uint32_t b = layout.partner[slot];
                     if (b == SlotLayout::kNone) break;  // slots are filled in order
-                    if (lane_mask != nullptr && (((lane_mask[c * S + r] >> l) & 1u) != 0) != want) continue;
+                    if (lane_mask != nullptr && (((lane_mask[ci * S + r] >> l) & 1u) != 0) != want) continue;
                     PairKinematics kin;
                     kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
                     kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
@@ -679,7 +744,8 @@ private:
                     State s = slot_s.get(slot);
                     const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
                     slot_s.set(slot, s);
-                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = schedule_.back_entry[slot];
+                    const std::size_t e = own_entry ? own_entry[ci] : ci;
+                    const std::size_t v = (e * S + r) * 3 * SlotLayout::kChunk + l, w = schedule_.back_entry[slot];
                     own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
                     double* fb = schedule_.f_back.data() + w;
                     fb[0] = -out.force_on_a.x; fb[8] = -out.force_on_a.y; fb[16] = -out.force_on_a.z;
@@ -720,7 +786,7 @@ private:
                     }
                 }
                 for (std::size_t r = 0; r < S; ++r) {
-                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;
+                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;  // position = chunk
                     const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
                                               : own + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
                     sx += f[0]; sy += f[8]; sz += f[16];
