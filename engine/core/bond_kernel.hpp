@@ -73,6 +73,9 @@ struct SumIntegrateArgs {
     const double* cross_f = nullptr;
     const std::int32_t* cross_index = nullptr;
     const std::uint8_t* cross_mask = nullptr;
+    // Forces added after the bonds' (the probe's), for the spheres with extra[i] != 0 (extra may be null).
+    const double *extra_x = nullptr, *extra_y = nullptr, *extra_z = nullptr;
+    const std::uint8_t* extra = nullptr;
     double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
 };
 

@@ -404,6 +404,15 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             sy = _mm512_add_pd(sy, oy);
             sz = _mm512_add_pd(sz, oz);
         }
+        if (a.extra) {  // then the probe's force, as the reference adds it to the bond sum
+            const __mmask8 m = static_cast<__mmask8>(
+                live & _mm_cmpneq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.extra + i0)), _mm_setzero_si128()));
+            if (m) {
+                sx = _mm512_mask_add_pd(sx, m, sx, _mm512_maskz_loadu_pd(m, a.extra_x + i0));
+                sy = _mm512_mask_add_pd(sy, m, sy, _mm512_maskz_loadu_pd(m, a.extra_y + i0));
+                sz = _mm512_mask_add_pd(sz, m, sz, _mm512_maskz_loadu_pd(m, a.extra_z + i0));
+            }
+        }
         _mm512_mask_storeu_pd(a.fx + i0, live, sx);
         _mm512_mask_storeu_pd(a.fy + i0, live, sy);
         _mm512_mask_storeu_pd(a.fz + i0, live, sz);

@@ -175,6 +175,8 @@ public:
             }
             slot_s.assign(ns);
             deferred_flag.assign(layout.n_pad, 0);
+            probe_flag_.assign(layout.n_pad, 0);
+            probe_ex_.assign(layout.n_pad, 0); probe_ey_.assign(layout.n_pad, 0); probe_ez_.assign(layout.n_pad, 0);
             uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
             compute_order();
             group_pad.assign(layout.n_pad, 0);
@@ -323,6 +325,13 @@ private:
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
     std::vector<std::uint32_t> deferred_list;
+    // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the pass.
+    std::vector<Vec3> probe_f_;
+    std::vector<double> probe_e_;
+    std::vector<std::uint8_t> probe_touch_;
+    KernelVector<double> probe_ex_, probe_ey_, probe_ez_;
+    KernelVector<std::uint8_t> probe_flag_;
+    std::vector<std::uint32_t> probe_flagged_;
     std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1), deferred_probe_builds = static_cast<std::size_t>(-1);
     UnbondedContacts contacts;
     Material contact_material;
@@ -602,6 +611,7 @@ private:
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
         const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
         const std::uint64_t epoch = step_count;
+        const bool probe_on = probe.present;
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
         simd::BrittleBondArgs ba{};
@@ -610,6 +620,8 @@ private:
         ba.back_entry = sched.back_entry.data();
         ba.f_back = sched.f_back.data();
         sa.f_back = sched.f_back.data();
+        sa.extra_x = probe_ex_.data(); sa.extra_y = probe_ey_.data(); sa.extra_z = probe_ez_.data();
+        sa.extra = probe_on ? probe_flag_.data() : nullptr;
         sa.cross_f = sched.cross_f.data();
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
@@ -641,6 +653,8 @@ private:
             const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
             const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
             const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
+            if (probe_on)  // the probe's forces on my spheres, before any of them moves
+                for (std::size_t r = r0; r < r1; ++r) probe_forces_of(sched.range[r] * SlotLayout::kChunk, sched.range[r + 1] * SlotLayout::kChunk);
             for (std::size_t r = r0; r < r1; ++r) {  // the cross bonds into my ranges, before any of my spheres moves
                 const CrossIn& in = sched.cross_in[r];
                 if (!in.chunks.empty())
@@ -667,7 +681,7 @@ private:
         broken_bonds += broke_now;
         max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
-        if (probe.present) apply_probe();
+        if (probe_on) finish_probe_forces();
         group_reactions();
         for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
@@ -796,6 +810,7 @@ private:
                         qx += t[0]; qy += t[8]; qz += t[16];
                     }
                 }
+                if (probe_flag_[i]) { sx += probe_ex_[i]; sy += probe_ey_[i]; sz += probe_ez_[i]; }  // then the probe
                 p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
                 if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
                 if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
@@ -812,10 +827,18 @@ private:
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 0;
         deferred_list.clear();
         contacts.collect_spheres(deferred_list);
-        if (probe.present) deferred_list.insert(deferred_list.end(), probe_candidates.begin(), probe_candidates.end());
         std::sort(deferred_list.begin(), deferred_list.end());
         deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
+        // Free probe candidates that are not deferred get the probe's force in the pass.
+        for (std::uint32_t i : probe_flagged_) { probe_flag_[i] = 0; probe_ex_[i] = probe_ey_[i] = probe_ez_[i] = 0; }
+        probe_flagged_.clear();
+        if (!probe.present) return;
+        probe_f_.assign(probe_candidates.size(), Vec3{});
+        probe_e_.assign(probe_candidates.size(), 0);
+        probe_touch_.assign(probe_candidates.size(), 0);
+        for (std::uint32_t i : probe_candidates)
+            if (p.group[i] == 0 && !deferred_flag[i]) { probe_flag_[i] = 1; probe_flagged_.push_back(i); }
     }
 
     // ---- shared by both kernels ----
@@ -866,34 +889,75 @@ private:
         probe_skin_used += max_speed * integ.dt;
     }
 
-    void apply_probe() {
-        double fz = 0, energy = 0;
+    // The probe's force on free sphere i and its penalty energy; false when they do not touch.
+    bool probe_force(std::uint32_t i, Vec3& f, double& energy) const {
+        if (p.group[i] > 0) return false;
         // A centre more than its radius below the face plane is farther than that from the whole rod (every
         // surface point is at or above the plane), and so is the computed distance: skip it without computing
         // it (the margin covers the rounding of h^2). Exactly the spheres the full test would skip.
-        const double below = probe.face_z;
+        if (probe.face_z - p.z[i] > p.radius[i] * (1 + 1e-9)) return false;
+        const Vec3 c{p.x[i], p.y[i], p.z[i]};
+        const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
+        const double r = p.radius[i];
+        const double overlap = r - pd.signed_distance;
+        if (overlap <= 0) return false;
+        const double fn = probe.stiffness_N_m * overlap;  // penalty spring along the surface normal
+        f = pd.outward * fn;
+        if (probe.tan_phi > 0) {
+            // Friction without history: viscous-regularised Coulomb opposing the tangential slip velocity.
+            Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
+            Vec3 vt = v_rel - pd.outward * dot(v_rel, pd.outward);
+            const double vtn = norm(vt);
+            if (vtn > 0) f -= vt * (probe.tan_phi * fn / vtn);
+        }
+        energy = 0.5 * fn * overlap;
+        return true;
+    }
+
+    void apply_probe() {
+        double fz = 0, energy = 0;
         for (std::uint32_t i : probe_candidates) {
-            if (p.group[i] > 0) continue;
-            if (below - p.z[i] > p.radius[i] * (1 + 1e-9)) continue;
-            const Vec3 c{p.x[i], p.y[i], p.z[i]};
-            const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
-            const double r = p.radius[i];
-            const double overlap = r - pd.signed_distance;
-            if (overlap <= 0) continue;
-            const double fn = probe.stiffness_N_m * overlap;  // penalty spring along the surface normal
-            Vec3 f = pd.outward * fn;
-            if (probe.tan_phi > 0) {
-                // Friction without history: viscous-regularised Coulomb opposing the tangential slip velocity.
-                Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
-                Vec3 vt = v_rel - pd.outward * dot(v_rel, pd.outward);
-                const double vtn = norm(vt);
-                if (vtn > 0) f -= vt * (probe.tan_phi * fn / vtn);
-            }
+            Vec3 f;
+            double e = 0;
+            if (!probe_force(i, f, e)) continue;
             p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
             fz -= f.z;
-            energy += 0.5 * fn * overlap;
+            energy += e;
         }
         probe.force_z = fz;  // > 0 when the spheres push the probe up (it pushes them down)
+        probe_energy_J = energy;
+    }
+
+    // Slot kernels: the probe's forces on the candidates of spheres [i0, i1), computed before the pass (they
+    // need only x_n, v_n) and added to the bond sums there (probe_extra_), as the reference adds them after.
+    void probe_forces_of(std::size_t i0, std::size_t i1) {
+        auto lo = std::lower_bound(probe_candidates.begin(), probe_candidates.end(), static_cast<std::uint32_t>(i0));
+        auto hi = std::lower_bound(lo, probe_candidates.end(), static_cast<std::uint32_t>(std::min(i1, p.size())));
+        for (auto it = lo; it != hi; ++it) {
+            const std::size_t k = static_cast<std::size_t>(it - probe_candidates.begin());
+            const std::uint32_t i = *it;
+            Vec3 f;
+            double e = 0;
+            probe_touch_[k] = probe_force(i, f, e) ? 1 : 0;
+            probe_f_[k] = probe_touch_[k] ? f : Vec3{};
+            probe_e_[k] = e;
+            if (probe_flag_[i]) { probe_ex_[i] = probe_f_[k].x; probe_ey_[i] = probe_f_[k].y; probe_ez_[i] = probe_f_[k].z; }
+        }
+    }
+
+    // After the pass: the probe's force and energy summed in candidate order (the reference's), and the forces
+    // on the deferred candidates (contact spheres) added after their contacts, as the reference does.
+    void finish_probe_forces() {
+        double fz = 0, energy = 0;
+        for (std::size_t k = 0; k < probe_candidates.size(); ++k) {
+            if (!probe_touch_[k]) continue;
+            const std::uint32_t i = probe_candidates[k];
+            const Vec3& f = probe_f_[k];
+            if (!probe_flag_[i]) { p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z; }
+            fz -= f.z;
+            energy += probe_e_[k];
+        }
+        probe.force_z = fz;
         probe_energy_J = energy;
     }
 

@@ -28,6 +28,7 @@ struct Trace {
     std::vector<double> values;  // positions, velocities, forces, energies, bond outputs, per recorded step
     std::uint64_t broken = 0;
     std::size_t touching_or_apart = 0;
+    double probe_force = 0;
 };
 
 void record(const Simulation& sim, Trace& t) {
@@ -227,31 +228,53 @@ TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
     }
 }
 
-// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel.
-TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
-    const Material m = law_material("cohesive-brittle", 0.0);
-    auto run = [&](BondKernel k, int threads) {
-        omp_set_num_threads(threads);
-        nlohmann::json sj = {
-            {"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
-        const specimen::Specimen s = specimen::build_specimen("tensile", sj);
-        EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
-        SimulationOptions o;
-        o.kernel = k;
-        auto sim = make_simulation(m, s, o);
+// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a strip
+// pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each thread for
+// its own spheres).
+Trace run_large(BondKernel k, int threads, bool with_probe) {
+    omp_set_num_threads(threads);
+    const Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
+    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", with_probe ? 10 : 14}, {"length_mm", with_probe ? 16 : 32},
+                         {"grip_length_mm", 2}, {"layers", with_probe ? 2 : 1}};
+    const specimen::Specimen s = specimen::build_specimen("tensile", sj);
+    EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
+    SimulationOptions o;
+    o.kernel = k;
+    if (with_probe) {
+        o.probe = true;
+        o.probe_geometry.radius_m = 3e-3;
+        o.probe_geometry.chamfer_m = 0.5e-3;
+        o.probe_geometry.axis_x = 8e-3;
+        o.probe_geometry.axis_y = 5e-3;
+        o.probe_friction_angle_rad = 0.2;
+    }
+    auto sim = make_simulation(m, s, o);
+    if (with_probe) {
+        double top = -1e300;
+        for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.z[i] + s.radius[i]);
+        sim->set_probe(top, -40.0);
+    } else {
         sim->set_group_velocity(kMoving, {20.0, 0, 0});
-        Trace t;
-        for (int i = 1; i <= 800; ++i) {
-            sim->step();
-            if (i % 400 == 0) record(*sim, t);
+    }
+    Trace t;
+    for (int i = 1; i <= 800; ++i) {
+        sim->step();
+        if (i % 400 == 0) record(*sim, t);
+    }
+    t.broken = sim->broken_bonds();
+    t.probe_force = sim->probe_force_z();
+    return t;
+}
+
+TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
+    for (bool with_probe : {false, true}) {
+        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
+        if (with_probe) EXPECT_GT(ref1.probe_force, 0.0) << "the probe must push";
+        else EXPECT_GT(ref1.broken, 0u);
+        for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
+            const Trace t2 = run_large(k, 2, with_probe);
+            EXPECT_EQ(mismatches(ref1, t2), 0u)
+                << bond_kernel_name(k) << " on 2 threads vs the reference on 1" << (with_probe ? ", probe" : "");
         }
-        t.broken = sim->broken_bonds();
-        return t;
-    };
-    const Trace ref1 = run(BondKernel::Reference, 1);
-    EXPECT_GT(ref1.broken, 0u);
-    for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
-        const Trace t2 = run(k, 2);
-        EXPECT_EQ(mismatches(ref1, t2), 0u) << bond_kernel_name(k) << " on 2 threads vs the reference on 1";
     }
 }
