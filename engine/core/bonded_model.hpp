@@ -846,8 +846,11 @@ private:
     void group_reactions() {
         const double dt = integ.dt;
         for (std::size_t g = 1; g < group_members.size(); ++g) {
-            Vec3 s;
-            for (std::uint32_t i : group_members[g]) s += Vec3{p.fx[i], p.fy[i], p.fz[i]};
+            // Three independent left-to-right sums (Vec3 +=, member order), kept in registers.
+            double sx = 0, sy = 0, sz = 0;
+            const double *fx = p.fx.data(), *fy = p.fy.data(), *fz = p.fz.data();
+            for (std::uint32_t i : group_members[g]) { sx += fx[i]; sy += fy[i]; sz += fz[i]; }
+            const Vec3 s{sx, sy, sz};
             group_force[g] = s;
             // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
             external_work_J -= dot(s, group_velocity[g]) * dt;
