@@ -20,6 +20,10 @@ namespace gmdem {
 
 enum class BondKernel { Auto, Reference, Scalar, Simd };
 
+// Below this many spheres + bonds a step runs on one thread (every kernel): waking a second thread costs more
+// than it saves.
+inline constexpr std::size_t kParallelFromWork = 5000;
+
 const char* bond_kernel_name(BondKernel k);
 BondKernel parse_bond_kernel(const std::string& name);  // throws std::invalid_argument
 // Auto -> GMDEM_KERNEL if set, else Simd; any other value is returned unchanged.

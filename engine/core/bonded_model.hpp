@@ -342,8 +342,7 @@ private:
     double probe_face_at_build = 0;
 
     static constexpr std::size_t kBlockChunks = 32;  // blocks of the slot kernels' pass: 256 spheres
-    // Below this many spheres + bonds a step runs on one thread: waking a second costs more than it saves.
-    static constexpr std::size_t kParallelFrom = 20000;
+    static constexpr std::size_t kParallelFrom = kParallelFromWork;
 
     // ---- reference kernel ----
     void step_reference() {

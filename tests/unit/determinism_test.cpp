@@ -1,6 +1,7 @@
 // Every bond's force is computed the same way whichever thread computes it and each particle sums its own in a
-// fixed order, so a run must be bit-identical on 1 and 2 threads. The strip is large enough (spheres + bonds >
-// 20,000) for a step to run in parallel at all; kernel_equivalence_test.cpp repeats this for every kernel.
+// fixed order, so a run must be bit-identical on 1 and 2 threads. The strip is large enough (spheres + bonds
+// well above kParallelFromWork) for a step to run in parallel; kernel_equivalence_test.cpp repeats this for
+// every kernel.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -16,7 +17,7 @@ std::vector<double> run(int threads) {
     omp_set_num_threads(threads);
     nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
     specimen::Specimen s = specimen::build_specimen("tensile", sj);
-    EXPECT_GT(s.size() + s.bonds(), 20000u) << "too small to run in parallel";
+    EXPECT_GT(s.size() + s.bonds(), 4 * kParallelFromWork) << "too small to run in parallel";
     Material m = paper_material();
     m.normal_cohesion_Pa = m.shear_cohesion_Pa = 2e8;  // some bonds break within the run
     PaperModel sim(m, s, SimulationOptions{});

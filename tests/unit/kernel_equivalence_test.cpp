@@ -237,7 +237,7 @@ Trace run_large(BondKernel k, int threads, bool with_probe) {
     nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", with_probe ? 10 : 14}, {"length_mm", with_probe ? 16 : 32},
                          {"grip_length_mm", 2}, {"layers", with_probe ? 2 : 1}};
     const specimen::Specimen s = specimen::build_specimen("tensile", sj);
-    EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
+    EXPECT_GT(s.size() + s.bonds(), 4 * kParallelFromWork) << "must be large enough to run in parallel";
     SimulationOptions o;
     o.kernel = k;
     if (with_probe) {
