@@ -482,23 +482,38 @@ private:
         const std::size_t chunks = layout.chunks, S = layout.owned_slots, Q = layout.back_slots;
         const std::size_t T = static_cast<std::size_t>(threads), K = SlotLayout::kChunk, per_chunk = S * 3 * K;
         auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) { return layout.partner[(c * S + r) * K + l]; };
-        // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own.
-        std::vector<double> work(chunks, 0);
-        for (std::size_t c = 0; c < chunks; ++c) {
-            work[c] += 0.4 * static_cast<double>(std::min(K, p.size() - c * K));
-            for (std::size_t r = 0; r < S; ++r)
-                for (std::size_t l = 0; l < K; ++l)
-                    if (const std::uint32_t b = partner_of(c, r, l); b != SlotLayout::kNone) work[b / K] += 1;
-        }
-        double total = 0;
-        for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
-        s.range.assign(T + 1, chunks);
-        s.range[0] = 0;
-        double acc = 0;
-        for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
-            acc += work[order_[q]];
-            while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T)) s.range[t++] = q + 1;
-        }
+        // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own; a bond
+        // between two ranges costs its thread about 1.6 times a bond inside one (remote data). Split once with
+        // every bond alike, then again with the bonds that split made cross weighted.
+        auto split = [&](const std::vector<double>& work) {
+            double total = 0;
+            for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
+            std::vector<std::size_t> range(T + 1, chunks);
+            range[0] = 0;
+            double acc = 0;
+            for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
+                acc += work[order_[q]];
+                while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T)) range[t++] = q + 1;
+            }
+            return range;
+        };
+        auto weights = [&](const std::vector<std::size_t>* range) {
+            std::vector<std::uint32_t> at(chunks, 0);  // range of each chunk under *range
+            if (range)
+                for (std::size_t r = 0; r < T; ++r)
+                    for (std::size_t q = (*range)[r]; q < (*range)[r + 1]; ++q) at[order_[q]] = static_cast<std::uint32_t>(r);
+            std::vector<double> work(chunks, 0);
+            for (std::size_t c = 0; c < chunks; ++c) {
+                work[c] += 0.4 * static_cast<double>(std::min(K, p.size() - c * K));
+                for (std::size_t r = 0; r < S; ++r)
+                    for (std::size_t l = 0; l < K; ++l)
+                        if (const std::uint32_t b = partner_of(c, r, l); b != SlotLayout::kNone)
+                            work[b / K] += (range && at[b / K] != at[c]) ? 1.6 : 1.0;
+            }
+            return work;
+        };
+        s.range = split(weights(nullptr));
+        if (T > 1) s.range = split(weights(&s.range));
         std::vector<std::uint32_t> pos(chunks), home(chunks), last(chunks);
         for (std::size_t r = 0; r < T; ++r)
             for (std::size_t q = s.range[r]; q < s.range[r + 1]; ++q) {
