@@ -27,7 +27,8 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GMDEM_AVX512_KERNELS 1
 #include <immintrin.h>
-#define GMDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,avx,popcnt,bmi,bmi2,prfchw")))
+#define GMDEM_AVX512 \
+    __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,avx,popcnt,bmi,bmi2,prfchw")))
 #endif
 
 namespace gmdem {
@@ -189,8 +190,8 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                     const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
-                                     BondSweepStats& out) {
+                                     const std::uint8_t* lane_mask, bool want, double* own,
+                                     const std::uint32_t* own_entry, BondSweepStats& out) {
     const auto* cst = static_cast<const BrittleConstants*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
@@ -222,8 +223,9 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                     ? static_cast<__mmask8>(0xFF)
                     : static_cast<__mmask8>(want ? lane_mask[ci * S + r] : ~lane_mask[ci * S + r]);
             const Lanes b = lanes_at(a.partner + slot0, n, select);
-            // A list with own_entry (cross bonds) shares its owner entries with other threads: it writes only its
-            // lanes. Otherwise the entries are the list's own and every lane is written (0 without a bond).
+            // A list with own_entry (cross bonds) shares its owner entries with other threads: it writes only
+            // its lanes. Otherwise the entries are the list's own and every lane is written (0 without a
+            // bond).
             double* own_r = own + ((own_entry ? own_entry[ci] : ci) * S + r) * 24;
             const __mmask8 own_lanes = own_entry ? b.valid : static_cast<__mmask8>(0xFF);
             if (ci + kAhead <
@@ -236,7 +238,8 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
                     }
                     const double* fb = f_back + a.back_entry[ahead];
-                    for (int k : {0, 8, 16, 23}) _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
+                    for (int k : {0, 8, 16, 23})
+                        _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
                 }
             }
             if (!b.valid) {
@@ -335,7 +338,8 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
             _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
             const __mmask8 written = static_cast<__mmask8>(holds | apart);
-            _mm512_mask_store_pd(own_r, own_lanes, fx);  // 0 where no bond holds (lanes done below overwrite theirs)
+            _mm512_mask_store_pd(own_r, own_lanes,
+                                 fx);  // 0 where no bond holds (lanes done below overwrite theirs)
             _mm512_mask_store_pd(own_r + 8, own_lanes, fy);
             _mm512_mask_store_pd(own_r + 16, own_lanes, fz);
             store_vec3_lanes(
@@ -361,8 +365,8 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     out.utilization_sq = std::max(out.utilization_sq, util);
 }
 
-GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                      const double* own, const std::uint32_t* own_entry,
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
+                                      std::size_t count, const double* own, const std::uint32_t* own_entry,
                                       const std::uint32_t* back_entry) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
@@ -381,7 +385,8 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are
         // +0).
         __m512d sx = zero, sy = zero, sz = zero;
-        for (double* e = f_back + back_entry[ci] * Q * 24; e < f_back + (back_entry[ci] + 1) * Q * 24; e += 24) {
+        for (double* e = f_back + back_entry[ci] * Q * 24; e < f_back + (back_entry[ci] + 1) * Q * 24;
+             e += 24) {
             sx = _mm512_add_pd(sx, _mm512_load_pd(e));
             sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
             sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
@@ -406,7 +411,8 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         }
         if (a.extra) {  // then the probe's force, as the reference adds it to the bond sum
             const __mmask8 m = static_cast<__mmask8>(
-                live & _mm_cmpneq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.extra + i0)), _mm_setzero_si128()));
+                live & _mm_cmpneq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.extra + i0)),
+                                            _mm_setzero_si128()));
             if (m) {
                 sx = _mm512_mask_add_pd(sx, m, sx, _mm512_maskz_loadu_pd(m, a.extra_x + i0));
                 sy = _mm512_mask_add_pd(sy, m, sy, _mm512_maskz_loadu_pd(m, a.extra_y + i0));
@@ -471,8 +477,8 @@ bool simd_kernels_supported() {
 }
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool, double*,
-                        const std::uint32_t*, BondSweepStats&) {}
+void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
+                        double*, const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
                          const std::uint32_t*, const std::uint32_t*) {
     return 0;

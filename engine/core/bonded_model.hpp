@@ -16,8 +16,8 @@
 //   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
 //     spheres (AVX-512 for the brittle law family, bond_kernel_avx512.cpp, or the law's scalar compute), then
 //     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
-//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and are
-//     integrated after contacts and probe have added to it, serially, as in the reference.
+//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and
+//     are integrated after contacts and probe have added to it, serially, as in the reference.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -62,8 +62,8 @@ struct ProbeState {
 };
 
 // Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
-// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status as
-// bytes, which the AVX-512 kernel loads 8 at a time.
+// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status
+// as bytes, which the AVX-512 kernel loads 8 at a time.
 template <class State>
 struct SlotStates {
     KernelVector<State> s;
@@ -91,7 +91,9 @@ struct SlotStates<CohesiveBrittleLaw<false>::State> {
     }
     void set(std::size_t i, const State& st) {
         const std::size_t v = SlotLayout::vec3_of_slot(i);
-        shear[v] = st.shear_force.x; shear[v + 8] = st.shear_force.y; shear[v + 16] = st.shear_force.z;
+        shear[v] = st.shear_force.x;
+        shear[v + 8] = st.shear_force.y;
+        shear[v + 16] = st.shear_force.z;
         status[i] = static_cast<std::uint8_t>(st.status);
     }
     std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
@@ -134,14 +136,16 @@ public:
             layout.build(n, bond_a, bond_b);
             if (!layout.usable) kernel = BondKernel::Reference;  // a bond list not sorted by (a, b), a < b
         }
-        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported())) kernel = BondKernel::Scalar;
+        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported()))
+            kernel = BondKernel::Scalar;
         kernel_ = kernel;
         simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
         simd_sum_ = kernel_ == BondKernel::Simd && !Rotations;
         std::vector<Constants> per_bond(nb);
         bool uniform = true;
         for (std::size_t k = 0; k < nb; ++k) {
-            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
+            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]],
+                                         p.position(bond_b[k]) - p.position(bond_a[k]));
             uniform = uniform && per_bond[k] == per_bond[0];
         }
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
@@ -160,24 +164,34 @@ public:
             bond_c = std::move(per_bond);
             if (uniform && nb > 0) bond_c.resize(1);
             bond_s.assign(nb, State{});
-            fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
+            fbx.assign(nb, 0);
+            fby.assign(nb, 0);
+            fbz.assign(nb, 0);
             if constexpr (Rotations) {
-                tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
-                tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+                tax.assign(nb, 0);
+                tay.assign(nb, 0);
+                taz.assign(nb, 0);
+                tbx.assign(nb, 0);
+                tby.assign(nb, 0);
+                tbz.assign(nb, 0);
             }
         } else {
             const std::size_t ns = layout.slots();
             if (uniform) {
                 bond_c.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
             } else {
-                bond_c.assign(ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
+                bond_c.assign(
+                    ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
                 for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
             }
             slot_s.assign(ns);
             deferred_flag.assign(layout.n_pad, 0);
             probe_flag_.assign(layout.n_pad, 0);
-            probe_ex_.assign(layout.n_pad, 0); probe_ey_.assign(layout.n_pad, 0); probe_ez_.assign(layout.n_pad, 0);
-            uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
+            probe_ex_.assign(layout.n_pad, 0);
+            probe_ey_.assign(layout.n_pad, 0);
+            probe_ez_.assign(layout.n_pad, 0);
+            uniform_radius_ =
+                std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
             compute_order();
             group_pad.assign(layout.n_pad, 0);
             std::copy(p.group.begin(), p.group.end(), group_pad.begin());
@@ -192,7 +206,8 @@ public:
     }
 
     BondKernel kernel() const { return kernel_; }
-    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512 sums).
+    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512
+    // sums).
     const char* kernel_description() const {
         if (kernel_ != BondKernel::Simd) return bond_kernel_name(kernel_);
         return simd_bonds_ ? "simd" : "simd-sum";
@@ -228,9 +243,11 @@ public:
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
                               &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
-        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) +
+             slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
-        for (const auto* v : {&schedule_.f_back, &schedule_.t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        for (const auto* v : {&schedule_.f_back, &schedule_.t_back, &schedule_.cross_f, &schedule_.cross_t})
+            b += bytes(*v);
         b += bytes(schedule_.back_entry) + bytes(schedule_.sum_back);
         for (const auto& in : schedule_.cross_in) b += bytes(in.chunks) + bytes(in.lanes) + bytes(in.entry);
         for (const auto& v : schedule_.own_f) b += bytes(v);
@@ -250,14 +267,17 @@ public:
         const std::size_t n = p.size();
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         const std::size_t rot = Rotations ? 2 : 1;  // + angular velocity and torque
-        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) + 1);  // x, v r/w; f (t) w; radius, 1/m; group
+        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) +
+                             1);  // x, v r/w; f (t) w; radius, 1/m; group
         b += bytes(bond_c);
         if (kernel_ == BondKernel::Reference) {
             b += bytes(bond_a) + bytes(bond_b) + bytes(adj) + bytes(adj_offset) + 2 * bytes(bond_s);
-            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);                  // written, read by a and b
-            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz}) b += 2 * bytes(*v);  // written, read by one
+            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);  // written, read by a and b
+            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz})
+                b += 2 * bytes(*v);  // written, read by one
         } else {
-            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
+            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() +
+                 bytes(deferred_flag);
             b += bytes(schedule_.back_entry);
         }
         return b;
@@ -273,8 +293,10 @@ public:
     }
 
     void step() {
-        if (kernel_ == BondKernel::Reference) step_reference();
-        else step_slots();
+        if (kernel_ == BondKernel::Reference)
+            step_reference();
+        else
+            step_slots();
     }
 
     double kinetic_energy() const {
@@ -312,7 +334,7 @@ public:
     }
     double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
 
-private:
+  private:
     BondKernel kernel_ = BondKernel::Reference;
     bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
     std::size_t c_stride = 1;
@@ -325,14 +347,16 @@ private:
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
     std::vector<std::uint32_t> deferred_list;
-    // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the pass.
+    // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the
+    // pass.
     std::vector<Vec3> probe_f_;
     std::vector<double> probe_e_;
     std::vector<std::uint8_t> probe_touch_;
     KernelVector<double> probe_ex_, probe_ey_, probe_ez_;
     KernelVector<std::uint8_t> probe_flag_;
     std::vector<std::uint32_t> probe_flagged_;
-    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1), deferred_probe_builds = static_cast<std::size_t>(-1);
+    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1),
+                deferred_probe_builds = static_cast<std::size_t>(-1);
     UnbondedContacts contacts;
     Material contact_material;
     double probe_energy_J = 0;
@@ -373,7 +397,8 @@ private:
 #pragma omp for schedule(static)
             for (std::size_t i = 0; i < n; ++i) {
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
+                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e)
+                    add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
                 p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
                 if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
             }
@@ -382,7 +407,10 @@ private:
         max_utilization = std::sqrt(util);
         contacts.prepare(p);
         contacts.template apply<Rotations>(p, dt);
-        if (probe.present) { prepare_probe(); apply_probe(); }
+        if (probe.present) {
+            prepare_probe();
+            apply_probe();
+        }
         group_reactions();
         integrate();
         finish_step();
@@ -406,21 +434,40 @@ private:
     template <class Out>
     void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
         const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
-        tax[e] = ta.x; tay[e] = ta.y; taz[e] = ta.z;
-        tbx[e] = tb.x; tby[e] = tb.y; tbz[e] = tb.z;
+        tax[e] = ta.x;
+        tay[e] = ta.y;
+        taz[e] = ta.z;
+        tbx[e] = tb.x;
+        tby[e] = tb.y;
+        tbz[e] = tb.z;
     }
 
     // One incident entry ((buffer index << 1) | side) into a sphere's force and torque sums.
-    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy, double& qz) const {
+    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy,
+                        double& qz) const {
         const std::uint32_t k = entry >> 1;
         if ((entry & 1u) == 0) {
-            sx += fbx[k]; sy += fby[k]; sz += fbz[k];
-            if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
+            sx += fbx[k];
+            sy += fby[k];
+            sz += fbz[k];
+            if constexpr (Rotations) {
+                qx += tax[k];
+                qy += tay[k];
+                qz += taz[k];
+            }
         } else {
-            sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
-            if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
+            sx -= fbx[k];
+            sy -= fby[k];
+            sz -= fbz[k];
+            if constexpr (Rotations) {
+                qx += tbx[k];
+                qy += tby[k];
+                qz += tbz[k];
+            }
         }
-        (void)qx; (void)qy; (void)qz;
+        (void)qx;
+        (void)qy;
+        (void)qz;
     }
 
     // ---- slot kernels ----
@@ -429,8 +476,8 @@ private:
     // one of its bonds, so no sphere moves before every bond that reads it is computed). The forces on the
     // owners and on the partners ("back entries") live only in rings of recent chunks that stay in cache (a
     // block for the owners; about one row, or one layer of a multi-layer sheet, for the partners).
-    // On T threads `order_` is cut into T ranges of equal work. A "cross" bond joins two ranges: the thread of
-    // its partner's range computes it first thing, before its own spheres move, and flags that it is done;
+    // On T threads `order_` is cut into T ranges of equal work. A "cross" bond joins two ranges: the thread
+    // of its partner's range computes it first thing, before its own spheres move, and flags that it is done;
     // the thread of its owner's range waits for that flag (set long before, normally) before its first block
     // holding such an owner. No barrier inside a step. Every bond's result and every sum's order are
     // independent of T: bit-identical on any thread count.
@@ -439,28 +486,28 @@ private:
         std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
         bool wait;                           // holds owners of cross bonds: wait for their threads first
     };
-    struct CrossIn {                         // the cross bonds one range's thread computes
-        std::vector<std::uint32_t> chunks;   // their owners' chunks
-        KernelVector<std::uint8_t> lanes;    // per entry and slot: the lanes whose partner is in this range
-        std::vector<std::uint32_t> entry;    // per entry: the owner chunk's entry in cross_f
+    struct CrossIn {                        // the cross bonds one range's thread computes
+        std::vector<std::uint32_t> chunks;  // their owners' chunks
+        KernelVector<std::uint8_t> lanes;   // per entry and slot: the lanes whose partner is in this range
+        std::vector<std::uint32_t> entry;   // per entry: the owner chunk's entry in cross_f
     };
     struct alignas(64) DoneFlag {
         std::atomic<std::uint64_t> step{~std::uint64_t{0}};
     };
     struct Schedule {
         int threads = 0;
-        std::vector<std::size_t> range;          // T + 1 positions
-        std::vector<std::vector<Block>> blocks;  // per range
-        std::vector<std::uint32_t> sum_order;    // chunks, in the order their sums run
-        std::vector<std::uint32_t> sum_entry;    // their entries in the owner-force ring
-        std::vector<std::uint32_t> sum_back;     // their blocks in the back-entry ring
-        std::size_t ring = 0, back_ring = 0;     // ring lengths [chunks], multiples of kBlockChunks
-        KernelVector<std::uint8_t> cross;        // per position and slot: cross lanes (empty: none)
-        std::vector<std::int32_t> cross_index;   // per chunk: its entry in cross_f, or -1
-        std::vector<CrossIn> cross_in;           // per range
+        std::vector<std::size_t> range;                    // T + 1 positions
+        std::vector<std::vector<Block>> blocks;            // per range
+        std::vector<std::uint32_t> sum_order;              // chunks, in the order their sums run
+        std::vector<std::uint32_t> sum_entry;              // their entries in the owner-force ring
+        std::vector<std::uint32_t> sum_back;               // their blocks in the back-entry ring
+        std::size_t ring = 0, back_ring = 0;               // ring lengths [chunks], multiples of kBlockChunks
+        KernelVector<std::uint8_t> cross;                  // per position and slot: cross lanes (empty: none)
+        std::vector<std::int32_t> cross_index;             // per chunk: its entry in cross_f, or -1
+        std::vector<CrossIn> cross_in;                     // per range
         std::vector<std::vector<std::uint32_t>> wait_for;  // per range: the ranges computing its cross bonds
-        std::unique_ptr<DoneFlag[]> done;        // per range: the step its cross-in bonds are done for
-        KernelVector<double> cross_f, cross_t;   // owner forces (torques) of the cross bonds
+        std::unique_ptr<DoneFlag[]> done;       // per range: the step its cross-in bonds are done for
+        KernelVector<double> cross_f, cross_t;  // owner forces (torques) of the cross bonds
         std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
         KernelVector<std::uint32_t> back_entry;  // per slot: index in f_back of the x of its partner's entry
         KernelVector<double> f_back, t_back;     // minus the owner's force; the torque on the partner
@@ -480,11 +527,14 @@ private:
         Schedule s;
         s.threads = threads;
         const std::size_t chunks = layout.chunks, S = layout.owned_slots, Q = layout.back_slots;
-        const std::size_t T = static_cast<std::size_t>(threads), K = SlotLayout::kChunk, per_chunk = S * 3 * K;
-        auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) { return layout.partner[(c * S + r) * K + l]; };
+        const std::size_t T = static_cast<std::size_t>(threads), K = SlotLayout::kChunk,
+                          per_chunk = S * 3 * K;
+        auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) {
+            return layout.partner[(c * S + r) * K + l];
+        };
         // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own; a bond
-        // between two ranges costs its thread about 1.6 times a bond inside one (remote data). Split once with
-        // every bond alike, then again with the bonds that split made cross weighted.
+        // between two ranges costs its thread about 1.6 times a bond inside one (remote data). Split once
+        // with every bond alike, then again with the bonds that split made cross weighted.
         auto split = [&](const std::vector<double>& work) {
             double total = 0;
             for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
@@ -493,7 +543,8 @@ private:
             double acc = 0;
             for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
                 acc += work[order_[q]];
-                while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T)) range[t++] = q + 1;
+                while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T))
+                    range[t++] = q + 1;
             }
             return range;
         };
@@ -501,7 +552,8 @@ private:
             std::vector<std::uint32_t> at(chunks, 0);  // range of each chunk under *range
             if (range)
                 for (std::size_t r = 0; r < T; ++r)
-                    for (std::size_t q = (*range)[r]; q < (*range)[r + 1]; ++q) at[order_[q]] = static_cast<std::uint32_t>(r);
+                    for (std::size_t q = (*range)[r]; q < (*range)[r + 1]; ++q)
+                        at[order_[q]] = static_cast<std::uint32_t>(r);
             std::vector<double> work(chunks, 0);
             for (std::size_t c = 0; c < chunks; ++c) {
                 work[c] += 0.4 * static_cast<double>(std::min(K, p.size() - c * K));
@@ -541,7 +593,8 @@ private:
                         first[cb] = std::min(first[cb], pos[c]);
                         continue;
                     }
-                    first[cb] = std::min(first[cb], static_cast<std::uint32_t>(s.range[t]));  // before the pass
+                    first[cb] =
+                        std::min(first[cb], static_cast<std::uint32_t>(s.range[t]));  // before the pass
                     lanes[t * S + r] = static_cast<std::uint8_t>(lanes[t * S + r] | (1u << l));
                     s.cross[pos[c] * S + r] = static_cast<std::uint8_t>(s.cross[pos[c] * S + r] | (1u << l));
                     any = true;
@@ -549,7 +602,8 @@ private:
             if (!any) continue;
             s.cross_index[c] = static_cast<std::int32_t>(n_cross++);
             for (std::size_t t = 0; t < T; ++t) {
-                if (std::all_of(lanes.begin() + t * S, lanes.begin() + (t + 1) * S, [](std::uint8_t m) { return m == 0; }))
+                if (std::all_of(lanes.begin() + t * S, lanes.begin() + (t + 1) * S,
+                                [](std::uint8_t m) { return m == 0; }))
                     continue;
                 CrossIn& in = s.cross_in[t];
                 in.chunks.push_back(static_cast<std::uint32_t>(c));
@@ -571,12 +625,15 @@ private:
         auto round_up = [](std::size_t v) { return (v + kBlockChunks - 1) / kBlockChunks * kBlockChunks; };
         s.ring = round_up(delay + 2 * kBlockChunks);
         s.back_ring = round_up(delay + lead + 2 * kBlockChunks);
-        auto back_block = [&](std::size_t c) { return home[c] * s.back_ring + (pos[c] - s.range[home[c]]) % s.back_ring; };
+        auto back_block = [&](std::size_t c) {
+            return home[c] * s.back_ring + (pos[c] - s.range[home[c]]) % s.back_ring;
+        };
         s.back_entry.assign(chunks * S * K, 0);
         for (std::size_t sl = 0; sl < s.back_entry.size(); ++sl) {
             const std::uint32_t b = layout.partner[sl];
             if (b == SlotLayout::kNone) continue;
-            s.back_entry[sl] = static_cast<std::uint32_t>((back_block(b / K) * Q + layout.back_rank[sl]) * 3 * K + b % K);
+            s.back_entry[sl] =
+                static_cast<std::uint32_t>((back_block(b / K) * Q + layout.back_rank[sl]) * 3 * K + b % K);
         }
         std::vector<std::vector<std::uint32_t>> due(chunks);
         for (std::size_t c = 0; c < chunks; ++c) due[last[c]].push_back(static_cast<std::uint32_t>(c));
@@ -596,7 +653,8 @@ private:
                     }
                 b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
                 b.wait = false;
-                for (std::size_t t = b.bond_begin; t < b.bond_end && !waited; ++t) b.wait = waited = s.cross_index[order_[t]] >= 0;
+                for (std::size_t t = b.bond_begin; t < b.bond_end && !waited; ++t)
+                    b.wait = waited = s.cross_index[order_[t]] >= 0;
                 s.blocks[r].push_back(b);
             }
         }
@@ -634,14 +692,18 @@ private:
         ba.back_entry = sched.back_entry.data();
         ba.f_back = sched.f_back.data();
         sa.f_back = sched.f_back.data();
-        sa.extra_x = probe_ex_.data(); sa.extra_y = probe_ey_.data(); sa.extra_z = probe_ez_.data();
+        sa.extra_x = probe_ex_.data();
+        sa.extra_y = probe_ey_.data();
+        sa.extra_z = probe_ez_.data();
         sa.extra = probe_on ? probe_flag_.data() : nullptr;
         sa.cross_f = sched.cross_f.data();
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
-        // The bonds of list entries; lanes by mask (indexed by list entry), owner forces as brittle_bond_sweep.
-        auto bonds = [&](const std::uint32_t* list, std::size_t count, const std::uint8_t* mask, bool want, double* own,
-                         double* own_t, const std::uint32_t* own_entry, std::uint64_t& broke, double& u) {
+        // The bonds of list entries; lanes by mask (indexed by list entry), owner forces as
+        // brittle_bond_sweep.
+        auto bonds = [&](const std::uint32_t* list, std::size_t count, const std::uint8_t* mask, bool want,
+                         double* own, double* own_t, const std::uint32_t* own_entry, std::uint64_t& broke,
+                         double& u) {
             if constexpr (kSimdCapable) {
                 if (simd_bonds_) {
                     simd::BondSweepStats st;
@@ -668,8 +730,11 @@ private:
             const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
             const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
             if (probe_on)  // the probe's forces on my spheres, before any of them moves
-                for (std::size_t r = r0; r < r1; ++r) probe_forces_of(sched.range[r] * SlotLayout::kChunk, sched.range[r + 1] * SlotLayout::kChunk);
-            for (std::size_t r = r0; r < r1; ++r) {  // the cross bonds into my ranges, before any of my spheres moves
+                for (std::size_t r = r0; r < r1; ++r)
+                    probe_forces_of(sched.range[r] * SlotLayout::kChunk,
+                                    sched.range[r + 1] * SlotLayout::kChunk);
+            for (std::size_t r = r0; r < r1;
+                 ++r) {  // the cross bonds into my ranges, before any of my spheres moves
                 const CrossIn& in = sched.cross_in[r];
                 if (!in.chunks.empty())
                     bonds(in.chunks.data(), in.chunks.size(), in.lanes.data(), true, sched.cross_f.data(),
@@ -686,8 +751,8 @@ private:
                     }
                     const std::size_t at = (blk.bond_begin - start) % sched.ring * per_chunk;
                     bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin,
-                          cross ? cross + blk.bond_begin * S : nullptr, false, own + at, Rotations ? own_t + at : nullptr,
-                          nullptr, broke_now, util);
+                          cross ? cross + blk.bond_begin * S : nullptr, false, own + at,
+                          Rotations ? own_t + at : nullptr, nullptr, broke_now, util);
                     vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
             }
@@ -716,11 +781,16 @@ private:
     }
 
     void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
-        ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
-        ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
+        ba.x = p.x.data();
+        ba.y = p.y.data();
+        ba.z = p.z.data();
+        ba.vx = p.vx.data();
+        ba.vy = p.vy.data();
+        ba.vz = p.vz.data();
         ba.radius = p.radius.data();
         ba.uniform_radius = uniform_radius_;
-        ba.n = p.size(); ba.owned_slots = layout.owned_slots;
+        ba.n = p.size();
+        ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
         ba.constants = bond_c.data();
         ba.uniform_constants = c_stride == 0;
@@ -729,22 +799,32 @@ private:
             ba.status = slot_s.status.data();
         }
         ba.dt = integ.dt;
-        sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
-        sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
-        sa.fx = p.fx.data(); sa.fy = p.fy.data(); sa.fz = p.fz.data();
+        sa.x = p.x.data();
+        sa.y = p.y.data();
+        sa.z = p.z.data();
+        sa.vx = p.vx.data();
+        sa.vy = p.vy.data();
+        sa.vz = p.vz.data();
+        sa.fx = p.fx.data();
+        sa.fy = p.fy.data();
+        sa.fz = p.fz.data();
         sa.inv_mass = p.inv_mass.data();
         sa.group = group_pad.data();
         sa.deferred = deferred_flag.data();
         sa.group_velocity = group_velocity.data();
-        sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
-        sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
+        sa.n = p.size();
+        sa.owned_slots = layout.owned_slots;
+        sa.back_slots = layout.back_slots;
+        sa.dt = integ.dt;
+        sa.local_damping = integ.local_damping;
+        sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
     // Bonds owned by the spheres of the listed chunks (lanes as brittle_bond_sweep selects them), each by the
-    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by list
-    // position, as brittle_bond_sweep.
-    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask, bool want,
-                           double* own, double* own_t, const std::uint32_t* own_entry, double dt,
+    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by
+    // list position, as brittle_bond_sweep.
+    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask,
+                           bool want, double* own, double* own_t, const std::uint32_t* own_entry, double dt,
                            std::uint64_t& broke_now, double& util) {
         const std::size_t n = p.size(), S = layout.owned_slots, per_chunk = S * 3 * SlotLayout::kChunk;
         if (own_entry == nullptr) {  // the list's own buffer: every lane written (0 without a bond)
@@ -773,15 +853,24 @@ private:
                     const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
                     slot_s.set(slot, s);
                     const std::size_t e = own_entry ? own_entry[ci] : ci;
-                    const std::size_t v = (e * S + r) * 3 * SlotLayout::kChunk + l, w = schedule_.back_entry[slot];
-                    own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
+                    const std::size_t v = (e * S + r) * 3 * SlotLayout::kChunk + l,
+                                      w = schedule_.back_entry[slot];
+                    own[v] = out.force_on_a.x;
+                    own[v + 8] = out.force_on_a.y;
+                    own[v + 16] = out.force_on_a.z;
                     double* fb = schedule_.f_back.data() + w;
-                    fb[0] = -out.force_on_a.x; fb[8] = -out.force_on_a.y; fb[16] = -out.force_on_a.z;
+                    fb[0] = -out.force_on_a.x;
+                    fb[8] = -out.force_on_a.y;
+                    fb[16] = -out.force_on_a.z;
                     if constexpr (Rotations) {
                         const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
-                        own_t[v] = ta.x; own_t[v + 8] = ta.y; own_t[v + 16] = ta.z;
+                        own_t[v] = ta.x;
+                        own_t[v + 8] = ta.y;
+                        own_t[v + 16] = ta.z;
                         double* t = schedule_.t_back.data() + w;
-                        t[0] = tb.x; t[8] = tb.y; t[16] = tb.z;
+                        t[0] = tb.x;
+                        t[8] = tb.y;
+                        t[16] = tb.z;
                     }
                     broke_now += out.broke_now ? 1 : 0;
                     util = std::max(util, out.utilization_sq);
@@ -792,8 +881,9 @@ private:
 
     // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
     // integrates those not deferred.
-    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
-                                const std::uint32_t* own_entry, const std::uint32_t* back_entry, Schedule& sched) {
+    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own,
+                                const double* own_t, const std::uint32_t* own_entry,
+                                const std::uint32_t* back_entry, Schedule& sched) {
         const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
         for (std::size_t ci = 0; ci < count; ++ci) {
@@ -805,28 +895,51 @@ private:
                 for (std::size_t q = 0; q < Q; ++q) {  // read, then zeroed for the ring's next chunk
                     const std::size_t e = (back_entry[ci] * Q + q) * 3 * SlotLayout::kChunk + l;
                     double* f = sched.f_back.data() + e;
-                    sx += f[0]; sy += f[8]; sz += f[16];
+                    sx += f[0];
+                    sy += f[8];
+                    sz += f[16];
                     f[0] = f[8] = f[16] = 0;
                     if constexpr (Rotations) {
                         double* t = sched.t_back.data() + e;
-                        qx += t[0]; qy += t[8]; qz += t[16];
+                        qx += t[0];
+                        qy += t[8];
+                        qz += t[16];
                         t[0] = t[8] = t[16] = 0;
                     }
                 }
                 for (std::size_t r = 0; r < S; ++r) {
-                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;  // position = chunk
-                    const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                              : own + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
-                    sx += f[0]; sy += f[8]; sz += f[16];
+                    const bool crossed =
+                        xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;  // position = chunk
+                    const double* f =
+                        crossed ? sched.cross_f.data() +
+                                      (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                : own + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
+                    sx += f[0];
+                    sy += f[8];
+                    sz += f[16];
                     if constexpr (Rotations) {
-                        const double* t = crossed ? sched.cross_t.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                                  : own_t + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
-                        qx += t[0]; qy += t[8]; qz += t[16];
+                        const double* t =
+                            crossed ? sched.cross_t.data() +
+                                          (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                    : own_t + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
+                        qx += t[0];
+                        qy += t[8];
+                        qz += t[16];
                     }
                 }
-                if (probe_flag_[i]) { sx += probe_ex_[i]; sy += probe_ey_[i]; sz += probe_ez_[i]; }  // then the probe
-                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
-                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+                if (probe_flag_[i]) {
+                    sx += probe_ex_[i];
+                    sy += probe_ey_[i];
+                    sz += probe_ez_[i];
+                }  // then the probe
+                p.fx[i] = sx;
+                p.fy[i] = sy;
+                p.fz[i] = sz;
+                if constexpr (Rotations) {
+                    p.tx[i] = qx;
+                    p.ty[i] = qy;
+                    p.tz[i] = qz;
+                }
                 if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
             }
         }
@@ -835,7 +948,8 @@ private:
 
     // Spheres in a candidate contact pair or under the probe: their forces are completed serially.
     void refresh_deferred() {
-        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds) return;
+        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds)
+            return;
         deferred_contacts_rebuilds = contacts.rebuilds();
         deferred_probe_builds = probe_builds;
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 0;
@@ -845,14 +959,20 @@ private:
         deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
         // Free probe candidates that are not deferred get the probe's force in the pass.
-        for (std::uint32_t i : probe_flagged_) { probe_flag_[i] = 0; probe_ex_[i] = probe_ey_[i] = probe_ez_[i] = 0; }
+        for (std::uint32_t i : probe_flagged_) {
+            probe_flag_[i] = 0;
+            probe_ex_[i] = probe_ey_[i] = probe_ez_[i] = 0;
+        }
         probe_flagged_.clear();
         if (!probe.present) return;
         probe_f_.assign(probe_candidates.size(), Vec3{});
         probe_e_.assign(probe_candidates.size(), 0);
         probe_touch_.assign(probe_candidates.size(), 0);
         for (std::uint32_t i : probe_candidates)
-            if (p.group[i] == 0 && !deferred_flag[i]) { probe_flag_[i] = 1; probe_flagged_.push_back(i); }
+            if (p.group[i] == 0 && !deferred_flag[i]) {
+                probe_flag_[i] = 1;
+                probe_flagged_.push_back(i);
+            }
     }
 
     // ---- shared by both kernels ----
@@ -863,7 +983,11 @@ private:
             // Three independent left-to-right sums (Vec3 +=, member order), kept in registers.
             double sx = 0, sy = 0, sz = 0;
             const double *fx = p.fx.data(), *fy = p.fy.data(), *fz = p.fz.data();
-            for (std::uint32_t i : group_members[g]) { sx += fx[i]; sy += fy[i]; sz += fz[i]; }
+            for (std::uint32_t i : group_members[g]) {
+                sx += fx[i];
+                sy += fy[i];
+                sz += fz[i];
+            }
             const Vec3 s{sx, sy, sz};
             group_force[g] = s;
             // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
@@ -948,8 +1072,10 @@ private:
     // Slot kernels: the probe's forces on the candidates of spheres [i0, i1), computed before the pass (they
     // need only x_n, v_n) and added to the bond sums there (probe_extra_), as the reference adds them after.
     void probe_forces_of(std::size_t i0, std::size_t i1) {
-        auto lo = std::lower_bound(probe_candidates.begin(), probe_candidates.end(), static_cast<std::uint32_t>(i0));
-        auto hi = std::lower_bound(lo, probe_candidates.end(), static_cast<std::uint32_t>(std::min(i1, p.size())));
+        auto lo = std::lower_bound(probe_candidates.begin(), probe_candidates.end(),
+                                   static_cast<std::uint32_t>(i0));
+        auto hi =
+            std::lower_bound(lo, probe_candidates.end(), static_cast<std::uint32_t>(std::min(i1, p.size())));
         for (auto it = lo; it != hi; ++it) {
             const std::size_t k = static_cast<std::size_t>(it - probe_candidates.begin());
             const std::uint32_t i = *it;
@@ -958,19 +1084,27 @@ private:
             probe_touch_[k] = probe_force(i, f, e) ? 1 : 0;
             probe_f_[k] = probe_touch_[k] ? f : Vec3{};
             probe_e_[k] = e;
-            if (probe_flag_[i]) { probe_ex_[i] = probe_f_[k].x; probe_ey_[i] = probe_f_[k].y; probe_ez_[i] = probe_f_[k].z; }
+            if (probe_flag_[i]) {
+                probe_ex_[i] = probe_f_[k].x;
+                probe_ey_[i] = probe_f_[k].y;
+                probe_ez_[i] = probe_f_[k].z;
+            }
         }
     }
 
-    // After the pass: the probe's force and energy summed in candidate order (the reference's), and the forces
-    // on the deferred candidates (contact spheres) added after their contacts, as the reference does.
+    // After the pass: the probe's force and energy summed in candidate order (the reference's), and the
+    // forces on the deferred candidates (contact spheres) added after their contacts, as the reference does.
     void finish_probe_forces() {
         double fz = 0, energy = 0;
         for (std::size_t k = 0; k < probe_candidates.size(); ++k) {
             if (!probe_touch_[k]) continue;
             const std::uint32_t i = probe_candidates[k];
             const Vec3& f = probe_f_[k];
-            if (!probe_flag_[i]) { p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z; }
+            if (!probe_flag_[i]) {
+                p.fx[i] += f.x;
+                p.fy[i] += f.y;
+                p.fz[i] += f.z;
+            }
             fz -= f.z;
             energy += probe_e_[k];
         }
@@ -1009,22 +1143,42 @@ private:
             double ax = p.fx[i] * im - c_visc * p.vx[i];
             double ay = p.fy[i] * im - c_visc * p.vy[i];
             double az = p.fz[i] * im - c_visc * p.vz[i];
-            if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
-            p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
+            if (lambda != 0) {
+                ax = damp(ax, p.vx[i]);
+                ay = damp(ay, p.vy[i]);
+                az = damp(az, p.vz[i]);
+            }
+            p.vx[i] += ax * dt;
+            p.vy[i] += ay * dt;
+            p.vz[i] += az * dt;
             if constexpr (Rotations) {
                 const double ii = p.inv_inertia[i];
                 double bx = p.tx[i] * ii - c_visc * p.wx[i];
                 double by = p.ty[i] * ii - c_visc * p.wy[i];
                 double bz = p.tz[i] * ii - c_visc * p.wz[i];
-                if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
-                p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
+                if (lambda != 0) {
+                    bx = damp(bx, p.wx[i]);
+                    by = damp(by, p.wy[i]);
+                    bz = damp(bz, p.wz[i]);
+                }
+                p.wx[i] += bx * dt;
+                p.wy[i] += by * dt;
+                p.wz[i] += bz * dt;
             }
         } else {
             const Vec3& v = group_velocity[g];
-            p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
-            if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
+            p.vx[i] = v.x;
+            p.vy[i] = v.y;
+            p.vz[i] = v.z;
+            if constexpr (Rotations) {
+                p.wx[i] = 0;
+                p.wy[i] = 0;
+                p.wz[i] = 0;
+            }
         }
-        p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
+        p.x[i] += p.vx[i] * dt;
+        p.y[i] += p.vy[i] * dt;
+        p.z[i] += p.vz[i] * dt;
         return p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
     }
 

@@ -30,7 +30,8 @@ struct Particles {
 
     // rotations = false leaves the angular velocity and torque arrays empty (nothing reads them then).
     void resize(std::size_t n, bool rotations = true) {
-        for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass, &inv_inertia, &x0, &y0, &z0})
+        for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass, &inv_inertia,
+                        &x0, &y0, &z0})
             v->assign(n, 0.0);
         for (auto* v : {&wx, &wy, &wz, &tx, &ty, &tz}) v->assign(rotations ? n : 0, 0.0);
         group.assign(n, 0);

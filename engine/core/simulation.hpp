@@ -70,7 +70,7 @@ public:
     virtual std::string law_name() const = 0;
     virtual bool finite() const = 0;  // every position and velocity is a finite number
     virtual std::size_t memory_bytes() const = 0;  // engine state held for this simulation
-    virtual std::string kernel_name() const = 0;    // the step kernel that runs (bond_kernel.hpp)
+    virtual std::string kernel_name() const = 0;   // the step kernel that runs (bond_kernel.hpp)
     virtual std::size_t step_traffic_bytes() const = 0;  // lower bound of one step's memory traffic
 };
 

@@ -90,7 +90,10 @@ public:
     std::size_t candidate_pairs() const { return pairs_.size(); }
     // Both spheres of every candidate pair (with repeats).
     void collect_spheres(std::vector<std::uint32_t>& out) const {
-        for (const Pair& c : pairs_) { out.push_back(c.a); out.push_back(c.b); }
+        for (const Pair& c : pairs_) {
+            out.push_back(c.a);
+            out.push_back(c.b);
+        }
     }
     std::size_t rebuilds() const { return rebuilds_; }
 

@@ -42,7 +42,8 @@ std::vector<double> timed_steps(benchmark::State& state, Simulation& sim) {
     return seconds;
 }
 
-void report(benchmark::State& state, const bench::Prepared& p, int threads, std::vector<double> step_seconds) {
+void report(benchmark::State& state, const bench::Prepared& p, int threads,
+            std::vector<double> step_seconds) {
     const double bonds = static_cast<double>(p.spec.bonds());
     const double iters = static_cast<double>(state.iterations());
     state.SetLabel(p.sim->kernel_name());
@@ -60,7 +61,9 @@ void report(benchmark::State& state, const bench::Prepared& p, int threads, std:
     state.counters["GB_per_s"] = benchmark::Counter(traffic * iters * 1e-9, benchmark::Counter::kIsRate);
     if (!step_seconds.empty()) {
         std::sort(step_seconds.begin(), step_seconds.end());
-        auto at = [&](double q) { return step_seconds[static_cast<std::size_t>(q * static_cast<double>(step_seconds.size() - 1))]; };
+        auto at = [&](double q) {
+            return step_seconds[static_cast<std::size_t>(q * static_cast<double>(step_seconds.size() - 1))];
+        };
         state.counters["p10_ns_per_bond_step"] = at(0.1) * 1e9 / bonds;
         state.counters["p50_ns_per_bond_step"] = at(0.5) * 1e9 / bonds;
     }
@@ -80,8 +83,13 @@ void BM_StepScaling(benchmark::State& state) {
     const double side_mm = static_cast<double>(state.range(0));
     const int layers = static_cast<int>(state.range(1));
     const int threads = static_cast<int>(state.range(2));
-    bench::BenchCase c{"sheet", "tensile",
-                       {{"shape", "rectangle"}, {"width_mm", side_mm}, {"length_mm", side_mm}, {"grip_length_mm", 1}, {"layers", layers}}};
+    bench::BenchCase c{"sheet",
+                       "tensile",
+                       {{"shape", "rectangle"},
+                        {"width_mm", side_mm},
+                        {"length_mm", side_mm},
+                        {"grip_length_mm", 1},
+                        {"layers", layers}}};
     auto p = bench::prepare(c, threads, kernel_arg(state.range(3)));
     for (int i = 0; i < 10; ++i) p.sim->step();
     report(state, p, threads, timed_steps(state, *p.sim));
@@ -112,7 +120,8 @@ BENCHMARK(BM_Step)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);
-// Args: side [mm], layers, threads, kernel: 1 layer 16 .. 162 mm and 6 layers 7 .. 66 mm are ~10^4 .. 10^6 bonds.
+// Args: side [mm], layers, threads, kernel: 1 layer 16 .. 162 mm and 6 layers 7 .. 66 mm are ~10^4 .. 10^6
+// bonds.
 BENCHMARK(BM_StepScaling)
     ->ArgsProduct({{16, 24, 36, 52, 76, 110, 162}, {1}, {1, 2}, {0, 2}})
     ->ArgsProduct({{7, 10, 15, 21, 31, 45, 66}, {6}, {1, 2}, {0, 2}})

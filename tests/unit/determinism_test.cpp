@@ -1,7 +1,7 @@
-// Every bond's force is computed the same way whichever thread computes it and each particle sums its own in a
-// fixed order, so a run must be bit-identical on 1 and 2 threads. The strip is large enough (spheres + bonds
-// well above kParallelFromWork) for a step to run in parallel; kernel_equivalence_test.cpp repeats this for
-// every kernel.
+// Every bond's force is computed the same way whichever thread computes it and each particle sums its own in
+// a fixed order, so a run must be bit-identical on 1 and 2 threads. The strip is large enough (spheres +
+// bonds well above kParallelFromWork) for a step to run in parallel; kernel_equivalence_test.cpp repeats this
+// for every kernel.
 #include <gtest/gtest.h>
 
 #include <omp.h>

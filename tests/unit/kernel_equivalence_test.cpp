@@ -228,14 +228,17 @@ TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
     }
 }
 
-// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a strip
-// pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each thread for
-// its own spheres).
+// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a
+// strip pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each
+// thread for its own spheres).
 Trace run_large(BondKernel k, int threads, bool with_probe) {
     omp_set_num_threads(threads);
     const Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
-    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", with_probe ? 10 : 14}, {"length_mm", with_probe ? 16 : 32},
-                         {"grip_length_mm", 2}, {"layers", with_probe ? 2 : 1}};
+    nlohmann::json sj = {{"shape", "rectangle"},
+                         {"width_mm", with_probe ? 10 : 14},
+                         {"length_mm", with_probe ? 16 : 32},
+                         {"grip_length_mm", 2},
+                         {"layers", with_probe ? 2 : 1}};
     const specimen::Specimen s = specimen::build_specimen("tensile", sj);
     EXPECT_GT(s.size() + s.bonds(), 4 * kParallelFromWork) << "must be large enough to run in parallel";
     SimulationOptions o;
@@ -269,12 +272,15 @@ Trace run_large(BondKernel k, int threads, bool with_probe) {
 TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
     for (bool with_probe : {false, true}) {
         const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
-        if (with_probe) EXPECT_GT(ref1.probe_force, 0.0) << "the probe must push";
-        else EXPECT_GT(ref1.broken, 0u);
+        if (with_probe)
+            EXPECT_GT(ref1.probe_force, 0.0) << "the probe must push";
+        else
+            EXPECT_GT(ref1.broken, 0u);
         for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
             const Trace t2 = run_large(k, 2, with_probe);
             EXPECT_EQ(mismatches(ref1, t2), 0u)
-                << bond_kernel_name(k) << " on 2 threads vs the reference on 1" << (with_probe ? ", probe" : "");
+                << bond_kernel_name(k) << " on 2 threads vs the reference on 1"
+                << (with_probe ? ", probe" : "");
         }
     }
 }
