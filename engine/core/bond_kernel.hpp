@@ -4,9 +4,12 @@
 //   reference: the original scalar loop over the bond list, per-bond force buffers, CSR gather, integration;
 //   scalar:    the slot layout (slot_layout.hpp), each bond by its law's scalar compute, the force sum fused
 //              with the integration;
-//   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the paper's
-//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise scalar.
-// auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks, checks).
+//   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the
+//   paper's
+//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise
+//              scalar.
+// auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks,
+// checks).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -16,6 +19,10 @@
 namespace gmdem {
 
 enum class BondKernel { Auto, Reference, Scalar, Simd };
+
+// Below this many spheres + bonds a step runs on one thread (every kernel): waking a second thread costs more
+// than it saves.
+inline constexpr std::size_t kParallelFromWork = 5000;
 
 const char* bond_kernel_name(BondKernel k);
 BondKernel parse_bond_kernel(const std::string& name);  // throws std::invalid_argument
@@ -33,12 +40,12 @@ struct BrittleBondArgs {
     std::size_t n = 0, owned_slots = 0;
     bool uniform_radius = false;                // every sphere has radius[0]
     const std::uint32_t* partner = nullptr;     // per slot
-    const std::uint32_t* back_entry = nullptr;  // per slot: x index of the partner's back entry
+    const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
     const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
     bool uniform_constants = true;
-    double* shear = nullptr;          // shear force history, 3-vector per slot
-    std::uint8_t* status = nullptr;   // BondStatus per slot
-    double* f_back = nullptr;         // minus the force on the owner, at the partner's back entry (written)
+    double* shear = nullptr;         // shear force history, 3-vector per slot
+    std::uint8_t* status = nullptr;  // BondStatus per slot
+    double* f_back = nullptr;        // minus the force on the owner, at the partner's back entry (written)
     double dt = 0;
 };
 
@@ -47,32 +54,41 @@ struct BondSweepStats {
     double utilization_sq = 0;
 };
 
-// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per chunk and slot, bit l for
-// lane l), only the lanes whose bit equals want. The force on the owner of the bond in list position i, slot r,
-// goes to own[(i S + r) 24 + {0, 8, 16} + lane] (0 in lanes without a computed bond): a block-sized buffer
-// that stays in cache until the sums read it.
+// The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per list entry and slot, bit
+// l for lane l), only the lanes whose bit equals want. The force on the owner of the bond in list entry i,
+// slot r, goes to own[(e S + r) 24 + {0, 8, 16} + lane] with e = own_entry[i], or e = i without own_entry
+// (then every lane is written, 0 without a computed bond: a block-sized buffer that stays in cache; with
+// own_entry only the computed lanes are written, as several threads share those entries).
 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                        const std::uint8_t* lane_mask, bool want, double* own, BondSweepStats& out);
+                        const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
+                        BondSweepStats& out);
 
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
     const double* inv_mass = nullptr;
-    const std::uint8_t* group = nullptr;     // kinematic group, 0 = free (n_pad long)
-    const std::uint8_t* deferred = nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
+    const std::uint8_t* group = nullptr;  // kinematic group, 0 = free (n_pad long)
+    const std::uint8_t* deferred =
+        nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
-    const double* f_back = nullptr;  // 3-vector per back entry
+    double* f_back = nullptr;  // 3-vector per back entry: read, then zeroed for the ring's next chunk
     // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
     // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
     const double* cross_f = nullptr;
     const std::int32_t* cross_index = nullptr;
     const std::uint8_t* cross_mask = nullptr;
+    // Forces added after the bonds' (the probe's), for the spheres with extra[i] != 0 (extra may be null).
+    const double *extra_x = nullptr, *extra_y = nullptr, *extra_z = nullptr;
+    const std::uint8_t* extra = nullptr;
     double dt = 0, local_damping = 0, viscous_damping_per_s = 0;
 };
 
-// Sums each sphere's back entries then own slots (own: as brittle_bond_sweep wrote it for the same list) into
-// f, integrates the spheres that are not deferred; returns the largest |v|^2 among the integrated spheres.
-double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count, const double* own);
+// Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
+// returns the largest |v|^2 among the integrated spheres. For list entry i the owner forces are at
+// own + own_entry[i] S 24 (the layout brittle_bond_sweep writes), the back entries at
+// f_back + back_entry[i] Q 24 (zeroed once read).
+double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
+                         const double* own, const std::uint32_t* own_entry, const std::uint32_t* back_entry);
 
 }  // namespace simd
 }  // namespace gmdem

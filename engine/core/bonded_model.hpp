@@ -16,13 +16,16 @@
 //   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
 //     spheres (AVX-512 for the brittle law family, bond_kernel_avx512.cpp, or the law's scalar compute), then
 //     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
-//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and are
-//     integrated after contacts and probe have added to it, serially, as in the reference.
+//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and
+//     are integrated after contacts and probe have added to it, serially, as in the reference.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -59,8 +62,8 @@ struct ProbeState {
 };
 
 // Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
-// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status as
-// bytes, which the AVX-512 kernel loads 8 at a time.
+// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status
+// as bytes, which the AVX-512 kernel loads 8 at a time.
 template <class State>
 struct SlotStates {
     KernelVector<State> s;
@@ -88,7 +91,9 @@ struct SlotStates<CohesiveBrittleLaw<false>::State> {
     }
     void set(std::size_t i, const State& st) {
         const std::size_t v = SlotLayout::vec3_of_slot(i);
-        shear[v] = st.shear_force.x; shear[v + 8] = st.shear_force.y; shear[v + 16] = st.shear_force.z;
+        shear[v] = st.shear_force.x;
+        shear[v + 8] = st.shear_force.y;
+        shear[v + 16] = st.shear_force.z;
         status[i] = static_cast<std::uint8_t>(st.status);
     }
     std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
@@ -131,14 +136,16 @@ public:
             layout.build(n, bond_a, bond_b);
             if (!layout.usable) kernel = BondKernel::Reference;  // a bond list not sorted by (a, b), a < b
         }
-        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported())) kernel = BondKernel::Scalar;
+        if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported()))
+            kernel = BondKernel::Scalar;
         kernel_ = kernel;
         simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
         simd_sum_ = kernel_ == BondKernel::Simd && !Rotations;
         std::vector<Constants> per_bond(nb);
         bool uniform = true;
         for (std::size_t k = 0; k < nb; ++k) {
-            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]], p.position(bond_b[k]) - p.position(bond_a[k]));
+            per_bond[k] = Law::constants(m, p.radius[bond_a[k]], p.radius[bond_b[k]],
+                                         p.position(bond_b[k]) - p.position(bond_a[k]));
             uniform = uniform && per_bond[k] == per_bond[0];
         }
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
@@ -157,26 +164,35 @@ public:
             bond_c = std::move(per_bond);
             if (uniform && nb > 0) bond_c.resize(1);
             bond_s.assign(nb, State{});
-            fbx.assign(nb, 0); fby.assign(nb, 0); fbz.assign(nb, 0);
+            fbx.assign(nb, 0);
+            fby.assign(nb, 0);
+            fbz.assign(nb, 0);
             if constexpr (Rotations) {
-                tax.assign(nb, 0); tay.assign(nb, 0); taz.assign(nb, 0);
-                tbx.assign(nb, 0); tby.assign(nb, 0); tbz.assign(nb, 0);
+                tax.assign(nb, 0);
+                tay.assign(nb, 0);
+                taz.assign(nb, 0);
+                tbx.assign(nb, 0);
+                tby.assign(nb, 0);
+                tbz.assign(nb, 0);
             }
         } else {
             const std::size_t ns = layout.slots();
             if (uniform) {
                 bond_c.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
             } else {
-                bond_c.assign(ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
+                bond_c.assign(
+                    ns, per_bond.empty() ? Constants{} : per_bond[0]);  // unused slots: any valid constants
                 for (std::size_t k = 0; k < nb; ++k) bond_c[layout.slot_of_bond[k]] = per_bond[k];
             }
             slot_s.assign(ns);
-            f_back.assign(3 * layout.back_entries(), 0);
-            if constexpr (Rotations) t_back.assign(3 * layout.back_entries(), 0);
             deferred_flag.assign(layout.n_pad, 0);
-            uniform_radius_ = std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
-            chunk_ids_.resize(layout.chunks);
-            for (std::size_t c = 0; c < layout.chunks; ++c) chunk_ids_[c] = static_cast<std::uint32_t>(c);
+            probe_flag_.assign(layout.n_pad, 0);
+            probe_ex_.assign(layout.n_pad, 0);
+            probe_ey_.assign(layout.n_pad, 0);
+            probe_ez_.assign(layout.n_pad, 0);
+            uniform_radius_ =
+                std::all_of(p.radius.begin(), p.radius.end(), [&](double r) { return r == p.radius[0]; });
+            compute_order();
             group_pad.assign(layout.n_pad, 0);
             std::copy(p.group.begin(), p.group.end(), group_pad.begin());
         }
@@ -190,7 +206,8 @@ public:
     }
 
     BondKernel kernel() const { return kernel_; }
-    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512 sums).
+    // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512
+    // sums).
     const char* kernel_description() const {
         if (kernel_ != BondKernel::Simd) return bond_kernel_name(kernel_);
         return simd_bonds_ ? "simd" : "simd-sum";
@@ -226,12 +243,16 @@ public:
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
                               &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
-        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) + slot_s.memory_bytes();
+        b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) +
+             slot_s.memory_bytes();
         for (const auto* v : {&fbx, &fby, &fbz, &tax, &tay, &taz, &tbx, &tby, &tbz}) b += bytes(*v);
-        for (const auto* v : {&f_back, &t_back, &schedule_.cross_f, &schedule_.cross_t}) b += bytes(*v);
+        for (const auto* v : {&schedule_.f_back, &schedule_.t_back, &schedule_.cross_f, &schedule_.cross_t})
+            b += bytes(*v);
+        b += bytes(schedule_.back_entry) + bytes(schedule_.sum_back);
+        for (const auto& in : schedule_.cross_in) b += bytes(in.chunks) + bytes(in.lanes) + bytes(in.entry);
         for (const auto& v : schedule_.own_f) b += bytes(v);
         for (const auto& v : schedule_.own_t) b += bytes(v);
-        b += bytes(schedule_.cross) + bytes(chunk_ids_);
+        b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
         return b + bytes(adj_offset) + bytes(adj);
     }
@@ -239,22 +260,25 @@ public:
     // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as
     // STREAM counts its arrays (a read or a write of each element once): the persistent arrays (indices,
     // constants, radii, masses, states, positions, velocities, forces) and the buffers that carry each bond's
-    // force to its spheres (reference: per bond, written once, read by both spheres; slot kernels: the
-    // partner's back entry, written once, read once; the owner's block buffer stays in cache and is not
-    // counted). The roofline figure of bench/step_bench.cpp.
+    // force to its spheres where they are as large as the bond list (reference: per bond, written once, read
+    // by both spheres). The slot kernels' force buffers are rings of recent chunks that stay in cache and are
+    // not counted. The roofline figure of bench/step_bench.cpp.
     std::size_t step_traffic_bytes() const {
         const std::size_t n = p.size();
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         const std::size_t rot = Rotations ? 2 : 1;  // + angular velocity and torque
-        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) + 1);  // x, v r/w; f (t) w; radius, 1/m; group
+        std::size_t b = n * (2 * 6 * sizeof(double) * rot + 3 * sizeof(double) * rot + 2 * sizeof(double) +
+                             1);  // x, v r/w; f (t) w; radius, 1/m; group
         b += bytes(bond_c);
         if (kernel_ == BondKernel::Reference) {
             b += bytes(bond_a) + bytes(bond_b) + bytes(adj) + bytes(adj_offset) + 2 * bytes(bond_s);
-            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);                  // written, read by a and b
-            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz}) b += 2 * bytes(*v);  // written, read by one
+            for (const auto* v : {&fbx, &fby, &fbz}) b += 3 * bytes(*v);  // written, read by a and b
+            for (const auto* v : {&tax, &tay, &taz, &tbx, &tby, &tbz})
+                b += 2 * bytes(*v);  // written, read by one
         } else {
-            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() + bytes(deferred_flag);
-            b += 2 * (bytes(f_back) + bytes(t_back));
+            b += layout.memory_bytes() - bytes(layout.slot_of_bond) + 2 * slot_s.memory_bytes() +
+                 bytes(deferred_flag);
+            b += bytes(schedule_.back_entry);
         }
         return b;
     }
@@ -269,8 +293,10 @@ public:
     }
 
     void step() {
-        if (kernel_ == BondKernel::Reference) step_reference();
-        else step_slots();
+        if (kernel_ == BondKernel::Reference)
+            step_reference();
+        else
+            step_slots();
     }
 
     double kinetic_energy() const {
@@ -308,21 +334,7 @@ public:
     }
     double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
 
-    // Sum of bond forces acting across a plane x = x_cut (bonds with one end on each side), as the
-    // tensile force transmitted through a section; positive when the section is in tension.
-    double section_force_x(double x_cut) const {
-        double s = 0;
-        for (std::size_t k = 0; k < bond_a.size(); ++k) {
-            const std::uint32_t a = bond_a[k], b = bond_b[k];
-            const bool a_left = p.x[a] < x_cut, b_left = p.x[b] < x_cut;
-            if (a_left == b_left) continue;
-            const double f = kernel_ == BondKernel::Reference ? fbx[k] : -f_back[layout.back_entry[layout.slot_of_bond[k]]];
-            s += a_left ? f : -f;
-        }
-        return s;
-    }
-
-private:
+  private:
     BondKernel kernel_ = BondKernel::Reference;
     bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
     std::size_t c_stride = 1;
@@ -331,12 +343,20 @@ private:
     SlotStates<State> slot_s;       // slot kernels' states, per flat slot
     SlotLayout layout;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
-    KernelVector<double> f_back, t_back;  // slot kernels: force and torque on the partner, per back entry
     std::vector<std::uint32_t> adj_offset, adj;
     std::vector<std::vector<std::uint32_t>> group_members;
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
     std::vector<std::uint32_t> deferred_list;
-    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1), deferred_probe_builds = static_cast<std::size_t>(-1);
+    // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the
+    // pass.
+    std::vector<Vec3> probe_f_;
+    std::vector<double> probe_e_;
+    std::vector<std::uint8_t> probe_touch_;
+    KernelVector<double> probe_ex_, probe_ey_, probe_ez_;
+    KernelVector<std::uint8_t> probe_flag_;
+    std::vector<std::uint32_t> probe_flagged_;
+    std::size_t deferred_contacts_rebuilds = static_cast<std::size_t>(-1),
+                deferred_probe_builds = static_cast<std::size_t>(-1);
     UnbondedContacts contacts;
     Material contact_material;
     double probe_energy_J = 0;
@@ -346,8 +366,7 @@ private:
     double probe_face_at_build = 0;
 
     static constexpr std::size_t kBlockChunks = 32;  // blocks of the slot kernels' pass: 256 spheres
-    // Below this many spheres + bonds a step runs on one thread: waking a second costs more than it saves.
-    static constexpr std::size_t kParallelFrom = 20000;
+    static constexpr std::size_t kParallelFrom = kParallelFromWork;
 
     // ---- reference kernel ----
     void step_reference() {
@@ -378,7 +397,8 @@ private:
 #pragma omp for schedule(static)
             for (std::size_t i = 0; i < n; ++i) {
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e) add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
+                for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e)
+                    add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
                 p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
                 if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
             }
@@ -387,7 +407,10 @@ private:
         max_utilization = std::sqrt(util);
         contacts.prepare(p);
         contacts.template apply<Rotations>(p, dt);
-        if (probe.present) { prepare_probe(); apply_probe(); }
+        if (probe.present) {
+            prepare_probe();
+            apply_probe();
+        }
         group_reactions();
         integrate();
         finish_step();
@@ -411,75 +434,237 @@ private:
     template <class Out>
     void store_torques(std::size_t e, const PairKinematics& kin, const Out& out) {
         const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
-        tax[e] = ta.x; tay[e] = ta.y; taz[e] = ta.z;
-        tbx[e] = tb.x; tby[e] = tb.y; tbz[e] = tb.z;
+        tax[e] = ta.x;
+        tay[e] = ta.y;
+        taz[e] = ta.z;
+        tbx[e] = tb.x;
+        tby[e] = tb.y;
+        tbz[e] = tb.z;
     }
 
     // One incident entry ((buffer index << 1) | side) into a sphere's force and torque sums.
-    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy, double& qz) const {
+    void add_bond_force(std::uint32_t entry, double& sx, double& sy, double& sz, double& qx, double& qy,
+                        double& qz) const {
         const std::uint32_t k = entry >> 1;
         if ((entry & 1u) == 0) {
-            sx += fbx[k]; sy += fby[k]; sz += fbz[k];
-            if constexpr (Rotations) { qx += tax[k]; qy += tay[k]; qz += taz[k]; }
+            sx += fbx[k];
+            sy += fby[k];
+            sz += fbz[k];
+            if constexpr (Rotations) {
+                qx += tax[k];
+                qy += tay[k];
+                qz += taz[k];
+            }
         } else {
-            sx -= fbx[k]; sy -= fby[k]; sz -= fbz[k];
-            if constexpr (Rotations) { qx += tbx[k]; qy += tby[k]; qz += tbz[k]; }
+            sx -= fbx[k];
+            sy -= fby[k];
+            sz -= fbz[k];
+            if constexpr (Rotations) {
+                qx += tbx[k];
+                qy += tby[k];
+                qz += tbz[k];
+            }
         }
-        (void)qx; (void)qy; (void)qz;
+        (void)qx;
+        (void)qy;
+        (void)qz;
     }
 
     // ---- slot kernels ----
-    // ---- slot kernels ----
-    // One pass in sphere order, block by block: a block's bonds (their partners come later: the layout
-    // requires a < b), then at once the sums and integration of its spheres, while their data is in cache;
-    // the forces on the owners live only in a block-sized buffer. No sphere moves before every bond that reads
-    // it is computed. On T threads the chunks are cut into T ranges; the "cross" bonds, from one range into a
-    // later one, are computed first, before any sphere moves, their owner forces kept in a small buffer.
-    // Every bond's result and every sum's order are independent of T: bit-identical on any thread count.
+    // One pass over the chunks in `order_` (sphere order), block by block: a block's bonds, then the sums and
+    // integration of the chunks whose last bond that was (a chunk is summed right after the last chunk owning
+    // one of its bonds, so no sphere moves before every bond that reads it is computed). The forces on the
+    // owners and on the partners ("back entries") live only in rings of recent chunks that stay in cache (a
+    // block for the owners; about one row, or one layer of a multi-layer sheet, for the partners).
+    // On T threads `order_` is cut into T ranges of equal work. A "cross" bond joins two ranges: the thread
+    // of its partner's range computes it first thing, before its own spheres move, and flags that it is done;
+    // the thread of its owner's range waits for that flag (set long before, normally) before its first block
+    // holding such an owner. No barrier inside a step. Every bond's result and every sum's order are
+    // independent of T: bit-identical on any thread count.
+    struct Block {
+        std::uint32_t bond_begin, bond_end;  // positions in order_
+        std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
+        bool wait;                           // holds owners of cross bonds: wait for their threads first
+    };
+    struct CrossIn {                        // the cross bonds one range's thread computes
+        std::vector<std::uint32_t> chunks;  // their owners' chunks
+        KernelVector<std::uint8_t> lanes;   // per entry and slot: the lanes whose partner is in this range
+        std::vector<std::uint32_t> entry;   // per entry: the owner chunk's entry in cross_f
+    };
+    struct alignas(64) DoneFlag {
+        std::atomic<std::uint64_t> step{~std::uint64_t{0}};
+    };
     struct Schedule {
         int threads = 0;
-        std::vector<std::size_t> range;     // T + 1 chunk boundaries
-        KernelVector<std::uint8_t> cross;   // per chunk and slot: lanes whose bond joins two ranges (empty: none)
-        std::vector<std::uint32_t> cross_chunks;  // chunks with cross lanes
-        std::vector<std::int32_t> cross_index;    // per chunk: position in cross_chunks, or -1
-        KernelVector<double> cross_f, cross_t;    // owner forces (torques) of the cross bonds
-        std::vector<KernelVector<double>> own_f, own_t;  // per range: the block buffer of owner forces (torques)
+        std::vector<std::size_t> range;                    // T + 1 positions
+        std::vector<std::vector<Block>> blocks;            // per range
+        std::vector<std::uint32_t> sum_order;              // chunks, in the order their sums run
+        std::vector<std::uint32_t> sum_entry;              // their entries in the owner-force ring
+        std::vector<std::uint32_t> sum_back;               // their blocks in the back-entry ring
+        std::size_t ring = 0, back_ring = 0;               // ring lengths [chunks], multiples of kBlockChunks
+        KernelVector<std::uint8_t> cross;                  // per position and slot: cross lanes (empty: none)
+        std::vector<std::int32_t> cross_index;             // per chunk: its entry in cross_f, or -1
+        std::vector<CrossIn> cross_in;                     // per range
+        std::vector<std::vector<std::uint32_t>> wait_for;  // per range: the ranges computing its cross bonds
+        std::unique_ptr<DoneFlag[]> done;       // per range: the step its cross-in bonds are done for
+        KernelVector<double> cross_f, cross_t;  // owner forces (torques) of the cross bonds
+        std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
+        KernelVector<std::uint32_t> back_entry;  // per slot: index in f_back of the x of its partner's entry
+        KernelVector<double> f_back, t_back;     // minus the owner's force; the torque on the partner
     };
     Schedule schedule_;
-    std::vector<std::uint32_t> chunk_ids_;  // 0, 1, 2, ...: the kernels take lists of chunks
+    std::vector<std::uint32_t> order_;
+
+    // order_: sphere order. The schedule is correct for any order; interleaving the layers of a multi-layer
+    // sheet row by row (shorter reuse distances) measured slower than sphere order (more memory streams).
+    void compute_order() {
+        order_.resize(layout.chunks);
+        for (std::size_t c = 0; c < layout.chunks; ++c) order_[c] = static_cast<std::uint32_t>(c);
+    }
 
     Schedule& schedule_for(int threads) {
         if (schedule_.threads == threads) return schedule_;
         Schedule s;
         s.threads = threads;
-        const std::size_t chunks = layout.chunks, S = layout.owned_slots, T = static_cast<std::size_t>(threads);
-        const std::size_t block_values = kBlockChunks * S * 3 * SlotLayout::kChunk;
-        std::vector<std::uint32_t> home(chunks);
-        for (std::size_t r = 0; r <= T; ++r) s.range.push_back(chunks * r / T);
-        for (std::size_t r = 0; r < T; ++r)
-            for (std::size_t c = s.range[r]; c < s.range[r + 1]; ++c) home[c] = static_cast<std::uint32_t>(r);
-        s.cross_index.assign(T > 1 ? chunks : 0, -1);
-        if (T > 1) {
-            s.cross.assign(chunks * S, 0);
+        const std::size_t chunks = layout.chunks, S = layout.owned_slots, Q = layout.back_slots;
+        const std::size_t T = static_cast<std::size_t>(threads), K = SlotLayout::kChunk,
+                          per_chunk = S * 3 * K;
+        auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) {
+            return layout.partner[(c * S + r) * K + l];
+        };
+        // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own; a bond
+        // between two ranges costs its thread about 1.6 times a bond inside one (remote data). Split once
+        // with every bond alike, then again with the bonds that split made cross weighted.
+        auto split = [&](const std::vector<double>& work) {
+            double total = 0;
+            for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
+            std::vector<std::size_t> range(T + 1, chunks);
+            range[0] = 0;
+            double acc = 0;
+            for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
+                acc += work[order_[q]];
+                while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T))
+                    range[t++] = q + 1;
+            }
+            return range;
+        };
+        auto weights = [&](const std::vector<std::size_t>* range) {
+            std::vector<std::uint32_t> at(chunks, 0);  // range of each chunk under *range
+            if (range)
+                for (std::size_t r = 0; r < T; ++r)
+                    for (std::size_t q = (*range)[r]; q < (*range)[r + 1]; ++q)
+                        at[order_[q]] = static_cast<std::uint32_t>(r);
+            std::vector<double> work(chunks, 0);
             for (std::size_t c = 0; c < chunks; ++c) {
-                bool any = false;
+                work[c] += 0.4 * static_cast<double>(std::min(K, p.size() - c * K));
                 for (std::size_t r = 0; r < S; ++r)
-                    for (std::size_t l = 0; l < SlotLayout::kChunk; ++l) {
-                        const std::uint32_t b = layout.partner[(c * S + r) * SlotLayout::kChunk + l];
-                        if (b == SlotLayout::kNone || home[b / SlotLayout::kChunk] == home[c]) continue;
-                        s.cross[c * S + r] = static_cast<std::uint8_t>(s.cross[c * S + r] | (1u << l));
-                        any = true;
+                    for (std::size_t l = 0; l < K; ++l)
+                        if (const std::uint32_t b = partner_of(c, r, l); b != SlotLayout::kNone)
+                            work[b / K] += (range && at[b / K] != at[c]) ? 1.6 : 1.0;
+            }
+            return work;
+        };
+        s.range = split(weights(nullptr));
+        if (T > 1) s.range = split(weights(&s.range));
+        std::vector<std::uint32_t> pos(chunks), home(chunks), last(chunks);
+        for (std::size_t r = 0; r < T; ++r)
+            for (std::size_t q = s.range[r]; q < s.range[r + 1]; ++q) {
+                pos[order_[q]] = static_cast<std::uint32_t>(q);
+                home[order_[q]] = static_cast<std::uint32_t>(r);
+            }
+        for (std::size_t c = 0; c < chunks; ++c) last[c] = pos[c];
+        // Cross bonds, and the position of each chunk's last in-range bond and of its first back entry.
+        std::vector<std::uint32_t> first(pos);
+        s.cross_index.assign(chunks, -1);
+        s.cross_in.resize(T);
+        s.wait_for.resize(T);
+        if (T > 1) s.cross.assign(chunks * S, 0);
+        std::size_t n_cross = 0;
+        for (std::size_t c = 0; c < chunks; ++c) {
+            std::vector<std::uint8_t> lanes(T * S, 0);
+            bool any = false;
+            for (std::size_t r = 0; r < S; ++r)
+                for (std::size_t l = 0; l < K; ++l) {
+                    const std::uint32_t b = partner_of(c, r, l);
+                    if (b == SlotLayout::kNone) continue;
+                    const std::size_t cb = b / K, t = home[cb];
+                    if (t == home[c]) {
+                        last[cb] = std::max(last[cb], pos[c]);
+                        first[cb] = std::min(first[cb], pos[c]);
+                        continue;
                     }
-                if (!any) continue;
-                s.cross_index[c] = static_cast<std::int32_t>(s.cross_chunks.size());
-                s.cross_chunks.push_back(static_cast<std::uint32_t>(c));
+                    first[cb] =
+                        std::min(first[cb], static_cast<std::uint32_t>(s.range[t]));  // before the pass
+                    lanes[t * S + r] = static_cast<std::uint8_t>(lanes[t * S + r] | (1u << l));
+                    s.cross[pos[c] * S + r] = static_cast<std::uint8_t>(s.cross[pos[c] * S + r] | (1u << l));
+                    any = true;
+                }
+            if (!any) continue;
+            s.cross_index[c] = static_cast<std::int32_t>(n_cross++);
+            for (std::size_t t = 0; t < T; ++t) {
+                if (std::all_of(lanes.begin() + t * S, lanes.begin() + (t + 1) * S,
+                                [](std::uint8_t m) { return m == 0; }))
+                    continue;
+                CrossIn& in = s.cross_in[t];
+                in.chunks.push_back(static_cast<std::uint32_t>(c));
+                in.lanes.insert(in.lanes.end(), lanes.begin() + t * S, lanes.begin() + (t + 1) * S);
+                in.entry.push_back(static_cast<std::uint32_t>(s.cross_index[c]));
+                auto& w = s.wait_for[home[c]];
+                if (std::find(w.begin(), w.end(), t) == w.end()) w.push_back(static_cast<std::uint32_t>(t));
             }
         }
-        s.cross_f.assign(s.cross_chunks.size() * S * 3 * SlotLayout::kChunk, 0);
-        s.own_f.assign(T, KernelVector<double>(block_values, 0));
+        s.done = std::make_unique<DoneFlag[]>(T);
+        // A chunk's owner forces wait in their ring from its position to its sum, its back entries from its
+        // first owner (or the start of the pass, for cross bonds) to its sum: the rings outlast that, with a
+        // block of margin (a block computes its bonds before it sums).
+        std::size_t delay = 0, lead = 0;
+        for (std::size_t c = 0; c < chunks; ++c) {
+            delay = std::max<std::size_t>(delay, last[c] - pos[c]);
+            lead = std::max<std::size_t>(lead, pos[c] - first[c]);
+        }
+        auto round_up = [](std::size_t v) { return (v + kBlockChunks - 1) / kBlockChunks * kBlockChunks; };
+        s.ring = round_up(delay + 2 * kBlockChunks);
+        s.back_ring = round_up(delay + lead + 2 * kBlockChunks);
+        auto back_block = [&](std::size_t c) {
+            return home[c] * s.back_ring + (pos[c] - s.range[home[c]]) % s.back_ring;
+        };
+        s.back_entry.assign(chunks * S * K, 0);
+        for (std::size_t sl = 0; sl < s.back_entry.size(); ++sl) {
+            const std::uint32_t b = layout.partner[sl];
+            if (b == SlotLayout::kNone) continue;
+            s.back_entry[sl] =
+                static_cast<std::uint32_t>((back_block(b / K) * Q + layout.back_rank[sl]) * 3 * K + b % K);
+        }
+        std::vector<std::vector<std::uint32_t>> due(chunks);
+        for (std::size_t c = 0; c < chunks; ++c) due[last[c]].push_back(static_cast<std::uint32_t>(c));
+        s.blocks.resize(T);
+        for (std::size_t r = 0; r < T; ++r) {
+            bool waited = false;
+            for (std::size_t q = s.range[r]; q < s.range[r + 1]; q += kBlockChunks) {
+                Block b;
+                b.bond_begin = static_cast<std::uint32_t>(q);
+                b.bond_end = static_cast<std::uint32_t>(std::min(s.range[r + 1], q + kBlockChunks));
+                b.sum_begin = static_cast<std::uint32_t>(s.sum_order.size());
+                for (std::size_t t = b.bond_begin; t < b.bond_end; ++t)
+                    for (std::uint32_t c : due[t]) {
+                        s.sum_order.push_back(c);
+                        s.sum_entry.push_back(static_cast<std::uint32_t>((pos[c] - s.range[r]) % s.ring));
+                        s.sum_back.push_back(static_cast<std::uint32_t>(back_block(c)));
+                    }
+                b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
+                b.wait = false;
+                for (std::size_t t = b.bond_begin; t < b.bond_end && !waited; ++t)
+                    b.wait = waited = s.cross_index[order_[t]] >= 0;
+                s.blocks[r].push_back(b);
+            }
+        }
+        s.cross_f.assign(n_cross * per_chunk, 0);
+        s.own_f.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
+        s.f_back.assign(T * s.back_ring * Q * 3 * K, 0);
         if constexpr (Rotations) {
             s.cross_t.assign(s.cross_f.size(), 0);
-            s.own_t.assign(T, KernelVector<double>(block_values, 0));
+            s.own_t.assign(T, KernelVector<double>(s.ring * per_chunk, 0));
+            s.t_back.assign(s.f_back.size(), 0);
         }
         schedule_ = std::move(s);
         return schedule_;
@@ -494,105 +679,158 @@ private:
         refresh_deferred();
         const bool parallel = nb + n > kParallelFrom;
         Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
-        const std::size_t ranges = sched.range.size() - 1, S = layout.owned_slots;
+        const std::size_t ranges = sched.blocks.size(), S = layout.owned_slots;
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
         const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
+        const std::uint64_t epoch = step_count;
+        const bool probe_on = probe.present;
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
         simd::BrittleBondArgs ba{};
         simd::SumIntegrateArgs sa{};
         if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
+        ba.back_entry = sched.back_entry.data();
+        ba.f_back = sched.f_back.data();
+        sa.f_back = sched.f_back.data();
+        sa.extra_x = probe_ex_.data();
+        sa.extra_y = probe_ey_.data();
+        sa.extra_z = probe_ez_.data();
+        sa.extra = probe_on ? probe_flag_.data() : nullptr;
         sa.cross_f = sched.cross_f.data();
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
-        // own/own_t: owner force (torque) buffers for the listed chunks, indexed by list position.
-        auto bonds = [&](const std::uint32_t* list, std::size_t count, bool want_cross, double* own, double* own_t,
-                         std::uint64_t& broke, double& u) {
+        // The bonds of list entries; lanes by mask (indexed by list entry), owner forces as
+        // brittle_bond_sweep.
+        auto bonds = [&](const std::uint32_t* list, std::size_t count, const std::uint8_t* mask, bool want,
+                         double* own, double* own_t, const std::uint32_t* own_entry, std::uint64_t& broke,
+                         double& u) {
             if constexpr (kSimdCapable) {
                 if (simd_bonds_) {
                     simd::BondSweepStats st;
-                    simd::brittle_bond_sweep(ba, list, count, cross, want_cross, own, st);
+                    simd::brittle_bond_sweep(ba, list, count, mask, want, own, own_entry, st);
                     broke += st.broke;
                     u = std::max(u, st.utilization_sq);
                     return;
                 }
             }
-            bond_sweep_scalar(list, count, cross, want_cross, own, own_t, dt, broke, u);
+            bond_sweep_scalar(list, count, mask, want, own, own_t, own_entry, dt, broke, u);
         };
-        auto sums = [&](const std::uint32_t* list, std::size_t count, const double* own, const double* own_t) {
+        auto sums = [&](std::size_t b, std::size_t e, const double* own, const double* own_t) {
+            const std::uint32_t* list = sched.sum_order.data() + b;
+            const std::uint32_t* entry = sched.sum_entry.data() + b;
+            const std::uint32_t* back = sched.sum_back.data() + b;
             if constexpr (!Rotations) {
-                if (simd_sum_) return simd::sum_and_integrate(sa, list, count, own);
+                if (simd_sum_) return simd::sum_and_integrate(sa, list, e - b, own, entry, back);
             }
-            return sum_integrate_scalar(list, count, own, own_t, sched);
+            return sum_integrate_scalar(list, e - b, own, own_t, entry, back, sched);
         };
-        const std::size_t cross_pieces = (sched.cross_chunks.size() + kBlockChunks - 1) / kBlockChunks;
-#pragma omp parallel if (parallel)
+#pragma omp parallel if (parallel) reduction(+ : broke_now) reduction(max : util, vmax2)
         {
-            if (cross_pieces > 0) {
-#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
-                for (std::size_t t = 0; t < cross_pieces; ++t) {
-                    const std::size_t b = t * kBlockChunks, e = std::min(sched.cross_chunks.size(), b + kBlockChunks);
-                    bonds(sched.cross_chunks.data() + b, e - b, true, sched.cross_f.data() + b * per_chunk,
-                          Rotations ? sched.cross_t.data() + b * per_chunk : nullptr, broke_now, util);
-                }
+            const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+            const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+            const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
+            if (probe_on)  // the probe's forces on my spheres, before any of them moves
+                for (std::size_t r = r0; r < r1; ++r)
+                    probe_forces_of(sched.range[r] * SlotLayout::kChunk,
+                                    sched.range[r + 1] * SlotLayout::kChunk);
+            for (std::size_t r = r0; r < r1;
+                 ++r) {  // the cross bonds into my ranges, before any of my spheres moves
+                const CrossIn& in = sched.cross_in[r];
+                if (!in.chunks.empty())
+                    bonds(in.chunks.data(), in.chunks.size(), in.lanes.data(), true, sched.cross_f.data(),
+                          Rotations ? sched.cross_t.data() : nullptr, in.entry.data(), broke_now, util);
+                sched.done[r].step.store(epoch, std::memory_order_release);
             }
-#pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util, vmax2)
-            for (std::size_t r = 0; r < ranges; ++r) {
+            for (std::size_t r = r0; r < r1; ++r) {
                 double* own = sched.own_f[r].data();
                 double* own_t = Rotations ? sched.own_t[r].data() : nullptr;
-                for (std::size_t cb = sched.range[r]; cb < sched.range[r + 1]; cb += kBlockChunks) {
-                    const std::size_t count = std::min(sched.range[r + 1], cb + kBlockChunks) - cb;
-                    bonds(chunk_ids_.data() + cb, count, false, own, own_t, broke_now, util);
-                    vmax2 = std::max(vmax2, sums(chunk_ids_.data() + cb, count, own, own_t));
+                const std::size_t start = sched.range[r];
+                for (const Block& blk : sched.blocks[r]) {
+                    if (blk.wait) {
+                        for (std::uint32_t t : sched.wait_for[r]) wait_for_flag(sched.done[t].step, epoch);
+                    }
+                    const std::size_t at = (blk.bond_begin - start) % sched.ring * per_chunk;
+                    bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin,
+                          cross ? cross + blk.bond_begin * S : nullptr, false, own + at,
+                          Rotations ? own_t + at : nullptr, nullptr, broke_now, util);
+                    vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
             }
         }
         broken_bonds += broke_now;
         max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
-        if (probe.present) apply_probe();
+        if (probe_on) finish_probe_forces();
         group_reactions();
         for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
         finish_step();
     }
 
+    // Waits (spinning briefly, then yielding the core) until another thread has published this step's flag.
+    static void wait_for_flag(const std::atomic<std::uint64_t>& flag, std::uint64_t epoch) {
+        for (unsigned spins = 0; flag.load(std::memory_order_acquire) != epoch; ++spins) {
+            if (spins < 4096) {
+#if defined(__x86_64__)
+                __builtin_ia32_pause();
+#endif
+            } else {
+                std::this_thread::yield();
+            }
+        }
+    }
+
     void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
-        ba.x = p.x.data(); ba.y = p.y.data(); ba.z = p.z.data();
-        ba.vx = p.vx.data(); ba.vy = p.vy.data(); ba.vz = p.vz.data();
+        ba.x = p.x.data();
+        ba.y = p.y.data();
+        ba.z = p.z.data();
+        ba.vx = p.vx.data();
+        ba.vy = p.vy.data();
+        ba.vz = p.vz.data();
         ba.radius = p.radius.data();
         ba.uniform_radius = uniform_radius_;
-        ba.n = p.size(); ba.owned_slots = layout.owned_slots;
+        ba.n = p.size();
+        ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
-        ba.back_entry = layout.back_entry.data();
         ba.constants = bond_c.data();
         ba.uniform_constants = c_stride == 0;
         if constexpr (kSimdCapable) {
             ba.shear = slot_s.shear.data();
             ba.status = slot_s.status.data();
         }
-        ba.f_back = f_back.data();
         ba.dt = integ.dt;
-        sa.x = p.x.data(); sa.y = p.y.data(); sa.z = p.z.data();
-        sa.vx = p.vx.data(); sa.vy = p.vy.data(); sa.vz = p.vz.data();
-        sa.fx = p.fx.data(); sa.fy = p.fy.data(); sa.fz = p.fz.data();
+        sa.x = p.x.data();
+        sa.y = p.y.data();
+        sa.z = p.z.data();
+        sa.vx = p.vx.data();
+        sa.vy = p.vy.data();
+        sa.vz = p.vz.data();
+        sa.fx = p.fx.data();
+        sa.fy = p.fy.data();
+        sa.fz = p.fz.data();
         sa.inv_mass = p.inv_mass.data();
         sa.group = group_pad.data();
         sa.deferred = deferred_flag.data();
         sa.group_velocity = group_velocity.data();
-        sa.n = p.size(); sa.owned_slots = layout.owned_slots; sa.back_slots = layout.back_slots;
-        sa.f_back = f_back.data();
-        sa.dt = integ.dt; sa.local_damping = integ.local_damping; sa.viscous_damping_per_s = integ.viscous_damping_per_s;
+        sa.n = p.size();
+        sa.owned_slots = layout.owned_slots;
+        sa.back_slots = layout.back_slots;
+        sa.dt = integ.dt;
+        sa.local_damping = integ.local_damping;
+        sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
     // Bonds owned by the spheres of the listed chunks (lanes as brittle_bond_sweep selects them), each by the
-    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by list
-    // position, as brittle_bond_sweep.
-    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask, bool want,
-                           double* own, double* own_t, double dt, std::uint64_t& broke_now, double& util) {
+    // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by
+    // list position, as brittle_bond_sweep.
+    void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask,
+                           bool want, double* own, double* own_t, const std::uint32_t* own_entry, double dt,
+                           std::uint64_t& broke_now, double& util) {
         const std::size_t n = p.size(), S = layout.owned_slots, per_chunk = S * 3 * SlotLayout::kChunk;
-        std::fill(own, own + count * per_chunk, 0.0);
-        if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        if (own_entry == nullptr) {  // the list's own buffer: every lane written (0 without a bond)
+            std::fill(own, own + count * per_chunk, 0.0);
+            if constexpr (Rotations) std::fill(own_t, own_t + count * per_chunk, 0.0);
+        }
         for (std::size_t ci = 0; ci < count; ++ci) {
             const std::size_t c = list[ci];
             for (std::size_t a = c * SlotLayout::kChunk; a < std::min(n, (c + 1) * SlotLayout::kChunk); ++a) {
@@ -601,7 +839,7 @@ private:
                     const std::size_t slot = layout.slot(a, r);
                     const std::uint32_t b = layout.partner[slot];
                     if (b == SlotLayout::kNone) break;  // slots are filled in order
-                    if (lane_mask != nullptr && (((lane_mask[c * S + r] >> l) & 1u) != 0) != want) continue;
+                    if (lane_mask != nullptr && (((lane_mask[ci * S + r] >> l) & 1u) != 0) != want) continue;
                     PairKinematics kin;
                     kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
                     kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
@@ -614,13 +852,25 @@ private:
                     State s = slot_s.get(slot);
                     const auto out = Law::template compute<Rotations>(bond_c[slot * c_stride], s, kin, dt);
                     slot_s.set(slot, s);
-                    const std::size_t v = (ci * S + r) * 3 * SlotLayout::kChunk + l, w = layout.back_entry[slot];
-                    own[v] = out.force_on_a.x; own[v + 8] = out.force_on_a.y; own[v + 16] = out.force_on_a.z;
-                    f_back[w] = -out.force_on_a.x; f_back[w + 8] = -out.force_on_a.y; f_back[w + 16] = -out.force_on_a.z;
+                    const std::size_t e = own_entry ? own_entry[ci] : ci;
+                    const std::size_t v = (e * S + r) * 3 * SlotLayout::kChunk + l,
+                                      w = schedule_.back_entry[slot];
+                    own[v] = out.force_on_a.x;
+                    own[v + 8] = out.force_on_a.y;
+                    own[v + 16] = out.force_on_a.z;
+                    double* fb = schedule_.f_back.data() + w;
+                    fb[0] = -out.force_on_a.x;
+                    fb[8] = -out.force_on_a.y;
+                    fb[16] = -out.force_on_a.z;
                     if constexpr (Rotations) {
                         const Vec3 ta = torque_on_a(kin, out), tb = torque_on_b(kin, out);
-                        own_t[v] = ta.x; own_t[v + 8] = ta.y; own_t[v + 16] = ta.z;
-                        t_back[w] = tb.x; t_back[w + 8] = tb.y; t_back[w + 16] = tb.z;
+                        own_t[v] = ta.x;
+                        own_t[v + 8] = ta.y;
+                        own_t[v + 16] = ta.z;
+                        double* t = schedule_.t_back.data() + w;
+                        t[0] = tb.x;
+                        t[8] = tb.y;
+                        t[16] = tb.z;
                     }
                     broke_now += out.broke_now ? 1 : 0;
                     util = std::max(util, out.utilization_sq);
@@ -631,8 +881,9 @@ private:
 
     // Force sums of the spheres of the listed chunks (back entries, then own slots: the reference order);
     // integrates those not deferred.
-    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own, const double* own_t,
-                                const Schedule& sched) {
+    double sum_integrate_scalar(const std::uint32_t* list, std::size_t count, const double* own,
+                                const double* own_t, const std::uint32_t* own_entry,
+                                const std::uint32_t* back_entry, Schedule& sched) {
         const std::size_t n = p.size(), S = layout.owned_slots, Q = layout.back_slots;
         double vmax2 = 0;
         for (std::size_t ci = 0; ci < count; ++ci) {
@@ -641,24 +892,54 @@ private:
             for (std::size_t i = c * SlotLayout::kChunk; i < std::min(n, (c + 1) * SlotLayout::kChunk); ++i) {
                 const std::size_t l = i % SlotLayout::kChunk;
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::size_t q = 0; q < Q; ++q) {
-                    const std::size_t e = (c * Q + q) * 3 * SlotLayout::kChunk + l;
-                    sx += f_back[e]; sy += f_back[e + 8]; sz += f_back[e + 16];
-                    if constexpr (Rotations) { qx += t_back[e]; qy += t_back[e + 8]; qz += t_back[e + 16]; }
-                }
-                for (std::size_t r = 0; r < S; ++r) {
-                    const bool crossed = xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;
-                    const double* f = crossed ? sched.cross_f.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                              : own + (ci * S + r) * 3 * SlotLayout::kChunk + l;
-                    sx += f[0]; sy += f[8]; sz += f[16];
+                for (std::size_t q = 0; q < Q; ++q) {  // read, then zeroed for the ring's next chunk
+                    const std::size_t e = (back_entry[ci] * Q + q) * 3 * SlotLayout::kChunk + l;
+                    double* f = sched.f_back.data() + e;
+                    sx += f[0];
+                    sy += f[8];
+                    sz += f[16];
+                    f[0] = f[8] = f[16] = 0;
                     if constexpr (Rotations) {
-                        const double* t = crossed ? sched.cross_t.data() + (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
-                                                  : own_t + (ci * S + r) * 3 * SlotLayout::kChunk + l;
-                        qx += t[0]; qy += t[8]; qz += t[16];
+                        double* t = sched.t_back.data() + e;
+                        qx += t[0];
+                        qy += t[8];
+                        qz += t[16];
+                        t[0] = t[8] = t[16] = 0;
                     }
                 }
-                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
-                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+                for (std::size_t r = 0; r < S; ++r) {
+                    const bool crossed =
+                        xi >= 0 && ((sched.cross[c * S + r] >> l) & 1u) != 0;  // position = chunk
+                    const double* f =
+                        crossed ? sched.cross_f.data() +
+                                      (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                : own + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
+                    sx += f[0];
+                    sy += f[8];
+                    sz += f[16];
+                    if constexpr (Rotations) {
+                        const double* t =
+                            crossed ? sched.cross_t.data() +
+                                          (static_cast<std::size_t>(xi) * S + r) * 3 * SlotLayout::kChunk + l
+                                    : own_t + (own_entry[ci] * S + r) * 3 * SlotLayout::kChunk + l;
+                        qx += t[0];
+                        qy += t[8];
+                        qz += t[16];
+                    }
+                }
+                if (probe_flag_[i]) {
+                    sx += probe_ex_[i];
+                    sy += probe_ey_[i];
+                    sz += probe_ez_[i];
+                }  // then the probe
+                p.fx[i] = sx;
+                p.fy[i] = sy;
+                p.fz[i] = sz;
+                if constexpr (Rotations) {
+                    p.tx[i] = qx;
+                    p.ty[i] = qy;
+                    p.tz[i] = qz;
+                }
                 if (!deferred_flag[i]) vmax2 = std::max(vmax2, integrate_particle(i));
             }
         }
@@ -667,16 +948,31 @@ private:
 
     // Spheres in a candidate contact pair or under the probe: their forces are completed serially.
     void refresh_deferred() {
-        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds) return;
+        if (contacts.rebuilds() == deferred_contacts_rebuilds && probe_builds == deferred_probe_builds)
+            return;
         deferred_contacts_rebuilds = contacts.rebuilds();
         deferred_probe_builds = probe_builds;
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 0;
         deferred_list.clear();
         contacts.collect_spheres(deferred_list);
-        if (probe.present) deferred_list.insert(deferred_list.end(), probe_candidates.begin(), probe_candidates.end());
         std::sort(deferred_list.begin(), deferred_list.end());
         deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
+        // Free probe candidates that are not deferred get the probe's force in the pass.
+        for (std::uint32_t i : probe_flagged_) {
+            probe_flag_[i] = 0;
+            probe_ex_[i] = probe_ey_[i] = probe_ez_[i] = 0;
+        }
+        probe_flagged_.clear();
+        if (!probe.present) return;
+        probe_f_.assign(probe_candidates.size(), Vec3{});
+        probe_e_.assign(probe_candidates.size(), 0);
+        probe_touch_.assign(probe_candidates.size(), 0);
+        for (std::uint32_t i : probe_candidates)
+            if (p.group[i] == 0 && !deferred_flag[i]) {
+                probe_flag_[i] = 1;
+                probe_flagged_.push_back(i);
+            }
     }
 
     // ---- shared by both kernels ----
@@ -684,8 +980,15 @@ private:
     void group_reactions() {
         const double dt = integ.dt;
         for (std::size_t g = 1; g < group_members.size(); ++g) {
-            Vec3 s;
-            for (std::uint32_t i : group_members[g]) s += Vec3{p.fx[i], p.fy[i], p.fz[i]};
+            // Three independent left-to-right sums (Vec3 +=, member order), kept in registers.
+            double sx = 0, sy = 0, sz = 0;
+            const double *fx = p.fx.data(), *fy = p.fy.data(), *fz = p.fz.data();
+            for (std::uint32_t i : group_members[g]) {
+                sx += fx[i];
+                sy += fy[i];
+                sz += fz[i];
+            }
+            const Vec3 s{sx, sy, sz};
             group_force[g] = s;
             // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
             external_work_J -= dot(s, group_velocity[g]) * dt;
@@ -727,34 +1030,85 @@ private:
         probe_skin_used += max_speed * integ.dt;
     }
 
-    void apply_probe() {
-        double fz = 0, energy = 0;
+    // The probe's force on free sphere i and its penalty energy; false when they do not touch.
+    bool probe_force(std::uint32_t i, Vec3& f, double& energy) const {
+        if (p.group[i] > 0) return false;
         // A centre more than its radius below the face plane is farther than that from the whole rod (every
         // surface point is at or above the plane), and so is the computed distance: skip it without computing
         // it (the margin covers the rounding of h^2). Exactly the spheres the full test would skip.
-        const double below = probe.face_z;
+        if (probe.face_z - p.z[i] > p.radius[i] * (1 + 1e-9)) return false;
+        const Vec3 c{p.x[i], p.y[i], p.z[i]};
+        const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
+        const double r = p.radius[i];
+        const double overlap = r - pd.signed_distance;
+        if (overlap <= 0) return false;
+        const double fn = probe.stiffness_N_m * overlap;  // penalty spring along the surface normal
+        f = pd.outward * fn;
+        if (probe.tan_phi > 0) {
+            // Friction without history: viscous-regularised Coulomb opposing the tangential slip velocity.
+            Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
+            Vec3 vt = v_rel - pd.outward * dot(v_rel, pd.outward);
+            const double vtn = norm(vt);
+            if (vtn > 0) f -= vt * (probe.tan_phi * fn / vtn);
+        }
+        energy = 0.5 * fn * overlap;
+        return true;
+    }
+
+    void apply_probe() {
+        double fz = 0, energy = 0;
         for (std::uint32_t i : probe_candidates) {
-            if (p.group[i] > 0) continue;
-            if (below - p.z[i] > p.radius[i] * (1 + 1e-9)) continue;
-            const Vec3 c{p.x[i], p.y[i], p.z[i]};
-            const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
-            const double r = p.radius[i];
-            const double overlap = r - pd.signed_distance;
-            if (overlap <= 0) continue;
-            const double fn = probe.stiffness_N_m * overlap;  // penalty spring along the surface normal
-            Vec3 f = pd.outward * fn;
-            if (probe.tan_phi > 0) {
-                // Friction without history: viscous-regularised Coulomb opposing the tangential slip velocity.
-                Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
-                Vec3 vt = v_rel - pd.outward * dot(v_rel, pd.outward);
-                const double vtn = norm(vt);
-                if (vtn > 0) f -= vt * (probe.tan_phi * fn / vtn);
-            }
+            Vec3 f;
+            double e = 0;
+            if (!probe_force(i, f, e)) continue;
             p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
             fz -= f.z;
-            energy += 0.5 * fn * overlap;
+            energy += e;
         }
         probe.force_z = fz;  // > 0 when the spheres push the probe up (it pushes them down)
+        probe_energy_J = energy;
+    }
+
+    // Slot kernels: the probe's forces on the candidates of spheres [i0, i1), computed before the pass (they
+    // need only x_n, v_n) and added to the bond sums there (probe_extra_), as the reference adds them after.
+    void probe_forces_of(std::size_t i0, std::size_t i1) {
+        auto lo = std::lower_bound(probe_candidates.begin(), probe_candidates.end(),
+                                   static_cast<std::uint32_t>(i0));
+        auto hi =
+            std::lower_bound(lo, probe_candidates.end(), static_cast<std::uint32_t>(std::min(i1, p.size())));
+        for (auto it = lo; it != hi; ++it) {
+            const std::size_t k = static_cast<std::size_t>(it - probe_candidates.begin());
+            const std::uint32_t i = *it;
+            Vec3 f;
+            double e = 0;
+            probe_touch_[k] = probe_force(i, f, e) ? 1 : 0;
+            probe_f_[k] = probe_touch_[k] ? f : Vec3{};
+            probe_e_[k] = e;
+            if (probe_flag_[i]) {
+                probe_ex_[i] = probe_f_[k].x;
+                probe_ey_[i] = probe_f_[k].y;
+                probe_ez_[i] = probe_f_[k].z;
+            }
+        }
+    }
+
+    // After the pass: the probe's force and energy summed in candidate order (the reference's), and the
+    // forces on the deferred candidates (contact spheres) added after their contacts, as the reference does.
+    void finish_probe_forces() {
+        double fz = 0, energy = 0;
+        for (std::size_t k = 0; k < probe_candidates.size(); ++k) {
+            if (!probe_touch_[k]) continue;
+            const std::uint32_t i = probe_candidates[k];
+            const Vec3& f = probe_f_[k];
+            if (!probe_flag_[i]) {
+                p.fx[i] += f.x;
+                p.fy[i] += f.y;
+                p.fz[i] += f.z;
+            }
+            fz -= f.z;
+            energy += probe_e_[k];
+        }
+        probe.force_z = fz;
         probe_energy_J = energy;
     }
 
@@ -789,22 +1143,42 @@ private:
             double ax = p.fx[i] * im - c_visc * p.vx[i];
             double ay = p.fy[i] * im - c_visc * p.vy[i];
             double az = p.fz[i] * im - c_visc * p.vz[i];
-            if (lambda != 0) { ax = damp(ax, p.vx[i]); ay = damp(ay, p.vy[i]); az = damp(az, p.vz[i]); }
-            p.vx[i] += ax * dt; p.vy[i] += ay * dt; p.vz[i] += az * dt;
+            if (lambda != 0) {
+                ax = damp(ax, p.vx[i]);
+                ay = damp(ay, p.vy[i]);
+                az = damp(az, p.vz[i]);
+            }
+            p.vx[i] += ax * dt;
+            p.vy[i] += ay * dt;
+            p.vz[i] += az * dt;
             if constexpr (Rotations) {
                 const double ii = p.inv_inertia[i];
                 double bx = p.tx[i] * ii - c_visc * p.wx[i];
                 double by = p.ty[i] * ii - c_visc * p.wy[i];
                 double bz = p.tz[i] * ii - c_visc * p.wz[i];
-                if (lambda != 0) { bx = damp(bx, p.wx[i]); by = damp(by, p.wy[i]); bz = damp(bz, p.wz[i]); }
-                p.wx[i] += bx * dt; p.wy[i] += by * dt; p.wz[i] += bz * dt;
+                if (lambda != 0) {
+                    bx = damp(bx, p.wx[i]);
+                    by = damp(by, p.wy[i]);
+                    bz = damp(bz, p.wz[i]);
+                }
+                p.wx[i] += bx * dt;
+                p.wy[i] += by * dt;
+                p.wz[i] += bz * dt;
             }
         } else {
             const Vec3& v = group_velocity[g];
-            p.vx[i] = v.x; p.vy[i] = v.y; p.vz[i] = v.z;
-            if constexpr (Rotations) { p.wx[i] = 0; p.wy[i] = 0; p.wz[i] = 0; }
+            p.vx[i] = v.x;
+            p.vy[i] = v.y;
+            p.vz[i] = v.z;
+            if constexpr (Rotations) {
+                p.wx[i] = 0;
+                p.wy[i] = 0;
+                p.wz[i] = 0;
+            }
         }
-        p.x[i] += p.vx[i] * dt; p.y[i] += p.vy[i] * dt; p.z[i] += p.vz[i] * dt;
+        p.x[i] += p.vx[i] * dt;
+        p.y[i] += p.vy[i] * dt;
+        p.z[i] += p.vz[i] * dt;
         return p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
     }
 

@@ -1,8 +1,8 @@
-// The fast step kernels (engine/core/bond_kernel.hpp: "scalar", the slot layout with each law's scalar compute,
-// and "simd", its AVX-512 kernels) against the reference kernel (the original bond-list loop), for every
-// registered bond law, with rotations blocked and free, with and without friction: after a run that breaks
-// bonds, every position, velocity, bond state and reported force must be the same number, bit for bit. The
-// kernels do the same floating-point operations in the same order (no FMA), so any difference is a bug.
+// The fast step kernels (engine/core/bond_kernel.hpp: "scalar", the slot layout with each law's scalar
+// compute, and "simd", its AVX-512 kernels) against the reference kernel (the original bond-list loop), for
+// every registered bond law, with rotations blocked and free, with and without friction: after a run that
+// breaks bonds, every position, velocity, bond state and reported force must be the same number, bit for bit.
+// The kernels do the same floating-point operations in the same order (no FMA), so any difference is a bug.
 // A second case covers the probe and unbonded contacts (the spheres whose forces the slot kernels complete
 // after the parallel sweep).
 #include <gtest/gtest.h>
@@ -28,22 +28,27 @@ struct Trace {
     std::vector<double> values;  // positions, velocities, forces, energies, bond outputs, per recorded step
     std::uint64_t broken = 0;
     std::size_t touching_or_apart = 0;
+    double probe_force = 0;
 };
 
 void record(const Simulation& sim, Trace& t) {
     const Particles& p = sim.particles();
-    for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz}) t.values.insert(t.values.end(), v->begin(), v->end());
-    for (const auto* v : {&p.wx, &p.wy, &p.wz, &p.tx, &p.ty, &p.tz}) t.values.insert(t.values.end(), v->begin(), v->end());
+    for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz})
+        t.values.insert(t.values.end(), v->begin(), v->end());
+    for (const auto* v : {&p.wx, &p.wy, &p.wz, &p.tx, &p.ty, &p.tz})
+        t.values.insert(t.values.end(), v->begin(), v->end());
     for (int g = 1; g <= 2; ++g) {
         const Vec3 f = sim.group_force(g);
         t.values.insert(t.values.end(), {f.x, f.y, f.z});
     }
-    t.values.insert(t.values.end(), {sim.max_bond_utilization(), sim.elastic_energy(), sim.kinetic_energy(),
-                                     sim.external_work(), sim.probe_force_z(), static_cast<double>(sim.broken_bonds())});
+    t.values.insert(t.values.end(),
+                    {sim.max_bond_utilization(), sim.elastic_energy(), sim.kinetic_energy(),
+                     sim.external_work(), sim.probe_force_z(), static_cast<double>(sim.broken_bonds())});
     const BondForces bf = sim.bond_forces();
     for (std::size_t k = 0; k < bf.normal_N.size(); ++k)
-        t.values.insert(t.values.end(), {static_cast<double>(bf.normal_N[k]), static_cast<double>(bf.shear_N[k]),
-                                         static_cast<double>(bf.broken[k])});
+        t.values.insert(t.values.end(),
+                        {static_cast<double>(bf.normal_N[k]), static_cast<double>(bf.shear_N[k]),
+                         static_cast<double>(bf.broken[k])});
 }
 
 Material law_material(const std::string& law, double friction_rad) {
@@ -82,7 +87,8 @@ Material law_material(const std::string& law, double friction_rad) {
 // A 2-layer strip pulled fast enough to break bonds (a fracture front, broken pairs touching and apart).
 Trace run_strip(const Material& m, bool rotations, BondKernel kernel, int threads) {
     omp_set_num_threads(threads);
-    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 3.3}, {"length_mm", 9}, {"grip_length_mm", 1.5}, {"layers", 2}};
+    nlohmann::json sj = {
+        {"shape", "rectangle"}, {"width_mm", 3.3}, {"length_mm", 9}, {"grip_length_mm", 1.5}, {"layers", 2}};
     const specimen::Specimen s = specimen::build_specimen("tensile", sj);
     Material mm = m;
     mm.rotations = rotations || m.moment_transfer;
@@ -130,12 +136,14 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
     Trace simd;
     for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd}) {
         const Trace t = run_strip(m, c.rotations, k, 1);
-        EXPECT_EQ(mismatches(ref, t), 0u) << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
+        EXPECT_EQ(mismatches(ref, t), 0u)
+            << t.kernel << " differs from the reference (" << ref.values.size() << " values)";
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
         if (k == BondKernel::Simd) simd = t;
     }
     // Which kernel ran: the AVX-512 bond kernel for the brittle family with rotations blocked.
-    const bool brittle_family = c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
+    const bool brittle_family =
+        c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
     if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
         EXPECT_EQ(simd.kernel, "scalar");
     else
@@ -154,7 +162,8 @@ std::vector<LawCase> law_cases() {
 }
 
 std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
-    std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") + (info.param.friction_rad > 0 ? "_friction" : "");
+    std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") +
+                    (info.param.friction_rad > 0 ? "_friction" : "");
     for (char& ch : s)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
     return s;
@@ -166,7 +175,8 @@ INSTANTIATE_TEST_SUITE_P(AllLaws, KernelEquivalence, ::testing::ValuesIn(law_cas
 // unbonded contacts, so the probe's force reaches the bottom layer only if those contacts work.
 Trace run_probe_on_unbonded_layers(BondKernel kernel, int threads) {
     omp_set_num_threads(threads);
-    nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 6}, {"length_mm", 8}, {"grip_length_mm", 1}, {"layers", 2}};
+    nlohmann::json sj = {
+        {"shape", "rectangle"}, {"width_mm", 6}, {"length_mm", 8}, {"grip_length_mm", 1}, {"layers", 2}};
     specimen::Specimen s = specimen::build_specimen("tensile", sj);
     specimen::Specimen cut = s;
     cut.bond_i.clear();
@@ -218,30 +228,59 @@ TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
     }
 }
 
-// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel.
-TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
-    const Material m = law_material("cohesive-brittle", 0.0);
-    auto run = [&](BondKernel k, int threads) {
-        omp_set_num_threads(threads);
-        nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 14}, {"length_mm", 32}, {"grip_length_mm", 2}};
-        const specimen::Specimen s = specimen::build_specimen("tensile", sj);
-        EXPECT_GT(s.size() + s.bonds(), 20000u) << "must be large enough to run in parallel";
-        SimulationOptions o;
-        o.kernel = k;
-        auto sim = make_simulation(m, s, o);
+// Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a
+// strip pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each
+// thread for its own spheres).
+Trace run_large(BondKernel k, int threads, bool with_probe) {
+    omp_set_num_threads(threads);
+    const Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
+    nlohmann::json sj = {{"shape", "rectangle"},
+                         {"width_mm", with_probe ? 10 : 14},
+                         {"length_mm", with_probe ? 16 : 32},
+                         {"grip_length_mm", 2},
+                         {"layers", with_probe ? 2 : 1}};
+    const specimen::Specimen s = specimen::build_specimen("tensile", sj);
+    EXPECT_GT(s.size() + s.bonds(), 4 * kParallelFromWork) << "must be large enough to run in parallel";
+    SimulationOptions o;
+    o.kernel = k;
+    if (with_probe) {
+        o.probe = true;
+        o.probe_geometry.radius_m = 3e-3;
+        o.probe_geometry.chamfer_m = 0.5e-3;
+        o.probe_geometry.axis_x = 8e-3;
+        o.probe_geometry.axis_y = 5e-3;
+        o.probe_friction_angle_rad = 0.2;
+    }
+    auto sim = make_simulation(m, s, o);
+    if (with_probe) {
+        double top = -1e300;
+        for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.z[i] + s.radius[i]);
+        sim->set_probe(top, -40.0);
+    } else {
         sim->set_group_velocity(kMoving, {20.0, 0, 0});
-        Trace t;
-        for (int i = 1; i <= 800; ++i) {
-            sim->step();
-            if (i % 400 == 0) record(*sim, t);
+    }
+    Trace t;
+    for (int i = 1; i <= 800; ++i) {
+        sim->step();
+        if (i % 400 == 0) record(*sim, t);
+    }
+    t.broken = sim->broken_bonds();
+    t.probe_force = sim->probe_force_z();
+    return t;
+}
+
+TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
+    for (bool with_probe : {false, true}) {
+        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
+        if (with_probe)
+            EXPECT_GT(ref1.probe_force, 0.0) << "the probe must push";
+        else
+            EXPECT_GT(ref1.broken, 0u);
+        for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
+            const Trace t2 = run_large(k, 2, with_probe);
+            EXPECT_EQ(mismatches(ref1, t2), 0u)
+                << bond_kernel_name(k) << " on 2 threads vs the reference on 1"
+                << (with_probe ? ", probe" : "");
         }
-        t.broken = sim->broken_bonds();
-        return t;
-    };
-    const Trace ref1 = run(BondKernel::Reference, 1);
-    EXPECT_GT(ref1.broken, 0u);
-    for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
-        const Trace t2 = run(k, 2);
-        EXPECT_EQ(mismatches(ref1, t2), 0u) << bond_kernel_name(k) << " on 2 threads vs the reference on 1";
     }
 }
