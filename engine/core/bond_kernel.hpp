@@ -39,6 +39,7 @@ struct BrittleBondArgs {
     const double *x, *y, *z, *vx, *vy, *vz, *radius;
     std::size_t n = 0, owned_slots = 0;
     bool uniform_radius = false;                // every sphere has radius[0]
+    bool avoid_granular_ratcheting = true;      // shear kinematics (contact_kinematics.hpp)
     const std::uint32_t* partner = nullptr;     // per slot
     const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
     const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot

@@ -168,6 +168,7 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
     kin.ra = a.radius[ia];
     kin.rb = a.radius[ib];
+    kin.avoid_granular_ratcheting = a.avoid_granular_ratcheting;
     const std::size_t v = SlotLayout::vec3_of_slot(slot), w = a.back_entry[slot];
     Brittle::State s;
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
@@ -196,6 +197,7 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
     const std::size_t n = a.n, S = a.owned_slots;
+    const bool ratchet = a.avoid_granular_ratcheting;
     const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
     double *shear = a.shear, *f_back = a.f_back;
     // Uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation quotients are the
@@ -281,10 +283,13 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
                           _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
             const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));
             const Vec8 np{_mm512_mul_pd(dp.x, invp), _mm512_mul_pd(dp.y, invp), _mm512_mul_pd(dp.z, invp)};
-            const __m512d ndv = dot8(n8, dv);
-            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(dv.x, _mm512_mul_pd(n8.x, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(dv.y, _mm512_mul_pd(n8.y, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(dv.z, _mm512_mul_pd(n8.z, ndv)), dt)};
+            // ScGeom::getIncidentVel: the translational relative velocity times alpha = (rA + rB) / |d|.
+            const __m512d alpha = ratchet ? _mm512_mul_pd(rsum, inv) : one;
+            const Vec8 rv{_mm512_mul_pd(dv.x, alpha), _mm512_mul_pd(dv.y, alpha), _mm512_mul_pd(dv.z, alpha)};
+            const __m512d ndv = dot8(n8, rv);
+            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(rv.x, _mm512_mul_pd(n8.x, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(rv.y, _mm512_mul_pd(n8.y, ndv)), dt),
+                           _mm512_mul_pd(_mm512_sub_pd(rv.z, _mm512_mul_pd(n8.z, ndv)), dt)};
             // Status: Bonded = 0, Separated = 2.
             const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0));
             const __mmask8 bonded =

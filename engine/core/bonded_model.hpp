@@ -139,6 +139,7 @@ public:
         if (kernel == BondKernel::Simd && (Rotations || !simd_kernels_supported()))
             kernel = BondKernel::Scalar;
         kernel_ = kernel;
+        ratchet_ = m.avoid_granular_ratcheting;
         simd_bonds_ = kernel_ == BondKernel::Simd && kSimdCapable;  // else the law's scalar compute
         simd_sum_ = kernel_ == BondKernel::Simd && !Rotations;
         std::vector<Constants> per_bond(nb);
@@ -337,6 +338,7 @@ public:
   private:
     BondKernel kernel_ = BondKernel::Reference;
     bool simd_bonds_ = false, simd_sum_ = false, uniform_radius_ = false;
+    bool ratchet_ = true;  // Material::avoid_granular_ratcheting
     std::size_t c_stride = 1;
     std::vector<Constants> bond_c;  // reference: per bond (or one); slots: per flat slot (or one)
     std::vector<State> bond_s;      // reference kernel's states, per bond
@@ -384,6 +386,7 @@ public:
                 kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
                 kin.ra = p.radius[a];
                 kin.rb = p.radius[b];
+                kin.avoid_granular_ratcheting = ratchet_;
                 if constexpr (Rotations) {
                     kin.wa = p.angular_velocity(a);
                     kin.wb = p.angular_velocity(b);
@@ -789,6 +792,7 @@ public:
         ba.vz = p.vz.data();
         ba.radius = p.radius.data();
         ba.uniform_radius = uniform_radius_;
+        ba.avoid_granular_ratcheting = ratchet_;
         ba.n = p.size();
         ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
@@ -845,6 +849,7 @@ public:
                     kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
                     kin.ra = p.radius[a];
                     kin.rb = p.radius[b];
+                    kin.avoid_granular_ratcheting = ratchet_;
                     if constexpr (Rotations) {
                         kin.wa = p.angular_velocity(a);
                         kin.wb = p.angular_velocity(b);

@@ -30,6 +30,7 @@ struct Material {
     double normal_cohesion_Pa = 0;   // Cn
     double shear_cohesion_Pa = 0;    // Cs (C_T in the paper)
     AdhesionArea adhesion_area = AdhesionArea::Yade;
+    bool avoid_granular_ratcheting = true;  // YADE's shear kinematics flag (contact_kinematics.hpp), default on
     bool rotations = false;          // particle rotations (blocked in the paper)
     bool moment_transfer = false;    // rolling/twisting moments carried by bonds
     double rolling_stiffness_beta = 0;   // beta_r in eq. 9

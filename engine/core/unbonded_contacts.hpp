@@ -30,6 +30,7 @@ public:
         kn_unit_ = kn_unit_radius;  // Kn of two spheres of radius 1 m (Kn scales with the radii, eq. 6)
         alpha_ = m.stiffness_ratio;
         tan_phi_ = std::tan(m.friction_angle_rad);
+        ratchet_ = m.avoid_granular_ratcheting;
         pairs_.clear();
         used_skin_ = 1e300;  // force a build on the first step
     }
@@ -52,6 +53,7 @@ public:
             k.dv = {p.vx[c.b] - p.vx[c.a], p.vy[c.b] - p.vy[c.a], p.vz[c.b] - p.vz[c.a]};
             k.ra = p.radius[c.a];
             k.rb = p.radius[c.b];
+            k.avoid_granular_ratcheting = ratchet_;
             if (norm2(k.d) >= (k.ra + k.rb) * (k.ra + k.rb)) {
                 c.shear = Vec3{};
                 c.touching = false;
@@ -109,6 +111,7 @@ private:
     const std::vector<std::uint32_t>* bond_a_ = nullptr;
     const std::vector<std::uint32_t>* bond_b_ = nullptr;
     double r_max_ = 0, skin_ = 0, kn_unit_ = 0, alpha_ = 0, tan_phi_ = 0;
+    bool ratchet_ = true;  // Material::avoid_granular_ratcheting
     double used_skin_ = 0;
     std::size_t rebuilds_ = 0;
 

@@ -42,6 +42,9 @@ Material material_from_json(const nlohmann::json& raw) {
     if (area == "yade") m.adhesion_area = AdhesionArea::Yade;
     else if (area == "paper") m.adhesion_area = AdhesionArea::Paper;
     else throw JobError("/parameters/adhesion_area: must be 'yade' or 'paper'");
+    if (!p["avoid_granular_ratcheting"].is_boolean())
+        throw JobError("/parameters/avoid_granular_ratcheting: must be true or false");
+    m.avoid_granular_ratcheting = p["avoid_granular_ratcheting"].get<bool>();
     m.rotations = p.value("rotations", false);
     m.moment_transfer = p.value("moment_transfer", false);
     m.rolling_stiffness_beta = p.value("rolling_stiffness_beta", 0.0);

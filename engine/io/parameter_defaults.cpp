@@ -9,6 +9,7 @@ nlohmann::json complete_parameters(const nlohmann::json& parameters) {
         {"friction_angle_deg", 0.0},
         {"stiffness_ratio", 0.3},
         {"adhesion_area", "yade"},
+        {"avoid_granular_ratcheting", true},
         {"rotations", false},
         {"moment_transfer", false},
         {"rolling_stiffness_beta", 0.0},

@@ -43,6 +43,7 @@ int run_pair(const std::string& in, const std::string& out_path) {
     m.normal_cohesion_Pa = cfg.at("Cn_Pa");
     m.shear_cohesion_Pa = cfg.at("Cs_Pa");
     m.adhesion_area = AdhesionArea::Yade;
+    m.avoid_granular_ratcheting = cfg.value("avoid_granular_ratcheting", true);
     const double r = cfg.at("radius_m");
     specimen::Specimen s;
     auto add = [&](double x, specimen::Tag t) {
@@ -64,7 +65,7 @@ int run_pair(const std::string& in, const std::string& out_path) {
     const long max_steps = cfg.at("max_steps");
     const Vec3 b0 = sim.particles().position(1);
     json rec = {{"broke", false}, {"peak_fn_tension", 0.0}, {"peak_fs", 0.0}, {"peak_f_on_b", 0.0}};
-    const auto& c = sim.model().bond_c.at(0);
+    const auto& c = sim.model().constants(0);
     rec["kn"] = c.kn;
     rec["ks"] = c.ks;
     rec["normal_adhesion"] = c.fn_max;
@@ -83,7 +84,7 @@ int run_pair(const std::string& in, const std::string& out_path) {
         }
         const Vec3 fb = sim.group_force(kMoving);
         const double fn = c.kn * un;  // > 0 compression, from the positions the step used
-        const double fs = norm(sim.model().bond_s.at(0).shear_force);
+        const double fs = sim.model().bond_shear_force(0);
         rec["peak_fn_tension"] = std::max(rec["peak_fn_tension"].get<double>(), -fn);
         rec["peak_fs"] = std::max(rec["peak_fs"].get<double>(), fs);
         rec["peak_f_on_b"] = std::max(rec["peak_f_on_b"].get<double>(), norm(fb));

@@ -150,3 +150,43 @@ TEST(TwoSpheres, BrokenBondOnlyPushes) {
     }
     EXPECT_GT(max_push, 0.0);
 }
+
+namespace {
+
+// Shear stiffness of a bond stretched to |d| = 2R + stretch: dFs / d(tangential displacement).
+double stretched_shear_stiffness(bool avoid_granular_ratcheting, double stretch_m, double& dist_m) {
+    Material m = paper_material();
+    m.normal_cohesion_Pa = m.shear_cohesion_Pa = 1e12;  // nothing breaks
+    m.avoid_granular_ratcheting = avoid_granular_ratcheting;
+    SimulationOptions o;
+    o.local_damping = 0;
+    PaperModel sim(m, two_spheres(kR), o);
+    sim.set_group_velocity(kFixed, Vec3{});
+    const double v_n = 1.0;
+    sim.set_group_velocity(kMoving, {v_n, 0, 0});
+    const int stretch_steps = static_cast<int>(stretch_m / (v_n * sim.dt()));
+    for (int i = 0; i < stretch_steps; ++i) sim.step();
+    const double v_t = 1e-2;
+    sim.set_group_velocity(kMoving, {0, v_t, 0});
+    for (int i = 0; i < 5; ++i) sim.step();  // the velocity change reaches the bond one step later
+    const double y0 = sim.particles().position(1).y, fs0 = sim.bond_forces().shear_N[0];
+    for (int i = 0; i < 20; ++i) sim.step();
+    const double y1 = sim.particles().position(1).y, fs1 = sim.bond_forces().shear_N[0];
+    dist_m = norm(sim.particles().position(1) - sim.particles().position(0));
+    return (fs1 - fs0) / (y1 - y0);
+}
+
+}  // namespace
+
+TEST(TwoSpheres, ShearIncrementOfAStretchedBondIsScaledByRadiiOverDistanceAsYade) {
+    // YADE 2023.02a ScGeom::getIncidentVel, avoidGranularRatcheting (default): the translational relative
+    // velocity is multiplied by (rA + rB) / |d|, so a bond stretched 5 % is 1/1.05 as stiff in shear.
+    const Material m = paper_material();
+    const double ks = m.stiffness_ratio * m.particle_modulus_Pa * kR;
+    double dist_on = 0, dist_off = 0;
+    const double k_on = stretched_shear_stiffness(true, 0.05 * 2 * kR, dist_on);
+    const double k_off = stretched_shear_stiffness(false, 0.05 * 2 * kR, dist_off);
+    ASSERT_NEAR(dist_on / (2 * kR), 1.05, 0.002);
+    EXPECT_NEAR(k_on, ks * (2 * kR) / dist_on, 1e-5 * ks);
+    EXPECT_NEAR(k_off, ks, 1e-5 * ks);  // contact-point kinematics: no scaling
+}

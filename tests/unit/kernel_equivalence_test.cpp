@@ -119,17 +119,20 @@ struct LawCase {
     std::string law;
     bool rotations;
     double friction_rad;
+    bool avoid_granular_ratcheting = true;  // false: YADE's contact-point shear kinematics
 };
 
 void PrintTo(const LawCase& c, std::ostream* os) {
-    *os << c.law << (c.rotations ? ", rotations" : ", no rotations") << ", friction " << c.friction_rad;
+    *os << c.law << (c.rotations ? ", rotations" : ", no rotations") << ", friction " << c.friction_rad
+        << (c.avoid_granular_ratcheting ? "" : ", contact-point kinematics");
 }
 
 class KernelEquivalence : public ::testing::TestWithParam<LawCase> {};
 
 TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
     const LawCase c = GetParam();
-    const Material m = law_material(c.law, c.friction_rad);
+    Material m = law_material(c.law, c.friction_rad);
+    m.avoid_granular_ratcheting = c.avoid_granular_ratcheting;
     const Trace ref = run_strip(m, c.rotations, BondKernel::Reference, 1);
     ASSERT_EQ(ref.kernel, "reference");
     EXPECT_GT(ref.broken, 20u) << "the run must break bonds so the test covers breakage";
@@ -158,12 +161,15 @@ std::vector<LawCase> law_cases() {
             out.push_back({law, true, phi});
         }
     }
+    out.push_back({"cohesive-brittle", false, 0.3, false});
+    out.push_back({"cohesive-brittle", true, 0.3, false});
     return out;
 }
 
 std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
     std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") +
-                    (info.param.friction_rad > 0 ? "_friction" : "");
+                    (info.param.friction_rad > 0 ? "_friction" : "") +
+                    (info.param.avoid_granular_ratcheting ? "" : "_contact_point");
     for (char& ch : s)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
     return s;
