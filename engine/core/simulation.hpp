@@ -46,6 +46,10 @@ public:
     virtual ~Simulation() = default;
     virtual void step() = 0;
     virtual const Particles& particles() const = 0;
+    // Write access for static relaxation (protocol/fire_relaxation.hpp) between steps. A change must keep
+    // x - v dt (the position the last force evaluation saw; the shear history counts v dt as the step's
+    // displacement): move a sphere by d with v += d / dt, or change v to v' with x += (v' - v) dt.
+    virtual Particles& particles_for_relaxation() = 0;
     virtual void set_group_velocity(int group, const Vec3& v) = 0;
     virtual void set_local_damping(double coefficient) = 0;
     virtual double local_damping() const = 0;

@@ -105,6 +105,23 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     s.loading.fast_local_damping = get_or(ld, "adaptive_fast_damping", -1.0);
     s.loading.max_travel_m = get_or(ld, "max_displacement_mm", 30.0) * 1e-3;
     if (!(s.loading.speed_m_s > 0)) throw JobError("/loading/numerical_speed_mm_s: must be > 0");
+    const std::string method = get_or(ld, "method", std::string("dynamic"));
+    if (method == "dynamic") s.loading.method = protocol::LoadingOptions::Method::Dynamic;
+    else if (method == "fire") s.loading.method = protocol::LoadingOptions::Method::Fire;
+    else throw JobError("/loading/method: must be 'dynamic' or 'fire', not '" + method + "'");
+    s.loading.increment_m = get_or(ld, "fire_increment_mm", 0.005) * 1e-3;
+    s.loading.elastic_increment_m = get_or(ld, "fire_elastic_increment_mm", 0.1) * 1e-3;
+    s.loading.min_increment_m = get_or(ld, "fire_min_increment_mm", 1e-5) * 1e-3;
+    s.loading.fire.force_tolerance = get_or(ld, "fire_force_tolerance", 1e-4);
+    s.loading.fire.max_iterations = get_or<std::uint64_t>(ld, "fire_max_iterations", 20'000);
+    if (!(s.loading.increment_m > 0)) throw JobError("/loading/fire_increment_mm: must be > 0");
+    if (!(s.loading.min_increment_m > 0 && s.loading.min_increment_m <= s.loading.increment_m))
+        throw JobError("/loading/fire_min_increment_mm: must be in (0, fire_increment_mm]");
+    if (!(s.loading.elastic_increment_m >= s.loading.increment_m))
+        throw JobError("/loading/fire_elastic_increment_mm: must be >= fire_increment_mm");
+    if (!(s.loading.fire.force_tolerance > 0 && s.loading.fire.force_tolerance < 1))
+        throw JobError("/loading/fire_force_tolerance: must be in (0, 1)");
+    if (s.loading.fire.max_iterations == 0) throw JobError("/loading/fire_max_iterations: must be >= 1");
 
     const nlohmann::json& pr = member(job, "probe");
     s.simulation.probe_geometry.radius_m = 0.5 * get_or(pr, "diameter_mm", 8.0) * 1e-3;

@@ -153,6 +153,7 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         {"ke_to_elastic_max_pre_failure", r.ke_to_elastic_max_pre_failure},
         {"threshold", qs_threshold},
         {"passed", r.ke_to_elastic_max_pre_failure < qs_threshold},
+        {"method", lo.method == protocol::LoadingOptions::Method::Fire ? "fire" : "dynamic"},
         {"adaptive_speed", lo.adaptive},
         {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
         {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
@@ -160,6 +161,17 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         {"note", "kinetic / elastic energy before the first bond breaks must stay below the threshold; brittle "
                  "breakage itself releases kinetic energy at the peak. Halving numerical_speed_mm_s should move "
                  "the peak by < 2 % (make validate checks it)"}};
+    if (lo.method == protocol::LoadingOptions::Method::Fire)
+        s["fire"] = {{"increments", r.increments},
+                     {"unconverged_increments", r.unconverged_increments},
+                     {"force_tolerance", lo.fire.force_tolerance},
+                     {"max_relative_residual_pre_peak", r.max_relative_residual_pre_peak},
+                     {"increment_mm", lo.increment_m * 1e3},
+                     {"elastic_increment_mm", lo.elastic_increment_m * 1e3},
+                     {"min_increment_mm", lo.min_increment_m * 1e3},
+                     {"note", "each increment is relaxed to static equilibrium (FIRE); steps count every force "
+                              "evaluation. Halving fire_increment_mm should move the peak by < 2 %"}};
+    s["steps_to_peak"] = r.step_at_peak;
     s["broken_bonds"] = sim->broken_bonds();
     s["particles"] = spec.size();
     s["bonds"] = spec.bonds();

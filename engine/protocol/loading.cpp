@@ -1,5 +1,7 @@
 #include "engine/protocol/loading.hpp"
 
+#include "engine/protocol/incremental_loading.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,7 +43,43 @@ Snapshot take_snapshot(const Simulation& sim, const std::string& label, double t
     return s;
 }
 
+CurvePoint sample_point(const Simulation& sim, const LoadingDriver& driver) {
+    CurvePoint c;
+    c.time_s = sim.time();
+    c.travel_m = driver.travel(sim);
+    c.force_N = driver.force(sim);
+    c.reaction_N = driver.reaction(sim);
+    c.gauge_strain = driver.gauge_strain(sim);
+    c.step = sim.steps();
+    c.broken_bonds = sim.broken_bonds();
+    c.kinetic_J = sim.kinetic_energy();
+    c.elastic_J = sim.elastic_energy();
+    c.work_J = sim.external_work();
+    if (!std::isfinite(c.kinetic_J) || !std::isfinite(c.elastic_J))
+        throw InstabilityError(instability_message(sim, "non-finite energy"));
+    // Energy balance: damping and breakage only remove energy, so what is stored cannot exceed the work
+    // put in; a kinetic excess means the integration is creating energy.
+    if (c.kinetic_J > c.elastic_J && c.kinetic_J + c.elastic_J > 1.5 * std::abs(c.work_J) + 1e-9)
+        throw InstabilityError(instability_message(sim, "kinetic energy above the work done"));
+    return c;
+}
+
+void quasi_static_check(LoadingResult& r) {
+    for (const CurvePoint& c : r.curve) {
+        if (c.step > r.step_at_peak) break;
+        if (c.force_N < 0.2 * r.peak_force_N || c.elastic_J <= 0) continue;
+        r.ke_to_elastic_max_pre_peak = std::max(r.ke_to_elastic_max_pre_peak, c.kinetic_J / c.elastic_J);
+        if (c.broken_bonds == 0)
+            r.ke_to_elastic_max_pre_failure = std::max(r.ke_to_elastic_max_pre_failure, c.kinetic_J / c.elastic_J);
+    }
+    const CurvePoint* near_peak = nullptr;
+    for (const CurvePoint& c : r.curve)
+        if (c.step <= r.step_at_peak) near_peak = &c;
+    if (near_peak && near_peak->elastic_J > 0) r.ke_to_elastic_at_peak = near_peak->kinetic_J / near_peak->elastic_J;
+}
+
 LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingOptions& o, const LoadingHooks& hooks) {
+    if (o.method == LoadingOptions::Method::Fire) return run_incremental_loading(sim, driver, o, hooks);
     if (!(o.speed_m_s > 0)) throw std::invalid_argument("loading speed must be > 0");
     if (!(o.max_travel_m > 0)) throw std::invalid_argument("travel limit must be > 0");
     LoadingResult r;
@@ -62,26 +100,7 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
     bool past_peak_drop = false;
     double reported_fraction = 0;
 
-    auto record = [&]() {
-        CurvePoint c;
-        c.time_s = sim.time();
-        c.travel_m = driver.travel(sim);
-        c.force_N = driver.force(sim);
-        c.reaction_N = driver.reaction(sim);
-        c.gauge_strain = driver.gauge_strain(sim);
-        c.step = sim.steps();
-        c.broken_bonds = sim.broken_bonds();
-        c.kinetic_J = sim.kinetic_energy();
-        c.elastic_J = sim.elastic_energy();
-        c.work_J = sim.external_work();
-        if (!std::isfinite(c.kinetic_J) || !std::isfinite(c.elastic_J))
-            throw InstabilityError(instability_message(sim, "non-finite energy"));
-        // Energy balance: damping and breakage only remove energy, so what is stored cannot exceed the work
-        // put in; a kinetic excess means the integration is creating energy.
-        if (c.kinetic_J > c.elastic_J && c.kinetic_J + c.elastic_J > 1.5 * std::abs(c.work_J) + 1e-9)
-            throw InstabilityError(instability_message(sim, "kinetic energy above the work done"));
-        r.curve.push_back(c);
-    };
+    auto record = [&]() { r.curve.push_back(sample_point(sim, driver)); };
 
     record();
     const double fast = o.adaptive ? o.fast_factor * o.speed_m_s : o.speed_m_s;
@@ -158,18 +177,7 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
     }
     if (r.curve.empty() || r.curve.back().step != sim.steps()) record();
     r.steps = sim.steps();
-    // Quasi-static check on the recorded points.
-    for (const CurvePoint& c : r.curve) {
-        if (c.step > r.step_at_peak) break;
-        if (c.force_N < 0.2 * r.peak_force_N || c.elastic_J <= 0) continue;
-        r.ke_to_elastic_max_pre_peak = std::max(r.ke_to_elastic_max_pre_peak, c.kinetic_J / c.elastic_J);
-        if (c.broken_bonds == 0)
-            r.ke_to_elastic_max_pre_failure = std::max(r.ke_to_elastic_max_pre_failure, c.kinetic_J / c.elastic_J);
-    }
-    const CurvePoint* near_peak = nullptr;
-    for (const CurvePoint& c : r.curve)
-        if (c.step <= r.step_at_peak) near_peak = &c;
-    if (near_peak && near_peak->elastic_J > 0) r.ke_to_elastic_at_peak = near_peak->kinetic_J / near_peak->elastic_J;
+    quasi_static_check(r);
     return r;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/simulation.hpp"
+#include "engine/protocol/fire_relaxation.hpp"
 
 namespace gmdem::protocol {
 
@@ -31,6 +32,15 @@ struct LoadingOptions {
     double fast_factor = 10;
     double slow_utilization = 0.8;
     double fast_local_damping = -1;  // local damping during the fast phase (< 0: keep the job's damping)
+    // Method: "dynamic" (the boundary moves at speed_m_s, local damping removes the inertia) or "fire"
+    // (incremental_loading.hpp: the boundary moves in displacement increments and FIRE relaxes each to
+    // static equilibrium; speed_m_s and the adaptive options are then unused).
+    enum class Method { Dynamic, Fire };
+    Method method = Method::Dynamic;
+    double increment_m = 5e-6;          // fire: the first increment and the one after new breakage
+    double elastic_increment_m = 1e-4;  // fire: the largest increment
+    double min_increment_m = 1e-8;      // fire: the smallest, approaching a bond failure
+    FireOptions fire;
 };
 
 struct CurvePoint {
@@ -79,6 +89,10 @@ struct LoadingResult {
     double ke_to_elastic_max_pre_peak = 0;
     double ke_to_elastic_max_pre_failure = 0;  // the same before the first bond broke: the loading's own inertia
     double travel_at_slowdown_m = -1;          // adaptive: travel where the speed dropped (-1: never)
+    // fire: increments taken, those that hit FIRE's iteration limit, and the largest |F| / force scale left
+    // at a recorded point before the peak.
+    std::uint64_t increments = 0, unconverged_increments = 0;
+    double max_relative_residual_pre_peak = 0;
     double dt_s = 0, critical_dt_s = 0;
 };
 
@@ -97,6 +111,12 @@ struct LoadingDriver {
     virtual double reaction(const Simulation&) const { return 0; }
     virtual double gauge_strain(const Simulation&) const { return 0; }
 };
+
+// One curve point of the current state; throws InstabilityError on a non-finite or energy-creating state.
+CurvePoint sample_point(const Simulation& sim, const LoadingDriver& driver);
+
+// The quasi-static check of r.curve (ke_to_elastic_*), from the recorded points up to r.step_at_peak.
+void quasi_static_check(LoadingResult& r);
 
 LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingOptions& options,
                           const LoadingHooks& hooks);

@@ -1,0 +1,141 @@
+#include "engine/protocol/fire_relaxation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/protocol/loading.hpp"
+
+namespace gmdem::protocol {
+namespace {
+
+// Sets free sphere i's velocity to (ux, uy, uz) keeping x - v dt (the velocity change acts before the
+// position update of the step just taken: the semi-implicit order of FIRE 2.0).
+inline void set_velocity(Particles& p, std::size_t i, double dt, double ux, double uy, double uz) {
+    p.x[i] += (ux - p.vx[i]) * dt;
+    p.y[i] += (uy - p.vy[i]) * dt;
+    p.z[i] += (uz - p.vz[i]) * dt;
+    p.vx[i] = ux;
+    p.vy[i] = uy;
+    p.vz[i] = uz;
+}
+
+bool has_rotations(const Particles& p) {
+    return !p.wx.empty();
+}
+
+}  // namespace
+
+double residual_force_N(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    double f2 = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.group[i] == kFree) f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
+    return std::sqrt(f2);
+}
+
+void halt_free_spheres(Simulation& sim) {
+    Particles& p = sim.particles_for_relaxation();
+    const double dt = sim.dt();
+    const bool rot = has_rotations(p);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.group[i] != kFree) continue;
+        set_velocity(p, i, dt, 0, 0, 0);
+        if (rot) p.wx[i] = p.wy[i] = p.wz[i] = 0;  // no orientation state: the kernel integrates w dt itself
+    }
+}
+
+FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N) {
+    FireResult r;
+    const double damping = sim.local_damping();
+    sim.set_local_damping(0);  // FIRE is the damping: the steps are plain Newton (Bitzek et al. 2006, eq. 1)
+    Particles& p = sim.particles_for_relaxation();
+    const std::size_t n = p.size();
+    const bool rot = has_rotations(p);
+    const double dt = sim.dt();
+    double alpha = o.alpha_start;
+    std::uint32_t positive = 0;
+    // At least one step: the forces held before it may predate the last boundary move.
+    while (r.iterations < o.max_iterations) {
+        sim.step();  // forces at x, then v += F/m dt, x += v dt
+        ++r.iterations;
+        double power = 0, f2 = 0, v2 = 0, t2 = 0, w2 = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (p.group[i] != kFree) continue;
+            power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.fz[i] * p.vz[i];
+            f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
+            v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+            if (rot) {
+                power += p.tx[i] * p.wx[i] + p.ty[i] * p.wy[i] + p.tz[i] * p.wz[i];
+                t2 += p.tx[i] * p.tx[i] + p.ty[i] * p.ty[i] + p.tz[i] * p.tz[i];
+                w2 += p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+            }
+        }
+        r.residual_N = std::sqrt(f2);
+        if (!std::isfinite(r.residual_N)) break;
+        if (r.residual_N <= o.force_tolerance * force_scale_N()) {
+            r.converged = true;
+            r.kinetic_J = sim.kinetic_energy();  // what the halt below removes
+            break;
+        }
+        if (power > 0) {
+            // v <- (1 - alpha) v + alpha |v| F / |F| (Bitzek et al. 2006, eq. 2, global norms).
+            const double mix = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0;
+            const double mix_w = t2 > 0 ? alpha * std::sqrt(w2 / t2) : 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (p.group[i] != kFree) continue;
+                set_velocity(p, i, dt, (1 - alpha) * p.vx[i] + mix * p.fx[i],
+                             (1 - alpha) * p.vy[i] + mix * p.fy[i], (1 - alpha) * p.vz[i] + mix * p.fz[i]);
+                if (rot) {
+                    p.wx[i] = (1 - alpha) * p.wx[i] + mix_w * p.tx[i];
+                    p.wy[i] = (1 - alpha) * p.wy[i] + mix_w * p.ty[i];
+                    p.wz[i] = (1 - alpha) * p.wz[i] + mix_w * p.tz[i];
+                }
+            }
+            if (++positive > o.n_min) alpha *= o.f_alpha;
+        } else {
+            halt_free_spheres(sim);  // uphill: stop where the forces were evaluated, restart the mixing
+            alpha = o.alpha_start;
+            positive = 0;
+        }
+    }
+    if (!r.converged) r.kinetic_J = sim.kinetic_energy();
+    halt_free_spheres(sim);
+    sim.set_local_damping(damping);
+    return r;
+}
+
+std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, const std::vector<double>& d,
+                                     double boundary_m, double max_chunk_m) {
+    Particles& p = sim.particles_for_relaxation();
+    const std::size_t n = p.size();
+    const double dt = sim.dt();
+    double d_max = std::abs(boundary_m);
+    for (std::size_t i = 0; i < n && !d.empty(); ++i)
+        if (p.group[i] == kFree)
+            d_max = std::max(d_max, std::sqrt(d[3 * i] * d[3 * i] + d[3 * i + 1] * d[3 * i + 1] +
+                                              d[3 * i + 2] * d[3 * i + 2]));
+    if (!(d_max > 0)) return 0;
+    const auto chunks = static_cast<std::uint64_t>(std::ceil(d_max / max_chunk_m));
+    const double share = 1.0 / static_cast<double>(chunks);
+    for (std::uint64_t c = 0; c < chunks; ++c) {
+        halt_free_spheres(sim);
+        if (!d.empty())
+            for (std::size_t i = 0; i < n; ++i) {
+                if (p.group[i] != kFree) continue;
+                const double dx = d[3 * i] * share, dy = d[3 * i + 1] * share, dz = d[3 * i + 2] * share;
+                p.x[i] += dx;  // moved with v = d / dt: x - v dt is kept
+                p.y[i] += dy;
+                p.z[i] += dz;
+                p.vx[i] = dx / dt;
+                p.vy[i] = dy / dt;
+                p.vz[i] = dz / dt;
+            }
+        driver.set_speed(sim, boundary_m * share / dt);
+        sim.step();
+    }
+    driver.set_speed(sim, 0);
+    halt_free_spheres(sim);
+    return chunks;
+}
+
+}  // namespace gmdem::protocol

@@ -1,0 +1,52 @@
+#pragma once
+// Static relaxation of the free spheres with FIRE (Bitzek, Koskinen, Gahler, Moseler, Gumbsch 2006, PRL 97,
+// 170201), in the semi-implicit Euler form of FIRE 2.0 (Guenole et al. 2020, Comput. Mater. Sci. 175,
+// 109584): after each undamped step v <- (1 - alpha) v + alpha |v| F/|F| while the power F.v is positive;
+// where it is not, the spheres stop. The time step is the explicit one (no FIRE dt growth: the Gershgorin
+// step is already the stability limit). Every change keeps x - v dt, so the incremental shear history of the
+// bonds sees each displacement exactly once (simulation.hpp, particles_for_relaxation).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "engine/core/simulation.hpp"
+
+namespace gmdem::protocol {
+
+struct FireOptions {
+    double alpha_start = 0.1;  // Bitzek et al. 2006, Table I
+    double f_alpha = 0.99;     // alpha <- f_alpha alpha after n_min steps of positive power
+    std::uint32_t n_min = 5;
+    double force_tolerance = 1e-4;  // converged: |F| of the free spheres <= tolerance * force scale
+    double force_floor_N = 1.0;     // the force scale is at least this (a boundary that carries ~nothing)
+    std::uint64_t max_iterations = 20'000;
+};
+
+struct FireResult {
+    std::uint64_t iterations = 0;  // steps taken (each one force evaluation)
+    bool converged = false;
+    double residual_N = 0;  // |F| (2-norm over the free spheres' translational forces) at the end
+    double kinetic_J = 0;   // kinetic energy left at the end, before the spheres are halted
+};
+
+// Relaxes until |F| <= tolerance * force_scale_N(), taking at least one step: the scale is read again every
+// step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
+// and restored. Ends with the spheres at rest at the positions of the last force evaluation, whose forces the
+// protocol then reads.
+FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N);
+
+// |F| of the free spheres at the last force evaluation.
+double residual_force_N(const Simulation& sim);
+
+// Stops every free sphere where the last force evaluation saw it (x -= v dt, v = 0; angular velocity 0).
+void halt_free_spheres(Simulation& sim);
+
+// Moves free sphere i by d[i] (3 per sphere) in chunks of at most max_chunk_m per step while the boundary
+// moves boundary_m along with it (set_speed = chunk / dt for those steps); ends halted with the boundary at
+// rest. Returns the steps taken. Each chunk is one force evaluation, so bonds see (and may break under) every
+// intermediate state, and no sphere jumps further than the contact skin allows between neighbour checks.
+struct LoadingDriver;
+std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, const std::vector<double>& d,
+                                     double boundary_m, double max_chunk_m);
+
+}  // namespace gmdem::protocol

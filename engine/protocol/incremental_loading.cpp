@@ -1,0 +1,163 @@
+#include "engine/protocol/incremental_loading.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace gmdem::protocol {
+namespace {
+
+void free_positions(const Simulation& sim, std::vector<double>& out) {
+    const Particles& p = sim.particles();
+    out.resize(3 * p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        out[3 * i] = p.x[i];
+        out[3 * i + 1] = p.y[i];
+        out[3 * i + 2] = p.z[i];
+    }
+}
+
+}  // namespace
+
+LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, const LoadingOptions& o,
+                                      const LoadingHooks& hooks) {
+    if (!(o.max_travel_m > 0)) throw std::invalid_argument("travel limit must be > 0");
+    if (!(o.increment_m > 0)) throw std::invalid_argument("fire: the increment must be > 0");
+    if (!(o.min_increment_m > 0 && o.min_increment_m <= o.increment_m))
+        throw std::invalid_argument("fire: the smallest increment must be in (0, increment]");
+    if (!(o.elastic_increment_m >= o.increment_m))
+        throw std::invalid_argument("fire: the elastic increment must be >= the increment");
+    if (!(o.fire.force_tolerance > 0)) throw std::invalid_argument("fire: the force tolerance must be > 0");
+    if (o.fire.max_iterations == 0) throw std::invalid_argument("fire: the iteration limit must be > 0");
+    LoadingResult r;
+    r.dt_s = sim.dt();
+    r.critical_dt_s = sim.critical_timestep();
+    std::vector<double> snaps = o.snapshot_travels_m;
+    std::sort(snaps.begin(), snaps.end());
+    std::size_t next_snap = 0;
+
+    driver.start(sim);
+    driver.set_speed(sim, 0);
+    const Particles& p = sim.particles();
+    double r_max = 0;
+    for (double rad : p.radius) r_max = std::max(r_max, rad);
+    // A quarter of the contact skin (0.3 r_max, unbonded_contacts.hpp) per force evaluation.
+    const double chunk_m = 0.075 * r_max;
+    const std::uint64_t steps0 = sim.steps();
+    r.curve.push_back(sample_point(sim, driver));
+
+    std::vector<double> x_prev, x_cur, d;
+    free_positions(sim, x_cur);
+    bool have_history = false;
+    double last_increment = 0, u_prev = 0, reported_fraction = 0;
+    std::uint64_t broken_prev = sim.broken_bonds();
+    auto last_progress = std::chrono::steady_clock::now();
+    // Force scale of the tolerance: the boundary force, and after failure a tenth of the peak.
+    auto scale = [&]() {
+        return std::max({std::abs(driver.force(sim)), 0.1 * r.peak_force_N, o.fire.force_floor_N});
+    };
+    while (true) {
+        const double travel0 = driver.travel(sim);
+        // The increment: increment_m after new breakage (and first); otherwise growing up to 4-fold per
+        // increment towards elastic_increment_m, but at most half the travel to the utilization the last
+        // increment extrapolates to 1 (the next bond failure), so equilibria approach each failure
+        // geometrically down to min_increment_m and the last one before it is within that of it.
+        const double u = sim.max_bond_utilization();
+        double inc = o.increment_m;
+        if (have_history && sim.broken_bonds() == broken_prev) {
+            inc = std::min(o.elastic_increment_m, 4 * last_increment);
+            const double rate = (u - u_prev) / last_increment;  // utilization per metre
+            if (rate > 0) inc = std::min(inc, 0.5 * (1 - u) / rate);
+            inc = std::max(inc, o.min_increment_m);
+        }
+        inc = std::min(inc, o.max_travel_m - travel0 + 1e-12);
+        // Secant predictor: the last increment's field, scaled; not across new breakage (a crack's opening
+        // rate is no guide to the next increment).
+        d.clear();
+        if (have_history && sim.broken_bonds() == broken_prev) {
+            d.resize(x_cur.size());
+            const double s = inc / last_increment;
+            for (std::size_t k = 0; k < d.size(); ++k) d[k] = (x_cur[k] - x_prev[k]) * s;
+        }
+        broken_prev = sim.broken_bonds();
+        u_prev = u;
+        displace_with_boundary(sim, driver, d, inc, chunk_m);
+        const FireResult fr = fire_relax(sim, o.fire, scale);
+        if (!sim.finite() || !std::isfinite(fr.residual_N))
+            throw InstabilityError("fire: non-finite state at step " + std::to_string(sim.steps()));
+        ++r.increments;
+        if (!fr.converged) ++r.unconverged_increments;
+        x_prev.swap(x_cur);
+        free_positions(sim, x_cur);
+        last_increment = inc;
+        have_history = true;
+
+        CurvePoint c = sample_point(sim, driver);
+        c.kinetic_J = fr.kinetic_J;  // the relaxation's residue (the spheres are halted after it)
+        r.curve.push_back(c);
+        const double travel = c.travel_m, force = c.force_N;
+        if (force > r.peak_force_N) {
+            r.peak_force_N = force;
+            r.travel_at_peak_m = travel;
+            r.gauge_strain_at_peak = c.gauge_strain;
+            r.step_at_peak = c.step;
+        }
+        if (c.step <= r.step_at_peak)
+            r.max_relative_residual_pre_peak =
+                std::max(r.max_relative_residual_pre_peak, fr.residual_N / scale());
+        while (next_snap < snaps.size() && travel >= snaps[next_snap]) {
+            if (hooks.snapshot) {
+                std::ostringstream label;
+                label << "travel_mm=" << snaps[next_snap] * 1e3;
+                hooks.snapshot(take_snapshot(sim, label.str(), travel));
+            }
+            ++next_snap;
+        }
+        if (hooks.cancel && hooks.cancel->load(std::memory_order_relaxed)) {
+            r.cancelled = true;
+            r.stop_reason = "cancelled";
+            break;
+        }
+        // The drop rule of run_loading (loading.cpp), on equilibrium points.
+        if (r.peak_force_N > 0 && sim.broken_bonds() > 0 && c.step > r.step_at_peak &&
+            force < o.stop_force_fraction * r.peak_force_N &&
+            travel > r.travel_at_peak_m + 0.01 * o.max_travel_m) {
+            std::ostringstream m;
+            m << "force dropped below " << o.stop_force_fraction << " of the peak";
+            r.stop_reason = m.str();
+            break;
+        }
+        if (travel >= o.max_travel_m) {
+            r.stop_reason = "travel limit";
+            break;
+        }
+        if (sim.steps() - steps0 >= o.max_steps) {
+            r.stop_reason = "step limit";
+            break;
+        }
+        if (hooks.progress) {
+            const auto now = std::chrono::steady_clock::now();
+            if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_interval_s) {
+                last_progress = now;
+                LoadingProgress pr;
+                pr.step = sim.steps();
+                pr.travel_m = travel;
+                pr.force_N = force;
+                pr.peak_force_N = r.peak_force_N;
+                double frac = travel / o.max_travel_m;
+                if (sim.broken_bonds() > 0 && r.peak_force_N > 0 && force < r.peak_force_N)
+                    frac = std::max(
+                        frac, (r.peak_force_N - force) / (r.peak_force_N * (1 - o.stop_force_fraction)));
+                reported_fraction = std::max(reported_fraction, std::clamp(frac, 0.0, 0.999));
+                pr.fraction = reported_fraction;
+                hooks.progress(pr);
+            }
+        }
+    }
+    r.steps = sim.steps();
+    quasi_static_check(r);
+    return r;
+}
+
+}  // namespace gmdem::protocol

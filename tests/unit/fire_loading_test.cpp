@@ -1,0 +1,59 @@
+// FIRE incremental loading (engine/protocol/incremental_loading.hpp) on the small strip: the same peak as
+// plain damped dynamic loading at 2 m/s (this strip's speed convergence is flat from 0.25 to 8 m/s) within
+// 1 %, in fewer steps, with the quasi-static check true; and the job options' errors.
+#include <gtest/gtest.h>
+
+#include "engine/io/job_runner.hpp"
+#include "engine/io/job_settings.hpp"
+#include "run_job_fixtures.hpp"
+
+using gmdem::testing::run_summary;
+using gmdem::testing::small_tensile_job;
+
+namespace {
+
+nlohmann::json fire_job() {
+    auto job = small_tensile_job();
+    job["loading"]["method"] = "fire";
+    return job;
+}
+
+}  // namespace
+
+TEST(FireLoading, SmallStripReachesTheDynamicPeakInFewerSteps) {
+    const auto plain = run_summary(small_tensile_job());
+    const auto fire = run_summary(fire_job());
+    const double f_plain = plain["peak_force_N"].get<double>(), f_fire = fire["peak_force_N"].get<double>();
+    EXPECT_NEAR(f_fire / f_plain, 1.0, 0.01) << "plain " << f_plain << " N, fire " << f_fire << " N";
+    EXPECT_LT(fire["steps_to_peak"].get<double>(), plain["steps_to_peak"].get<double>());
+    EXPECT_TRUE(fire["quasi_static"]["passed"].get<bool>()) << fire["quasi_static"].dump();
+    EXPECT_EQ(fire["quasi_static"]["method"], "fire");
+    EXPECT_EQ(fire["fire"]["unconverged_increments"].get<int>(), 0);
+    EXPECT_GT(fire["broken_bonds"].get<double>(), 0);
+    EXPECT_EQ(fire["stop_reason"], plain["stop_reason"]);
+}
+
+TEST(FireLoading, BadOptionsAreNamed) {
+    auto expect_error = [](nlohmann::json job, const std::string& field) {
+        job["parameters"] = small_tensile_job()["parameters"];
+        try {
+            (void)gmdem::io::parse_job_settings(job);
+            ADD_FAILURE() << "no error for " << field;
+        } catch (const gmdem::io::JobError& e) {
+            EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+        }
+    };
+    auto job = fire_job();
+    job["loading"]["method"] = "static";
+    expect_error(job, "/loading/method");
+    job = fire_job();
+    job["loading"]["fire_increment_mm"] = 0.01;
+    job["loading"]["fire_elastic_increment_mm"] = 0.005;
+    expect_error(job, "/loading/fire_elastic_increment_mm");
+    job = fire_job();
+    job["loading"]["fire_force_tolerance"] = 0;
+    expect_error(job, "/loading/fire_force_tolerance");
+    job = fire_job();
+    job["loading"]["fire_increment_mm"] = -1;
+    expect_error(job, "/loading/fire_increment_mm");
+}
