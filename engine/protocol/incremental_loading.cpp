@@ -53,10 +53,10 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
     double last_increment = 0, u_prev = 0, reported_fraction = 0;
     std::uint64_t broken_prev = sim.broken_bonds();
     auto last_progress = std::chrono::steady_clock::now();
-    // Force scale of the tolerance: the boundary force, and after failure a tenth of the peak.
-    auto scale = [&]() {
-        return std::max({std::abs(driver.force(sim)), 0.1 * r.peak_force_N, o.fire.force_floor_N});
-    };
+    // Force scale of the tolerance: the largest boundary force so far (the load level the residual is
+    // compared with, also after failure).
+    auto scale = [&]() { return std::max({std::abs(driver.force(sim)), r.peak_force_N, o.fire.force_floor_N}); };
+    double last_force = 0;
     while (true) {
         const double travel0 = driver.travel(sim);
         // The increment: increment_m after new breakage (and first); otherwise growing up to 4-fold per
@@ -71,6 +71,11 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
             if (rate > 0) inc = std::min(inc, 0.5 * (1 - u) / rate);
             inc = std::max(inc, o.min_increment_m);
         }
+        // Once the force has dropped below the stop fraction, the stop rule only asks that it stays there
+        // 1 % of the travel limit past the peak: one increment to that travel.
+        const double confirm = r.travel_at_peak_m + 0.01 * o.max_travel_m - travel0;
+        if (sim.broken_bonds() > 0 && last_force < o.stop_force_fraction * r.peak_force_N && confirm > 0)
+            inc = std::max(inc, confirm + o.min_increment_m);
         inc = std::min(inc, o.max_travel_m - travel0 + 1e-12);
         // Secant predictor: the last increment's field, scaled; not across new breakage (a crack's opening
         // rate is no guide to the next increment).
@@ -97,6 +102,7 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         c.kinetic_J = fr.kinetic_J;  // the relaxation's residue (the spheres are halted after it)
         r.curve.push_back(c);
         const double travel = c.travel_m, force = c.force_N;
+        last_force = force;
         if (force > r.peak_force_N) {
             r.peak_force_N = force;
             r.travel_at_peak_m = travel;
