@@ -50,6 +50,9 @@ public:
     // x - v dt (the position the last force evaluation saw; the shear history counts v dt as the step's
     // displacement): move a sphere by d with v += d / dt, or change v to v' with x += (v' - v) dt.
     virtual Particles& particles_for_relaxation() = 0;
+    // The step size from the next step on (FIRE's adaptive step); a caller keeps x - v dt by scaling v with
+    // old dt / new dt. The job's step is dt() at construction.
+    virtual void set_dt(double dt_s) = 0;
     virtual void set_group_velocity(int group, const Vec3& v) = 0;
     virtual void set_local_damping(double coefficient) = 0;
     virtual double local_damping() const = 0;

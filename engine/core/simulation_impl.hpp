@@ -57,6 +57,7 @@ public:
     void step() override { model_.step(); }
     const Particles& particles() const override { return model_.p; }
     Particles& particles_for_relaxation() override { return model_.p; }
+    void set_dt(double dt_s) override { model_.integ.dt = dt_s; }
     void set_group_velocity(int g, const Vec3& v) override { model_.group_velocity.at(static_cast<std::size_t>(g)) = v; }
     void set_local_damping(double c) override { model_.integ.local_damping = c; }
     double local_damping() const override { return model_.integ.local_damping; }

@@ -51,7 +51,25 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
     Particles& p = sim.particles_for_relaxation();
     const std::size_t n = p.size();
     const bool rot = has_rotations(p);
-    const double dt = sim.dt();
+    const double dt_job = sim.dt(), dt_max = std::max(dt_job, o.dt_max_critical * sim.critical_timestep());
+    double dt = dt_job;
+    // A new step size from the next step on, keeping x - v dt (v scaled by old / new).
+    auto change_dt = [&](double next) {
+        const double s = dt / next;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (p.group[i] != kFree) continue;
+            p.vx[i] *= s;
+            p.vy[i] *= s;
+            p.vz[i] *= s;
+            if (rot) {
+                p.wx[i] *= s;
+                p.wy[i] *= s;
+                p.wz[i] *= s;
+            }
+        }
+        dt = next;
+        sim.set_dt(dt);
+    };
     double alpha = o.alpha_start;
     std::uint32_t positive = 0;
     // At least one step: the forces held before it may predate the last boundary move.
@@ -91,15 +109,20 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
                     p.wz[i] = (1 - alpha) * p.wz[i] + mix_w * p.tz[i];
                 }
             }
-            if (++positive > o.n_min) alpha *= o.f_alpha;
+            if (++positive > o.n_min) {
+                alpha *= o.f_alpha;
+                if (dt < dt_max) change_dt(std::min(dt * o.f_inc, dt_max));
+            }
         } else {
             halt_free_spheres(sim);  // uphill: stop where the forces were evaluated, restart the mixing
             alpha = o.alpha_start;
             positive = 0;
+            if (dt > dt_job) change_dt(std::max(dt * o.f_dec, dt_job));
         }
     }
     if (!r.converged) r.kinetic_J = sim.kinetic_energy();
     halt_free_spheres(sim);
+    if (dt != dt_job) change_dt(dt_job);  // the spheres are at rest: only the step changes
     sim.set_local_damping(damping);
     return r;
 }

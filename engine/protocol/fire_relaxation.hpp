@@ -2,8 +2,9 @@
 // Static relaxation of the free spheres with FIRE (Bitzek, Koskinen, Gahler, Moseler, Gumbsch 2006, PRL 97,
 // 170201), in the semi-implicit Euler form of FIRE 2.0 (Guenole et al. 2020, Comput. Mater. Sci. 175,
 // 109584): after each undamped step v <- (1 - alpha) v + alpha |v| F/|F| while the power F.v is positive;
-// where it is not, the spheres stop. The time step is the explicit one (no FIRE dt growth: the Gershgorin
-// step is already the stability limit). Every change keeps x - v dt, so the incremental shear history of the
+// where it is not, the spheres stop; the step grows (f_inc) while the power stays positive, up to a fraction
+// of the Gershgorin critical step, and shrinks (f_dec, not below the job's) when it does not. Every change
+// keeps x - v dt, so the incremental shear history of the
 // bonds sees each displacement exactly once (simulation.hpp, particles_for_relaxation).
 #include <cstdint>
 #include <functional>
@@ -17,6 +18,8 @@ struct FireOptions {
     double alpha_start = 0.1;  // Bitzek et al. 2006, Table I
     double f_alpha = 0.99;     // alpha <- f_alpha alpha after n_min steps of positive power
     std::uint32_t n_min = 5;
+    double f_inc = 1.1, f_dec = 0.5;  // dt <- f_inc dt after n_min steps of positive power, f_dec dt uphill
+    double dt_max_critical = 0.8;     // dt stays within [the job's dt, this fraction of the critical step]
     double force_tolerance = 1e-4;  // converged: |F| of the free spheres <= tolerance * force scale
     double force_floor_N = 1.0;     // the force scale is at least this (a boundary that carries ~nothing)
     std::uint64_t max_iterations = 20'000;
