@@ -110,7 +110,7 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     else if (method == "fire") s.loading.method = protocol::LoadingOptions::Method::Fire;
     else throw JobError("/loading/method: must be 'dynamic' or 'fire', not '" + method + "'");
     s.loading.increment_m = get_or(ld, "fire_increment_mm", 0.005) * 1e-3;
-    s.loading.elastic_increment_m = get_or(ld, "fire_elastic_increment_mm", 0.1) * 1e-3;
+    s.loading.elastic_increment_m = get_or(ld, "fire_elastic_increment_mm", 0.5) * 1e-3;
     s.loading.min_increment_m = get_or(ld, "fire_min_increment_mm", 1e-5) * 1e-3;
     s.loading.fire.force_tolerance = get_or(ld, "fire_force_tolerance", 1e-4);
     s.loading.fire.max_iterations = get_or<std::uint64_t>(ld, "fire_max_iterations", 20'000);

@@ -15,13 +15,13 @@
 namespace gmdem::protocol {
 
 struct FireOptions {
-    double alpha_start = 0.1;  // Bitzek et al. 2006, Table I
-    double f_alpha = 0.99;     // alpha <- f_alpha alpha after n_min steps of positive power
+    double alpha_start = 0.25;  // FIRE 2.0 (Guenole et al. 2020, Table 1; Bitzek et al. 2006: 0.1)
+    double f_alpha = 0.99;      // alpha <- f_alpha alpha after n_min steps of positive power
     std::uint32_t n_min = 5;
     double f_inc = 1.1, f_dec = 0.5;  // dt <- f_inc dt after n_min steps of positive power, f_dec dt uphill
     double dt_max_critical = 0.8;     // dt stays within [the job's dt, this fraction of the critical step]
-    double force_tolerance = 1e-4;  // converged: |F| of the free spheres <= tolerance * force scale
-    double force_floor_N = 1.0;     // the force scale is at least this (a boundary that carries ~nothing)
+    double force_tolerance = 1e-4;    // converged: |F| of the free spheres <= tolerance * force scale
+    double force_floor_N = 1.0;       // the force scale is at least this (a boundary that carries ~nothing)
     std::uint64_t max_iterations = 20'000;
 };
 

@@ -55,7 +55,9 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
     auto last_progress = std::chrono::steady_clock::now();
     // Force scale of the tolerance: the largest boundary force so far (the load level the residual is
     // compared with, also after failure).
-    auto scale = [&]() { return std::max({std::abs(driver.force(sim)), r.peak_force_N, o.fire.force_floor_N}); };
+    auto scale = [&]() {
+        return std::max({std::abs(driver.force(sim)), r.peak_force_N, o.fire.force_floor_N});
+    };
     double last_force = 0;
     while (true) {
         const double travel0 = driver.travel(sim);

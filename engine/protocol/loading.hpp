@@ -38,7 +38,7 @@ struct LoadingOptions {
     enum class Method { Dynamic, Fire };
     Method method = Method::Dynamic;
     double increment_m = 5e-6;          // fire: the first increment and the one after new breakage
-    double elastic_increment_m = 1e-4;  // fire: the largest increment
+    double elastic_increment_m = 5e-4;  // fire: the largest increment
     double min_increment_m = 1e-8;      // fire: the smallest, approaching a bond failure
     FireOptions fire;
 };
