@@ -149,6 +149,24 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
                                                       " would stop before the peak");
     }
 
+    // Method 'fire': adaptive_speed does not apply, and the increments are ordered min <= increment <= elastic
+    // (the schema bounds each one).
+    if (string_or(loading, "method", "dynamic") == "fire" && loading.contains("adaptive_speed") &&
+        loading["adaptive_speed"].is_boolean() && loading["adaptive_speed"].get<bool>())
+        error("/loading/adaptive_speed",
+              "applies to method 'dynamic' only (method 'fire' sets its own increments)");
+    {
+        const double inc = number_or(loading, "fire_increment_mm", 0.005);
+        const double lo = number_or(loading, "fire_min_increment_mm", 1e-5);
+        const double hi = number_or(loading, "fire_elastic_increment_mm", 0.5);
+        if (lo > inc)
+            error("/loading/fire_min_increment_mm",
+                  "must be <= fire_increment_mm (" + num(inc) + "), not " + num(lo));
+        if (hi < inc)
+            error("/loading/fire_elastic_increment_mm",
+                  "must be >= fire_increment_mm (" + num(inc) + "), not " + num(hi));
+    }
+
     if (kind == "tensile") {
         if (shape != "rectangle")
             for (const char* key : {"width_mm", "length_mm", "grip_length_mm"})

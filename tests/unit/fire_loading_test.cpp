@@ -3,8 +3,12 @@
 // 1 %, in fewer steps, with the quasi-static check true; and the job options' errors.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "engine/io/job_runner.hpp"
 #include "engine/io/job_settings.hpp"
+#include "engine/io/schema_validator.hpp"
+#include "engine/io/semantic_checks.hpp"
 #include "run_job_fixtures.hpp"
 
 using gmdem::testing::run_summary;
@@ -56,4 +60,40 @@ TEST(FireLoading, BadOptionsAreNamed) {
     job = fire_job();
     job["loading"]["fire_increment_mm"] = -1;
     expect_error(job, "/loading/fire_increment_mm");
+}
+
+TEST(FireLoading, SchemaAcceptsTheOptionsAndRejectsBadOnes) {
+    const auto registry =
+        gmdem::io::SchemaRegistry::load(std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas");
+    for (const char* example : {"paper-tensile-1layer", "paper-puncture-1layer"}) {
+        std::ifstream in(std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas" / "examples" /
+                         (std::string(example) + ".json"));
+        auto job = nlohmann::json::parse(in);
+        job["loading"]["method"] = "fire";
+        job["loading"]["fire_increment_mm"] = 0.005;
+        job["loading"]["fire_min_increment_mm"] = 1e-5;
+        job["loading"]["fire_elastic_increment_mm"] = 0.5;
+        job["loading"]["fire_force_tolerance"] = 1e-4;
+        job["loading"]["fire_max_iterations"] = 20000;
+        EXPECT_TRUE(registry.validate("job", job).empty()) << example;
+        EXPECT_TRUE(gmdem::io::semantic_check_job(job, {}).empty()) << example;
+        auto bad = job;
+        bad["loading"]["method"] = "static";
+        EXPECT_FALSE(registry.validate("job", bad).empty());
+        bad = job;
+        bad["loading"]["fire_force_tolerance"] = 1.5;
+        EXPECT_FALSE(registry.validate("job", bad).empty());
+        bad = job;
+        bad["loading"]["fire_elastic_increment_mm"] =
+            0.001;  // below fire_increment_mm: the schema cannot tell
+        EXPECT_TRUE(registry.validate("job", bad).empty());
+        const auto errors = gmdem::io::semantic_check_job(bad, {});
+        ASSERT_EQ(errors.size(), 1u);
+        EXPECT_EQ(errors[0].pointer, "/loading/fire_elastic_increment_mm");
+        bad = job;
+        bad["loading"]["adaptive_speed"] = true;
+        const auto adaptive = gmdem::io::semantic_check_job(bad, {});
+        ASSERT_EQ(adaptive.size(), 1u);
+        EXPECT_EQ(adaptive[0].pointer, "/loading/adaptive_speed");
+    }
 }
