@@ -6,6 +6,7 @@
 // of the Gershgorin critical step, and shrinks (f_dec, not below the job's) when it does not. Every change
 // keeps x - v dt, so the incremental shear history of the
 // bonds sees each displacement exactly once (simulation.hpp, particles_for_relaxation).
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -36,7 +37,9 @@ struct FireResult {
 // step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
 // and restored. Ends with the spheres at rest at the positions of the last force evaluation, whose forces the
 // protocol then reads.
-FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N);
+// A set cancel flag (read every 64 steps) ends it early, unconverged.
+FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
+                      const std::atomic<bool>* cancel = nullptr);
 
 // |F| of the free spheres at the last force evaluation.
 double residual_force_N(const Simulation& sim);

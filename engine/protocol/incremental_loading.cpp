@@ -90,7 +90,7 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         broken_prev = sim.broken_bonds();
         u_prev = u;
         displace_with_boundary(sim, driver, d, inc, chunk_m);
-        const FireResult fr = fire_relax(sim, o.fire, scale);
+        const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel);
         if (!sim.finite() || !std::isfinite(fr.residual_N))
             throw InstabilityError("fire: non-finite state at step " + std::to_string(sim.steps()));
         ++r.increments;

@@ -97,3 +97,10 @@ TEST(FireLoading, SchemaAcceptsTheOptionsAndRejectsBadOnes) {
         EXPECT_EQ(adaptive[0].pointer, "/loading/adaptive_speed");
     }
 }
+
+TEST(FireLoading, CancelStopsTheRun) {
+    std::atomic<bool> cancel{true};
+    gmdem::io::RunContext ctx;
+    ctx.cancel = &cancel;
+    EXPECT_THROW(gmdem::io::run_job(fire_job(), ctx), gmdem::io::JobCancelled);
+}
