@@ -6,28 +6,17 @@
 # the time is YADE's C++ engine loop (collider, Ig2/Ip2/Law2 per interaction, NewtonIntegrator).
 import json
 import math
+import os
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: argv[0] is this script
+from yade_sheet import load_sheet  # noqa: E402
 
 cfg = json.load(open(sys.argv[1]))
 spec_path, out_path = sys.argv[2], sys.argv[3]
 
-mat = O.materials.append(CohFrictMat(
-    young=cfg["E_Pa"], poisson=cfg["alpha"], density=cfg["density_kg_m3"],
-    frictionAngle=math.radians(cfg["friction_angle_deg"]),
-    normalCohesion=cfg["Cn_Pa"], shearCohesion=cfg["Cs_Pa"],
-    isCohesive=True, fragile=True, momentRotationLaw=False))
-moving = []
-for line in open(spec_path):
-    if line.startswith("#") or not line.strip():
-        continue
-    x, y, z, r, tag = line.split(",")
-    tag = int(tag)
-    bid = O.bodies.append(sphere((float(x), float(y), float(z)), float(r), material=mat, fixed=(tag != 0)))
-    if tag == 0:
-        O.bodies[bid].state.blockedDOFs = "XYZ"
-    elif tag == 2:
-        moving.append(bid)
+free, fixed, moving = load_sheet(cfg, spec_path)
 
 bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=1.01)
 ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.01)

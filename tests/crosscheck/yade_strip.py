@@ -16,32 +16,17 @@
 # after bonds broke (and 1 % of the travel limit past the peak), or at the travel limit.
 import json
 import math
+import os
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: argv[0] is this script
+from yade_sheet import load_sheet  # noqa: E402
 
 cfg = json.load(open(sys.argv[1]))
 spec_path, out_path = sys.argv[2], sys.argv[3]
 
-mat = O.materials.append(CohFrictMat(
-    young=cfg["E_Pa"], poisson=cfg["alpha"], density=cfg["density_kg_m3"],
-    frictionAngle=math.radians(cfg["friction_angle_deg"]),
-    normalCohesion=cfg["Cn_Pa"], shearCohesion=cfg["Cs_Pa"],
-    isCohesive=True, fragile=True, momentRotationLaw=False))
-
-moving, fixed, free = [], [], []
-for line in open(spec_path):
-    if line.startswith("#") or not line.strip():
-        continue
-    x, y, z, r, tag = line.split(",")
-    tag = int(tag)
-    bid = O.bodies.append(sphere((float(x), float(y), float(z)), float(r), material=mat, fixed=(tag != 0)))
-    if tag == 0:
-        O.bodies[bid].state.blockedDOFs = "XYZ"
-        free.append(bid)
-    elif tag == 1:
-        fixed.append(bid)
-    else:
-        moving.append(bid)
+free, fixed, moving = load_sheet(cfg, spec_path)
 probe = moving[0]
 x0 = O.bodies[probe].state.pos[0]
 
