@@ -114,14 +114,7 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         if (c.step <= r.step_at_peak)
             r.max_relative_residual_pre_peak =
                 std::max(r.max_relative_residual_pre_peak, fr.residual_N / scale());
-        while (next_snap < snaps.size() && travel >= snaps[next_snap]) {
-            if (hooks.snapshot) {
-                std::ostringstream label;
-                label << "travel_mm=" << snaps[next_snap] * 1e3;
-                hooks.snapshot(take_snapshot(sim, label.str(), travel));
-            }
-            ++next_snap;
-        }
+        take_due_snapshots(sim, snaps, next_snap, travel, hooks);
         if (hooks.cancel && hooks.cancel->load(std::memory_order_relaxed)) {
             r.cancelled = true;
             r.stop_reason = "cancelled";

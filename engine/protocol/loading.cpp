@@ -78,6 +78,18 @@ void quasi_static_check(LoadingResult& r) {
     if (near_peak && near_peak->elastic_J > 0) r.ke_to_elastic_at_peak = near_peak->kinetic_J / near_peak->elastic_J;
 }
 
+void take_due_snapshots(const Simulation& sim, const std::vector<double>& snapshot_travels_m, std::size_t& next,
+                        double travel_m, const LoadingHooks& hooks) {
+    while (next < snapshot_travels_m.size() && travel_m >= snapshot_travels_m[next]) {
+        if (hooks.snapshot) {
+            std::ostringstream label;
+            label << "travel_mm=" << snapshot_travels_m[next] * 1e3;
+            hooks.snapshot(take_snapshot(sim, label.str(), travel_m));
+        }
+        ++next;
+    }
+}
+
 LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingOptions& o, const LoadingHooks& hooks) {
     if (o.method == LoadingOptions::Method::Fire) return run_incremental_loading(sim, driver, o, hooks);
     if (!(o.speed_m_s > 0)) throw std::invalid_argument("loading speed must be > 0");
@@ -132,14 +144,7 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
         }
         if (steps % 100 == 0 && !sim.finite()) throw InstabilityError(instability_message(sim, "non-finite positions"));
         if (steps % record_every == 0) record();
-        while (next_snap < snaps.size() && travel >= snaps[next_snap]) {
-            if (hooks.snapshot) {
-                std::ostringstream label;
-                label << "travel_mm=" << snaps[next_snap] * 1e3;
-                hooks.snapshot(take_snapshot(sim, label.str(), travel));
-            }
-            ++next_snap;
-        }
+        take_due_snapshots(sim, snaps, next_snap, travel, hooks);
         if (hooks.cancel && steps % 64 == 0 && hooks.cancel->load(std::memory_order_relaxed)) {
             r.cancelled = true;
             r.stop_reason = "cancelled";

@@ -123,4 +123,8 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
 
 Snapshot take_snapshot(const Simulation& sim, const std::string& label, double travel_m);
 
+// Passes every snapshot travel (sorted) that `travel_m` has reached since `next` to hooks.snapshot; advances next.
+void take_due_snapshots(const Simulation& sim, const std::vector<double>& snapshot_travels_m, std::size_t& next,
+                        double travel_m, const LoadingHooks& hooks);
+
 }  // namespace gmdem::protocol
