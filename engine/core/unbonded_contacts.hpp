@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "engine/core/contact_kinematics.hpp"
@@ -32,6 +32,7 @@ public:
         tan_phi_ = std::tan(m.friction_angle_rad);
         ratchet_ = m.avoid_granular_ratcheting;
         pairs_.clear();
+        built_x_.clear();  // nothing built yet: the first prepare() builds
         used_skin_ = 1e300;  // force a build on the first step
     }
 
@@ -39,9 +40,23 @@ public:
     double max_radius() const { return r_max_; }
     void advance(double max_displacement) { used_skin_ += max_displacement; }
 
-    // Rebuilds the candidate list when some sphere may have moved half the skin; call before apply().
+    // Rebuilds the candidate list when some sphere has moved half the skin since the last build (then no
+    // pair can have closed by more than the skin); call before apply(). The sum of each step's largest
+    // displacement bounds that from above; only when the bound passes half the skin are the true
+    // displacements measured (a relaxation's back-and-forth sums to far more than it moves), and the list is
+    // rebuilt only if they pass it too.
     void prepare(const Particles& p) {
-        if (used_skin_ > 0.5 * skin_) rebuild(p);
+        if (used_skin_ <= 0.5 * skin_) return;
+        if (built_x_.size() == p.size()) {
+            double moved2 = 0;
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                const double dx = p.x[i] - built_x_[i], dy = p.y[i] - built_y_[i], dz = p.z[i] - built_z_[i];
+                moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+            }
+            used_skin_ = std::sqrt(moved2);
+            if (used_skin_ <= 0.5 * skin_) return;
+        }
+        rebuild(p);
     }
 
     // Adds the contact forces of the candidate pairs to p's forces (prepare() first).
@@ -98,6 +113,14 @@ public:
         }
     }
     std::size_t rebuilds() const { return rebuilds_; }
+    // The candidate pairs (a < b, sorted), for tests.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates() const {
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+        for (const Pair& c : pairs_) out.emplace_back(c.a, c.b);
+        return out;
+    }
+    // Builds the candidate list now, whatever the displacement since the last build.
+    void rebuild_now(const Particles& p) { rebuild(p); }
 
 private:
     struct Pair {
@@ -114,8 +137,31 @@ private:
     bool ratchet_ = true;  // Material::avoid_granular_ratcheting
     double used_skin_ = 0;
     std::size_t rebuilds_ = 0;
+    struct Keyed {
+        std::uint64_t key;
+        std::uint32_t index;
+    };
+    struct Placed {  // a sphere's centre and radius, in cell-key order (the search streams these)
+        double x, y, z, r;
+    };
+    std::vector<Keyed> keyed_;    // the cell list of the last rebuild, kept to reuse its memory
+    std::vector<Placed> placed_;  // placed_[s] is sphere keyed_[s].index
+    std::vector<double> built_x_, built_y_, built_z_;  // the centres at the last build
 
     double kn_of(double ra, double rb) const { return kn_unit_ * (2 * ra * rb / (ra + rb)); }
+
+    // Keeps the pair of sorted entries s, q as a candidate (lower sphere index first) when the spheres are
+    // within their radii plus the skin, not of one rigid group and not bonded.
+    void consider(const Particles& p, std::size_t s, std::size_t q, std::vector<Pair>& next) const {
+        const Placed &u = placed_[s], &v = placed_[q];
+        const double ddx = v.x - u.x, ddy = v.y - u.y, ddz = v.z - u.z;
+        const double reach = u.r + v.r + skin_;
+        if (ddx * ddx + ddy * ddy + ddz * ddz > reach * reach) return;
+        const std::uint32_t i = std::min(keyed_[s].index, keyed_[q].index), j = std::max(keyed_[s].index, keyed_[q].index);
+        if (p.group[i] > 0 && p.group[i] == p.group[j]) return;  // move rigidly together
+        if (bonded(i, j)) return;
+        next.push_back(Pair{i, j, Vec3{}, false});
+    }
 
     bool bonded(std::uint32_t a, std::uint32_t b) const {
         for (std::uint32_t e = (*adj_offset_)[a]; e < (*adj_offset_)[a + 1]; ++e) {
@@ -126,9 +172,16 @@ private:
         return false;
     }
 
+    // Cell list by sorting: each sphere's cell (edge 2 r_max + skin, one empty cell of margin on every side)
+    // has a key (z, y, x major to minor); spheres sorted by key, each occupied cell is one run of the sorted
+    // array, and the rows (dz, dy) of its 3 x 3 x 3 neighbourhood are runs of 3 consecutive keys, found by
+    // cursors that only move forward as the cells are visited in key order: O(n) after the sort, no hashing.
     void rebuild(const Particles& p) {
         ++rebuilds_;
         used_skin_ = 0;
+        built_x_ = p.x;
+        built_y_ = p.y;
+        built_z_ = p.z;
         const std::size_t n = p.size();
         if (n == 0) return;
         const double cell = 2 * r_max_ + skin_;
@@ -137,42 +190,50 @@ private:
             const double c[3] = {p.x[i], p.y[i], p.z[i]};
             for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], c[d]); hi[d] = std::max(hi[d], c[d]); }
         }
-        long dims[3];
-        for (int d = 0; d < 3; ++d) dims[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
-        auto cell_of = [&](std::size_t i, long out[3]) {
-            const double c[3] = {p.x[i], p.y[i], p.z[i]};
-            for (int d = 0; d < 3; ++d) out[d] = std::min(dims[d] - 1, static_cast<long>((c[d] - lo[d]) / cell));
-        };
-        // Hash only occupied cells: a thin sheet occupies few of its bounding box's cells.
-        std::unordered_map<long, std::vector<std::uint32_t>> cells;
-        cells.reserve(n);
-        auto key = [&](long cx, long cy, long cz) { return (cz * dims[1] + cy) * dims[0] + cx; };
+        std::uint64_t dims[3];
+        for (int d = 0; d < 3; ++d)
+            dims[d] = static_cast<std::uint64_t>(std::max(0.0, std::floor((hi[d] - lo[d]) / cell))) + 3;  // + margin
+        const std::uint64_t row = dims[0], plane = dims[0] * dims[1];
+        keyed_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-            long c[3];
-            cell_of(i, c);
-            cells[key(c[0], c[1], c[2])].push_back(static_cast<std::uint32_t>(i));
+            const auto cx = static_cast<std::uint64_t>((p.x[i] - lo[0]) / cell) + 1;
+            const auto cy = static_cast<std::uint64_t>((p.y[i] - lo[1]) / cell) + 1;
+            const auto cz = static_cast<std::uint64_t>((p.z[i] - lo[2]) / cell) + 1;
+            keyed_[i] = {(cz * dims[1] + cy) * row + cx, static_cast<std::uint32_t>(i)};
+        }
+        // Lattice numbering keeps the keys nearly sorted already.
+        std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& u, const Keyed& v) {
+            return u.key != v.key ? u.key < v.key : u.index < v.index;
+        });
+        placed_.resize(n);
+        for (std::size_t s = 0; s < n; ++s) {
+            const std::uint32_t i = keyed_[s].index;
+            placed_[s] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
         }
         std::vector<Pair> next;
-        for (std::size_t i = 0; i < n; ++i) {
-            long c[3];
-            cell_of(i, c);
-            for (long dz = -1; dz <= 1; ++dz)
-                for (long dy = -1; dy <= 1; ++dy)
-                    for (long dx = -1; dx <= 1; ++dx) {
-                        const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
-                        if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
-                        auto it = cells.find(key(cx, cy, cz));
-                        if (it == cells.end()) continue;
-                        for (std::uint32_t j : it->second) {
-                            if (j <= i) continue;
-                            const double ddx = p.x[j] - p.x[i], ddy = p.y[j] - p.y[i], ddz = p.z[j] - p.z[i];
-                            const double reach = p.radius[i] + p.radius[j] + skin_;
-                            if (ddx * ddx + ddy * ddy + ddz * ddz > reach * reach) continue;
-                            if (p.group[i] > 0 && p.group[i] == p.group[j]) continue;  // move rigidly together
-                            if (bonded(static_cast<std::uint32_t>(i), j)) continue;
-                            next.push_back(Pair{static_cast<std::uint32_t>(i), j, Vec3{}, false});
-                        }
-                    }
+        // Each unordered pair once: within a cell, and from a cell to the 13 of its 26 neighbours with a larger
+        // key (the next cell of its row, and the rows (dz, dy) = (0, 1), (1, -1), (1, 0), (1, 1)).
+        constexpr int kRows[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+        std::size_t cursor[4] = {};
+        for (std::size_t begin = 0; begin < n;) {
+            const std::uint64_t k = keyed_[begin].key;
+            std::size_t end = begin + 1;
+            while (end < n && keyed_[end].key == k) ++end;
+            for (std::size_t s = begin; s < end; ++s)
+                for (std::size_t q = s + 1; q < end; ++q) consider(p, s, q, next);
+            for (std::size_t q = end; q < n && keyed_[q].key == k + 1; ++q)
+                for (std::size_t s = begin; s < end; ++s) consider(p, s, q, next);
+            for (int r = 0; r < 4; ++r) {
+                // Keys (row centre) - 1 .. + 1; the margin keeps (dx, dy, dz) -> offset one-to-one.
+                const std::uint64_t first = k + static_cast<std::uint64_t>(kRows[r][0]) * plane +
+                                            static_cast<std::uint64_t>(static_cast<std::int64_t>(kRows[r][1]) *
+                                                                       static_cast<std::int64_t>(row)) - 1;
+                std::size_t& c = cursor[r];
+                while (c < n && keyed_[c].key < first) ++c;
+                for (std::size_t q = c; q < n && keyed_[q].key <= first + 2; ++q)
+                    for (std::size_t s = begin; s < end; ++s) consider(p, s, q, next);
+            }
+            begin = end;
         }
         std::sort(next.begin(), next.end(), [](const Pair& u, const Pair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
         // Carry the shear history of pairs that stay candidates.
