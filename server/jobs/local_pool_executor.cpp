@@ -41,8 +41,9 @@ bool LocalPoolExecutor::lend_slot(const std::string& job_id) {
     if (it == running_.end() || it->second.lent) return false;
     it->second.lent = true;
     --slots_in_use_;
-    // Enough idle threads for the free slots: a thread is idle when it runs no job.
-    const int idle = active_workers_ - static_cast<int>(running_.size());
+    // Enough idle threads for the free slots: a thread is idle when it neither runs nor claims a job (one
+    // that has taken a slot and is still claiming is not, or a free slot could be left without a thread).
+    const int idle = active_workers_ - busy_threads_;
     if (!stopping_ && idle < workers_ - slots_in_use_) spawn_locked();
     cv_.notify_all();
     return true;
@@ -56,6 +57,7 @@ void LocalPoolExecutor::worker_loop() {
             continue;
         }
         ++slots_in_use_;
+        ++busy_threads_;
         const auto generation = wake_generation_;
         lock.unlock();
         std::optional<JobRecord> job;
@@ -67,6 +69,7 @@ void LocalPoolExecutor::worker_loop() {
         lock.lock();
         if (!job) {
             --slots_in_use_;
+            --busy_threads_;
             cv_.wait_for(lock, poll_interval_, [&] { return stopping_ || wake_generation_ != generation; });
             continue;
         }
@@ -83,6 +86,7 @@ void LocalPoolExecutor::worker_loop() {
             if (!it->second.lent) --slots_in_use_;
             running_.erase(it);
         }
+        --busy_threads_;
         cv_.notify_all();  // a slot is free
     }
     --active_workers_;

@@ -46,6 +46,7 @@ private:
     std::uint64_t wake_generation_ = 0;
     int active_workers_ = 0;  // threads in worker_loop
     int slots_in_use_ = 0;    // jobs (or claims in progress) holding a slot; at most workers_
+    int busy_threads_ = 0;    // threads claiming or running a job (a parent that lent its slot included)
     std::map<std::string, Running> running_;
 };
 

@@ -4,6 +4,7 @@
 // children that had finished are reused, not run again.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <set>
 
@@ -145,7 +146,9 @@ TEST(DaemonChildJobs, CancellingTheParentCancelsItsChildren) {
     const std::string id = submit(c, sweep_of(tiny_base(5), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}, {{kE, 6e9}}},
                                               "cancelled sweep"));
     json kids = wait_children(c, id, 2, "running", std::chrono::seconds(30));
-    ASSERT_GE(kids.size(), 2u) << kids.dump();
+    // Two at once: the parent lent its slot (a thread still claiming a job is not an idle one).
+    ASSERT_GE(std::count_if(kids.begin(), kids.end(), [](const json& k) { return k["status"] == "running"; }), 2)
+        << kids.dump();
     auto r = c.request("POST", "/v1/jobs/" + id + ":cancel");
     EXPECT_EQ(r.status, 202) << r.body;
     const json parent = wait_status(c, id, "cancelled,succeeded,failed", std::chrono::seconds(20));
