@@ -237,7 +237,8 @@ public:
         return lam > 0 ? 2.0 / std::sqrt(lam) : std::numeric_limits<double>::infinity();
     }
 
-    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency, layout.
+    // Bytes of engine state: particle arrays, bond list, constants, states, force buffers, adjacency, layout,
+    // unbonded contacts.
     std::size_t memory_bytes() const {
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         std::size_t b = 0;
@@ -255,7 +256,7 @@ public:
         for (const auto& v : schedule_.own_t) b += bytes(v);
         b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
-        return b + bytes(adj_offset) + bytes(adj);
+        return b + bytes(adj_offset) + bytes(adj) + contacts.memory_bytes();
     }
 
     // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as

@@ -26,14 +26,28 @@ public:
         bond_b_ = &bond_b;
         r_max_ = 0;
         for (double r : p.radius) r_max_ = std::max(r_max_, r);
-        skin_ = 0.3 * r_max_;
         kn_unit_ = kn_unit_radius;  // Kn of two spheres of radius 1 m (Kn scales with the radii, eq. 6)
         alpha_ = m.stiffness_ratio;
         tan_phi_ = std::tan(m.friction_angle_rad);
         ratchet_ = m.avoid_granular_ratcheting;
+        // The skin is a matter of speed only (a candidate that does not touch carries no force and no
+        // history): as wide as the initial packing allows without making its nearest unbonded neighbours
+        // candidates, 0.8 of their smallest surface gap, within [0.3, 1] r_max. A wider skin means fewer
+        // rebuilds (each time some sphere has moved half of it); a hexagonal sheet's unbonded neighbours sit
+        // 1.46 r_max apart, a 6-layer stack's about 0.8 r_max.
+        skin_ = kMaxSkin * r_max_;
         pairs_.clear();
-        built_x_.clear();  // nothing built yet: the first prepare() builds
-        used_skin_ = 1e300;  // force a build on the first step
+        rebuild(p);
+        double gap = kMaxSkin * r_max_ / 0.8;
+        for (const Pair& c : pairs_) {
+            const double dist = norm(Vec3{p.x[c.b] - p.x[c.a], p.y[c.b] - p.y[c.a], p.z[c.b] - p.z[c.a]});
+            gap = std::min(gap, dist - p.radius[c.a] - p.radius[c.b]);
+        }
+        skin_ = std::clamp(0.8 * gap, kMinSkin * r_max_, kMaxSkin * r_max_);
+        pairs_.clear();
+        rebuilds_ = 0;
+        built_x_.clear();  // nothing built with this skin yet: the first prepare() builds
+        used_skin_ = 1e300;
     }
 
     double skin() const { return skin_; }
@@ -113,6 +127,12 @@ public:
         }
     }
     std::size_t rebuilds() const { return rebuilds_; }
+    // Bytes held: the candidate pairs and the cell list kept between rebuilds.
+    std::size_t memory_bytes() const {
+        return pairs_.capacity() * sizeof(Pair) + keyed_.capacity() * sizeof(Keyed) +
+               placed_.capacity() * sizeof(Placed) +
+               (built_x_.capacity() + built_y_.capacity() + built_z_.capacity()) * sizeof(double);
+    }
     // The candidate pairs (a < b, sorted), for tests.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates() const {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
@@ -137,6 +157,7 @@ private:
     bool ratchet_ = true;  // Material::avoid_granular_ratcheting
     double used_skin_ = 0;
     std::size_t rebuilds_ = 0;
+    static constexpr double kMinSkin = 0.3, kMaxSkin = 1.0;  // in units of r_max
     struct Keyed {
         std::uint64_t key;
         std::uint32_t index;

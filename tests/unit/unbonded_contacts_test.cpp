@@ -166,4 +166,55 @@ TEST(UnbondedContactCandidates, PairsJustInsideAndJustOutsideTheReach) {
     EXPECT_EQ(got, brute_force(s, skin));
 }
 
+// n x n spheres of radius r on a hexagonal lattice in the plane z = 0, every nearest pair bonded when
+// bond_nearest (its nearest unbonded neighbours are then 2 sqrt(3) r apart: a gap of 1.46 r).
+Scene hex_sheet(int n, double r, bool bond_nearest) {
+    Scene s;
+    s.p.resize(static_cast<std::size_t>(n * n), false);
+    for (int row = 0; row < n; ++row)
+        for (int col = 0; col < n; ++col) {
+            const auto i = static_cast<std::size_t>(row * n + col);
+            s.p.x[i] = 2 * r * (col + 0.5 * (row % 2));
+            s.p.y[i] = std::sqrt(3.0) * r * row;
+            s.p.radius[i] = r;
+        }
+    if (bond_nearest)
+        for (std::uint32_t i = 0; i < s.p.size(); ++i)
+            for (std::uint32_t j = i + 1; j < s.p.size(); ++j) {
+                const double dx = s.p.x[j] - s.p.x[i], dy = s.p.y[j] - s.p.y[i];
+                if (dx * dx + dy * dy < 4 * r * r * (1 + 1e-9)) {
+                    s.bond_a.push_back(i);
+                    s.bond_b.push_back(j);
+                }
+            }
+    return s;
+}
+
+TEST(UnbondedContactCandidates, TheSkinIsEightTenthsOfTheSmallestUnbondedGapWithinLimits) {
+    const double r = 1e-3;
+    {  // a bonded hexagonal sheet: 0.8 x 1.46 r is above the widest skin, r
+        Scene s = hex_sheet(12, r, true);
+        UnbondedContacts c;
+        EXPECT_TRUE(candidates_of(s, c).empty());
+        EXPECT_DOUBLE_EQ(c.skin(), 1.0 * r);
+    }
+    {  // two unbonded spheres 0.5 r apart: 0.4 r
+        Scene s;
+        s.p.resize(2, false);
+        s.p.x[1] = 2.5 * r;
+        s.p.radius[0] = s.p.radius[1] = r;
+        UnbondedContacts c;
+        const PairSet got = candidates_of(s, c);
+        EXPECT_NEAR(c.skin(), 0.4 * r, 1e-12 * r);
+        EXPECT_TRUE(got.empty());  // 2.5 r apart, beyond the reach 2 r + 0.4 r
+    }
+    {  // the same sheet unbonded: its neighbours touch, so the narrowest skin, 0.3 r
+        Scene s = hex_sheet(12, r, false);
+        UnbondedContacts c;
+        const PairSet got = candidates_of(s, c);
+        EXPECT_DOUBLE_EQ(c.skin(), 0.3 * r);
+        EXPECT_EQ(got, brute_force(s, c.skin()));
+    }
+}
+
 }  // namespace
