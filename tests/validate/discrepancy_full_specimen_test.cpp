@@ -13,12 +13,15 @@ using gmdem::testing::SyntheticCondition;
 using gmdem::testing::SyntheticHdpe;
 using nlohmann::json;
 
+// Quasi-static DEM runs (FIRE increments): the synthetic curves are static, and on the full specimen a
+// dynamic run's early slope still depends on the numerical speed (initial modulus 754 / 1,108 / 1,217 MPa at
+// 8 / 4 / 2 m/s, FIRE 1,254), which the analysis would read as a curve-shape effect of the material.
 json full_specimen_job(const json& dataset) {
     json job = gmdem::testing::discrepancy_job(dataset);
     job["tensile"] = json::parse(R"({
       "specimen": {"shape": "astm-d6693-iv", "sphere_diameter_mm": 0.3, "layers": 1, "nominal_thickness_mm": 0.3,
                    "grip_length_modeled_mm": 2.5},
-      "loading": {"numerical_speed_mm_s": 4000, "stop_force_fraction": 0.3, "max_strain": 0.6}})");
+      "loading": {"method": "fire", "numerical_speed_mm_s": 4000, "stop_force_fraction": 0.3, "max_strain": 0.6}})");
     return job;
 }
 
