@@ -164,7 +164,9 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     if (lo.method == protocol::LoadingOptions::Method::Fire)
         s["fire"] = {{"increments", r.increments},
                      {"unconverged_increments", r.unconverged_increments},
+                     {"gave_way_increments", r.gave_way_increments},
                      {"force_tolerance", lo.fire.force_tolerance},
+                     {"max_iterations", lo.fire.max_iterations},
                      {"max_relative_residual_pre_peak", r.max_relative_residual_pre_peak},
                      {"increment_mm", lo.increment_m * 1e3},
                      {"elastic_increment_mm", lo.elastic_increment_m * 1e3},

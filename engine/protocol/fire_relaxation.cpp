@@ -45,7 +45,7 @@ void halt_free_spheres(Simulation& sim) {
 }
 
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
-                      const std::atomic<bool>* cancel) {
+                      const std::atomic<bool>* cancel, const std::function<bool()>& failed) {
     FireResult r;
     const double damping = sim.local_damping();
     sim.set_local_damping(0);  // FIRE is the damping: the steps are plain Newton (Bitzek et al. 2006, eq. 1)
@@ -76,6 +76,10 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
     // At least one step: the forces held before it may predate the last boundary move.
     while (r.iterations < o.max_iterations) {
         if (cancel && r.iterations % 64 == 63 && cancel->load(std::memory_order_relaxed)) break;
+        if (failed && r.iterations % 64 == 63 && failed()) {
+            r.failed = true;
+            break;
+        }
         sim.step();  // forces at x, then v += F/m dt, x += v dt
         ++r.iterations;
         double power = 0, f2 = 0, v2 = 0, t2 = 0, w2 = 0;

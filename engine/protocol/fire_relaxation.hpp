@@ -31,15 +31,16 @@ struct FireResult {
     bool converged = false;
     double residual_N = 0;  // |F| (2-norm over the free spheres' translational forces) at the end
     double kinetic_J = 0;   // kinetic energy left at the end, before the spheres are halted
+    bool failed = false;    // ended by failed(): the specimen gave way during the relaxation
 };
 
 // Relaxes until |F| <= tolerance * force_scale_N(), taking at least one step: the scale is read again every
 // step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
 // and restored. Ends with the spheres at rest at the positions of the last force evaluation, whose forces the
 // protocol then reads.
-// A set cancel flag (read every 64 steps) ends it early, unconverged.
+// A set cancel flag, or failed() returning true (both read every 64 steps), ends it early, unconverged.
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const std::atomic<bool>* cancel = nullptr, const std::function<bool()>& failed = {});
 
 // |F| of the free spheres at the last force evaluation.
 double residual_force_N(const Simulation& sim);

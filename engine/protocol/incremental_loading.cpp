@@ -90,11 +90,26 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         broken_prev = sim.broken_bonds();
         u_prev = u;
         displace_with_boundary(sim, driver, d, inc, chunk_m);
-        const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel);
+        // A relaxation in which bonds break and the boundary force falls below the stop fraction of the peak
+        // is the specimen giving way at this boundary position: past the peak there is no equilibrium
+        // nearby, and relaxing on would follow the whole cascade with FIRE's mixing decayed to nothing
+        // (measured on the 6-layer disc: 20,000 steps per increment, bonds breaking throughout). It ends
+        // there, unconverged, and the drop rule below decides on that point; so does the increment that
+        // confirms the drop (1 % of the travel limit on), once the force is still below the fraction.
+        const std::uint64_t broken_before = sim.broken_bonds();
+        const bool below_before = sim.broken_bonds() > 0 && last_force < o.stop_force_fraction * r.peak_force_N;
+        auto gave_way = [&]() {
+            return (sim.broken_bonds() > broken_before || below_before) && r.peak_force_N > 0 &&
+                   std::abs(driver.force(sim)) < o.stop_force_fraction * r.peak_force_N;
+        };
+        const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel, gave_way);
         if (!sim.finite() || !std::isfinite(fr.residual_N))
             throw InstabilityError("fire: non-finite state at step " + std::to_string(sim.steps()));
         ++r.increments;
-        if (!fr.converged) ++r.unconverged_increments;
+        if (fr.failed)
+            ++r.gave_way_increments;
+        else if (!fr.converged)
+            ++r.unconverged_increments;
         x_prev.swap(x_cur);
         free_positions(sim, x_cur);
         last_increment = inc;

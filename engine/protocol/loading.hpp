@@ -92,6 +92,7 @@ struct LoadingResult {
     // fire: increments taken, those that hit FIRE's iteration limit, and the largest |F| / force scale left
     // at a recorded point before the peak.
     std::uint64_t increments = 0, unconverged_increments = 0;
+    std::uint64_t gave_way_increments = 0;  // relaxations ended because the specimen gave way (past the peak)
     double max_relative_residual_pre_peak = 0;
     double dt_s = 0, critical_dt_s = 0;
 };

@@ -33,6 +33,11 @@ TEST(FireLoading, SmallStripReachesTheDynamicPeakInFewerSteps) {
     EXPECT_TRUE(fire["quasi_static"]["passed"].get<bool>()) << fire["quasi_static"].dump();
     EXPECT_EQ(fire["quasi_static"]["method"], "fire");
     EXPECT_EQ(fire["fire"]["unconverged_increments"].get<int>(), 0);
+    // Past the peak the strip gives way inside a relaxation, which then ends there instead of following the
+    // cascade to the iteration limit: the failure takes fewer steps than one full relaxation allows.
+    EXPECT_GE(fire["fire"]["gave_way_increments"].get<int>(), 1);
+    EXPECT_LT(fire["steps"].get<double>() - fire["steps_to_peak"].get<double>(),
+              fire["fire"]["max_iterations"].get<double>());
     EXPECT_GT(fire["broken_bonds"].get<double>(), 0);
     EXPECT_EQ(fire["stop_reason"], plain["stop_reason"]);
 }
