@@ -34,7 +34,7 @@ public:
         // history): as wide as the initial packing allows without making its nearest unbonded neighbours
         // candidates, 0.8 of their smallest surface gap, within [0.3, 1] r_max. A wider skin means fewer
         // rebuilds (each time some sphere has moved half of it); a hexagonal sheet's unbonded neighbours sit
-        // 1.46 r_max apart, a 6-layer stack's about 0.8 r_max.
+        // 1.46 r_max apart, a 6-layer stack's closer (some under 0.8 r_max: it gets a narrower skin).
         skin_ = kMaxSkin * r_max_;
         pairs_.clear();
         rebuild(p);
