@@ -37,8 +37,14 @@ Extension extension_for(Effect e, double hint) {
     switch (e) {
         case Effect::PreYieldNonlinearity:
             x.law_component = "elastoplastic";
-            x.description = "elastoplastic bond with a curved pre-yield branch F = Fy (1 - (1 - e/u_y)^n) (Jeon & Yoo 1997)";
-            x.parameters = {{"nonlinearity_exponent", "-", 1.0, 8.0, clampi(hint, 1.2, 6.0)}};
+            x.description = "elastoplastic bond with a curved pre-yield branch F = Fy (1 - (1 - e/u_y)^n) (Jeon & Yoo 1997), "
+                            "its elongation at the strength u_y scaled by yield_elongation_factor (through E)";
+            // The branch ends with a zero tangent at the bond strength, so on a specimen whose strain is not
+            // uniform (the D6693 dog bone) its most strained bonds plateau first and the peak comes earlier;
+            // the elongation at the strength (u_y = Fy / Kn, moved by E alone, the strengths kept) lets the
+            // fit put the peak back where the data have it.
+            x.parameters = {{"nonlinearity_exponent", "-", 1.0, 8.0, clampi(hint, 1.2, 6.0)},
+                            {"yield_elongation_factor", "-", 0.7, 1.6, 1.0}};
             break;
         case Effect::PostYieldDuctility:
             x.law_component = "elastoplastic";
@@ -81,9 +87,10 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
         };
         switch (x.effect) {
             case Effect::PreYieldNonlinearity:
-                need(1);
+                need(2);
                 elastoplastic = true;
                 p["nonlinearity_exponent"] = v[0];
+                p["particle_modulus_Pa"] = p.value("particle_modulus_Pa", 0.0) / v[1];  // u_y = Fy / Kn x v[1]
                 break;
             case Effect::PostYieldDuctility:
                 need(2);
