@@ -46,7 +46,8 @@ public:
         skin_ = std::clamp(0.8 * gap, kMinSkin * r_max_, kMaxSkin * r_max_);
         pairs_.clear();
         rebuilds_ = 0;
-        built_x_.clear();  // nothing built with this skin yet: the first prepare() builds
+        keyed_.clear();  // nothing built with this skin yet: the first prepare() builds
+        placed_.clear();
         used_skin_ = 1e300;
     }
 
@@ -61,10 +62,11 @@ public:
     // rebuilt only if they pass it too.
     void prepare(const Particles& p) {
         if (used_skin_ <= 0.5 * skin_) return;
-        if (built_x_.size() == p.size()) {
+        if (placed_.size() == p.size()) {  // placed_ holds the centres of the last build, in key order
             double moved2 = 0;
-            for (std::size_t i = 0; i < p.size(); ++i) {
-                const double dx = p.x[i] - built_x_[i], dy = p.y[i] - built_y_[i], dz = p.z[i] - built_z_[i];
+            for (std::size_t s = 0; s < placed_.size(); ++s) {
+                const std::uint32_t i = keyed_[s].index;
+                const double dx = p.x[i] - placed_[s].x, dy = p.y[i] - placed_[s].y, dz = p.z[i] - placed_[s].z;
                 moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
             }
             used_skin_ = std::sqrt(moved2);
@@ -130,8 +132,7 @@ public:
     // Bytes held: the candidate pairs and the cell list kept between rebuilds.
     std::size_t memory_bytes() const {
         return pairs_.capacity() * sizeof(Pair) + keyed_.capacity() * sizeof(Keyed) +
-               placed_.capacity() * sizeof(Placed) +
-               (built_x_.capacity() + built_y_.capacity() + built_z_.capacity()) * sizeof(double);
+               placed_.capacity() * sizeof(Placed);
     }
     // The candidate pairs (a < b, sorted), for tests.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates() const {
@@ -166,8 +167,7 @@ private:
         double x, y, z, r;
     };
     std::vector<Keyed> keyed_;    // the cell list of the last rebuild, kept to reuse its memory
-    std::vector<Placed> placed_;  // placed_[s] is sphere keyed_[s].index
-    std::vector<double> built_x_, built_y_, built_z_;  // the centres at the last build
+    std::vector<Placed> placed_;  // placed_[s] is sphere keyed_[s].index at the last build
 
     double kn_of(double ra, double rb) const { return kn_unit_ * (2 * ra * rb / (ra + rb)); }
 
@@ -200,9 +200,6 @@ private:
     void rebuild(const Particles& p) {
         ++rebuilds_;
         used_skin_ = 0;
-        built_x_ = p.x;
-        built_y_ = p.y;
-        built_z_ = p.z;
         const std::size_t n = p.size();
         if (n == 0) return;
         const double cell = 2 * r_max_ + skin_;
