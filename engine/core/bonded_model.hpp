@@ -285,6 +285,18 @@ public:
         return b;
     }
 
+    // The smallest positive strength of any bond, min over bonds of (Cn A, Cs A) (eqs. 10-11) [N]: the
+    // force scale of static equilibrium (protocol/fire_relaxation.hpp); infinity without bonds.
+    double weakest_bond_strength_N() const {
+        double w = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < bond_a.size(); ++k) {
+            const Constants& c = constants(k);
+            if (c.fn_max > 0) w = std::min(w, c.fn_max);
+            if (c.fs_max > 0) w = std::min(w, c.fs_max);
+        }
+        return w;
+    }
+
     // Constants and state of bond k (in the bond list's order).
     const Constants& constants(std::size_t k) const {
         if (kernel_ == BondKernel::Reference || c_stride == 0) return bond_c[k * c_stride];

@@ -70,6 +70,9 @@ public:
     virtual std::uint64_t broken_bonds() const = 0;
     // Largest load-to-strength ratio of any intact bond at the last step (1 = about to break).
     virtual double max_bond_utilization() const = 0;
+    // Smallest positive bond strength, min over bonds of (Cn A, Cs A) at construction [N]; infinity when no
+    // bond has one.
+    virtual double weakest_bond_strength_N() const = 0;
     virtual std::size_t bonds() const = 0;
     virtual BondForces bond_forces() const = 0;
     virtual const std::vector<std::uint32_t>& bond_a() const = 0;

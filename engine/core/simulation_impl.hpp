@@ -52,6 +52,7 @@ public:
         if (!std::isfinite(critical_dt_) || critical_dt_ <= 0)
             throw std::invalid_argument("specimen has no free particle with a bond: no time step can be derived");
         model_.integ.dt = o.timestep_safety * critical_dt_;
+        weakest_bond_N_ = model_.weakest_bond_strength_N();
     }
 
     void step() override { model_.step(); }
@@ -77,6 +78,7 @@ public:
     std::uint64_t steps() const override { return model_.step_count; }
     std::uint64_t broken_bonds() const override { return model_.broken_bonds; }
     double max_bond_utilization() const override { return model_.max_utilization; }
+    double weakest_bond_strength_N() const override { return weakest_bond_N_; }
     std::size_t bonds() const override { return model_.bond_a.size(); }
     const std::vector<std::uint32_t>& bond_a() const override { return model_.bond_a; }
     const std::vector<std::uint32_t>& bond_b() const override { return model_.bond_b; }
@@ -110,6 +112,7 @@ public:
 private:
     BondedModel<Law, Rotations> model_;
     double critical_dt_ = 0;
+    double weakest_bond_N_ = 0;
 };
 
 }  // namespace gmdem

@@ -116,6 +116,7 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     s.loading.elastic_increment_m = get_or(ld, "fire_elastic_increment_mm", 0.5) * 1e-3;
     s.loading.min_increment_m = get_or(ld, "fire_min_increment_mm", 1e-5) * 1e-3;
     s.loading.fire.force_tolerance = get_or(ld, "fire_force_tolerance", 1e-4);
+    s.loading.fire.sphere_force_tolerance = get_or(ld, "fire_sphere_force_tolerance", 1e-3);
     s.loading.fire.max_iterations = get_or<std::uint64_t>(ld, "fire_max_iterations", 20'000);
     if (!(s.loading.increment_m > 0)) throw JobError("/loading/fire_increment_mm: must be > 0");
     if (!(s.loading.min_increment_m > 0 && s.loading.min_increment_m <= s.loading.increment_m))
@@ -124,6 +125,8 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
         throw JobError("/loading/fire_elastic_increment_mm: must be >= fire_increment_mm");
     if (!(s.loading.fire.force_tolerance > 0 && s.loading.fire.force_tolerance < 1))
         throw JobError("/loading/fire_force_tolerance: must be in (0, 1)");
+    if (!(s.loading.fire.sphere_force_tolerance > 0 && s.loading.fire.sphere_force_tolerance < 1))
+        throw JobError("/loading/fire_sphere_force_tolerance: must be in (0, 1)");
     if (s.loading.fire.max_iterations == 0) throw JobError("/loading/fire_max_iterations: must be >= 1");
 
     const nlohmann::json& pr = member(job, "probe");

@@ -166,6 +166,7 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
                      {"unconverged_increments", r.unconverged_increments},
                      {"gave_way_increments", r.gave_way_increments},
                      {"force_tolerance", lo.fire.force_tolerance},
+                     {"sphere_force_tolerance", lo.fire.sphere_force_tolerance},
                      {"max_iterations", lo.fire.max_iterations},
                      {"max_relative_residual_pre_peak", r.max_relative_residual_pre_peak},
                      {"increment_mm", lo.increment_m * 1e3},

@@ -23,6 +23,51 @@ bool has_rotations(const Particles& p) {
     return !p.wx.empty();
 }
 
+// The per-sphere loops run on the step's threads from this many spheres on (below, waking them costs more
+// than the loop); every loop either touches each sphere alone or sums in fixed blocks (fire_sums), so the
+// result is the same bits on any thread count.
+constexpr std::size_t kParallelFromSpheres = 50'000;
+
+struct FireSums {
+    double power = 0, f2 = 0, v2 = 0, t2 = 0, w2 = 0, f2_max = 0;
+};
+
+// F.v, |F|^2, |v|^2 (and their rotational terms) over the free spheres, and the largest |F_i|^2: partial sums
+// over fixed blocks of spheres, added in block order whatever thread summed each.
+FireSums fire_sums(const Particles& p, bool rot, std::vector<FireSums>& partial) {
+    constexpr std::size_t kBlock = 4096;
+    const std::size_t n = p.size(), blocks = (n + kBlock - 1) / kBlock;
+    partial.assign(blocks, FireSums{});
+#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
+    for (std::size_t b = 0; b < blocks; ++b) {
+        FireSums q;
+        for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+            if (p.group[i] != kFree) continue;
+            q.power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.fz[i] * p.vz[i];
+            const double fi2 = p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
+            q.f2 += fi2;
+            q.f2_max = std::max(q.f2_max, fi2);
+            q.v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+            if (rot) {
+                q.power += p.tx[i] * p.wx[i] + p.ty[i] * p.wy[i] + p.tz[i] * p.wz[i];
+                q.t2 += p.tx[i] * p.tx[i] + p.ty[i] * p.ty[i] + p.tz[i] * p.tz[i];
+                q.w2 += p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+            }
+        }
+        partial[b] = q;
+    }
+    FireSums t;
+    for (const FireSums& q : partial) {
+        t.power += q.power;
+        t.f2 += q.f2;
+        t.v2 += q.v2;
+        t.t2 += q.t2;
+        t.w2 += q.w2;
+        t.f2_max = std::max(t.f2_max, q.f2_max);
+    }
+    return t;
+}
+
 }  // namespace
 
 double residual_force_N(const Simulation& sim) {
@@ -37,7 +82,9 @@ void halt_free_spheres(Simulation& sim) {
     Particles& p = sim.particles_for_relaxation();
     const double dt = sim.dt();
     const bool rot = has_rotations(p);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
+    for (std::size_t i = 0; i < n; ++i) {
         if (p.group[i] != kFree) continue;
         set_velocity(p, i, dt, 0, 0, 0);
         if (rot) p.wx[i] = p.wy[i] = p.wz[i] = 0;  // no orientation state: the kernel integrates w dt itself
@@ -45,7 +92,8 @@ void halt_free_spheres(Simulation& sim) {
 }
 
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
-                      const std::atomic<bool>* cancel, const std::function<bool()>& failed) {
+                      const std::atomic<bool>* cancel, const std::function<bool()>& failed,
+                      const std::function<double()>& sphere_force_scale_N) {
     FireResult r;
     const double damping = sim.local_damping();
     sim.set_local_damping(0);  // FIRE is the damping: the steps are plain Newton (Bitzek et al. 2006, eq. 1)
@@ -57,6 +105,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
     // A new step size from the next step on, keeping x - v dt (v scaled by old / new).
     auto change_dt = [&](double next) {
         const double s = dt / next;
+#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
         for (std::size_t i = 0; i < n; ++i) {
             if (p.group[i] != kFree) continue;
             p.vx[i] *= s;
@@ -73,6 +122,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
     };
     double alpha = o.alpha_start;
     std::uint32_t positive = 0;
+    std::vector<FireSums> partial;
     // At least one step: the forces held before it may predate the last boundary move.
     while (r.iterations < o.max_iterations) {
         if (cancel && r.iterations % 64 == 63 && cancel->load(std::memory_order_relaxed)) break;
@@ -82,21 +132,14 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
         }
         sim.step();  // forces at x, then v += F/m dt, x += v dt
         ++r.iterations;
-        double power = 0, f2 = 0, v2 = 0, t2 = 0, w2 = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (p.group[i] != kFree) continue;
-            power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i] + p.fz[i] * p.vz[i];
-            f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
-            v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-            if (rot) {
-                power += p.tx[i] * p.wx[i] + p.ty[i] * p.wy[i] + p.tz[i] * p.wz[i];
-                t2 += p.tx[i] * p.tx[i] + p.ty[i] * p.ty[i] + p.tz[i] * p.tz[i];
-                w2 += p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-            }
-        }
+        const FireSums sum = fire_sums(p, rot, partial);
+        const double power = sum.power, f2 = sum.f2, v2 = sum.v2, t2 = sum.t2, w2 = sum.w2, f2_max = sum.f2_max;
         r.residual_N = std::sqrt(f2);
+        r.max_sphere_force_N = std::sqrt(f2_max);
         if (!std::isfinite(r.residual_N)) break;
-        if (r.residual_N <= o.force_tolerance * force_scale_N()) {
+        if (r.residual_N <= o.force_tolerance * force_scale_N() &&
+            (!sphere_force_scale_N ||
+             r.max_sphere_force_N <= o.sphere_force_tolerance * sphere_force_scale_N())) {
             r.converged = true;
             r.kinetic_J = sim.kinetic_energy();  // what the halt below removes
             break;
@@ -105,6 +148,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
             // v <- (1 - alpha) v + alpha |v| F / |F| (Bitzek et al. 2006, eq. 2, global norms).
             const double mix = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0;
             const double mix_w = t2 > 0 ? alpha * std::sqrt(w2 / t2) : 0;
+#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
             for (std::size_t i = 0; i < n; ++i) {
                 if (p.group[i] != kFree) continue;
                 set_velocity(p, i, dt, (1 - alpha) * p.vx[i] + mix * p.fx[i],
@@ -139,7 +183,9 @@ std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, con
     const std::size_t n = p.size();
     const double dt = sim.dt();
     double d_max = std::abs(boundary_m);
-    for (std::size_t i = 0; i < n && !d.empty(); ++i)
+    const std::size_t nd = d.empty() ? 0 : n;
+#pragma omp parallel for schedule(static) reduction(max : d_max) if (nd >= kParallelFromSpheres)
+    for (std::size_t i = 0; i < nd; ++i)
         if (p.group[i] == kFree)
             d_max = std::max(d_max, std::sqrt(d[3 * i] * d[3 * i] + d[3 * i + 1] * d[3 * i + 1] +
                                               d[3 * i + 2] * d[3 * i + 2]));
@@ -148,17 +194,17 @@ std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, con
     const double share = 1.0 / static_cast<double>(chunks);
     for (std::uint64_t c = 0; c < chunks; ++c) {
         halt_free_spheres(sim);
-        if (!d.empty())
-            for (std::size_t i = 0; i < n; ++i) {
-                if (p.group[i] != kFree) continue;
-                const double dx = d[3 * i] * share, dy = d[3 * i + 1] * share, dz = d[3 * i + 2] * share;
-                p.x[i] += dx;  // moved with v = d / dt: x - v dt is kept
-                p.y[i] += dy;
-                p.z[i] += dz;
-                p.vx[i] = dx / dt;
-                p.vy[i] = dy / dt;
-                p.vz[i] = dz / dt;
-            }
+#pragma omp parallel for schedule(static) if (nd >= kParallelFromSpheres)
+        for (std::size_t i = 0; i < nd; ++i) {
+            if (p.group[i] != kFree) continue;
+            const double dx = d[3 * i] * share, dy = d[3 * i + 1] * share, dz = d[3 * i + 2] * share;
+            p.x[i] += dx;  // moved with v = d / dt: x - v dt is kept
+            p.y[i] += dy;
+            p.z[i] += dz;
+            p.vx[i] = dx / dt;
+            p.vy[i] = dy / dt;
+            p.vz[i] = dz / dt;
+        }
         driver.set_speed(sim, boundary_m * share / dt);
         sim.step();
     }

@@ -21,8 +21,10 @@ struct FireOptions {
     std::uint32_t n_min = 5;
     double f_inc = 1.1, f_dec = 0.5;  // dt <- f_inc dt after n_min steps of positive power, f_dec dt uphill
     double dt_max_critical = 0.8;     // dt stays within [the job's dt, this fraction of the critical step]
-    double force_tolerance = 1e-4;    // converged: |F| of the free spheres <= tolerance * force scale
+    double force_tolerance = 1e-4;    // converged: |F| of the free spheres (2-norm) <= this * force scale
     double force_floor_N = 1.0;       // the force scale is at least this (a boundary that carries ~nothing)
+    // and, with a sphere force scale, every free sphere's |F| <= this * that scale
+    double sphere_force_tolerance = 1e-3;
     std::uint64_t max_iterations = 20'000;
 };
 
@@ -30,17 +32,21 @@ struct FireResult {
     std::uint64_t iterations = 0;  // steps taken (each one force evaluation)
     bool converged = false;
     double residual_N = 0;  // |F| (2-norm over the free spheres' translational forces) at the end
+    double max_sphere_force_N = 0;  // the largest |F| on any free sphere at the end
     double kinetic_J = 0;   // kinetic energy left at the end, before the spheres are halted
     bool failed = false;    // ended by failed(): the specimen gave way during the relaxation
 };
 
-// Relaxes until |F| <= tolerance * force_scale_N(), taking at least one step: the scale is read again every
-// step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
+// Relaxes until |F| <= force_tolerance * force_scale_N() and, given sphere_force_scale_N, no free sphere's
+// unbalanced force exceeds sphere_force_tolerance * sphere_force_scale_N() (a bound on every sphere whatever
+// the specimen's size, where the 2-norm over all of them grows with it), taking at least one step; the
+// scales are read again every step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
 // and restored. Ends with the spheres at rest at the positions of the last force evaluation, whose forces the
 // protocol then reads.
 // A set cancel flag, or failed() returning true (both read every 64 steps), ends it early, unconverged.
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
-                      const std::atomic<bool>* cancel = nullptr, const std::function<bool()>& failed = {});
+                      const std::atomic<bool>* cancel = nullptr, const std::function<bool()>& failed = {},
+                      const std::function<double()>& sphere_force_scale_N = {});
 
 // |F| of the free spheres at the last force evaluation.
 double residual_force_N(const Simulation& sim);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace gmdem::protocol {
@@ -58,6 +59,16 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
     auto scale = [&]() {
         return std::max({std::abs(driver.force(sim)), r.peak_force_N, o.fire.force_floor_N});
     };
+    // And every sphere's: the weakest bond's strength times the margin the most utilized bond has left, 1 - u
+    // (at least kMinMargin), so no sphere's unbalanced force is more than a fixed fraction of what breaks a
+    // bond whatever the specimen's size, and a finer one as a failure nears (the equilibria that place the
+    // peak). With the 2-norm rule alone the 6-layer disc's peak came out 2.4 % low at the tolerance that
+    // placed the 1-layer one's within 0.2 % (2 N of residual over 151,000 spheres; a bond breaks at 22.5 N).
+    constexpr double kMinMargin = 0.05;
+    const double weakest_N = sim.weakest_bond_strength_N();
+    std::function<double()> sphere_scale;
+    if (std::isfinite(weakest_N))
+        sphere_scale = [&]() { return weakest_N * std::clamp(1.0 - sim.max_bond_utilization(), kMinMargin, 1.0); };
     double last_force = 0;
     while (true) {
         const double travel0 = driver.travel(sim);
@@ -102,7 +113,7 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
             return (sim.broken_bonds() > broken_before || below_before) && r.peak_force_N > 0 &&
                    std::abs(driver.force(sim)) < o.stop_force_fraction * r.peak_force_N;
         };
-        const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel, gave_way);
+        const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel, gave_way, sphere_scale);
         if (!sim.finite() || !std::isfinite(fr.residual_N))
             throw InstabilityError("fire: non-finite state at step " + std::to_string(sim.steps()));
         ++r.increments;

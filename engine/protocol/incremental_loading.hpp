@@ -11,6 +11,9 @@
 // linearly, reaches 1: each bond failure is approached geometrically down to min_increment_m, so the peak
 // of a brittle specimen (the force at its first failure) is resolved to that. The step count is every force
 // evaluation: predictor chunks and FIRE iterations.
+// Equilibrium: the free spheres' residual (2-norm) at most fire.force_tolerance x the largest boundary force
+// so far, and no sphere's above fire.sphere_force_tolerance x the weakest bond's strength x max(1 - u, 0.05),
+// u the largest bond utilization (incremental_loading.cpp).
 #include "engine/protocol/loading.hpp"
 
 namespace gmdem::protocol {

@@ -4,9 +4,14 @@
 // The second case checks that FIRE's velocity changes keep the incremental shear history (eq. 3) consistent.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "engine/protocol/fire_relaxation.hpp"
+#include "engine/specimen/build.hpp"
 #include "engine/protocol/tensile.hpp"
 #include "physics_fixtures.hpp"
 
@@ -111,4 +116,86 @@ TEST(FireRelaxation, DisplacingWithTheBoundaryKeepsTheShearHistory) {
     EXPECT_NEAR(sim.particles().y[2], offset, 1e-9 * offset);
     EXPECT_NEAR(driver.force(sim), 0.5 * ks * offset, 1e-3 * 0.5 * ks * offset);
     EXPECT_LT(protocol::residual_force_N(sim), 1e-3 * 0.5 * ks * offset);
+}
+
+namespace {
+
+// Relaxes the chain with the 2-norm rule at `loose` of the grip force and, when sphere_tolerance > 0, every
+// sphere's force below sphere_tolerance * the bond's strength.
+protocol::FireResult pull_and_relax_per_sphere(Simulation& sim, double dx, double loose, double sphere_tolerance) {
+    sim.set_group_velocity(kMoving, Vec3{dx / sim.dt(), 0, 0});
+    sim.step();
+    sim.set_group_velocity(kMoving, Vec3{});
+    protocol::FireOptions o;
+    o.force_tolerance = loose;
+    o.sphere_force_tolerance = sphere_tolerance;
+    o.max_iterations = 200'000;
+    std::function<double()> sphere_scale;
+    if (sphere_tolerance > 0) sphere_scale = [&] { return sim.weakest_bond_strength_N(); };
+    return protocol::fire_relax(
+        sim, o, [&] { return std::abs(sim.group_force(kMoving).x); }, nullptr, {}, sphere_scale);
+}
+
+double worst_stretch_error(const Simulation& sim, int n, double pull) {
+    double worst = 0;
+    for (int i = 1; i + 1 < n; ++i)
+        worst = std::max(worst, std::abs(sim.particles().x[i] - sim.particles().x0[i] - pull * i / (n - 1)));
+    return worst / pull;
+}
+
+}  // namespace
+
+TEST(FireRelaxation, PerSphereBoundHoldsWhereTheTwoNormRuleIsLoose) {
+    // A 40-sphere chain stretched by 2 um: at 10 % of the grip force (2-norm) FIRE stops well away from the
+    // even stretch; with every sphere's force below 1e-7 of the bond strength (Cn A) it reaches it.
+    const int n = 40;
+    const Material m = paper_material();
+    SimulationOptions so;
+    so.timestep_safety = 0.5;
+    const double pull = 2e-6;
+    gmdem::testing::PaperModel loose_sim(m, chain(n), so);
+    const auto loose = pull_and_relax_per_sphere(loose_sim, pull, 0.1, 0);
+    ASSERT_TRUE(loose.converged);
+    gmdem::testing::PaperModel tight_sim(m, chain(n), so);
+    const auto tight = pull_and_relax_per_sphere(tight_sim, pull, 0.1, 1e-7);
+    ASSERT_TRUE(tight.converged) << tight.iterations << " iterations, largest force " << tight.max_sphere_force_N;
+    const double strength_N = m.normal_cohesion_Pa * kR * kR;  // eq. 10, A = min(R)^2
+    EXPECT_NEAR(tight_sim.weakest_bond_strength_N(), std::min(strength_N, m.shear_cohesion_Pa * kR * kR),
+                1e-9 * strength_N);
+    EXPECT_LE(tight.max_sphere_force_N, 1e-7 * tight_sim.weakest_bond_strength_N());
+    EXPECT_GT(loose.max_sphere_force_N, 1e-7 * loose_sim.weakest_bond_strength_N());
+    EXPECT_LT(worst_stretch_error(tight_sim, n, pull), 1e-4);
+    EXPECT_GT(worst_stretch_error(loose_sim, n, pull), 1e-3) << "the loose rule alone should stop early";
+    EXPECT_GT(tight.iterations, loose.iterations);
+}
+
+TEST(FireRelaxation, LargeSheetRelaxesBitIdenticallyOnOneAndTwoThreads) {
+    // From kParallelFromSpheres on, FIRE's loops run on the step's threads, summing in fixed blocks.
+    auto run = [](int threads) {
+        omp_set_num_threads(threads);
+        nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 46}, {"length_mm", 88}, {"grip_length_mm", 2}};
+        const specimen::Specimen s = specimen::build_specimen("tensile", sj);
+        EXPECT_GE(s.size(), 50'000u) << "too small for FIRE's parallel loops";
+        gmdem::testing::PaperModel sim(paper_material(), s, SimulationOptions{});
+        sim.set_group_velocity(kMoving, Vec3{1e-5 / sim.dt(), 0, 0});
+        sim.step();
+        sim.set_group_velocity(kMoving, Vec3{});
+        protocol::FireOptions o;
+        o.force_tolerance = 1e-12;  // not reached: all 300 iterations run
+        o.max_iterations = 300;
+        const auto fr = protocol::fire_relax(
+            sim, o, [&] { return std::abs(sim.group_force(kMoving).x); }, nullptr, {},
+            [&] { return sim.weakest_bond_strength_N(); });
+        std::vector<double> out(sim.particles().x);
+        out.insert(out.end(), sim.particles().y.begin(), sim.particles().y.end());
+        out.push_back(fr.residual_N);
+        out.push_back(fr.max_sphere_force_N);
+        out.push_back(sim.dt());
+        return out;
+    };
+    const auto a = run(1), b = run(2);
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) mismatches += a[i] != b[i];
+    EXPECT_EQ(mismatches, 0u);
 }
