@@ -63,6 +63,9 @@ TEST(FireLoading, BadOptionsAreNamed) {
     job["loading"]["fire_force_tolerance"] = 0;
     expect_error(job, "/loading/fire_force_tolerance");
     job = fire_job();
+    job["loading"]["fire_sphere_force_tolerance"] = 1;
+    expect_error(job, "/loading/fire_sphere_force_tolerance");
+    job = fire_job();
     job["loading"]["fire_increment_mm"] = -1;
     expect_error(job, "/loading/fire_increment_mm");
 }
@@ -79,6 +82,7 @@ TEST(FireLoading, SchemaAcceptsTheOptionsAndRejectsBadOnes) {
         job["loading"]["fire_min_increment_mm"] = 1e-5;
         job["loading"]["fire_elastic_increment_mm"] = 0.5;
         job["loading"]["fire_force_tolerance"] = 1e-4;
+        job["loading"]["fire_sphere_force_tolerance"] = 1e-3;
         job["loading"]["fire_max_iterations"] = 20000;
         EXPECT_TRUE(registry.validate("job", job).empty()) << example;
         EXPECT_TRUE(gmdem::io::semantic_check_job(job, {}).empty()) << example;
@@ -87,6 +91,9 @@ TEST(FireLoading, SchemaAcceptsTheOptionsAndRejectsBadOnes) {
         EXPECT_FALSE(registry.validate("job", bad).empty());
         bad = job;
         bad["loading"]["fire_force_tolerance"] = 1.5;
+        EXPECT_FALSE(registry.validate("job", bad).empty());
+        bad = job;
+        bad["loading"]["fire_sphere_force_tolerance"] = 0;
         EXPECT_FALSE(registry.validate("job", bad).empty());
         bad = job;
         bad["loading"]["fire_elastic_increment_mm"] =
