@@ -107,11 +107,19 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         // (measured on the 6-layer disc: 20,000 steps per increment, bonds breaking throughout). It ends
         // there, unconverged, and the drop rule below decides on that point; so does the increment that
         // confirms the drop (1 % of the travel limit on), once the force is still below the fraction.
+        // So is one in which bonds broke, the force is below the peak, and no equilibrium is reached within
+        // kGaveWayChecks checks (64 steps apart): measured on the 6-layer Type IV, 4,346 bonds broke in the
+        // first 640 steps of one relaxation at its first failure, then the force swung between 1,900 and
+        // 2,850 N (76 % of the peak at the end) for the remaining 19,000 steps to fire_max_iterations.
+        constexpr int kGaveWayChecks = 64;
         const std::uint64_t broken_before = sim.broken_bonds();
         const bool below_before = sim.broken_bonds() > 0 && last_force < o.stop_force_fraction * r.peak_force_N;
+        int checks = 0;
         auto gave_way = [&]() {
-            return (sim.broken_bonds() > broken_before || below_before) && r.peak_force_N > 0 &&
-                   std::abs(driver.force(sim)) < o.stop_force_fraction * r.peak_force_N;
+            const double force = std::abs(driver.force(sim));
+            const bool broke = sim.broken_bonds() > broken_before;
+            if (++checks >= kGaveWayChecks && broke && force < r.peak_force_N) return true;
+            return (broke || below_before) && r.peak_force_N > 0 && force < o.stop_force_fraction * r.peak_force_N;
         };
         const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel, gave_way, sphere_scale);
         if (!sim.finite() || !std::isfinite(fr.residual_N))
