@@ -133,7 +133,8 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
         sim.step();  // forces at x, then v += F/m dt, x += v dt
         ++r.iterations;
         const FireSums sum = fire_sums(p, rot, partial);
-        const double power = sum.power, f2 = sum.f2, v2 = sum.v2, t2 = sum.t2, w2 = sum.w2, f2_max = sum.f2_max;
+        const double power = sum.power, f2 = sum.f2, v2 = sum.v2, t2 = sum.t2, w2 = sum.w2,
+                     f2_max = sum.f2_max;
         r.residual_N = std::sqrt(f2);
         r.max_sphere_force_N = std::sqrt(f2_max);
         if (!std::isfinite(r.residual_N)) break;

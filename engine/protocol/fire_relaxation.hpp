@@ -31,18 +31,18 @@ struct FireOptions {
 struct FireResult {
     std::uint64_t iterations = 0;  // steps taken (each one force evaluation)
     bool converged = false;
-    double residual_N = 0;  // |F| (2-norm over the free spheres' translational forces) at the end
+    double residual_N = 0;          // |F| (2-norm over the free spheres' translational forces) at the end
     double max_sphere_force_N = 0;  // the largest |F| on any free sphere at the end
-    double kinetic_J = 0;   // kinetic energy left at the end, before the spheres are halted
-    bool failed = false;    // ended by failed(): the specimen gave way during the relaxation
+    double kinetic_J = 0;           // kinetic energy left at the end, before the spheres are halted
+    bool failed = false;            // ended by failed(): the specimen gave way during the relaxation
 };
 
 // Relaxes until |F| <= force_tolerance * force_scale_N() and, given sphere_force_scale_N, no free sphere's
 // unbalanced force exceeds sphere_force_tolerance * sphere_force_scale_N() (a bound on every sphere whatever
 // the specimen's size, where the 2-norm over all of them grows with it), taking at least one step; the
-// scales are read again every step (e.g. the boundary force, which changes while bonds break). Local damping is switched off meanwhile
-// and restored. Ends with the spheres at rest at the positions of the last force evaluation, whose forces the
-// protocol then reads.
+// scales are read again every step (e.g. the boundary force, which changes while bonds break). Local damping
+// is switched off meanwhile and restored. Ends with the spheres at rest at the positions of the last force
+// evaluation, whose forces the protocol then reads.
 // A set cancel flag, or failed() returning true (both read every 64 steps), ends it early, unconverged.
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
                       const std::atomic<bool>* cancel = nullptr, const std::function<bool()>& failed = {},

@@ -68,7 +68,9 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
     const double weakest_N = sim.weakest_bond_strength_N();
     std::function<double()> sphere_scale;
     if (std::isfinite(weakest_N))
-        sphere_scale = [&]() { return weakest_N * std::clamp(1.0 - sim.max_bond_utilization(), kMinMargin, 1.0); };
+        sphere_scale = [&]() {
+            return weakest_N * std::clamp(1.0 - sim.max_bond_utilization(), kMinMargin, 1.0);
+        };
     double last_force = 0;
     while (true) {
         const double travel0 = driver.travel(sim);
@@ -113,13 +115,15 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         // 2,850 N (76 % of the peak at the end) for the remaining 19,000 steps to fire_max_iterations.
         constexpr int kGaveWayChecks = 64;
         const std::uint64_t broken_before = sim.broken_bonds();
-        const bool below_before = sim.broken_bonds() > 0 && last_force < o.stop_force_fraction * r.peak_force_N;
+        const bool below_before =
+            sim.broken_bonds() > 0 && last_force < o.stop_force_fraction * r.peak_force_N;
         int checks = 0;
         auto gave_way = [&]() {
             const double force = std::abs(driver.force(sim));
             const bool broke = sim.broken_bonds() > broken_before;
             if (++checks >= kGaveWayChecks && broke && force < r.peak_force_N) return true;
-            return (broke || below_before) && r.peak_force_N > 0 && force < o.stop_force_fraction * r.peak_force_N;
+            return (broke || below_before) && r.peak_force_N > 0 &&
+                   force < o.stop_force_fraction * r.peak_force_N;
         };
         const FireResult fr = fire_relax(sim, o.fire, scale, hooks.cancel, gave_way, sphere_scale);
         if (!sim.finite() || !std::isfinite(fr.residual_N))

@@ -11,8 +11,8 @@
 #include <functional>
 
 #include "engine/protocol/fire_relaxation.hpp"
-#include "engine/specimen/build.hpp"
 #include "engine/protocol/tensile.hpp"
+#include "engine/specimen/build.hpp"
 #include "physics_fixtures.hpp"
 
 using namespace gmdem;
@@ -122,7 +122,8 @@ namespace {
 
 // Relaxes the chain with the 2-norm rule at `loose` of the grip force and, when sphere_tolerance > 0, every
 // sphere's force below sphere_tolerance * the bond's strength.
-protocol::FireResult pull_and_relax_per_sphere(Simulation& sim, double dx, double loose, double sphere_tolerance) {
+protocol::FireResult pull_and_relax_per_sphere(Simulation& sim, double dx, double loose,
+                                               double sphere_tolerance) {
     sim.set_group_velocity(kMoving, Vec3{dx / sim.dt(), 0, 0});
     sim.step();
     sim.set_group_velocity(kMoving, Vec3{});
@@ -158,7 +159,8 @@ TEST(FireRelaxation, PerSphereBoundHoldsWhereTheTwoNormRuleIsLoose) {
     ASSERT_TRUE(loose.converged);
     gmdem::testing::PaperModel tight_sim(m, chain(n), so);
     const auto tight = pull_and_relax_per_sphere(tight_sim, pull, 0.1, 1e-7);
-    ASSERT_TRUE(tight.converged) << tight.iterations << " iterations, largest force " << tight.max_sphere_force_N;
+    ASSERT_TRUE(tight.converged) << tight.iterations << " iterations, largest force "
+                                 << tight.max_sphere_force_N;
     const double strength_N = m.normal_cohesion_Pa * kR * kR;  // eq. 10, A = min(R)^2
     EXPECT_NEAR(tight_sim.weakest_bond_strength_N(), std::min(strength_N, m.shear_cohesion_Pa * kR * kR),
                 1e-9 * strength_N);
@@ -173,7 +175,8 @@ TEST(FireRelaxation, LargeSheetRelaxesBitIdenticallyOnOneAndTwoThreads) {
     // From kParallelFromSpheres on, FIRE's loops run on the step's threads, summing in fixed blocks.
     auto run = [](int threads) {
         omp_set_num_threads(threads);
-        nlohmann::json sj = {{"shape", "rectangle"}, {"width_mm", 46}, {"length_mm", 88}, {"grip_length_mm", 2}};
+        nlohmann::json sj = {
+            {"shape", "rectangle"}, {"width_mm", 46}, {"length_mm", 88}, {"grip_length_mm", 2}};
         const specimen::Specimen s = specimen::build_specimen("tensile", sj);
         EXPECT_GE(s.size(), 50'000u) << "too small for FIRE's parallel loops";
         gmdem::testing::PaperModel sim(paper_material(), s, SimulationOptions{});
