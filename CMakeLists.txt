@@ -37,6 +37,11 @@ target_compile_options(gmdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(gmdem_warnings INTERFACE -Wno-restrict)
 endif()
+# With the sanitizers' instrumentation GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s std::regex
+# (std::function members of _StateT) at -O1; the sanitizer build is for run-time checks, not warnings.
+if(GMDEM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(gmdem_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # Where the shared contract (JSON Schemas, OpenAPI) lives, for binaries run from the build tree.
 set(GMDEM_SCHEMA_DIR "${CMAKE_SOURCE_DIR}/schemas")
