@@ -71,11 +71,8 @@ FireSums fire_sums(const Particles& p, bool rot, std::vector<FireSums>& partial)
 }  // namespace
 
 double residual_force_N(const Simulation& sim) {
-    const Particles& p = sim.particles();
-    double f2 = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.group[i] == kFree) f2 += p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
-    return std::sqrt(f2);
+    std::vector<FireSums> partial;
+    return std::sqrt(fire_sums(sim.particles(), false, partial).f2);  // as fire_relax measures it
 }
 
 void halt_free_spheres(Simulation& sim) {
