@@ -38,17 +38,24 @@ specimen::Specimen chain(int n) {
     return s;
 }
 
-// Moves the moving group by (dx, dy) at once (the free spheres stay), then relaxes.
-protocol::FireResult pull_and_relax(Simulation& sim, double dx, double dy, double tolerance) {
+// Moves the moving group by (dx, dy) at once (the free spheres stay), then relaxes with the 2-norm rule at
+// `tolerance` of the grip force and, when sphere_tolerance > 0, every sphere's force below sphere_tolerance x
+// the weakest bond's strength.
+protocol::FireResult pull_and_relax(Simulation& sim, double dx, double dy, double tolerance,
+                                    double sphere_tolerance = 0) {
     const Vec3 v{dx / sim.dt(), dy / sim.dt(), 0};
     sim.set_group_velocity(kMoving, v);
     sim.step();
     sim.set_group_velocity(kMoving, Vec3{});
     protocol::FireOptions o;
     o.force_tolerance = tolerance;
+    o.sphere_force_tolerance = sphere_tolerance;
     o.max_iterations = 200'000;
+    std::function<double()> sphere_scale;
+    if (sphere_tolerance > 0) sphere_scale = [&] { return sim.weakest_bond_strength_N(); };
     return protocol::fire_relax(
-        sim, o, [&] { return std::abs(sim.group_force(kMoving).x) + std::abs(sim.group_force(kMoving).y); });
+        sim, o, [&] { return std::abs(sim.group_force(kMoving).x) + std::abs(sim.group_force(kMoving).y); },
+        nullptr, {}, sphere_scale);
 }
 
 }  // namespace
@@ -120,23 +127,6 @@ TEST(FireRelaxation, DisplacingWithTheBoundaryKeepsTheShearHistory) {
 
 namespace {
 
-// Relaxes the chain with the 2-norm rule at `loose` of the grip force and, when sphere_tolerance > 0, every
-// sphere's force below sphere_tolerance * the bond's strength.
-protocol::FireResult pull_and_relax_per_sphere(Simulation& sim, double dx, double loose,
-                                               double sphere_tolerance) {
-    sim.set_group_velocity(kMoving, Vec3{dx / sim.dt(), 0, 0});
-    sim.step();
-    sim.set_group_velocity(kMoving, Vec3{});
-    protocol::FireOptions o;
-    o.force_tolerance = loose;
-    o.sphere_force_tolerance = sphere_tolerance;
-    o.max_iterations = 200'000;
-    std::function<double()> sphere_scale;
-    if (sphere_tolerance > 0) sphere_scale = [&] { return sim.weakest_bond_strength_N(); };
-    return protocol::fire_relax(
-        sim, o, [&] { return std::abs(sim.group_force(kMoving).x); }, nullptr, {}, sphere_scale);
-}
-
 double worst_stretch_error(const Simulation& sim, int n, double pull) {
     double worst = 0;
     for (int i = 1; i + 1 < n; ++i)
@@ -155,10 +145,10 @@ TEST(FireRelaxation, PerSphereBoundHoldsWhereTheTwoNormRuleIsLoose) {
     so.timestep_safety = 0.5;
     const double pull = 2e-6;
     gmdem::testing::PaperModel loose_sim(m, chain(n), so);
-    const auto loose = pull_and_relax_per_sphere(loose_sim, pull, 0.1, 0);
+    const auto loose = pull_and_relax(loose_sim, pull, 0, 0.1);
     ASSERT_TRUE(loose.converged);
     gmdem::testing::PaperModel tight_sim(m, chain(n), so);
-    const auto tight = pull_and_relax_per_sphere(tight_sim, pull, 0.1, 1e-7);
+    const auto tight = pull_and_relax(tight_sim, pull, 0, 0.1, 1e-7);
     ASSERT_TRUE(tight.converged) << tight.iterations << " iterations, largest force "
                                  << tight.max_sphere_force_N;
     const double strength_N = m.normal_cohesion_Pa * kR * kR;  // eq. 10, A = min(R)^2
