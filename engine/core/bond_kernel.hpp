@@ -5,9 +5,8 @@
 //   scalar:    the slot layout (slot_layout.hpp), each bond by its law's scalar compute, the force sum fused
 //              with the integration;
 //   simd:      the slot layout with AVX-512 kernels (bond_kernel_avx512.cpp) where the law has one (the
-//   paper's
-//              brittle law and the laws that wrap it, rotations blocked) and the CPU runs them; otherwise
-//              scalar.
+//              paper's brittle law, the elastoplastic law and the laws that wrap them, rotations blocked) and
+//              the CPU runs them; otherwise scalar.
 // auto is simd; the environment variable GMDEM_KERNEL=reference|scalar|simd overrides auto (benchmarks,
 // checks).
 #include <cstddef>
@@ -35,16 +34,17 @@ namespace simd {
 
 // The slot layout (slot_layout.hpp) as the AVX-512 kernels read it. Indices are chunk-major: slot arrays are
 // [chunk][slot][lane], 3-vector arrays [chunk][slot][x|y|z][lane].
-struct BrittleBondArgs {
+struct SlotBondArgs {
     const double *x, *y, *z, *vx, *vy, *vz, *radius;
     std::size_t n = 0, owned_slots = 0;
     bool uniform_radius = false;                // every sphere has radius[0]
     bool avoid_granular_ratcheting = true;      // shear kinematics (contact_kinematics.hpp)
     const std::uint32_t* partner = nullptr;     // per slot
     const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
-    const void* constants = nullptr;  // CohesiveBrittleLaw<false>::Constants, one (uniform) or one per slot
+    const void* constants = nullptr;  // the law's Constants, one (uniform) or one per slot
     bool uniform_constants = true;
     double* shear = nullptr;         // shear force history, 3-vector per slot
+    double* plastic = nullptr;       // elastoplastic law: plastic elongation per slot [m]
     std::uint8_t* status = nullptr;  // BondStatus per slot
     double* f_back = nullptr;        // minus the force on the owner, at the partner's back entry (written)
     double dt = 0;
@@ -60,9 +60,14 @@ struct BondSweepStats {
 // slot r, goes to own[(e S + r) 24 + {0, 8, 16} + lane] with e = own_entry[i], or e = i without own_entry
 // (then every lane is written, 0 without a computed bond: a block-sized buffer that stays in cache; with
 // own_entry only the computed lanes are written, as several threads share those entries).
-void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+// brittle: CohesiveBrittleLaw<false> (constants CohesiveBrittleLaw<false>::Constants);
+// elastoplastic: ElastoplasticLaw (constants ElastoplasticLaw::Constants, plastic elongations in a.plastic).
+void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
                         const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
                         BondSweepStats& out);
+void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                              const std::uint8_t* lane_mask, bool want, double* own,
+                              const std::uint32_t* own_entry, BondSweepStats& out);
 
 struct SumIntegrateArgs {
     double *x, *y, *z, *vx, *vy, *vz, *fx, *fy, *fz;
@@ -86,7 +91,7 @@ struct SumIntegrateArgs {
 
 // Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
 // returns the largest |v|^2 among the integrated spheres. For list entry i the owner forces are at
-// own + own_entry[i] S 24 (the layout brittle_bond_sweep writes), the back entries at
+// own + own_entry[i] S 24 (the layout the bond sweeps write), the back entries at
 // f_back + back_entry[i] Q 24 (zeroed once read).
 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
                          const double* own, const std::uint32_t* own_entry, const std::uint32_t* back_entry);

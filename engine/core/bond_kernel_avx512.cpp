@@ -22,6 +22,8 @@
 #include <cstdint>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
+#include "engine/core/bond_law_elastoplastic.hpp"
+#include "engine/core/power_function.hpp"
 #include "engine/core/slot_layout.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -49,13 +51,20 @@ namespace {
 
 using Brittle = CohesiveBrittleLaw<false>;
 using BrittleConstants = Brittle::Constants;
-constexpr std::size_t kConstantsDoubles = sizeof(BrittleConstants) / sizeof(double);
-static_assert(sizeof(BrittleConstants) % sizeof(double) == 0, "Constants must be an array of doubles");
+using PlasticConstants = ElastoplasticLaw::Constants;
+static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 && sizeof(PlasticConstants) % sizeof(double) == 0,
+              "Constants must be arrays of doubles");
 static_assert(offsetof(BrittleConstants, kn) == 0 && offsetof(BrittleConstants, ks) == 8 &&
                   offsetof(BrittleConstants, fn_max) == 32 && offsetof(BrittleConstants, fs_max) == 40 &&
                   offsetof(BrittleConstants, tan_phi) == 64,
               "the AVX-512 kernel reads CohesiveBrittleLaw<false>::Constants by offset");
-constexpr std::size_t kKn = 0, kKs = 1, kFnMax = 4, kFsMax = 5, kTanPhi = 8;
+static_assert(offsetof(PlasticConstants, kn) == 0 && offsetof(PlasticConstants, ks) == 8 &&
+                  offsetof(PlasticConstants, fn_max) == 32 && offsetof(PlasticConstants, fs_max) == 40 &&
+                  offsetof(PlasticConstants, tan_phi) == 48 && offsetof(PlasticConstants, fy) == 56 &&
+                  offsetof(PlasticConstants, uy_m) == 64 && offsetof(PlasticConstants, exponent) == 72 &&
+                  offsetof(PlasticConstants, kh) == 80 && offsetof(PlasticConstants, up_yield_m) == 88 &&
+                  offsetof(PlasticConstants, up_break_m) == 96,
+              "the AVX-512 kernel reads ElastoplasticLaw::Constants by offset");
 constexpr std::size_t kAhead = 8;  // software prefetch distance of the bond sweep [chunks]
 
 // Indices of 8 lanes into a particle (or slot) array: a unit-stride run when the lattice gives one.
@@ -160,9 +169,22 @@ GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 la
     }
 }
 
+// The law-specific parts of the bond sweep: which law, its constants' layout, its per-slot state.
+struct BrittleSweep {
+    using Law = Brittle;
+    using Constants = BrittleConstants;
+    static constexpr bool kPlastic = false;
+};
+struct PlasticSweep {
+    using Law = ElastoplasticLaw;
+    using Constants = PlasticConstants;
+    static constexpr bool kPlastic = true;
+};
+
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
-GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
-                              const BrittleConstants& c, double* own, BondSweepStats& out) {
+template <class K>
+GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
+                              const typename K::Constants& c, double* own, BondSweepStats& out) {
     PairKinematics kin;
     kin.d = {a.x[ib] - a.x[ia], a.y[ib] - a.y[ia], a.z[ib] - a.z[ia]};
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
@@ -170,14 +192,16 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     kin.rb = a.radius[ib];
     kin.avoid_granular_ratcheting = a.avoid_granular_ratcheting;
     const std::size_t v = SlotLayout::vec3_of_slot(slot), w = a.back_entry[slot];
-    Brittle::State s;
+    typename K::Law::State s;
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
-    const Brittle::Output o = Brittle::compute<false>(c, s, kin, a.dt);
+    if constexpr (K::kPlastic) s.plastic_elongation_m = a.plastic[slot];
+    const auto o = K::Law::template compute<false>(c, s, kin, a.dt);
     a.shear[v] = s.shear_force.x;
     a.shear[v + 8] = s.shear_force.y;
     a.shear[v + 16] = s.shear_force.z;
     a.status[slot] = static_cast<std::uint8_t>(s.status);
+    if constexpr (K::kPlastic) a.plastic[slot] = s.plastic_elongation_m;
     own[0] = o.force_on_a.x;
     own[8] = o.force_on_a.y;
     own[16] = o.force_on_a.z;
@@ -188,33 +212,103 @@ GMDEM_AVX512 void scalar_lane(const BrittleBondArgs& a, std::size_t slot, std::u
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
 }
 
-}  // namespace
+// c0 + c1 t on 8 lanes.
+GMDEM_AVX512 inline __m512d linear8(double c0, double c1, __m512d t) {
+    return _mm512_add_pd(_mm512_set1_pd(c0), _mm512_mul_pd(_mm512_set1_pd(c1), t));
+}
 
-GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                     const std::uint8_t* lane_mask, bool want, double* own,
-                                     const std::uint32_t* own_entry, BondSweepStats& out) {
-    const auto* cst = static_cast<const BrittleConstants*>(a.constants);
+// power_detail::estrin on 8 lanes.
+template <int N>
+GMDEM_AVX512 inline __m512d estrin8(const double (&c)[N], __m512d t) {
+    auto pair = [&](int j) GMDEM_AVX512 { return linear8(c[j], c[j + 1], t); };
+    const __m512d t2 = _mm512_mul_pd(t, t), t4 = _mm512_mul_pd(t2, t2), t8 = _mm512_mul_pd(t4, t4);
+    const __m512d b0 = pair(0), b1 = pair(2), b2 = pair(4), b3 = pair(6), b4 = pair(8), b5 = pair(10);
+    __m512d b6 = _mm512_set1_pd(c[12]);
+    if constexpr (N == 14) b6 = pair(12);
+    const __m512d d0 = _mm512_add_pd(_mm512_add_pd(b0, _mm512_mul_pd(b1, t2)),
+                                     _mm512_mul_pd(_mm512_add_pd(b2, _mm512_mul_pd(b3, t2)), t4));
+    const __m512d d1 = _mm512_add_pd(_mm512_add_pd(b4, _mm512_mul_pd(b5, t2)), _mm512_mul_pd(b6, t4));
+    return _mm512_add_pd(d0, _mm512_mul_pd(d1, t8));
+}
+
+// power_of_positive (power_function.hpp) on 8 lanes: the same operations in the same order. frexp is
+// getmant/getexp, ldexp is scalef, rint is roundscale to nearest: all exact (or, into the subnormals, one
+// rounding of the same exact product), so every lane is the scalar result bit for bit.
+GMDEM_AVX512 inline __m512d power8(__m512d x, __m512d y) {
+    using namespace power_detail;
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __mmask8 positive = _mm512_cmp_pd_mask(x, zero, _CMP_GT_OQ);
+    // log_of_positive
+    __m512d m = _mm512_getmant_pd(x, _MM_MANT_NORM_p5_1, _MM_MANT_SIGN_src);  // [0.5, 1)
+    __m512d k = _mm512_add_pd(_mm512_getexp_pd(x), one);                      // frexp's exponent
+    const __mmask8 low = _mm512_cmp_pd_mask(m, _mm512_set1_pd(kSqrtHalf), _CMP_LT_OQ);
+    m = _mm512_mask_mul_pd(m, low, m, _mm512_set1_pd(2.0));
+    k = _mm512_mask_sub_pd(k, low, k, one);
+    const __m512d s = _mm512_div_pd(_mm512_sub_pd(m, one), _mm512_add_pd(m, one));
+    const __m512d ln_m = _mm512_mul_pd(_mm512_add_pd(s, s), estrin8(kAtanh, _mm512_mul_pd(s, s)));
+    const __m512d ln_x = _mm512_add_pd(_mm512_mul_pd(k, _mm512_set1_pd(kLn2Hi)),
+                                       _mm512_add_pd(_mm512_mul_pd(k, _mm512_set1_pd(kLn2Lo)), ln_m));
+    // exp_of(y ln x)
+    const __m512d v = _mm512_mul_pd(y, ln_x);
+    const __mmask8 underflow = _mm512_cmp_pd_mask(v, _mm512_set1_pd(kExpUnderflow), _CMP_LT_OQ);
+    const __m512d q = _mm512_roundscale_pd(_mm512_mul_pd(v, _mm512_set1_pd(kInvLn2)),
+                                           _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    const __m512d r = _mm512_sub_pd(_mm512_sub_pd(v, _mm512_mul_pd(q, _mm512_set1_pd(kLn2Hi))),
+                                    _mm512_mul_pd(q, _mm512_set1_pd(kLn2Lo)));
+    const __m512d e = _mm512_scalef_pd(estrin8(kExp, r), q);
+    return _mm512_maskz_mov_pd(static_cast<__mmask8>(positive & ~underflow), e);
+}
+
+// std::max(a, b) = a < b ? b : a, lane by lane.
+GMDEM_AVX512 inline __m512d std_max8(__m512d a, __m512d b) {
+    return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(a, b, _CMP_LT_OQ), a, b);
+}
+
+// The sweep of bond_kernel.hpp for one law (K: BrittleSweep or PlasticSweep). Each slot of 8 lanes: the pair
+// frame (contact_kinematics.hpp, rotations blocked), the shear history (eq. 3), then the law's normal force,
+// breakage and utilisation for the lanes whose bond is intact before and after the step; the others (breaking
+// now, broken and touching) by the law's scalar compute, except broken pairs that are apart (no force).
+template <class K>
+GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                             const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
+                             BondSweepStats& out) {
+    using C = typename K::Constants;
+    constexpr std::size_t kDoubles = sizeof(C) / sizeof(double);
+    constexpr std::size_t kKn = offsetof(C, kn) / 8, kKs = offsetof(C, ks) / 8, kFnMax = offsetof(C, fn_max) / 8,
+                          kFsMax = offsetof(C, fs_max) / 8, kTanPhi = offsetof(C, tan_phi) / 8;
+    const auto* cst = static_cast<const C*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
     const std::size_t n = a.n, S = a.owned_slots;
     const bool ratchet = a.avoid_granular_ratcheting;
     const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
     double *shear = a.shear, *f_back = a.f_back;
-    // Uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation quotients are the
-    // same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly: track the
-    // numerators per lane and divide once at the end.
-    const bool lazy_util = a.uniform_constants && cst[0].tan_phi == 0;
+    // Brittle law, uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation
+    // quotients are the same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly:
+    // track the numerators per lane and divide once at the end.
+    const bool lazy_util = !K::kPlastic && a.uniform_constants && cst[0].tan_phi == 0;
     __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
     __m512d kn = zero, ks = zero, fn_max = zero, fs_max = zero, tan_phi = zero;
+    // Elastoplastic backbone (bond_law_elastoplastic.hpp): yield force and elongation, exponent, hardening
+    // slope, plastic elongations at yield and at break.
+    __m512d fy = zero, uy = zero, expo = zero, kh = zero, up_yield = zero, up_break = zero;
     if (a.uniform_constants) {
         kn = _mm512_set1_pd(cst[0].kn);
         ks = _mm512_set1_pd(cst[0].ks);
         fn_max = _mm512_set1_pd(cst[0].fn_max);
         fs_max = _mm512_set1_pd(cst[0].fs_max);
         tan_phi = _mm512_set1_pd(cst[0].tan_phi);
+        if constexpr (K::kPlastic) {
+            fy = _mm512_set1_pd(cst[0].fy);
+            uy = _mm512_set1_pd(cst[0].uy_m);
+            expo = _mm512_set1_pd(cst[0].exponent);
+            kh = _mm512_set1_pd(cst[0].kh);
+            up_yield = _mm512_set1_pd(cst[0].up_yield_m);
+            up_break = _mm512_set1_pd(cst[0].up_break_m);
+        }
     }
-    const __m512i iota9 = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
-                                             _mm512_set1_epi64(static_cast<long long>(kConstantsDoubles)));
+    const __m512i stride = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                              _mm512_set1_epi64(static_cast<long long>(kDoubles)));
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
@@ -252,11 +346,19 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             }
             if (!a.uniform_constants) {
                 const double* base = reinterpret_cast<const double*>(cst + slot0);
-                kn = _mm512_i64gather_pd(iota9, base + kKn, 8);
-                ks = _mm512_i64gather_pd(iota9, base + kKs, 8);
-                fn_max = _mm512_i64gather_pd(iota9, base + kFnMax, 8);
-                fs_max = _mm512_i64gather_pd(iota9, base + kFsMax, 8);
-                tan_phi = _mm512_i64gather_pd(iota9, base + kTanPhi, 8);
+                kn = _mm512_i64gather_pd(stride, base + kKn, 8);
+                ks = _mm512_i64gather_pd(stride, base + kKs, 8);
+                fn_max = _mm512_i64gather_pd(stride, base + kFnMax, 8);
+                fs_max = _mm512_i64gather_pd(stride, base + kFsMax, 8);
+                tan_phi = _mm512_i64gather_pd(stride, base + kTanPhi, 8);
+                if constexpr (K::kPlastic) {
+                    fy = _mm512_i64gather_pd(stride, base + offsetof(C, fy) / 8, 8);
+                    uy = _mm512_i64gather_pd(stride, base + offsetof(C, uy_m) / 8, 8);
+                    expo = _mm512_i64gather_pd(stride, base + offsetof(C, exponent) / 8, 8);
+                    kh = _mm512_i64gather_pd(stride, base + offsetof(C, kh) / 8, 8);
+                    up_yield = _mm512_i64gather_pd(stride, base + offsetof(C, up_yield_m) / 8, 8);
+                    up_break = _mm512_i64gather_pd(stride, base + offsetof(C, up_break_m) / 8, 8);
+                }
             }
             // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot
             // (L1): holding it across the slots would spill the registers the arithmetic needs.
@@ -303,60 +405,103 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
             s = {_mm512_sub_pd(s.x, rot.x), _mm512_sub_pd(s.y, rot.y), _mm512_sub_pd(s.z, rot.z)};
             s = {_mm512_sub_pd(s.x, _mm512_mul_pd(dus.x, ks)), _mm512_sub_pd(s.y, _mm512_mul_pd(dus.y, ks)),
                  _mm512_sub_pd(s.z, _mm512_mul_pd(dus.z, ks))};
-            const __m512d fn = _mm512_mul_pd(kn, un);
             const __m512d fs2 = dot8(s, s);
-            // Breakage (eqs. 10-11): -fn > Cn A, or |Fs|^2 > max(0, Cs A + fn tan phi)^2.
-            const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
-            const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);  // std::max(0.0, x): x if x > 0, else 0
-            const __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn, sign_bit), fn_max, _CMP_GT_OQ) |
-                                    _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
-            const __mmask8 holds = static_cast<__mmask8>(bonded & ~breaks);
-            const __mmask8 apart =
-                static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
-            // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
-            // |Fs|^2 / max_fs^2 : 0).
-            const __mmask8 tension = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ) &
-                                                           _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
-            const __mmask8 shear_ok =
-                static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
-            if (lazy_util) {
-                max_un_num = _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn, fn), max_un_num);
-                max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2, max_us_num);
-            } else if (holds) {
-                const __m512d un_sq =
-                    _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
-                const __m512d us_sq = _mm512_maskz_div_pd(shear_ok, fs2, _mm512_mul_pd(max_fs, max_fs));
-                // std::max(un_sq, us_sq) = un_sq < us_sq ? us_sq : un_sq
-                const __m512d u =
-                    _mm512_mask_blend_pd(_mm512_cmp_pd_mask(un_sq, us_sq, _CMP_LT_OQ), un_sq, us_sq);
-                max_util = _mm512_mask_max_pd(max_util, holds, u, max_util);
+            __m512d fn;      // normal force, > 0 in compression
+            __mmask8 holds;  // intact before and after this step
+            __m512d up_new = zero;
+            if constexpr (!K::kPlastic) {
+                fn = _mm512_mul_pd(kn, un);  // eq. 2
+                // Breakage (eqs. 10-11): -fn > Cn A, or |Fs|^2 > max(0, Cs A + fn tan phi)^2.
+                const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
+                const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);  // std::max(0.0, x): x if x > 0, else 0
+                const __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn, sign_bit), fn_max, _CMP_GT_OQ) |
+                                        _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                holds = static_cast<__mmask8>(bonded & ~breaks);
+                // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
+                // |Fs|^2 / max_fs^2 : 0).
+                const __mmask8 tension = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ) &
+                                                               _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
+                const __mmask8 shear_ok =
+                    static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
+                if (lazy_util) {
+                    max_un_num = _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn, fn), max_un_num);
+                    max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2, max_us_num);
+                } else if (holds) {
+                    const __m512d un_sq =
+                        _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
+                    const __m512d us_sq = _mm512_maskz_div_pd(shear_ok, fs2, _mm512_mul_pd(max_fs, max_fs));
+                    max_util = _mm512_mask_max_pd(max_util, holds, std_max8(un_sq, us_sq), max_util);
+                }
+            } else {
+                // ElastoplasticLaw::compute: elongation e = -un, elastic trial K0 (e - u_p); in tension, where
+                // the trial is above the backbone F_b(e), back onto it and u_p = max(u_p, e - F_b / K0).
+                const __m512d e = _mm512_xor_pd(un, sign_bit);
+                const __m512d up = _mm512_load_pd(a.plastic + slot0);
+                const __m512d trial = _mm512_mul_pd(kn, _mm512_sub_pd(e, up));
+                const __mmask8 pulled = static_cast<__mmask8>(bonded & _mm512_cmp_pd_mask(trial, zero, _CMP_GT_OQ));
+                // Backbone: e < u_y: Kn e (n = 1) or Fy (1 - ((u_y - e) / u_y)^n) (Jeon & Yoo 1997, n != 1);
+                // else max(0, Fy + Kh (e - u_y)).
+                const __mmask8 pre = _mm512_cmp_pd_mask(e, uy, _CMP_LT_OQ);
+                __m512d fb = _mm512_max_pd(_mm512_add_pd(fy, _mm512_mul_pd(kh, _mm512_sub_pd(e, uy))), zero);
+                fb = _mm512_mask_mov_pd(fb, pre, _mm512_mul_pd(kn, e));
+                const __mmask8 curved =
+                    static_cast<__mmask8>(pulled & pre & _mm512_cmp_pd_mask(expo, one, _CMP_NEQ_UQ));
+                if (curved) {
+                    const __m512d base = _mm512_div_pd(_mm512_sub_pd(uy, e), uy);
+                    fb = _mm512_mask_mul_pd(fb, curved, fy, _mm512_sub_pd(one, power8(base, expo)));
+                }
+                const __mmask8 flow = static_cast<__mmask8>(pulled & _mm512_cmp_pd_mask(trial, fb, _CMP_GT_OQ));
+                const __m512d tension = _mm512_mask_mov_pd(trial, flow, fb);
+                up_new = _mm512_mask_mov_pd(up, flow, std_max8(up, _mm512_sub_pd(e, _mm512_div_pd(fb, kn))));
+                fn = _mm512_xor_pd(tension, sign_bit);
+                // Breakage: T > Cn A (eq. 10), u_p past its limit, |Fs|^2 > max(0, Cs A + fn tan phi)^2 (eq. 11).
+                const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
+                const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);
+                const __mmask8 breaks = _mm512_cmp_pd_mask(tension, fn_max, _CMP_GT_OQ) |
+                                        _mm512_cmp_pd_mask(up_new, up_break, _CMP_GT_OQ) |
+                                        _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                holds = static_cast<__mmask8>(bonded & ~breaks);
+                if (holds) {  // u = max(T / (Cn A), (u_p - u_p,yield) / span, |Fs| / max_fs), each 0 if undefined
+                    const __m512d ut = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ),
+                                                           _mm512_max_pd(tension, zero), fn_max);
+                    const __m512d span = _mm512_sub_pd(up_break, up_yield);
+                    const __m512d upu =
+                        _mm512_maskz_div_pd(_mm512_cmp_pd_mask(span, zero, _CMP_GT_OQ),
+                                            _mm512_max_pd(_mm512_sub_pd(up_new, up_yield), zero), span);
+                    const __m512d us = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ),
+                                                           _mm512_sqrt_pd(fs2), max_fs);
+                    const __m512d u = std_max8(std_max8(ut, upu), us);  // std::max({ut, up, us})
+                    max_util = _mm512_mask_max_pd(max_util, holds, _mm512_mul_pd(u, u), max_util);
+                }
             }
+            const __mmask8 apart = static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
             // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus
             // it.
             const __m512d fx = _mm512_maskz_mov_pd(
                 holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.x, fn), sign_bit), s.x));
-            const __m512d fy = _mm512_maskz_mov_pd(
+            const __m512d fy8 = _mm512_maskz_mov_pd(
                 holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.y, fn), sign_bit), s.y));
             const __m512d fz = _mm512_maskz_mov_pd(
                 holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.z, fn), sign_bit), s.z));
             _mm512_mask_store_pd(shear + v0, holds, s.x);
             _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
             _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
+            if constexpr (K::kPlastic) _mm512_mask_store_pd(a.plastic + slot0, holds, up_new);
             const __mmask8 written = static_cast<__mmask8>(holds | apart);
             _mm512_mask_store_pd(own_r, own_lanes,
                                  fx);  // 0 where no bond holds (lanes done below overwrite theirs)
-            _mm512_mask_store_pd(own_r + 8, own_lanes, fy);
+            _mm512_mask_store_pd(own_r + 8, own_lanes, fy8);
             _mm512_mask_store_pd(own_r + 16, own_lanes, fz);
             store_vec3_lanes(
                 f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
-                _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy, sign_bit), _mm512_xor_pd(fz, sign_bit));
+                _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy8, sign_bit), _mm512_xor_pd(fz, sign_bit));
             unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
             while (rest) {
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
                 rest &= rest - 1;
                 const std::size_t slot = slot0 + l;
-                scalar_lane(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot],
-                            cst[a.uniform_constants ? 0 : slot], own_r + l, out);
+                scalar_lane<K>(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot],
+                               cst[a.uniform_constants ? 0 : slot], own_r + l, out);
             }
         }
     }
@@ -368,6 +513,20 @@ GMDEM_AVX512 void brittle_bond_sweep(const BrittleBondArgs& a, const std::uint32
         if (us_max > 0 && us_den > 0) util = std::max(util, us_max / us_den);
     }
     out.utilization_sq = std::max(out.utilization_sq, util);
+}
+
+}  // namespace
+
+GMDEM_AVX512 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                                     const std::uint8_t* lane_mask, bool want, double* own,
+                                     const std::uint32_t* own_entry, BondSweepStats& out) {
+    bond_sweep<BrittleSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
+}
+
+GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                                           const std::uint8_t* lane_mask, bool want, double* own,
+                                           const std::uint32_t* own_entry, BondSweepStats& out) {
+    bond_sweep<PlasticSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
 }
 
 GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
@@ -482,8 +641,10 @@ bool simd_kernels_supported() {
 }
 
 namespace simd {
-void brittle_bond_sweep(const BrittleBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
+void brittle_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
                         double*, const std::uint32_t*, BondSweepStats&) {}
+void elastoplastic_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
+                              double*, const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
                          const std::uint32_t*, const std::uint32_t*) {
     return 0;

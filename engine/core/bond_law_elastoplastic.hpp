@@ -24,6 +24,7 @@
 #include "engine/core/contact_kinematics.hpp"
 #include "engine/core/frictional_contact.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/power_function.hpp"
 
 namespace gmdem {
 
@@ -84,7 +85,8 @@ struct ElastoplasticLaw {
     static double backbone(const Constants& c, double e) {
         if (e < c.uy_m) {
             if (c.exponent == 1.0) return c.kn * e;
-            return c.fy * (1.0 - std::pow((c.uy_m - e) / c.uy_m, c.exponent));  // Jeon & Yoo 1997
+            // Jeon & Yoo 1997; the power in basic operations, as the AVX-512 kernel repeats it (power_function.hpp)
+            return c.fy * (1.0 - power_of_positive((c.uy_m - e) / c.uy_m, c.exponent));
         }
         return std::max(0.0, c.fy + c.kh * (e - c.uy_m));  // bilinear hardening / softening
     }

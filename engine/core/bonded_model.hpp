@@ -14,7 +14,7 @@
 //   reference (step_reference): the bond list as given, per-bond force buffers, a CSR gather, a separate
 //     integration sweep;
 //   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
-//     spheres (AVX-512 for the brittle law family, bond_kernel_avx512.cpp, or the law's scalar compute), then
+//     spheres (AVX-512 for the brittle and elastoplastic law families, bond_kernel_avx512.cpp, or the law's scalar compute), then
 //     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
 //     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and
 //     are integrated after contacts and probe have added to it, serially, as in the reference.
@@ -34,6 +34,7 @@
 #include "engine/core/aligned_vector.hpp"
 #include "engine/core/bond_kernel.hpp"
 #include "engine/core/bond_law_cohesive_brittle.hpp"
+#include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/contact_kinematics.hpp"
 #include "engine/core/material.hpp"
@@ -61,9 +62,10 @@ struct ProbeState {
     double ks_N_m = 0;           // tangential penalty stiffness (friction only)
 };
 
-// Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the paper's brittle
-// state its shear force as a 3-vector array in the layout's [chunk][slot][x|y|z][lane] order and the status
-// as bytes, which the AVX-512 kernel loads 8 at a time.
+// Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the laws with an
+// AVX-512 kernel (the paper's brittle law, the elastoplastic law) the shear force as a 3-vector array in the
+// layout's [chunk][slot][x|y|z][lane] order, the status as bytes and the plastic elongation as doubles, which
+// the kernels load 8 at a time.
 template <class State>
 struct SlotStates {
     KernelVector<State> s;
@@ -73,22 +75,21 @@ struct SlotStates {
     std::size_t memory_bytes() const { return s.capacity() * sizeof(State); }
 };
 
-template <>
-struct SlotStates<CohesiveBrittleLaw<false>::State> {
-    using State = CohesiveBrittleLaw<false>::State;
+// The shear history and status of a slot, as the AVX-512 kernels read them.
+struct SlotShearStatus {
     KernelVector<double> shear;
     KernelVector<std::uint8_t> status;
     void assign(std::size_t n) {
         shear.assign(3 * n, 0);
         status.assign(n, static_cast<std::uint8_t>(BondStatus::Bonded));
     }
-    State get(std::size_t i) const {
+    template <class State>
+    void get(std::size_t i, State& st) const {
         const std::size_t v = SlotLayout::vec3_of_slot(i);
-        State st;
         st.shear_force = {shear[v], shear[v + 8], shear[v + 16]};
         st.status = static_cast<BondStatus>(status[i]);
-        return st;
     }
+    template <class State>
     void set(std::size_t i, const State& st) {
         const std::size_t v = SlotLayout::vec3_of_slot(i);
         shear[v] = st.shear_force.x;
@@ -99,20 +100,59 @@ struct SlotStates<CohesiveBrittleLaw<false>::State> {
     std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
 };
 
-// Laws whose per-bond work is the paper's brittle law (CohesiveBrittleLaw<false>::compute: the law itself and
-// the wrappers that only change its constants): the AVX-512 kernel computes them.
+template <>
+struct SlotStates<CohesiveBrittleLaw<false>::State> : SlotShearStatus {
+    using State = CohesiveBrittleLaw<false>::State;
+    State get(std::size_t i) const {
+        State st;
+        SlotShearStatus::get(i, st);
+        return st;
+    }
+    void set(std::size_t i, const State& st) { SlotShearStatus::set(i, st); }
+};
+
+template <>
+struct SlotStates<ElastoplasticLaw::State> : SlotShearStatus {
+    using State = ElastoplasticLaw::State;
+    KernelVector<double> plastic;  // plastic elongation u_p [m]
+    void assign(std::size_t n) {
+        SlotShearStatus::assign(n);
+        plastic.assign(n, 0);
+    }
+    State get(std::size_t i) const {
+        State st;
+        SlotShearStatus::get(i, st);
+        st.plastic_elongation_m = plastic[i];
+        return st;
+    }
+    void set(std::size_t i, const State& st) {
+        SlotShearStatus::set(i, st);
+        plastic[i] = st.plastic_elongation_m;
+    }
+    std::size_t memory_bytes() const { return SlotShearStatus::memory_bytes() + plastic.capacity() * sizeof(double); }
+};
+
+// The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law and the elastoplastic law,
+// each with the wrappers that only change its constants (rate dependence, anisotropy).
+enum class SimdLaw { None, Brittle, Elastoplastic };
 template <class Law>
-inline constexpr bool uses_brittle_compute =
-    std::is_same_v<Law, CohesiveBrittleLaw<false>> || std::is_base_of_v<CohesiveBrittleLaw<false>, Law>;
+inline constexpr SimdLaw simd_law_of =
+    (std::is_same_v<Law, CohesiveBrittleLaw<false>> || std::is_base_of_v<CohesiveBrittleLaw<false>, Law>) &&
+            std::is_same_v<typename Law::State, CohesiveBrittleLaw<false>::State> &&
+            std::is_same_v<typename Law::Constants, CohesiveBrittleLaw<false>::Constants>
+        ? SimdLaw::Brittle
+    : (std::is_same_v<Law, ElastoplasticLaw> || std::is_base_of_v<ElastoplasticLaw, Law>) &&
+            std::is_same_v<typename Law::State, ElastoplasticLaw::State> &&
+            std::is_same_v<typename Law::Constants, ElastoplasticLaw::Constants>
+        ? SimdLaw::Elastoplastic
+        : SimdLaw::None;
 
 template <class Law, bool Rotations>
 class BondedModel {
 public:
     using Constants = typename Law::Constants;
     using State = typename Law::State;
-    static constexpr bool kSimdCapable = !Rotations && uses_brittle_compute<Law> &&
-                                         std::is_same_v<State, CohesiveBrittleLaw<false>::State> &&
-                                         std::is_same_v<Constants, CohesiveBrittleLaw<false>::Constants>;
+    static constexpr bool kSimdCapable = !Rotations && simd_law_of<Law> != SimdLaw::None;
 
     Particles p;
     std::vector<std::uint32_t> bond_a, bond_b;
@@ -702,7 +742,7 @@ public:
         const bool probe_on = probe.present;
         std::uint64_t broke_now = 0;
         double util = 0, vmax2 = 0;
-        simd::BrittleBondArgs ba{};
+        simd::SlotBondArgs ba{};
         simd::SumIntegrateArgs sa{};
         if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
         ba.back_entry = sched.back_entry.data();
@@ -716,14 +756,17 @@ public:
         sa.cross_index = cross ? sched.cross_index.data() : nullptr;
         sa.cross_mask = cross;
         // The bonds of list entries; lanes by mask (indexed by list entry), owner forces as
-        // brittle_bond_sweep.
+        // the AVX-512 sweeps.
         auto bonds = [&](const std::uint32_t* list, std::size_t count, const std::uint8_t* mask, bool want,
                          double* own, double* own_t, const std::uint32_t* own_entry, std::uint64_t& broke,
                          double& u) {
             if constexpr (kSimdCapable) {
                 if (simd_bonds_) {
                     simd::BondSweepStats st;
-                    simd::brittle_bond_sweep(ba, list, count, mask, want, own, own_entry, st);
+                    if constexpr (simd_law_of<Law> == SimdLaw::Brittle)
+                        simd::brittle_bond_sweep(ba, list, count, mask, want, own, own_entry, st);
+                    else
+                        simd::elastoplastic_bond_sweep(ba, list, count, mask, want, own, own_entry, st);
                     broke += st.broke;
                     u = std::max(u, st.utilization_sq);
                     return;
@@ -796,7 +839,7 @@ public:
         }
     }
 
-    void fill_simd_args(simd::BrittleBondArgs& ba, simd::SumIntegrateArgs& sa) {
+    void fill_simd_args(simd::SlotBondArgs& ba, simd::SumIntegrateArgs& sa) {
         ba.x = p.x.data();
         ba.y = p.y.data();
         ba.z = p.z.data();
@@ -814,6 +857,7 @@ public:
         if constexpr (kSimdCapable) {
             ba.shear = slot_s.shear.data();
             ba.status = slot_s.status.data();
+            if constexpr (simd_law_of<Law> == SimdLaw::Elastoplastic) ba.plastic = slot_s.plastic.data();
         }
         ba.dt = integ.dt;
         sa.x = p.x.data();
@@ -837,9 +881,9 @@ public:
         sa.viscous_damping_per_s = integ.viscous_damping_per_s;
     }
 
-    // Bonds owned by the spheres of the listed chunks (lanes as brittle_bond_sweep selects them), each by the
+    // Bonds owned by the spheres of the listed chunks (lanes as the AVX-512 sweeps select them), each by the
     // law's scalar compute (the reference kernel's arithmetic); owner forces (torques) into own (own_t) by
-    // list position, as brittle_bond_sweep.
+    // list position, as the AVX-512 sweeps.
     void bond_sweep_scalar(const std::uint32_t* list, std::size_t count, const std::uint8_t* lane_mask,
                            bool want, double* own, double* own_t, const std::uint32_t* own_entry, double dt,
                            std::uint64_t& broke_now, double& util) {

@@ -51,7 +51,7 @@ void record(const Simulation& sim, Trace& t) {
                          static_cast<double>(bf.broken[k])});
 }
 
-Material law_material(const std::string& law, double friction_rad) {
+Material law_material(const std::string& law, double friction_rad, double nonlinearity_exponent = 2) {
     Material m = paper_material();
     m.normal_cohesion_Pa = m.shear_cohesion_Pa = 2e8;  // weak bonds: many break within the run
     m.friction_angle_rad = friction_rad;
@@ -66,7 +66,7 @@ Material law_material(const std::string& law, double friction_rad) {
         m.yield_fraction = 0.6;
         m.hardening_ratio = 0.1;
         m.ultimate_plastic_strain = 0.01;
-        m.nonlinearity_exponent = 2;
+        m.nonlinearity_exponent = nonlinearity_exponent;  // 1: the linear pre-yield branch
     }
     if (law.find("rate-dependent") != std::string::npos) {
         m.rate_exponent_strength = 0.05;
@@ -120,18 +120,20 @@ struct LawCase {
     bool rotations;
     double friction_rad;
     bool avoid_granular_ratcheting = true;  // false: YADE's contact-point shear kinematics
+    double nonlinearity_exponent = 2;       // elastoplastic laws: Jeon & Yoo's n (1: linear to yield)
 };
 
 void PrintTo(const LawCase& c, std::ostream* os) {
     *os << c.law << (c.rotations ? ", rotations" : ", no rotations") << ", friction " << c.friction_rad
-        << (c.avoid_granular_ratcheting ? "" : ", contact-point kinematics");
+        << (c.avoid_granular_ratcheting ? "" : ", contact-point kinematics")
+        << (c.law.find("elastoplastic") != std::string::npos ? ", n " + std::to_string(c.nonlinearity_exponent) : "");
 }
 
 class KernelEquivalence : public ::testing::TestWithParam<LawCase> {};
 
 TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
     const LawCase c = GetParam();
-    Material m = law_material(c.law, c.friction_rad);
+    Material m = law_material(c.law, c.friction_rad, c.nonlinearity_exponent);
     m.avoid_granular_ratcheting = c.avoid_granular_ratcheting;
     const Trace ref = run_strip(m, c.rotations, BondKernel::Reference, 1);
     ASSERT_EQ(ref.kernel, "reference");
@@ -144,13 +146,11 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
         if (k == BondKernel::Simd) simd = t;
     }
-    // Which kernel ran: the AVX-512 bond kernel for the brittle family with rotations blocked.
-    const bool brittle_family =
-        c.law.find("elastoplastic") == std::string::npos && c.law != "cohesive-brittle+moments";
+    // Which kernel ran: the AVX-512 bond kernels (every law but moment transfer) with rotations blocked.
     if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
         EXPECT_EQ(simd.kernel, "scalar");
     else
-        EXPECT_EQ(simd.kernel, brittle_family ? "simd" : "simd-sum");
+        EXPECT_EQ(simd.kernel, "simd");
 }
 
 std::vector<LawCase> law_cases() {
@@ -163,13 +163,16 @@ std::vector<LawCase> law_cases() {
     }
     out.push_back({"cohesive-brittle", false, 0.3, false});
     out.push_back({"cohesive-brittle", true, 0.3, false});
+    out.push_back({"elastoplastic", false, 0.3, true, 1.0});
+    out.push_back({"elastoplastic+anisotropic", false, 0.0, true, 1.0});
     return out;
 }
 
 std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
     std::string s = info.param.law + (info.param.rotations ? "_rot" : "_norot") +
                     (info.param.friction_rad > 0 ? "_friction" : "") +
-                    (info.param.avoid_granular_ratcheting ? "" : "_contact_point");
+                    (info.param.avoid_granular_ratcheting ? "" : "_contact_point") +
+                    (info.param.nonlinearity_exponent == 1 ? "_linear_to_yield" : "");
     for (char& ch : s)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
     return s;
