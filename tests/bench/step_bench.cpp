@@ -21,6 +21,7 @@ const std::vector<bench::BenchCase>& cases() {
         {"disc_6layer", "puncture", {{"shape", "astm-d4833-disc"}, {"layers", 6}}},
         {"dogbone_1layer", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}},
         {"paper_block_1layer", "tensile", {{"shape", "paper-block-d6693"}, {"layers", 1}}},
+        {"dogbone_1layer_elastoplastic", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}, "elastoplastic"},
     };
     return c;
 }
@@ -115,7 +116,7 @@ void BM_Triad(benchmark::State& state) {
 
 // Args: case, threads, kernel (0 reference, 1 scalar slot kernel, 2 simd).
 BENCHMARK(BM_Step)
-    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}, {0, 2}})
     ->ArgsProduct({{0, 1}, {1}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -16,6 +16,7 @@ struct BenchCase {
     std::string name;
     std::string kind;
     nlohmann::json specimen;
+    std::string bond_law = "cohesive-brittle";  // "elastoplastic": the pre-yield extension below
 };
 
 inline Material table3_material() {
@@ -24,6 +25,18 @@ inline Material table3_material() {
     m.density_kg_m3 = 940;
     m.stiffness_ratio = 0.3;
     m.normal_cohesion_Pa = m.shear_cohesion_Pa = 1.0e9;
+    return m;
+}
+
+// Table 3 with the elastoplastic law as the discrepancy analysis fits it (pre-yield exponent n = 3, yield at
+// 0.8 Cn A, slight hardening): a power per bond in tension per step.
+inline Material elastoplastic_material() {
+    Material m = table3_material();
+    m.bond_law = "elastoplastic";
+    m.nonlinearity_exponent = 3;
+    m.yield_fraction = 0.8;
+    m.hardening_ratio = 0.05;
+    m.ultimate_plastic_strain = 0.5;
     return m;
 }
 
@@ -39,7 +52,7 @@ inline Prepared prepare(const BenchCase& c, int threads, BondKernel kernel = Bon
     o.threads = threads;
     o.kernel = kernel;
     o.probe = c.kind == "puncture";
-    p.sim = make_simulation(table3_material(), p.spec, o);
+    p.sim = make_simulation(c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material(), p.spec, o);
     // A loaded state: pull the moving grip / push the probe a little so bonds carry force.
     if (o.probe) {
         double top = -1e300;
