@@ -227,7 +227,7 @@ private:
     DiagnosisOptions dopts_;
     double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
     std::size_t curve_points_ = 40;
-    int max_iterations_ = 4;
+    int max_iterations_ = 8;
     std::string output_set_;
     json baseline_;
     json baseline_source_;
@@ -266,7 +266,7 @@ private:
             dopts_.t_critical = option(o, "t_critical", dopts_.t_critical);
             min_gain_ = option(o, "min_gain", min_gain_);
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
-            max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 4));
+            max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);
             if (!(dopts_.t_critical > 0) || !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 ||

@@ -31,7 +31,7 @@ struct FitSetup {
     std::vector<AppliedExtension> fixed;     // other extensions, held at their values
     ExtensionContext context;
     std::size_t curve_points = 40;           // measured points per curve the objective uses
-    int max_iterations = 4;
+    int max_iterations = 8;
 };
 
 struct FitResult {

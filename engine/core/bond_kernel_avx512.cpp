@@ -461,10 +461,15 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                                         _mm512_cmp_pd_mask(up_new, up_break, _CMP_GT_OQ) |
                                         _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
                 holds = static_cast<__mmask8>(bonded & ~breaks);
-                if (holds) {  // u = max(T / (Cn A), (u_p - u_p,yield) / span, |Fs| / max_fs), each 0 if undefined
-                    const __m512d ut = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ),
-                                                           _mm512_max_pd(tension, zero), fn_max);
+                if (holds) {  // u = max(tension's, (u_p - u_p,yield) / span, |Fs| / max_fs), each 0 if undefined
                     const __m512d span = _mm512_sub_pd(up_break, up_yield);
+                    // tension's: span <= 0 && u_y > 0 ? max(0, e) / u_y : Cn A > 0 ? max(0, T) / (Cn A) : 0
+                    const __mmask8 at_yield = _mm512_cmp_pd_mask(span, zero, _CMP_LE_OQ) &
+                                              _mm512_cmp_pd_mask(uy, zero, _CMP_GT_OQ);
+                    const __m512d ut = _mm512_mask_div_pd(
+                        _mm512_maskz_div_pd(_mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ), _mm512_max_pd(tension, zero),
+                                            fn_max),
+                        at_yield, _mm512_max_pd(e, zero), uy);
                     const __m512d upu =
                         _mm512_maskz_div_pd(_mm512_cmp_pd_mask(span, zero, _CMP_GT_OQ),
                                             _mm512_max_pd(_mm512_sub_pd(up_new, up_yield), zero), span);

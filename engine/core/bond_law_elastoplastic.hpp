@@ -53,7 +53,9 @@ struct ElastoplasticLaw {
     struct Output {
         Vec3 force_on_a;
         Vec3 moment_on_b;
-        double utilization_sq = 0;  // (largest of T / (Cn A), post-yield u_p / its limit, Fs / (Fn tan phi + Cs A))^2
+        // (largest of the tension's, the post-yield u_p / its limit, Fs / (Fn tan phi + Cs A))^2; the tension's is
+        // T / (Cn A), or e / u_y when the bond breaks at its yield point (no plastic span): see compute().
+        double utilization_sq = 0;
         bool broke_now = false;
     };
 
@@ -117,8 +119,14 @@ struct ElastoplasticLaw {
             const double max_fs = c.fs_max + fn * c.tan_phi;  // eq. 11
             if (!breaks) breaks = norm2(s.shear_force) > std::max(0.0, max_fs) * std::max(0.0, max_fs);
             if (!breaks) {
-                const double ut = c.fn_max > 0 ? std::max(0.0, tension) / c.fn_max : 0.0;
                 const double span = c.up_break_m - c.up_yield_m;
+                // Tension: T / (Cn A) (eq. 10). Without a plastic span the bond breaks where its elongation
+                // reaches u_y, so there it is e / u_y: the progress to that break, linear in the elongation
+                // (the loading increments extrapolate it, incremental_loading.cpp) where T / Fy flattens
+                // towards 1 on the curved branch (n > 1) and T / (Cn A) stops at the yield fraction.
+                const double ut = span <= 0 && c.uy_m > 0 ? std::max(0.0, e) / c.uy_m
+                                  : c.fn_max > 0          ? std::max(0.0, tension) / c.fn_max
+                                                          : 0.0;
                 const double up = span > 0 ? std::max(0.0, s.plastic_elongation_m - c.up_yield_m) / span : 0.0;
                 const double us = max_fs > 0 ? std::sqrt(norm2(s.shear_force)) / max_fs : 0.0;
                 const double u = std::max({ut, up, us});

@@ -51,7 +51,7 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
     std::vector<double> x_prev, x_cur, d;
     free_positions(sim, x_cur);
     bool have_history = false;
-    double last_increment = 0, u_prev = 0, reported_fraction = 0;
+    double last_increment = 0, u_prev = 0, rate = 0, reported_fraction = 0;
     std::uint64_t broken_prev = sim.broken_bonds();
     auto last_progress = std::chrono::steady_clock::now();
     // Force scale of the tolerance: the largest boundary force so far (the load level the residual is
@@ -76,15 +76,26 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         const double travel0 = driver.travel(sim);
         // The increment: increment_m after new breakage (and first); otherwise growing up to 4-fold per
         // increment towards elastic_increment_m, but at most half the travel to the utilization the last
-        // increment extrapolates to 1 (the next bond failure), so equilibria approach each failure
-        // geometrically down to min_increment_m and the last one before it is within that of it.
+        // increments extrapolate to 1 (the next bond failure), so equilibria approach each failure
+        // geometrically down to min_increment_m and the last one before it is within that of it. The rate is
+        // the last increment's, but not below half the one before it (after new breakage: afresh): near a
+        // peak the utilization's change per increment falls to the equilibria's tolerance, and a rate read
+        // from that noise (or a bond unloading) is no sign that failure is far. Utilization not rising: the
+        // increment is held, not grown. (On the full Type IV with the elastoplastic law at n = 3.18 the
+        // utilization fell 0.99938 -> 0.99874 over two increments that then grew 4-fold each; the specimen
+        // broke one 0.015 strain past the last equilibrium, and the break strain jumped with 1e-3 changes of n.)
         const double u = sim.max_bond_utilization();
         double inc = o.increment_m;
         if (have_history && sim.broken_bonds() == broken_prev) {
             inc = std::min(o.elastic_increment_m, 4 * last_increment);
-            const double rate = (u - u_prev) / last_increment;  // utilization per metre
-            if (rate > 0) inc = std::min(inc, 0.5 * (1 - u) / rate);
+            rate = std::max((u - u_prev) / last_increment, 0.5 * rate);  // utilization per metre
+            if (rate > 0)
+                inc = std::min(inc, 0.5 * (1 - u) / rate);
+            else
+                inc = std::min(inc, last_increment);
             inc = std::max(inc, o.min_increment_m);
+        } else {
+            rate = 0;
         }
         // Once the force has dropped below the stop fraction, the stop rule only asks that it stays there
         // 1 % of the travel limit past the peak: one increment to that travel.

@@ -42,6 +42,45 @@ TEST(FireLoading, SmallStripReachesTheDynamicPeakInFewerSteps) {
     EXPECT_EQ(fire["stop_reason"], plain["stop_reason"]);
 }
 
+// Bonds on Jeon & Yoo's curved pre-yield branch (elastoplastic, n = 3) break at their yield elongation
+// while their force flattens towards the strength; the increments follow the elongation's progress to that
+// break (bond_law_elastoplastic.hpp's utilization), so the last equilibrium before the first breakage lies
+// within 0.5 % of the travel of it. (With the force ratio the increments grew 4-fold near the peak, on
+// utilization changes the size of the equilibria's tolerance, and the break came a full increment, 0.015
+// strain on the Type IV, 15 % of the travel, past the last equilibrium.)
+// The case: the 1-layer Type IV with the parameters a discrepancy fit of the synthetic pre-yield data reached
+// (tests/synthetic: E_i 0.26 GPa, Cn = Cs 51 MPa, n 3.15), about 1.5 s.
+TEST(FireLoading, CurvedPreYieldBondsBreakCloseToTheLastEquilibrium) {
+    nlohmann::json job = {
+        {"kind", "tensile"},
+        {"parameters",
+         {{"inline",
+           {{"bond_law", "elastoplastic"}, {"nonlinearity_exponent", 3.15}, {"particle_modulus_Pa", 2.614e8},
+            {"normal_cohesion_Pa", 5.096e7}, {"shear_cohesion_Pa", 5.096e7}, {"density_kg_m3", 940},
+            {"stiffness_ratio", 0.3}}}}},
+        {"specimen",
+         {{"shape", "astm-d6693-iv"}, {"sphere_diameter_mm", 0.3}, {"layers", 1}, {"nominal_thickness_mm", 0.3},
+          {"grip_length_modeled_mm", 2.5}}},
+        {"loading", {{"method", "fire"}, {"numerical_speed_mm_s", 4000}, {"stop_force_fraction", 0.3}, {"max_strain", 0.6}}}};
+    const auto out = gmdem::io::run_job(job, gmdem::io::RunContext{});
+    const auto& cols = out.curve["columns"];
+    const auto col = [&](const std::string& name) {
+        for (std::size_t j = 0; j < cols.size(); ++j)
+            if (cols[j] == name) return j;
+        throw std::runtime_error("no column " + name);
+    };
+    const std::size_t jd = col("displacement_mm"), jb = col("broken_bonds");
+    double last_intact_mm = -1, first_broken_mm = -1;
+    for (const auto& row : out.curve["rows"]) {
+        if (row[jb].get<double>() == 0) last_intact_mm = row[jd].get<double>();
+        else if (first_broken_mm < 0) first_broken_mm = row[jd].get<double>();
+    }
+    ASSERT_GT(last_intact_mm, 0);
+    ASSERT_GT(first_broken_mm, last_intact_mm) << "the strip must break";
+    EXPECT_LE(first_broken_mm - last_intact_mm, 0.005 * last_intact_mm)
+        << "last intact equilibrium at " << last_intact_mm << " mm, first breakage at " << first_broken_mm << " mm";
+}
+
 TEST(FireLoading, BadOptionsAreNamed) {
     auto expect_error = [](nlohmann::json job, const std::string& field) {
         job["parameters"] = small_tensile_job()["parameters"];
