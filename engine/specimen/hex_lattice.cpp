@@ -75,7 +75,7 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
                static_cast<std::size_t>(i - r.i0);
     };
     auto at = [&](int l, long i, long j) -> std::uint32_t {
-        if (l >= layers || i < r.i0 || i > r.i1 || j < r.j0 || j > r.j1) return kNone;
+        if (l < 0 || l >= layers || i < r.i0 || i > r.i1 || j < r.j0 || j > r.j1) return kNone;
         return site[slot(l, i, j)];
     };
 
@@ -83,11 +83,13 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
     s.sphere_diameter = d;
     s.lattice_angle_rad = a;
     s.layers = layers;
-    for (int l = 0; l < layers; ++l) {
-        const bool b_layer = (l % 2) == 1;
-        const double ox = spec.origin_x_m + (b_layer ? bx : 0.0), oy = spec.origin_y_m + (b_layer ? by : 0.0);
-        const double z = l * hz;
-        for (long j = r.j0; j <= r.j1; ++j) {
+    // Row by row, and within a row index j the layers in turn: a sphere's partners in the layer above are
+    // then about one row ahead in index, not a whole layer (the fast kernels' force ring, slot_layout.hpp).
+    for (long j = r.j0; j <= r.j1; ++j) {
+        for (int l = 0; l < layers; ++l) {
+            const bool b_layer = (l % 2) == 1;
+            const double ox = spec.origin_x_m + (b_layer ? bx : 0.0), oy = spec.origin_y_m + (b_layer ? by : 0.0);
+            const double z = l * hz;
             for (long i = r.i0; i <= r.i1; ++i) {
                 const double px = ox + static_cast<double>(i) * e1x + static_cast<double>(j) * e2x;
                 const double py = oy + static_cast<double>(i) * e1y + static_cast<double>(j) * e2y;
@@ -97,36 +99,43 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
                 s.x.push_back(px);
                 s.y.push_back(py);
                 s.z.push_back(z);
+                s.layer.push_back(static_cast<std::uint8_t>(l));
             }
         }
-        s.layer.resize(s.x.size(), static_cast<std::uint8_t>(l));
     }
     const std::size_t n = s.x.size();
     s.radius.assign(n, d / 2);
     s.tag.assign(n, Tag::Free);
 
-    // Bonds, visiting spheres in index order so the list comes out sorted by (i, j).
+    // Bonds: each sphere's touching neighbours with a higher index, visiting spheres in index order, so the
+    // list comes out sorted by (i, j).
     s.bond_i.reserve(6 * n);
     s.bond_j.reserve(6 * n);
-    for (int l = 0; l < layers; ++l) {
-        const bool b_layer = (l % 2) == 1;
-        for (long j = r.j0; j <= r.j1; ++j) {
+    for (long j = r.j0; j <= r.j1; ++j) {
+        for (int l = 0; l < layers; ++l) {
+            const bool b_layer = (l % 2) == 1;
             for (long i = r.i0; i <= r.i1; ++i) {
                 const std::uint32_t me = at(l, i, j);
                 if (me == kNone) continue;
-                // In-plane: the three forward neighbours (e1, e2, e2 - e1), each later in row-major order.
-                std::array<std::uint32_t, 6> nb{at(l, i + 1, j), at(l, i, j + 1), at(l, i - 1, j + 1), kNone, kNone,
-                                                kNone};
-                // Next layer: an A site is a vertex of the triangles under B(i,j), B(i-1,j), B(i,j-1);
-                // a B site lies under the A sites (i,j), (i+1,j), (i,j+1) (ABAB stacking, see header).
+                // In-plane: the six neighbours (+-e1, +-e2, +-(e2 - e1)).
+                std::array<std::uint32_t, 12> nb{at(l, i + 1, j), at(l, i, j + 1), at(l, i - 1, j + 1),
+                                                 at(l, i - 1, j), at(l, i, j - 1), at(l, i + 1, j - 1)};
+                // Adjacent layers (ABAB stacking, see header): an A site is a vertex of the triangles under
+                // B(i,j), B(i-1,j), B(i,j-1); a B site lies over the A sites (i,j), (i+1,j), (i,j+1). Both the
+                // layer above and the one below.
                 if (!b_layer) {
-                    nb[3] = at(l + 1, i, j), nb[4] = at(l + 1, i - 1, j), nb[5] = at(l + 1, i, j - 1);
+                    nb[6] = at(l + 1, i, j), nb[7] = at(l + 1, i - 1, j), nb[8] = at(l + 1, i, j - 1);
+                    nb[9] = l > 0 ? at(l - 1, i, j) : kNone;
+                    nb[10] = l > 0 ? at(l - 1, i - 1, j) : kNone;
+                    nb[11] = l > 0 ? at(l - 1, i, j - 1) : kNone;
                 } else {
-                    nb[3] = at(l + 1, i, j), nb[4] = at(l + 1, i + 1, j), nb[5] = at(l + 1, i, j + 1);
+                    nb[6] = at(l + 1, i, j), nb[7] = at(l + 1, i + 1, j), nb[8] = at(l + 1, i, j + 1);
+                    nb[9] = at(l - 1, i, j), nb[10] = at(l - 1, i + 1, j), nb[11] = at(l - 1, i, j + 1);
                 }
                 std::sort(nb.begin(), nb.end());
                 for (std::uint32_t other : nb) {
                     if (other == kNone) break;
+                    if (other <= me) continue;
                     s.bond_i.push_back(me);
                     s.bond_j.push_back(other);
                 }

@@ -18,9 +18,12 @@ struct LatticeSpec {
 // Sites: layer l, indices (i, j) at  origin + i e1 + j e2 + (l odd ? (e1 + e2) / 3 : 0),  z = l h_z, with
 // e1 = d (cos a, sin a), e2 = d (cos(a + 60 deg), sin(a + 60 deg)) and h_z = d sqrt(2/3): ABAB stacking,
 // each B site above the centroid of an A triangle, so every sphere touches 3 in each adjacent layer.
-// Kept: sites whose centre outline.contains(). Order: layer by layer, row by row (j), along a row (i).
-// Bonds: every pair of touching sites (in-plane neighbours i+1 / j+1 / (i-1, j+1), and the three sites of
-// the next layer), each once with i < j, sorted by (i, j); found from lattice indices, O(N).
+// Kept: sites whose centre outline.contains(). Order: row by row (j), within a row the layers in turn, along
+// a row (i): a sphere's partners in the adjacent layers are then about a row away in index, not a layer (the
+// fast kernels carry each bond's force to its partner through a ring of recent spheres, slot_layout.hpp,
+// whose size is that distance: 6-layer disc step 9.4 -> 6.8 ns per bond on 2 threads, measured 2026-12-14).
+// Bonds: every pair of touching sites (the six in-plane neighbours, three in each adjacent layer), each once
+// as (lower index, higher index), sorted by (i, j); found from lattice indices, O(N).
 // Fills x, y, z, radius, tag (all Free), layer, bond_i, bond_j, sphere_diameter, lattice_angle_rad, layers.
 Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec);
 

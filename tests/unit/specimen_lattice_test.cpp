@@ -149,11 +149,12 @@ TEST(SpecimenLattice, EachSphereTouchesThreeInEachAdjacentLayer) {
     const auto s = disc(radius, 3);
     std::vector<int> up(s.size(), 0), down(s.size(), 0);
     for (std::size_t b = 0; b < s.bonds(); ++b) {
-        const auto i = s.bond_i[b], j = s.bond_j[b];
-        if (s.layer[j] == s.layer[i] + 1) {
-            ++up[i], ++down[j];
+        auto lo = s.bond_i[b], hi = s.bond_j[b];
+        if (s.layer[lo] > s.layer[hi]) std::swap(lo, hi);  // index order is not layer order (rows interleave)
+        if (s.layer[hi] == s.layer[lo] + 1) {
+            ++up[lo], ++down[hi];
         } else {
-            EXPECT_EQ(s.layer[i], s.layer[j]);  // bonds join the same or adjacent layers only
+            EXPECT_EQ(s.layer[lo], s.layer[hi]);  // bonds join the same or adjacent layers only
         }
     }
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -171,15 +172,26 @@ TEST(SpecimenLattice, LayersAreStackedAtHcpSpacingFromZZero) {
     const auto s = disc(2e-3, 6);
     const double hz = kD * std::sqrt(2.0 / 3.0);
     for (std::size_t k = 0; k < s.size(); ++k) ASSERT_NEAR(s.z[k], s.layer[k] * hz, 1e-15);
-    EXPECT_EQ(s.layer.front(), 0);
-    EXPECT_EQ(s.layer.back(), 5);
-    // Order: layer by layer, rows (increasing y at angle 0) row-major.
+    EXPECT_EQ(*std::min_element(s.layer.begin(), s.layer.end()), 0);
+    EXPECT_EQ(*std::max_element(s.layer.begin(), s.layer.end()), 5);
+    // Order: row by row (lattice index j, increasing y at angle 0), within a row the layers in turn, along a
+    // row increasing x. So the spheres come in (row, layer) blocks of equal y and layer; the next block is a
+    // higher layer of the same row (the B layers sit d / (2 sqrt 3) off the A layers in y) or a new row
+    // (y up by at least d (sqrt 3 / 2 - 1 / (2 sqrt 3)) = 0.58 d).
+    const double b_offset = kD / (2 * std::sqrt(3.0));
+    std::size_t blocks = 1, rows = 1;
     for (std::size_t k = 1; k < s.size(); ++k) {
-        ASSERT_LE(s.layer[k - 1], s.layer[k]);
-        if (s.layer[k - 1] == s.layer[k]) {
-            ASSERT_LE(s.y[k - 1], s.y[k] + 1e-12);
+        const double dy = s.y[k] - s.y[k - 1];
+        if (s.layer[k] == s.layer[k - 1] && std::abs(dy) < 1e-12) {
+            ASSERT_GT(s.x[k], s.x[k - 1]) << k;
+            continue;
         }
+        ++blocks;
+        if (s.layer[k] > s.layer[k - 1] && std::abs(dy) < b_offset + 1e-12) continue;  // same row, next layer
+        ASSERT_GT(dy, 0.5 * kD) << "sphere " << k << " starts neither the next layer of its row nor a new row";
+        ++rows;
     }
+    EXPECT_GT(blocks, 3 * rows);  // most rows have several layers in turn
     EXPECT_NEAR(5 * hz + kD, 1.5e-3, 0.05e-3);  // 6 layers of 0.3 mm ~ 1.5 mm
 }
 
