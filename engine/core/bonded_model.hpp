@@ -14,10 +14,11 @@
 //   reference (step_reference): the bond list as given, per-bond force buffers, a CSR gather, a separate
 //     integration sweep;
 //   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
-//     spheres (AVX-512 for the brittle and elastoplastic law families, bond_kernel_avx512.cpp, or the law's scalar compute), then
-//     one sweep that sums each sphere's forces in the reference order and integrates it at once. Spheres that
-//     unbonded contacts or the probe may touch this step ("deferred") get their bond sum in that sweep and
-//     are integrated after contacts and probe have added to it, serially, as in the reference.
+//     spheres (AVX-512 for the brittle and elastoplastic law families, bond_kernel_avx512.cpp, or the law's
+//     scalar compute), then one sweep that sums each sphere's forces in the reference order and integrates
+//     it at once. Spheres that unbonded contacts or the probe may touch this step ("deferred") get their
+//     bond sum in that sweep and are integrated after contacts and probe have added to it, serially, as in
+//     the reference.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -129,7 +130,9 @@ struct SlotStates<ElastoplasticLaw::State> : SlotShearStatus {
         SlotShearStatus::set(i, st);
         plastic[i] = st.plastic_elongation_m;
     }
-    std::size_t memory_bytes() const { return SlotShearStatus::memory_bytes() + plastic.capacity() * sizeof(double); }
+    std::size_t memory_bytes() const {
+        return SlotShearStatus::memory_bytes() + plastic.capacity() * sizeof(double);
+    }
 };
 
 // The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law and the elastoplastic law,

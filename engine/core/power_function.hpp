@@ -26,9 +26,20 @@ inline constexpr double kExpUnderflow = -745.2;  // exp below this rounds to 0 i
 inline constexpr double kAtanh[13] = {1.0,      1.0 / 3,  1.0 / 5,  1.0 / 7,  1.0 / 9,  1.0 / 11, 1.0 / 13,
                                       1.0 / 15, 1.0 / 17, 1.0 / 19, 1.0 / 21, 1.0 / 23, 1.0 / 25};
 // The exponential's Taylor series: sum over j = 0 .. 13 of r^j / j!.
-inline constexpr double kExp[14] = {1.0,          1.0,           1.0 / 2,        1.0 / 6,         1.0 / 24,
-                                    1.0 / 120,    1.0 / 720,     1.0 / 5040,     1.0 / 40320,     1.0 / 362880,
-                                    1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800.0};
+inline constexpr double kExp[14] = {1.0,
+                                    1.0,
+                                    1.0 / 2,
+                                    1.0 / 6,
+                                    1.0 / 24,
+                                    1.0 / 120,
+                                    1.0 / 720,
+                                    1.0 / 5040,
+                                    1.0 / 40320,
+                                    1.0 / 362880,
+                                    1.0 / 3628800,
+                                    1.0 / 39916800,
+                                    1.0 / 479001600,
+                                    1.0 / 6227020800.0};
 
 // Both polynomials by Estrin's scheme (pairs, then pairs of pairs, ...): a quarter of Horner's dependency
 // chain, the same operations in scalar and vector code. sum over j < N of c[j] t^j, N = 13 or 14.

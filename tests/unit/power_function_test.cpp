@@ -13,7 +13,9 @@ using namespace gmdem;
 
 namespace {
 
-double relative_error(double got, double want) { return std::abs(got - want) / std::abs(want); }
+double relative_error(double got, double want) {
+    return std::abs(got - want) / std::abs(want);
+}
 
 }  // namespace
 
@@ -41,7 +43,7 @@ TEST(PowerFunction, ExpIsWithinAFewUlpDownToTheSubnormals) {
     }
     EXPECT_LT(worst, 4 * std::numeric_limits<double>::epsilon());
     EXPECT_EQ(exp_of(0.0), 1.0);
-    EXPECT_EQ(exp_of(-800.0), 0.0);                     // below the smallest subnormal
+    EXPECT_EQ(exp_of(-800.0), 0.0);                             // below the smallest subnormal
     EXPECT_NEAR(exp_of(-740.0) / std::exp(-740.0), 1.0, 1e-3);  // subnormal: few significant bits left
 }
 
