@@ -77,13 +77,13 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         // The increment: increment_m after new breakage (and first); otherwise growing up to 4-fold per
         // increment towards elastic_increment_m, but at most half the travel to the utilization the last
         // increments extrapolate to 1 (the next bond failure), so equilibria approach each failure
-        // geometrically down to min_increment_m and the last one before it is within that of it. The rate is
+        // geometrically down to min_increment_m and the last one before it lies close to it. The rate is
         // the last increment's, but not below half the one before it (after new breakage: afresh): near a
         // peak the utilization's change per increment falls to the equilibria's tolerance, and a rate read
         // from that noise (or a bond unloading) is no sign that failure is far. Utilization not rising: the
         // increment is held, not grown. (On the full Type IV with the elastoplastic law at n = 3.18 the
         // utilization fell 0.99938 -> 0.99874 over two increments that then grew 4-fold each; the specimen
-        // broke one 0.015 strain past the last equilibrium, and the break strain jumped with 1e-3 changes of n.)
+        // broke 0.015 strain past the last equilibrium, and the break strain jumped with 1e-3 changes of n.)
         const double u = sim.max_bond_utilization();
         double inc = o.increment_m;
         if (have_history && sim.broken_bonds() == broken_prev) {

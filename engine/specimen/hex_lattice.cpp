@@ -125,9 +125,7 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
                 // layer above and the one below.
                 if (!b_layer) {
                     nb[6] = at(l + 1, i, j), nb[7] = at(l + 1, i - 1, j), nb[8] = at(l + 1, i, j - 1);
-                    nb[9] = l > 0 ? at(l - 1, i, j) : kNone;
-                    nb[10] = l > 0 ? at(l - 1, i - 1, j) : kNone;
-                    nb[11] = l > 0 ? at(l - 1, i, j - 1) : kNone;
+                    nb[9] = at(l - 1, i, j), nb[10] = at(l - 1, i - 1, j), nb[11] = at(l - 1, i, j - 1);
                 } else {
                     nb[6] = at(l + 1, i, j), nb[7] = at(l + 1, i + 1, j), nb[8] = at(l + 1, i, j + 1);
                     nb[9] = at(l - 1, i, j), nb[10] = at(l - 1, i + 1, j), nb[11] = at(l - 1, i, j + 1);
