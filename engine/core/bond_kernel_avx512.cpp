@@ -20,6 +20,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_law_elastoplastic.hpp"
@@ -54,17 +55,8 @@ using BrittleConstants = Brittle::Constants;
 using PlasticConstants = ElastoplasticLaw::Constants;
 static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 && sizeof(PlasticConstants) % sizeof(double) == 0,
               "Constants must be arrays of doubles");
-static_assert(offsetof(BrittleConstants, kn) == 0 && offsetof(BrittleConstants, ks) == 8 &&
-                  offsetof(BrittleConstants, fn_max) == 32 && offsetof(BrittleConstants, fs_max) == 40 &&
-                  offsetof(BrittleConstants, tan_phi) == 64,
-              "the AVX-512 kernel reads CohesiveBrittleLaw<false>::Constants by offset");
-static_assert(offsetof(PlasticConstants, kn) == 0 && offsetof(PlasticConstants, ks) == 8 &&
-                  offsetof(PlasticConstants, fn_max) == 32 && offsetof(PlasticConstants, fs_max) == 40 &&
-                  offsetof(PlasticConstants, tan_phi) == 48 && offsetof(PlasticConstants, fy) == 56 &&
-                  offsetof(PlasticConstants, uy_m) == 64 && offsetof(PlasticConstants, exponent) == 72 &&
-                  offsetof(PlasticConstants, kh) == 80 && offsetof(PlasticConstants, up_yield_m) == 88 &&
-                  offsetof(PlasticConstants, up_break_m) == 96,
-              "the AVX-512 kernel reads ElastoplasticLaw::Constants by offset");
+static_assert(std::is_standard_layout_v<BrittleConstants> && std::is_standard_layout_v<PlasticConstants>,
+              "the AVX-512 kernel reads the Constants' fields by offsetof");
 constexpr std::size_t kAhead = 8;  // software prefetch distance of the bond sweep [chunks]
 
 // Indices of 8 lanes into a particle (or slot) array: a unit-stride run when the lattice gives one.
@@ -212,6 +204,39 @@ GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
 }
 
+// A law's constants on 8 lanes (bond_law_*.hpp): the brittle law's, and the elastoplastic backbone's (yield
+// force and elongation, exponent, hardening slope, plastic elongations at yield and at break).
+struct Constants8 {
+    __m512d kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break;
+};
+
+// The constants at c, every lane the same (uniform) or lane l's at c[l] (one record per slot, gathered).
+template <class K>
+GMDEM_AVX512 inline Constants8 constants8(const typename K::Constants* c, bool uniform) {
+    using C = typename K::Constants;
+    const double* base = reinterpret_cast<const double*>(c);
+    const __m512i stride = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                              _mm512_set1_epi64(static_cast<long long>(sizeof(C) / 8)));
+    auto field = [&](std::size_t offset) GMDEM_AVX512 {
+        return uniform ? _mm512_set1_pd(base[offset / 8]) : _mm512_i64gather_pd(stride, base + offset / 8, 8);
+    };
+    Constants8 r{};
+    r.kn = field(offsetof(C, kn));
+    r.ks = field(offsetof(C, ks));
+    r.fn_max = field(offsetof(C, fn_max));
+    r.fs_max = field(offsetof(C, fs_max));
+    r.tan_phi = field(offsetof(C, tan_phi));
+    if constexpr (K::kPlastic) {
+        r.fy = field(offsetof(C, fy));
+        r.uy = field(offsetof(C, uy_m));
+        r.expo = field(offsetof(C, exponent));
+        r.kh = field(offsetof(C, kh));
+        r.up_yield = field(offsetof(C, up_yield_m));
+        r.up_break = field(offsetof(C, up_break_m));
+    }
+    return r;
+}
+
 // c0 + c1 t on 8 lanes.
 GMDEM_AVX512 inline __m512d linear8(double c0, double c1, __m512d t) {
     return _mm512_add_pd(_mm512_set1_pd(c0), _mm512_mul_pd(_mm512_set1_pd(c1), t));
@@ -273,9 +298,6 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                              const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
                              BondSweepStats& out) {
     using C = typename K::Constants;
-    constexpr std::size_t kDoubles = sizeof(C) / sizeof(double);
-    constexpr std::size_t kKn = offsetof(C, kn) / 8, kKs = offsetof(C, ks) / 8, kFnMax = offsetof(C, fn_max) / 8,
-                          kFsMax = offsetof(C, fs_max) / 8, kTanPhi = offsetof(C, tan_phi) / 8;
     const auto* cst = static_cast<const C*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
@@ -288,27 +310,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
     // track the numerators per lane and divide once at the end.
     const bool lazy_util = !K::kPlastic && a.uniform_constants && cst[0].tan_phi == 0;
     __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
-    __m512d kn = zero, ks = zero, fn_max = zero, fs_max = zero, tan_phi = zero;
-    // Elastoplastic backbone (bond_law_elastoplastic.hpp): yield force and elongation, exponent, hardening
-    // slope, plastic elongations at yield and at break.
-    __m512d fy = zero, uy = zero, expo = zero, kh = zero, up_yield = zero, up_break = zero;
-    if (a.uniform_constants) {
-        kn = _mm512_set1_pd(cst[0].kn);
-        ks = _mm512_set1_pd(cst[0].ks);
-        fn_max = _mm512_set1_pd(cst[0].fn_max);
-        fs_max = _mm512_set1_pd(cst[0].fs_max);
-        tan_phi = _mm512_set1_pd(cst[0].tan_phi);
-        if constexpr (K::kPlastic) {
-            fy = _mm512_set1_pd(cst[0].fy);
-            uy = _mm512_set1_pd(cst[0].uy_m);
-            expo = _mm512_set1_pd(cst[0].exponent);
-            kh = _mm512_set1_pd(cst[0].kh);
-            up_yield = _mm512_set1_pd(cst[0].up_yield_m);
-            up_break = _mm512_set1_pd(cst[0].up_break_m);
-        }
-    }
-    const __m512i stride = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
-                                              _mm512_set1_epi64(static_cast<long long>(kDoubles)));
+    Constants8 c8 = a.uniform_constants ? constants8<K>(cst, true) : Constants8{};  // per slot otherwise
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
         const __mmask8 live = tail_mask(i0, n);
@@ -344,22 +346,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 _mm512_mask_store_pd(own_r + 16, own_lanes, zero);
                 continue;
             }
-            if (!a.uniform_constants) {
-                const double* base = reinterpret_cast<const double*>(cst + slot0);
-                kn = _mm512_i64gather_pd(stride, base + kKn, 8);
-                ks = _mm512_i64gather_pd(stride, base + kKs, 8);
-                fn_max = _mm512_i64gather_pd(stride, base + kFnMax, 8);
-                fs_max = _mm512_i64gather_pd(stride, base + kFsMax, 8);
-                tan_phi = _mm512_i64gather_pd(stride, base + kTanPhi, 8);
-                if constexpr (K::kPlastic) {
-                    fy = _mm512_i64gather_pd(stride, base + offsetof(C, fy) / 8, 8);
-                    uy = _mm512_i64gather_pd(stride, base + offsetof(C, uy_m) / 8, 8);
-                    expo = _mm512_i64gather_pd(stride, base + offsetof(C, exponent) / 8, 8);
-                    kh = _mm512_i64gather_pd(stride, base + offsetof(C, kh) / 8, 8);
-                    up_yield = _mm512_i64gather_pd(stride, base + offsetof(C, up_yield_m) / 8, 8);
-                    up_break = _mm512_i64gather_pd(stride, base + offsetof(C, up_break_m) / 8, 8);
-                }
-            }
+            if (!a.uniform_constants) c8 = constants8<K>(cst + slot0, false);
+            const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] = c8;
             // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot
             // (L1): holding it across the slots would spill the registers the arithmetic needs.
             const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0),

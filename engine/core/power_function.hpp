@@ -49,7 +49,8 @@ inline double estrin(const double (&c)[N], double t) {
     const double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
     const double b0 = c[0] + c[1] * t, b1 = c[2] + c[3] * t, b2 = c[4] + c[5] * t, b3 = c[6] + c[7] * t,
                  b4 = c[8] + c[9] * t, b5 = c[10] + c[11] * t;
-    const double b6 = N == 14 ? c[12] + c[13 % N] * t : c[12];
+    double b6 = c[12];
+    if constexpr (N == 14) b6 = c[12] + c[13] * t;
     const double d0 = (b0 + b1 * t2) + (b2 + b3 * t2) * t4, d1 = (b4 + b5 * t2) + b6 * t4;
     return d0 + d1 * t8;
 }
