@@ -53,7 +53,8 @@ namespace {
 using Brittle = CohesiveBrittleLaw<false>;
 using BrittleConstants = Brittle::Constants;
 using PlasticConstants = ElastoplasticLaw::Constants;
-static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 && sizeof(PlasticConstants) % sizeof(double) == 0,
+static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 &&
+                  sizeof(PlasticConstants) % sizeof(double) == 0,
               "Constants must be arrays of doubles");
 static_assert(std::is_standard_layout_v<BrittleConstants> && std::is_standard_layout_v<PlasticConstants>,
               "the AVX-512 kernel reads the Constants' fields by offsetof");
@@ -293,10 +294,16 @@ GMDEM_AVX512 inline __m512d std_max8(__m512d a, __m512d b) {
 // frame (contact_kinematics.hpp, rotations blocked), the shear history (eq. 3), then the law's normal force,
 // breakage and utilisation for the lanes whose bond is intact before and after the step; the others (breaking
 // now, broken and touching) by the law's scalar compute, except broken pairs that are apart (no force).
-template <class K>
+//
+// The slots go G = 2 at a time, every statement written once per slot in turn: one slot's arithmetic is a
+// chain (partner load, |d|, sqrt, divide, normal, shear rotation, breakage, force) some 120 cycles long that
+// fills the core's floating-point scheduler before the next slot's independent chain can start; interleaving
+// two chains lets them overlap. Each lane's operations are unchanged.
+#define GMDEM_EACH _Pragma("GCC unroll 2") for (int g = 0; g < G; ++g)
+template <class K, bool Uniform>
 GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                             const std::uint8_t* lane_mask, bool want, double* own, const std::uint32_t* own_entry,
-                             BondSweepStats& out) {
+                             const std::uint8_t* lane_mask, bool want, double* own,
+                             const std::uint32_t* own_entry, BondSweepStats& out) {
     using C = typename K::Constants;
     const auto* cst = static_cast<const C*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
@@ -306,29 +313,40 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
     const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
     double *shear = a.shear, *f_back = a.f_back;
     // Brittle law, uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation
-    // quotients are the same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c exactly:
-    // track the numerators per lane and divide once at the end.
-    const bool lazy_util = !K::kPlastic && a.uniform_constants && cst[0].tan_phi == 0;
+    // quotients are the same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c
+    // exactly: track the numerators per lane and divide once at the end.
+    const bool lazy_util = !K::kPlastic && Uniform && cst[0].tan_phi == 0;
     __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
-    Constants8 c8 = a.uniform_constants ? constants8<K>(cst, true) : Constants8{};  // per slot otherwise
-    for (std::size_t ci = 0; ci < count; ++ci) {
-        const std::size_t c = chunks[ci], i0 = c * 8;
-        const __mmask8 live = tail_mask(i0, n);
-        for (std::size_t r = 0; r < S; ++r) {
-            const std::size_t slot0 = (c * S + r) * 8, v0 = slot0 * 3;
-            const __mmask8 select =
-                lane_mask == nullptr
-                    ? static_cast<__mmask8>(0xFF)
-                    : static_cast<__mmask8>(want ? lane_mask[ci * S + r] : ~lane_mask[ci * S + r]);
-            const Lanes b = lanes_at(a.partner + slot0, n, select);
+    Constants8 uniform_c8{};
+    if constexpr (Uniform) uniform_c8 = constants8<K>(cst, true);
+
+    // Slots ci * S + r for the G pairs (ci[g], r[g]) of list entry and slot.
+    auto slots = [&]<int G>(const std::size_t(&ci)[G], const std::size_t(&r)[G]) GMDEM_AVX512 {
+        std::size_t i0[G], slot0[G], v0[G];
+        __mmask8 live[G], own_lanes[G];
+        Lanes b[G];
+        double* own_r[G];
+        unsigned any_valid = 0;
+        GMDEM_EACH {
+            const std::size_t c = chunks[ci[g]];
+            i0[g] = c * 8;
+            live[g] = tail_mask(i0[g], n);
+            slot0[g] = (c * S + r[g]) * 8;
+            v0[g] = slot0[g] * 3;
+            const __mmask8 select = lane_mask == nullptr
+                                        ? static_cast<__mmask8>(0xFF)
+                                        : static_cast<__mmask8>(want ? lane_mask[ci[g] * S + r[g]]
+                                                                     : ~lane_mask[ci[g] * S + r[g]]);
+            b[g] = lanes_at(a.partner + slot0[g], n, select);
+            any_valid |= b[g].valid;
             // A list with own_entry (cross bonds) shares its owner entries with other threads: it writes only
             // its lanes. Otherwise the entries are the list's own and every lane is written (0 without a
             // bond).
-            double* own_r = own + ((own_entry ? own_entry[ci] : ci) * S + r) * 24;
-            const __mmask8 own_lanes = own_entry ? b.valid : static_cast<__mmask8>(0xFF);
-            if (ci + kAhead <
+            own_r[g] = own + ((own_entry ? own_entry[ci[g]] : ci[g]) * S + r[g]) * 24;
+            own_lanes[g] = own_entry ? b[g].valid : static_cast<__mmask8>(0xFF);
+            if (ci[g] + kAhead <
                 count) {  // the partner data and force entries of the same slot kAhead chunks on
-                const std::size_t ahead = (static_cast<std::size_t>(chunks[ci + kAhead]) * S + r) * 8;
+                const std::size_t ahead = (static_cast<std::size_t>(chunks[ci[g] + kAhead]) * S + r[g]) * 8;
                 const std::uint32_t pb = a.partner[ahead];
                 if (pb != SlotLayout::kNone) {
                     for (const double* arr : {px, py, pz, pvx, pvy, pvz}) {
@@ -340,162 +358,256 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                         _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
                 }
             }
-            if (!b.valid) {
-                _mm512_mask_store_pd(own_r, own_lanes, zero);
-                _mm512_mask_store_pd(own_r + 8, own_lanes, zero);
-                _mm512_mask_store_pd(own_r + 16, own_lanes, zero);
-                continue;
+        }
+        if (!any_valid) {
+            GMDEM_EACH {
+                _mm512_mask_store_pd(own_r[g], own_lanes[g], zero);
+                _mm512_mask_store_pd(own_r[g] + 8, own_lanes[g], zero);
+                _mm512_mask_store_pd(own_r[g] + 16, own_lanes[g], zero);
             }
-            if (!a.uniform_constants) c8 = constants8<K>(cst + slot0, false);
-            const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] = c8;
-            // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot
-            // (L1): holding it across the slots would spill the registers the arithmetic needs.
-            const __m512d xa = _mm512_maskz_loadu_pd(live, px + i0),
-                          ya = _mm512_maskz_loadu_pd(live, py + i0),
-                          za = _mm512_maskz_loadu_pd(live, pz + i0);
-            const __m512d vxa = _mm512_maskz_loadu_pd(live, pvx + i0),
-                          vya = _mm512_maskz_loadu_pd(live, pvy + i0),
-                          vza = _mm512_maskz_loadu_pd(live, pvz + i0);
-            const Vec8 d{_mm512_sub_pd(load_lanes(px, b), xa), _mm512_sub_pd(load_lanes(py, b), ya),
-                         _mm512_sub_pd(load_lanes(pz, b), za)};
-            const Vec8 dv{_mm512_sub_pd(load_lanes(pvx, b), vxa), _mm512_sub_pd(load_lanes(pvy, b), vya),
-                          _mm512_sub_pd(load_lanes(pvz, b), vza)};
-            // ra + rb: one constant when every sphere has the same radius (r + r, the same number).
-            const __m512d rsum =
-                a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
-                                 : _mm512_add_pd(_mm512_maskz_loadu_pd(live, prad + i0), load_lanes(prad, b));
-            const __m512d dist = _mm512_sqrt_pd(dot8(d, d));
-            const __m512d inv = _mm512_div_pd(one, dist);
-            const Vec8 n8{_mm512_mul_pd(d.x, inv), _mm512_mul_pd(d.y, inv), _mm512_mul_pd(d.z, inv)};
-            const __m512d un = _mm512_sub_pd(rsum, dist);
-            const Vec8 dp{_mm512_sub_pd(d.x, _mm512_mul_pd(dv.x, dt)),
-                          _mm512_sub_pd(d.y, _mm512_mul_pd(dv.y, dt)),
-                          _mm512_sub_pd(d.z, _mm512_mul_pd(dv.z, dt))};
-            const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp, dp)));
-            const Vec8 np{_mm512_mul_pd(dp.x, invp), _mm512_mul_pd(dp.y, invp), _mm512_mul_pd(dp.z, invp)};
-            // ScGeom::getIncidentVel: the translational relative velocity times alpha = (rA + rB) / |d|.
-            const __m512d alpha = ratchet ? _mm512_mul_pd(rsum, inv) : one;
-            const Vec8 rv{_mm512_mul_pd(dv.x, alpha), _mm512_mul_pd(dv.y, alpha), _mm512_mul_pd(dv.z, alpha)};
-            const __m512d ndv = dot8(n8, rv);
-            const Vec8 dus{_mm512_mul_pd(_mm512_sub_pd(rv.x, _mm512_mul_pd(n8.x, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(rv.y, _mm512_mul_pd(n8.y, ndv)), dt),
-                           _mm512_mul_pd(_mm512_sub_pd(rv.z, _mm512_mul_pd(n8.z, ndv)), dt)};
-            // Status: Bonded = 0, Separated = 2.
-            const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0));
-            const __mmask8 bonded =
-                static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b.valid);
-            const __mmask8 separated = static_cast<__mmask8>(
-                _mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) & b.valid);
-            // Shear history: rotate into the current plane, add the increment (eq. 3).
-            Vec8 s{_mm512_load_pd(shear + v0), _mm512_load_pd(shear + v0 + 8),
-                   _mm512_load_pd(shear + v0 + 16)};
-            const Vec8 rot = cross8(s, cross8(np, n8));
-            s = {_mm512_sub_pd(s.x, rot.x), _mm512_sub_pd(s.y, rot.y), _mm512_sub_pd(s.z, rot.z)};
-            s = {_mm512_sub_pd(s.x, _mm512_mul_pd(dus.x, ks)), _mm512_sub_pd(s.y, _mm512_mul_pd(dus.y, ks)),
-                 _mm512_sub_pd(s.z, _mm512_mul_pd(dus.z, ks))};
-            const __m512d fs2 = dot8(s, s);
-            __m512d fn;      // normal force, > 0 in compression
-            __mmask8 holds;  // intact before and after this step
-            __m512d up_new = zero;
-            if constexpr (!K::kPlastic) {
-                fn = _mm512_mul_pd(kn, un);  // eq. 2
+            return;
+        }
+        // A slot without bonds in the group runs the arithmetic on +0 partner data with every lane masked
+        // off: it stores 0 forces where the single-slot path stores them, and nothing else.
+        Constants8 slot_c8[Uniform ? 1 : G];
+        if constexpr (!Uniform) GMDEM_EACH slot_c8[g] = constants8<K>(cst + slot0[g], false);
+        auto c8 = [&](int g) GMDEM_AVX512 -> const Constants8& {
+            if constexpr (Uniform)
+                return uniform_c8;
+            else
+                return slot_c8[g];
+        };
+        // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot (L1).
+        Vec8 d[G], dv[G];
+        GMDEM_EACH {
+            d[g] = {_mm512_sub_pd(load_lanes(px, b[g]), _mm512_maskz_loadu_pd(live[g], px + i0[g])),
+                    _mm512_sub_pd(load_lanes(py, b[g]), _mm512_maskz_loadu_pd(live[g], py + i0[g])),
+                    _mm512_sub_pd(load_lanes(pz, b[g]), _mm512_maskz_loadu_pd(live[g], pz + i0[g]))};
+        }
+        GMDEM_EACH {
+            dv[g] = {_mm512_sub_pd(load_lanes(pvx, b[g]), _mm512_maskz_loadu_pd(live[g], pvx + i0[g])),
+                     _mm512_sub_pd(load_lanes(pvy, b[g]), _mm512_maskz_loadu_pd(live[g], pvy + i0[g])),
+                     _mm512_sub_pd(load_lanes(pvz, b[g]), _mm512_maskz_loadu_pd(live[g], pvz + i0[g]))};
+        }
+        // ra + rb: one constant when every sphere has the same radius (r + r, the same number).
+        __m512d rsum[G], dist[G], inv[G], un[G];
+        GMDEM_EACH {
+            rsum[g] = a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
+                                       : _mm512_add_pd(_mm512_maskz_loadu_pd(live[g], prad + i0[g]),
+                                                       load_lanes(prad, b[g]));
+        }
+        GMDEM_EACH dist[g] = _mm512_sqrt_pd(dot8(d[g], d[g]));
+        GMDEM_EACH inv[g] = _mm512_div_pd(one, dist[g]);
+        Vec8 n8[G], dp[G], np[G], rv[G], dus[G];
+        GMDEM_EACH n8[g] = {_mm512_mul_pd(d[g].x, inv[g]), _mm512_mul_pd(d[g].y, inv[g]),
+                            _mm512_mul_pd(d[g].z, inv[g])};
+        GMDEM_EACH un[g] = _mm512_sub_pd(rsum[g], dist[g]);
+        GMDEM_EACH {
+            dp[g] = {_mm512_sub_pd(d[g].x, _mm512_mul_pd(dv[g].x, dt)),
+                     _mm512_sub_pd(d[g].y, _mm512_mul_pd(dv[g].y, dt)),
+                     _mm512_sub_pd(d[g].z, _mm512_mul_pd(dv[g].z, dt))};
+        }
+        GMDEM_EACH {
+            const __m512d invp = _mm512_div_pd(one, _mm512_sqrt_pd(dot8(dp[g], dp[g])));
+            np[g] = {_mm512_mul_pd(dp[g].x, invp), _mm512_mul_pd(dp[g].y, invp),
+                     _mm512_mul_pd(dp[g].z, invp)};
+        }
+        // ScGeom::getIncidentVel: the translational relative velocity times alpha = (rA + rB) / |d|.
+        GMDEM_EACH {
+            const __m512d alpha = ratchet ? _mm512_mul_pd(rsum[g], inv[g]) : one;
+            rv[g] = {_mm512_mul_pd(dv[g].x, alpha), _mm512_mul_pd(dv[g].y, alpha),
+                     _mm512_mul_pd(dv[g].z, alpha)};
+        }
+        GMDEM_EACH {
+            const __m512d ndv = dot8(n8[g], rv[g]);
+            dus[g] = {_mm512_mul_pd(_mm512_sub_pd(rv[g].x, _mm512_mul_pd(n8[g].x, ndv)), dt),
+                      _mm512_mul_pd(_mm512_sub_pd(rv[g].y, _mm512_mul_pd(n8[g].y, ndv)), dt),
+                      _mm512_mul_pd(_mm512_sub_pd(rv[g].z, _mm512_mul_pd(n8[g].z, ndv)), dt)};
+        }
+        // Status: Bonded = 0, Separated = 2.
+        __mmask8 bonded[G], separated[G];
+        GMDEM_EACH {
+            const __m128i st = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.status + slot0[g]));
+            bonded[g] = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(st, _mm_setzero_si128()) & b[g].valid);
+            separated[g] = static_cast<__mmask8>(
+                _mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) &
+                b[g].valid);
+        }
+        // Shear history: rotate into the current plane, add the increment (eq. 3).
+        Vec8 s[G];
+        __m512d fs2[G];
+        GMDEM_EACH s[g] = {_mm512_load_pd(shear + v0[g]), _mm512_load_pd(shear + v0[g] + 8),
+                           _mm512_load_pd(shear + v0[g] + 16)};
+        GMDEM_EACH {
+            const Vec8 rot = cross8(s[g], cross8(np[g], n8[g]));
+            s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y), _mm512_sub_pd(s[g].z, rot.z)};
+        }
+        GMDEM_EACH {
+            const __m512d ks = c8(g).ks;
+            s[g] = {_mm512_sub_pd(s[g].x, _mm512_mul_pd(dus[g].x, ks)),
+                    _mm512_sub_pd(s[g].y, _mm512_mul_pd(dus[g].y, ks)),
+                    _mm512_sub_pd(s[g].z, _mm512_mul_pd(dus[g].z, ks))};
+        }
+        GMDEM_EACH fs2[g] = dot8(s[g], s[g]);
+        __m512d fn[G];      // normal force, > 0 in compression
+        __mmask8 holds[G];  // intact before and after this step
+        __m512d up_new[G];
+        if constexpr (!K::kPlastic) {
+            __m512d max_fs[G];
+            GMDEM_EACH {
+                const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] = c8(g);
+                fn[g] = _mm512_mul_pd(kn, un[g]);  // eq. 2
                 // Breakage (eqs. 10-11): -fn > Cn A, or |Fs|^2 > max(0, Cs A + fn tan phi)^2.
-                const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
-                const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);  // std::max(0.0, x): x if x > 0, else 0
-                const __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn, sign_bit), fn_max, _CMP_GT_OQ) |
-                                        _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
-                holds = static_cast<__mmask8>(bonded & ~breaks);
-                // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
-                // |Fs|^2 / max_fs^2 : 0).
-                const __mmask8 tension = static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ) &
-                                                               _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
+                max_fs[g] = _mm512_add_pd(fs_max, _mm512_mul_pd(fn[g], tan_phi));
+                const __m512d max_fs0 =
+                    _mm512_max_pd(max_fs[g], zero);  // std::max(0.0, x): x if x > 0, else 0
+                const __mmask8 breaks =
+                    _mm512_cmp_pd_mask(_mm512_xor_pd(fn[g], sign_bit), fn_max, _CMP_GT_OQ) |
+                    _mm512_cmp_pd_mask(fs2[g], _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                holds[g] = static_cast<__mmask8>(bonded[g] & ~breaks);
+            }
+            // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
+            // |Fs|^2 / max_fs^2 : 0).
+            GMDEM_EACH {
+                const __m512d fn_max = c8(g).fn_max;
+                const __mmask8 tension =
+                    static_cast<__mmask8>(holds[g] & _mm512_cmp_pd_mask(fn[g], zero, _CMP_LT_OQ) &
+                                          _mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ));
                 const __mmask8 shear_ok =
-                    static_cast<__mmask8>(holds & _mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ));
+                    static_cast<__mmask8>(holds[g] & _mm512_cmp_pd_mask(max_fs[g], zero, _CMP_GT_OQ));
                 if (lazy_util) {
-                    max_un_num = _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn, fn), max_un_num);
-                    max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2, max_us_num);
-                } else if (holds) {
-                    const __m512d un_sq =
-                        _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn, fn), _mm512_mul_pd(fn_max, fn_max));
-                    const __m512d us_sq = _mm512_maskz_div_pd(shear_ok, fs2, _mm512_mul_pd(max_fs, max_fs));
-                    max_util = _mm512_mask_max_pd(max_util, holds, std_max8(un_sq, us_sq), max_util);
+                    max_un_num =
+                        _mm512_mask_max_pd(max_un_num, tension, _mm512_mul_pd(fn[g], fn[g]), max_un_num);
+                    max_us_num = _mm512_mask_max_pd(max_us_num, shear_ok, fs2[g], max_us_num);
+                } else if (holds[g]) {
+                    const __m512d un_sq = _mm512_maskz_div_pd(tension, _mm512_mul_pd(fn[g], fn[g]),
+                                                              _mm512_mul_pd(fn_max, fn_max));
+                    const __m512d us_sq =
+                        _mm512_maskz_div_pd(shear_ok, fs2[g], _mm512_mul_pd(max_fs[g], max_fs[g]));
+                    max_util = _mm512_mask_max_pd(max_util, holds[g], std_max8(un_sq, us_sq), max_util);
                 }
-            } else {
-                // ElastoplasticLaw::compute: elongation e = -un, elastic trial K0 (e - u_p); in tension, where
-                // the trial is above the backbone F_b(e), back onto it and u_p = max(u_p, e - F_b / K0).
-                const __m512d e = _mm512_xor_pd(un, sign_bit);
-                const __m512d up = _mm512_load_pd(a.plastic + slot0);
-                const __m512d trial = _mm512_mul_pd(kn, _mm512_sub_pd(e, up));
-                const __mmask8 pulled = static_cast<__mmask8>(bonded & _mm512_cmp_pd_mask(trial, zero, _CMP_GT_OQ));
+            }
+        } else {
+            // ElastoplasticLaw::compute: elongation e = -un, elastic trial K0 (e - u_p); in tension, where
+            // the trial is above the backbone F_b(e), back onto it and u_p = max(u_p, e - F_b / K0).
+            __m512d e[G], up[G], trial[G], fb[G], tension[G], max_fs[G];
+            __mmask8 pulled[G], curved[G];
+            GMDEM_EACH {
+                const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] = c8(g);
+                e[g] = _mm512_xor_pd(un[g], sign_bit);
+                up[g] = _mm512_load_pd(a.plastic + slot0[g]);
+                trial[g] = _mm512_mul_pd(kn, _mm512_sub_pd(e[g], up[g]));
+                pulled[g] = static_cast<__mmask8>(bonded[g] & _mm512_cmp_pd_mask(trial[g], zero, _CMP_GT_OQ));
                 // Backbone: e < u_y: Kn e (n = 1) or Fy (1 - ((u_y - e) / u_y)^n) (Jeon & Yoo 1997, n != 1);
                 // else max(0, Fy + Kh (e - u_y)).
-                const __mmask8 pre = _mm512_cmp_pd_mask(e, uy, _CMP_LT_OQ);
-                __m512d fb = _mm512_max_pd(_mm512_add_pd(fy, _mm512_mul_pd(kh, _mm512_sub_pd(e, uy))), zero);
-                fb = _mm512_mask_mov_pd(fb, pre, _mm512_mul_pd(kn, e));
-                const __mmask8 curved =
-                    static_cast<__mmask8>(pulled & pre & _mm512_cmp_pd_mask(expo, one, _CMP_NEQ_UQ));
-                if (curved) {
-                    const __m512d base = _mm512_div_pd(_mm512_sub_pd(uy, e), uy);
-                    fb = _mm512_mask_mul_pd(fb, curved, fy, _mm512_sub_pd(one, power8(base, expo)));
-                }
-                const __mmask8 flow = static_cast<__mmask8>(pulled & _mm512_cmp_pd_mask(trial, fb, _CMP_GT_OQ));
-                const __m512d tension = _mm512_mask_mov_pd(trial, flow, fb);
-                up_new = _mm512_mask_mov_pd(up, flow, std_max8(up, _mm512_sub_pd(e, _mm512_div_pd(fb, kn))));
-                fn = _mm512_xor_pd(tension, sign_bit);
-                // Breakage: T > Cn A (eq. 10), u_p past its limit, |Fs|^2 > max(0, Cs A + fn tan phi)^2 (eq. 11).
-                const __m512d max_fs = _mm512_add_pd(fs_max, _mm512_mul_pd(fn, tan_phi));
-                const __m512d max_fs0 = _mm512_max_pd(max_fs, zero);
-                const __mmask8 breaks = _mm512_cmp_pd_mask(tension, fn_max, _CMP_GT_OQ) |
-                                        _mm512_cmp_pd_mask(up_new, up_break, _CMP_GT_OQ) |
-                                        _mm512_cmp_pd_mask(fs2, _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
-                holds = static_cast<__mmask8>(bonded & ~breaks);
-                if (holds) {  // u = max(tension's, (u_p - u_p,yield) / span, |Fs| / max_fs), each 0 if undefined
-                    const __m512d span = _mm512_sub_pd(up_break, up_yield);
-                    // tension's: span <= 0 && u_y > 0 ? max(0, e) / u_y : Cn A > 0 ? max(0, T) / (Cn A) : 0
-                    const __mmask8 at_yield = _mm512_cmp_pd_mask(span, zero, _CMP_LE_OQ) &
-                                              _mm512_cmp_pd_mask(uy, zero, _CMP_GT_OQ);
-                    const __m512d ut = _mm512_mask_div_pd(
-                        _mm512_maskz_div_pd(_mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ), _mm512_max_pd(tension, zero),
-                                            fn_max),
-                        at_yield, _mm512_max_pd(e, zero), uy);
-                    const __m512d upu =
-                        _mm512_maskz_div_pd(_mm512_cmp_pd_mask(span, zero, _CMP_GT_OQ),
-                                            _mm512_max_pd(_mm512_sub_pd(up_new, up_yield), zero), span);
-                    const __m512d us = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(max_fs, zero, _CMP_GT_OQ),
-                                                           _mm512_sqrt_pd(fs2), max_fs);
-                    const __m512d u = std_max8(std_max8(ut, upu), us);  // std::max({ut, up, us})
-                    max_util = _mm512_mask_max_pd(max_util, holds, _mm512_mul_pd(u, u), max_util);
+                const __mmask8 pre = _mm512_cmp_pd_mask(e[g], uy, _CMP_LT_OQ);
+                fb[g] = _mm512_max_pd(_mm512_add_pd(fy, _mm512_mul_pd(kh, _mm512_sub_pd(e[g], uy))), zero);
+                fb[g] = _mm512_mask_mov_pd(fb[g], pre, _mm512_mul_pd(kn, e[g]));
+                curved[g] =
+                    static_cast<__mmask8>(pulled[g] & pre & _mm512_cmp_pd_mask(expo, one, _CMP_NEQ_UQ));
+            }
+            GMDEM_EACH {
+                if (curved[g]) {
+                    const Constants8& k = c8(g);
+                    const __m512d base = _mm512_div_pd(_mm512_sub_pd(k.uy, e[g]), k.uy);
+                    fb[g] =
+                        _mm512_mask_mul_pd(fb[g], curved[g], k.fy, _mm512_sub_pd(one, power8(base, k.expo)));
                 }
             }
-            const __mmask8 apart = static_cast<__mmask8>(separated & _mm512_cmp_pd_mask(un, zero, _CMP_LT_OQ));
-            // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus
-            // it.
-            const __m512d fx = _mm512_maskz_mov_pd(
-                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.x, fn), sign_bit), s.x));
-            const __m512d fy8 = _mm512_maskz_mov_pd(
-                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.y, fn), sign_bit), s.y));
-            const __m512d fz = _mm512_maskz_mov_pd(
-                holds, _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8.z, fn), sign_bit), s.z));
-            _mm512_mask_store_pd(shear + v0, holds, s.x);
-            _mm512_mask_store_pd(shear + v0 + 8, holds, s.y);
-            _mm512_mask_store_pd(shear + v0 + 16, holds, s.z);
-            if constexpr (K::kPlastic) _mm512_mask_store_pd(a.plastic + slot0, holds, up_new);
-            const __mmask8 written = static_cast<__mmask8>(holds | apart);
-            _mm512_mask_store_pd(own_r, own_lanes,
-                                 fx);  // 0 where no bond holds (lanes done below overwrite theirs)
-            _mm512_mask_store_pd(own_r + 8, own_lanes, fy8);
-            _mm512_mask_store_pd(own_r + 16, own_lanes, fz);
-            store_vec3_lanes(
-                f_back, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0)), written,
-                _mm512_xor_pd(fx, sign_bit), _mm512_xor_pd(fy8, sign_bit), _mm512_xor_pd(fz, sign_bit));
-            unsigned rest = static_cast<unsigned>(b.valid & ~written) & 0xFFu;
+            GMDEM_EACH {
+                const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] = c8(g);
+                const __mmask8 flow =
+                    static_cast<__mmask8>(pulled[g] & _mm512_cmp_pd_mask(trial[g], fb[g], _CMP_GT_OQ));
+                tension[g] = _mm512_mask_mov_pd(trial[g], flow, fb[g]);
+                up_new[g] = _mm512_mask_mov_pd(
+                    up[g], flow, std_max8(up[g], _mm512_sub_pd(e[g], _mm512_div_pd(fb[g], kn))));
+                fn[g] = _mm512_xor_pd(tension[g], sign_bit);
+                // Breakage: T > Cn A (eq. 10), u_p past its limit, |Fs|^2 > max(0, Cs A + fn tan phi)^2 (eq.
+                // 11).
+                max_fs[g] = _mm512_add_pd(fs_max, _mm512_mul_pd(fn[g], tan_phi));
+                const __m512d max_fs0 = _mm512_max_pd(max_fs[g], zero);
+                const __mmask8 breaks =
+                    _mm512_cmp_pd_mask(tension[g], fn_max, _CMP_GT_OQ) |
+                    _mm512_cmp_pd_mask(up_new[g], up_break, _CMP_GT_OQ) |
+                    _mm512_cmp_pd_mask(fs2[g], _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                holds[g] = static_cast<__mmask8>(bonded[g] & ~breaks);
+            }
+            GMDEM_EACH {
+                if (holds[g]) {  // u = max(tension's, (u_p - u_p,yield) / span, |Fs| / max_fs), each 0 if
+                                 // undefined
+                    const auto& [kn, ks, fn_max, fs_max, tan_phi, fy, uy, expo, kh, up_yield, up_break] =
+                        c8(g);
+                    const __m512d span = _mm512_sub_pd(up_break, up_yield);
+                    // tension's: span <= 0 && u_y > 0 ? max(0, e) / u_y : Cn A > 0 ? max(0, T) / (Cn A) : 0
+                    const __mmask8 at_yield =
+                        _mm512_cmp_pd_mask(span, zero, _CMP_LE_OQ) & _mm512_cmp_pd_mask(uy, zero, _CMP_GT_OQ);
+                    const __m512d ut =
+                        _mm512_mask_div_pd(_mm512_maskz_div_pd(_mm512_cmp_pd_mask(fn_max, zero, _CMP_GT_OQ),
+                                                               _mm512_max_pd(tension[g], zero), fn_max),
+                                           at_yield, _mm512_max_pd(e[g], zero), uy);
+                    const __m512d upu =
+                        _mm512_maskz_div_pd(_mm512_cmp_pd_mask(span, zero, _CMP_GT_OQ),
+                                            _mm512_max_pd(_mm512_sub_pd(up_new[g], up_yield), zero), span);
+                    const __m512d us = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(max_fs[g], zero, _CMP_GT_OQ),
+                                                           _mm512_sqrt_pd(fs2[g]), max_fs[g]);
+                    const __m512d u = std_max8(std_max8(ut, upu), us);  // std::max({ut, up, us})
+                    max_util = _mm512_mask_max_pd(max_util, holds[g], _mm512_mul_pd(u, u), max_util);
+                }
+            }
+        }
+        // Force on the owner: -(n fn) - Fs (zero for a broken pair that is apart); the partner gets minus it.
+        Vec8 f[G];
+        GMDEM_EACH {
+            f[g] = {
+                _mm512_maskz_mov_pd(
+                    holds[g], _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8[g].x, fn[g]), sign_bit), s[g].x)),
+                _mm512_maskz_mov_pd(
+                    holds[g], _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8[g].y, fn[g]), sign_bit), s[g].y)),
+                _mm512_maskz_mov_pd(
+                    holds[g], _mm512_sub_pd(_mm512_xor_pd(_mm512_mul_pd(n8[g].z, fn[g]), sign_bit), s[g].z))};
+        }
+        GMDEM_EACH {
+            _mm512_mask_store_pd(shear + v0[g], holds[g], s[g].x);
+            _mm512_mask_store_pd(shear + v0[g] + 8, holds[g], s[g].y);
+            _mm512_mask_store_pd(shear + v0[g] + 16, holds[g], s[g].z);
+            if constexpr (K::kPlastic) _mm512_mask_store_pd(a.plastic + slot0[g], holds[g], up_new[g]);
+            // 0 where no bond holds (lanes done below overwrite theirs)
+            _mm512_mask_store_pd(own_r[g], own_lanes[g], f[g].x);
+            _mm512_mask_store_pd(own_r[g] + 8, own_lanes[g], f[g].y);
+            _mm512_mask_store_pd(own_r[g] + 16, own_lanes[g], f[g].z);
+        }
+        GMDEM_EACH {
+            const __mmask8 apart =
+                static_cast<__mmask8>(separated[g] & _mm512_cmp_pd_mask(un[g], zero, _CMP_LT_OQ));
+            const __mmask8 written = static_cast<__mmask8>(holds[g] | apart);
+            store_vec3_lanes(f_back,
+                             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0[g])),
+                             written, _mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
+                             _mm512_xor_pd(f[g].z, sign_bit));
+            unsigned rest = static_cast<unsigned>(b[g].valid & ~written) & 0xFFu;
             while (rest) {
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
                 rest &= rest - 1;
-                const std::size_t slot = slot0 + l;
-                scalar_lane<K>(a, slot, static_cast<std::uint32_t>(i0 + l), a.partner[slot],
-                               cst[a.uniform_constants ? 0 : slot], own_r + l, out);
+                const std::size_t slot = slot0[g] + l;
+                scalar_lane<K>(a, slot, static_cast<std::uint32_t>(i0[g] + l), a.partner[slot],
+                               cst[Uniform ? 0 : slot], own_r[g] + l, out);
             }
+        }
+    };
+
+    // Two slots at a time in list order (entry ci, slot r), the odd one out alone.
+    std::size_t ci = 0, r = 0;
+    while (ci < count) {
+        const std::size_t ci2 = r + 1 < S ? ci : ci + 1, r2 = r + 1 < S ? r + 1 : 0;
+        if (ci2 < count) {
+            const std::size_t cis[2] = {ci, ci2}, rs[2] = {r, r2};
+            slots(cis, rs);
+            ci = r2 + 1 < S ? ci2 : ci2 + 1;
+            r = r2 + 1 < S ? r2 + 1 : 0;
+        } else {
+            const std::size_t cis[1] = {ci}, rs[1] = {r};
+            slots(cis, rs);
+            break;
         }
     }
     double util = _mm512_reduce_max_pd(max_util);
@@ -507,7 +619,17 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
     }
     out.utilization_sq = std::max(out.utilization_sq, util);
 }
+#undef GMDEM_EACH
 
+template <class K>
+GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
+                             const std::uint8_t* lane_mask, bool want, double* own,
+                             const std::uint32_t* own_entry, BondSweepStats& out) {
+    if (a.uniform_constants)
+        bond_sweep<K, true>(a, chunks, count, lane_mask, want, own, own_entry, out);
+    else
+        bond_sweep<K, false>(a, chunks, count, lane_mask, want, own, own_entry, out);
+}
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
@@ -516,9 +638,9 @@ GMDEM_AVX512 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t*
     bond_sweep<BrittleSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
 }
 
-GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                           const std::uint8_t* lane_mask, bool want, double* own,
-                                           const std::uint32_t* own_entry, BondSweepStats& out) {
+GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
+                                           std::size_t count, const std::uint8_t* lane_mask, bool want,
+                                           double* own, const std::uint32_t* own_entry, BondSweepStats& out) {
     bond_sweep<PlasticSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
 }
 
@@ -636,8 +758,8 @@ bool simd_kernels_supported() {
 namespace simd {
 void brittle_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
                         double*, const std::uint32_t*, BondSweepStats&) {}
-void elastoplastic_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
-                              double*, const std::uint32_t*, BondSweepStats&) {}
+void elastoplastic_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*,
+                              bool, double*, const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
                          const std::uint32_t*, const std::uint32_t*) {
     return 0;
