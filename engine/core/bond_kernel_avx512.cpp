@@ -59,6 +59,7 @@ static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 &&
 static_assert(std::is_standard_layout_v<BrittleConstants> && std::is_standard_layout_v<PlasticConstants>,
               "the AVX-512 kernel reads the Constants' fields by offsetof");
 constexpr std::size_t kAhead = 8;  // software prefetch distance of the bond sweep [chunks]
+constexpr int kSlotGroup = 2;      // slots the bond sweep interleaves (bond_sweep)
 
 // Indices of 8 lanes into a particle (or slot) array: a unit-stride run when the lattice gives one.
 struct Lanes {
@@ -295,11 +296,12 @@ GMDEM_AVX512 inline __m512d std_max8(__m512d a, __m512d b) {
 // breakage and utilisation for the lanes whose bond is intact before and after the step; the others (breaking
 // now, broken and touching) by the law's scalar compute, except broken pairs that are apart (no force).
 //
-// The slots go G = 2 at a time, every statement written once per slot in turn: one slot's arithmetic is a
-// chain (partner load, |d|, sqrt, divide, normal, shear rotation, breakage, force) some 120 cycles long that
-// fills the core's floating-point scheduler before the next slot's independent chain can start; interleaving
-// two chains lets them overlap. Each lane's operations are unchanged.
-#define GMDEM_EACH _Pragma("GCC unroll 2") for (int g = 0; g < G; ++g)
+// The slots go kSlotGroup at a time, every statement written once per slot in turn: one slot's arithmetic is
+// a chain (partner load, |d|, sqrt, divide, normal, shear rotation, breakage, force) some 120 cycles long
+// that fills the core's floating-point scheduler before the next slot's independent chain can start;
+// interleaving two chains lets them overlap (5-12 % on the 1-layer disc; three spill registers and measured
+// slower). Each lane's operations are unchanged.
+#define GMDEM_EACH _Pragma("GCC unroll 4") for (int g = 0; g < G; ++g)
 template <class K, bool Uniform>
 GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
                              const std::uint8_t* lane_mask, bool want, double* own,
@@ -595,21 +597,22 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         }
     };
 
-    // Two slots at a time in list order (entry ci, slot r), the odd one out alone.
+    // kSlotGroup slots at a time in list order (entry ci, slot r), the remainder in one smaller group.
     std::size_t ci = 0, r = 0;
-    while (ci < count) {
-        const std::size_t ci2 = r + 1 < S ? ci : ci + 1, r2 = r + 1 < S ? r + 1 : 0;
-        if (ci2 < count) {
-            const std::size_t cis[2] = {ci, ci2}, rs[2] = {r, r2};
-            slots(cis, rs);
-            ci = r2 + 1 < S ? ci2 : ci2 + 1;
-            r = r2 + 1 < S ? r2 + 1 : 0;
-        } else {
-            const std::size_t cis[1] = {ci}, rs[1] = {r};
-            slots(cis, rs);
-            break;
+    auto group = [&]<int G>(std::integral_constant<int, G>) GMDEM_AVX512 {
+        std::size_t cis[G], rs[G];
+        for (int g = 0; g < G; ++g) {
+            cis[g] = ci;
+            rs[g] = r;
+            if (++r == S) r = 0, ++ci;
         }
-    }
+        slots(cis, rs);
+    };
+    std::size_t left = count * S;
+    for (; left >= kSlotGroup; left -= kSlotGroup) group(std::integral_constant<int, kSlotGroup>{});
+    if constexpr (kSlotGroup > 2)
+        if (left == 2) group(std::integral_constant<int, 2>{});
+    if (left == 1) group(std::integral_constant<int, 1>{});
     double util = _mm512_reduce_max_pd(max_util);
     if (lazy_util) {
         const double un_den = cst[0].fn_max * cst[0].fn_max, us_den = cst[0].fs_max * cst[0].fs_max;
