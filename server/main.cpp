@@ -18,7 +18,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "engine/core/openmp_defaults.hpp"
 #include "engine/version.hpp"
 #include "server/api/request_handler.hpp"
 #include "server/http/auth.hpp"
@@ -41,7 +40,6 @@ std::string read_file(const fs::path& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    gmdem::prefer_passive_openmp_wait();
     CLI::App app{"gmdemd: the gmdem job server (JSON over HTTP, SQLite queue, HDF5 results)"};
     std::string listen = "127.0.0.1:8080";
     std::string data_dir = "./var";

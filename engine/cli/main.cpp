@@ -5,10 +5,8 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/job_input.hpp"
-#include "engine/core/openmp_defaults.hpp"
 
 int main(int argc, char** argv) {
-    gmdem::prefer_passive_openmp_wait();
     CLI::App app{"gmdem: DEM simulation of HDPE geomembrane index tests (ASTM D6693 tensile, ASTM D4833 puncture).\n"
                  "Exit codes: 0 ok, 1 the job failed while running, 2 bad input, 3 unreadable file."};
     app.require_subcommand(1);

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <vector>
 
-#include "engine/core/openmp_defaults.hpp"
 #include "step_timing.hpp"
 
 using namespace gmdem;
@@ -132,7 +131,6 @@ BENCHMARK(BM_StepScaling)
 BENCHMARK(BM_Triad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
-    prefer_passive_openmp_wait();  // as gmdem and gmdemd do (openmp_defaults.hpp)
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();
