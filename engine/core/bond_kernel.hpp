@@ -77,7 +77,8 @@ struct SumIntegrateArgs {
         nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
-    double* f_back = nullptr;  // 3-vector per back entry: read, then zeroed for the ring's next chunk
+    double* f_back = nullptr;  // 3-vector per back entry, written this step by the bonds (read only here)
+    const std::uint8_t* back_lanes = nullptr;  // per chunk and back slot: lanes with an entry (others read +0)
     // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
     // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
     const double* cross_f = nullptr;
@@ -92,7 +93,7 @@ struct SumIntegrateArgs {
 // Sums each sphere's back entries then own slots into f, integrates the spheres that are not deferred;
 // returns the largest |v|^2 among the integrated spheres. For list entry i the owner forces are at
 // own + own_entry[i] S 24 (the layout the bond sweeps write), the back entries at
-// f_back + back_entry[i] Q 24 (zeroed once read).
+// f_back + back_entry[i] Q 24, in the lanes back_lanes marks (the ring's other lanes hold stale values).
 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks, std::size_t count,
                          const double* own, const std::uint32_t* own_entry, const std::uint32_t* back_entry);
 

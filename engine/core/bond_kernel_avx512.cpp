@@ -664,17 +664,17 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             const std::size_t ba = back_entry[ci + kAhead];
             for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ba * Q * 24 + k);
         }
-        // The reference order: bonds the sphere is the partner of, then its own (entries of missing bonds are
-        // +0).
+        // The reference order: bonds the sphere is the partner of, then its own. Every bond writes its back
+        // entry each step; a lane without a q-th back entry holds whatever an earlier chunk of the ring left
+        // there and is read as +0 (as the reference adds nothing there: a sum that starts at +0 is unchanged).
         __m512d sx = zero, sy = zero, sz = zero;
-        for (double* e = f_back + back_entry[ci] * Q * 24; e < f_back + (back_entry[ci] + 1) * Q * 24;
-             e += 24) {
-            sx = _mm512_add_pd(sx, _mm512_load_pd(e));
-            sy = _mm512_add_pd(sy, _mm512_load_pd(e + 8));
-            sz = _mm512_add_pd(sz, _mm512_load_pd(e + 16));
-            _mm512_store_pd(e, zero);  // the ring's next chunk starts from +0 entries
-            _mm512_store_pd(e + 8, zero);
-            _mm512_store_pd(e + 16, zero);
+        const double* e = f_back + back_entry[ci] * Q * 24;
+        const std::uint8_t* lanes = a.back_lanes + c * Q;
+        for (std::size_t q = 0; q < Q; ++q, e += 24) {
+            const __mmask8 m = lanes[q];
+            sx = _mm512_add_pd(sx, _mm512_maskz_load_pd(m, e));
+            sy = _mm512_add_pd(sy, _mm512_maskz_load_pd(m, e + 8));
+            sz = _mm512_add_pd(sz, _mm512_maskz_load_pd(m, e + 16));
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
         for (std::size_t r = 0; r < S; ++r) {

@@ -879,6 +879,7 @@ public:
         sa.n = p.size();
         sa.owned_slots = layout.owned_slots;
         sa.back_slots = layout.back_slots;
+        sa.back_lanes = layout.back_lanes.data();
         sa.dt = integ.dt;
         sa.local_damping = integ.local_damping;
         sa.viscous_damping_per_s = integ.viscous_damping_per_s;

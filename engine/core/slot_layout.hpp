@@ -11,8 +11,9 @@
 // ring of recent chunks the kernels' schedule places (bonded_model.hpp). A sphere's force is then the sum of
 // its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
 // (a, b), a < b (the specimens' order), that is the reference kernel's order (all bonds in ascending bond
-// index) exactly, so the fast kernels are bit-identical to it. Missing bonds leave +0 entries, which change
-// no sum (a sum that starts at +0 is never -0).
+// index) exactly, so the fast kernels are bit-identical to it. Missing bonds count as +0 entries (the scalar
+// sum zeroes the ring's entries once read, the AVX-512 sum reads only the lanes back_lanes marks), which
+// change no sum (a sum that starts at +0 is never -0).
 //
 // In a lattice numbered row by row the partners of consecutive spheres' r-th bonds are consecutive spheres
 // (a fixed offset along a row), so the kernels load them with unit-stride loads, not index gathers.
@@ -37,6 +38,7 @@ struct SlotLayout {
     bool usable = true;                   // the bond list is sorted by (a, b) with a < b: these kernels apply
     KernelVector<std::uint32_t> partner;  // [slot(a, r)]: b, or kNone
     KernelVector<std::uint8_t> back_rank;     // [slot(a, r)]: q, the bond's rank among b's back entries
+    KernelVector<std::uint8_t> back_lanes;    // [chunk Q + q]: bit l when sphere chunk 8 + l has a q-th back entry
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
     std::size_t slot(std::size_t a, std::size_t r) const {
@@ -62,6 +64,7 @@ struct SlotLayout {
         }
         partner.clear();
         back_rank.clear();
+        back_lanes.clear();
         slot_of_bond.clear();
         owned_slots = back_slots = 0;
         if (!usable) return;
@@ -79,6 +82,10 @@ struct SlotLayout {
             throw std::invalid_argument("specimen too large for the slot layout");
         partner.assign(slots(), kNone);
         back_rank.assign(slots(), 0);
+        back_lanes.assign(chunks * back_slots, 0);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t q = 0; q < backs[i]; ++q)
+                back_lanes[(i / kChunk) * back_slots + q] |= static_cast<std::uint8_t>(1u << (i % kChunk));
         slot_of_bond.assign(nb, 0);
         std::fill(owned.begin(), owned.end(), 0);
         std::fill(backs.begin(), backs.end(), 0);
@@ -93,7 +100,8 @@ struct SlotLayout {
     }
 
     std::size_t memory_bytes() const {
-        return (partner.capacity() + slot_of_bond.capacity()) * sizeof(std::uint32_t) + back_rank.capacity();
+        return (partner.capacity() + slot_of_bond.capacity()) * sizeof(std::uint32_t) + back_rank.capacity() +
+               back_lanes.capacity();
     }
 };
 
