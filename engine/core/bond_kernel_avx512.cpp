@@ -655,7 +655,7 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
     const bool damping = a.local_damping != 0;
     const std::size_t n = a.n, S = a.owned_slots, Q = a.back_slots;
-    double* f_back = a.f_back;
+    const double* f_back = a.f_back;  // read only: each bond rewrites its entry every step
     __m512d vmax2 = zero;
     for (std::size_t ci = 0; ci < count; ++ci) {
         const std::size_t c = chunks[ci], i0 = c * 8;
