@@ -665,8 +665,8 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ba * Q * 24 + k);
         }
         // The reference order: bonds the sphere is the partner of, then its own. Every bond writes its back
-        // entry each step; a lane without a q-th back entry holds what an earlier chunk of the ring left there
-        // and is read as +0 (no bond, nothing added: a sum that starts at +0 is unchanged by +0).
+        // entry each step; a lane without a q-th back entry holds what an earlier chunk of the ring left
+        // there and is read as +0 (no bond, nothing added: a sum that starts at +0 is unchanged by +0).
         __m512d sx = zero, sy = zero, sz = zero;
         const double* e = f_back + back_entry[ci] * Q * 24;
         const std::uint8_t* lanes = a.back_lanes + c * Q;
