@@ -27,7 +27,8 @@ TEST(SlotLayout, PutsEachSpheresBondsInItsSlotsInBondOrder) {
     EXPECT_EQ(l.partner[l.slot(1, 0)], 2u);
     EXPECT_EQ(l.partner[l.slot(2, 0)], 9u);
     EXPECT_EQ(l.partner[l.slot(1, 1)], SlotLayout::kNone);
-    // Ranks among the partner's back entries, in bond order: sphere 2 is the partner of (0,2) first, then (1,2).
+    // Ranks among the partner's back entries, in bond order: sphere 2 is the partner of (0,2) first, then
+    // (1,2).
     EXPECT_EQ(l.back_rank[l.slot(0, 1)], 0u);
     EXPECT_EQ(l.back_rank[l.slot(1, 0)], 1u);
     EXPECT_EQ(l.back_rank[l.slot(2, 0)], 0u);
