@@ -77,8 +77,8 @@ struct SumIntegrateArgs {
         nullptr;  // 1: force only, integrated after contacts and probe (n_pad long)
     const Vec3* group_velocity = nullptr;
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
-    double* f_back = nullptr;  // 3-vector per back entry, written this step by the bonds (read only here)
-    const std::uint8_t* back_lanes = nullptr;  // per chunk and back slot: lanes with an entry (others read +0)
+    const double* f_back = nullptr;  // 3-vector per back entry, written this step by the bonds (read here)
+    const std::uint8_t* back_lanes = nullptr;  // per chunk and back slot: lanes with an entry (others: +0)
     // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
     // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
     const double* cross_f = nullptr;

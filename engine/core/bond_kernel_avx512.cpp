@@ -608,6 +608,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         }
         slots(cis, rs);
     };
+    static_assert(kSlotGroup >= 1 && kSlotGroup <= 3, "the remainder below covers groups of at most 3");
     std::size_t left = count * S;
     for (; left >= kSlotGroup; left -= kSlotGroup) group(std::integral_constant<int, kSlotGroup>{});
     if constexpr (kSlotGroup > 2)
