@@ -40,7 +40,6 @@ struct SlotBondArgs {
     bool uniform_radius = false;                // every sphere has radius[0]
     bool avoid_granular_ratcheting = true;      // shear kinematics (contact_kinematics.hpp)
     const std::uint32_t* partner = nullptr;     // per slot
-    const std::uint8_t* chunk_slots = nullptr;  // per chunk: its slots with a bond in some lane (the first ones)
     const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
     const void* constants = nullptr;  // the law's Constants, one (uniform) or one per slot
     bool uniform_constants = true;
@@ -59,9 +58,8 @@ struct BondSweepStats {
 // The bonds owned by the spheres of the listed chunks. With lane_mask (one byte per list entry and slot, bit
 // l for lane l), only the lanes whose bit equals want. The force on the owner of the bond in list entry i,
 // slot r, goes to own[(e S + r) 24 + {0, 8, 16} + lane] with e = own_entry[i], or e = i without own_entry
-// (then every lane of the chunk's first chunk_slots slots is written, 0 without a computed bond: a
-// block-sized buffer that stays in cache; the later slots, empty in every lane, are neither computed nor
-// written; with own_entry only the computed lanes are written, as several threads share those entries).
+// (then every lane is written, 0 without a computed bond: a block-sized buffer that stays in cache; with
+// own_entry only the computed lanes are written, as several threads share those entries).
 // brittle: CohesiveBrittleLaw<false> (constants CohesiveBrittleLaw<false>::Constants);
 // elastoplastic: ElastoplasticLaw (constants ElastoplasticLaw::Constants, plastic elongations in a.plastic).
 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
@@ -81,8 +79,6 @@ struct SumIntegrateArgs {
     std::size_t n = 0, owned_slots = 0, back_slots = 0;
     const double* f_back = nullptr;  // 3-vector per back entry, written this step by the bonds (read here)
     const std::uint8_t* back_lanes = nullptr;  // per chunk and back slot: lanes with an entry (others: +0)
-    // per chunk: its slots (back slots) with an entry in some lane, the first ones; the rest are +0, not read
-    const std::uint8_t *chunk_slots = nullptr, *chunk_backs = nullptr;
     // Bonds computed before the pass (between two threads' ranges): their force on the owner, for the chunk
     // with cross_index c >= 0 at cross_f[(c S + r) 24 + ...], in the lanes cross_mask[chunk S + r] marks.
     const double* cross_f = nullptr;

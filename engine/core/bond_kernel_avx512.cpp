@@ -597,38 +597,23 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         }
     };
 
-    // kSlotGroup slots at a time in list order (entry ci, slot r below its chunk's chunk_slots: the slots with
-    // a bond in some lane; a 6-layer sheet's chunks use 4, 5 or 7 of S = 7), the last ones in a smaller group.
+    // kSlotGroup slots at a time in list order (entry ci, slot r), the remainder in one smaller group.
     std::size_t ci = 0, r = 0;
-    auto used_slots = [&](std::size_t e) { return static_cast<std::size_t>(a.chunk_slots[chunks[e]]); };
-    while (ci < count && used_slots(ci) == 0) ++ci;
-    std::size_t cis[kSlotGroup], rs[kSlotGroup];
     auto group = [&]<int G>(std::integral_constant<int, G>) GMDEM_AVX512 {
-        std::size_t gc[G], gr[G];
-        for (int g = 0; g < G; ++g) gc[g] = cis[g], gr[g] = rs[g];
-        slots(gc, gr);
+        std::size_t cis[G], rs[G];
+        for (int g = 0; g < G; ++g) {
+            cis[g] = ci;
+            rs[g] = r;
+            if (++r == S) r = 0, ++ci;
+        }
+        slots(cis, rs);
     };
     static_assert(kSlotGroup >= 1 && kSlotGroup <= 3, "the remainder below covers groups of at most 3");
-    for (;;) {
-        int m = 0;
-        for (; m < kSlotGroup && ci < count; ++m) {
-            cis[m] = ci;
-            rs[m] = r;
-            if (++r == used_slots(ci)) {
-                r = 0;
-                do ++ci;
-                while (ci < count && used_slots(ci) == 0);
-            }
-        }
-        if (m == kSlotGroup) {
-            group(std::integral_constant<int, kSlotGroup>{});
-            continue;
-        }
-        if constexpr (kSlotGroup > 2)
-            if (m == 2) group(std::integral_constant<int, 2>{});
-        if (m == 1) group(std::integral_constant<int, 1>{});
-        break;
-    }
+    std::size_t left = count * S;
+    for (; left >= kSlotGroup; left -= kSlotGroup) group(std::integral_constant<int, kSlotGroup>{});
+    if constexpr (kSlotGroup > 2)
+        if (left == 2) group(std::integral_constant<int, 2>{});
+    if (left == 1) group(std::integral_constant<int, 1>{});
     double util = _mm512_reduce_max_pd(max_util);
     if (lazy_util) {
         const double un_den = cst[0].fn_max * cst[0].fn_max, us_den = cst[0].fs_max * cst[0].fs_max;
@@ -686,15 +671,14 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         __m512d sx = zero, sy = zero, sz = zero;
         const double* e = f_back + back_entry[ci] * Q * 24;
         const std::uint8_t* lanes = a.back_lanes + c * Q;
-        const std::size_t backs = a.chunk_backs[c], slots = a.chunk_slots[c];  // the rest are +0 in every lane
-        for (std::size_t q = 0; q < backs; ++q, e += 24) {
+        for (std::size_t q = 0; q < Q; ++q, e += 24) {
             const __mmask8 m = lanes[q];
             sx = _mm512_add_pd(sx, _mm512_maskz_load_pd(m, e));
             sy = _mm512_add_pd(sy, _mm512_maskz_load_pd(m, e + 8));
             sz = _mm512_add_pd(sz, _mm512_maskz_load_pd(m, e + 16));
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
-        for (std::size_t r = 0; r < slots; ++r) {
+        for (std::size_t r = 0; r < S; ++r) {
             const double* e = own + (own_entry[ci] * S + r) * 24;
             __m512d ox = _mm512_load_pd(e), oy = _mm512_load_pd(e + 8), oz = _mm512_load_pd(e + 16);
             if (xi >= 0) {

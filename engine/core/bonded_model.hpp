@@ -855,7 +855,6 @@ public:
         ba.n = p.size();
         ba.owned_slots = layout.owned_slots;
         ba.partner = layout.partner.data();
-        ba.chunk_slots = layout.chunk_slots.data();
         ba.constants = bond_c.data();
         ba.uniform_constants = c_stride == 0;
         if constexpr (kSimdCapable) {
@@ -881,8 +880,6 @@ public:
         sa.owned_slots = layout.owned_slots;
         sa.back_slots = layout.back_slots;
         sa.back_lanes = layout.back_lanes.data();
-        sa.chunk_slots = layout.chunk_slots.data();
-        sa.chunk_backs = layout.chunk_backs.data();
         sa.dt = integ.dt;
         sa.local_damping = integ.local_damping;
         sa.viscous_damping_per_s = integ.viscous_damping_per_s;

@@ -12,9 +12,8 @@
 // its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
 // (a, b), a < b (the specimens' order), that is the reference kernel's order (all bonds in ascending bond
 // index) exactly, so the fast kernels are bit-identical to it. Missing bonds count as +0 entries (the scalar
-// sum zeroes the ring's entries once read, the AVX-512 sum reads only the lanes back_lanes marks and skips a
-// chunk's slots and back entries past chunk_slots / chunk_backs, empty in every lane), which change no sum (a
-// sum that starts at +0 is never -0).
+// sum zeroes the ring's entries once read, the AVX-512 sum reads only the lanes back_lanes marks), which
+// change no sum (a sum that starts at +0 is never -0).
 //
 // In a lattice numbered row by row the partners of consecutive spheres' r-th bonds are consecutive spheres
 // (a fixed offset along a row), so the kernels load them with unit-stride loads, not index gathers.
@@ -40,9 +39,6 @@ struct SlotLayout {
     KernelVector<std::uint32_t> partner;  // [slot(a, r)]: b, or kNone
     KernelVector<std::uint8_t> back_rank;     // [slot(a, r)]: q, the bond's rank among b's back entries
     KernelVector<std::uint8_t> back_lanes;    // [chunk Q + q]: bit l when sphere chunk 8 + l has a q-th back entry
-    // [chunk]: the most bonds a sphere of the chunk owns (is the partner of): its slots (back entries) from
-    // there on are empty in every lane. A 6-layer sheet's chunks own 4, 5 or 7 (S = 7).
-    KernelVector<std::uint8_t> chunk_slots, chunk_backs;
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
     std::size_t slot(std::size_t a, std::size_t r) const {
@@ -69,8 +65,6 @@ struct SlotLayout {
         partner.clear();
         back_rank.clear();
         back_lanes.clear();
-        chunk_slots.clear();
-        chunk_backs.clear();
         slot_of_bond.clear();
         owned_slots = back_slots = 0;
         if (!usable) return;
@@ -79,7 +73,7 @@ struct SlotLayout {
             owned_slots = std::max<std::size_t>(owned_slots, ++owned[a[k]]);
             back_slots = std::max<std::size_t>(back_slots, ++backs[b[k]]);
         }
-        if (back_slots > 255 || owned_slots > 255) {  // ranks and counts are bytes; no lattice comes near
+        if (back_slots > 255) {  // ranks are bytes; no lattice comes near
             usable = false;
             owned_slots = back_slots = 0;
             return;
@@ -89,15 +83,9 @@ struct SlotLayout {
         partner.assign(slots(), kNone);
         back_rank.assign(slots(), 0);
         back_lanes.assign(chunks * back_slots, 0);
-        chunk_slots.assign(chunks, 0);
-        chunk_backs.assign(chunks, 0);
-        for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t i = 0; i < n; ++i)
             for (std::size_t q = 0; q < backs[i]; ++q)
                 back_lanes[(i / kChunk) * back_slots + q] |= static_cast<std::uint8_t>(1u << (i % kChunk));
-            std::uint8_t &cs = chunk_slots[i / kChunk], &cb = chunk_backs[i / kChunk];
-            cs = std::max(cs, static_cast<std::uint8_t>(owned[i]));
-            cb = std::max(cb, static_cast<std::uint8_t>(backs[i]));
-        }
         slot_of_bond.assign(nb, 0);
         std::fill(owned.begin(), owned.end(), 0);
         std::fill(backs.begin(), backs.end(), 0);
@@ -113,7 +101,7 @@ struct SlotLayout {
 
     std::size_t memory_bytes() const {
         return (partner.capacity() + slot_of_bond.capacity()) * sizeof(std::uint32_t) + back_rank.capacity() +
-               back_lanes.capacity() + chunk_slots.capacity() + chunk_backs.capacity();
+               back_lanes.capacity();
     }
 };
 

@@ -44,16 +44,6 @@ TEST(SlotLayout, MarksTheLanesThatHaveEachBackEntry) {
     EXPECT_EQ(l.back_lanes[1 * Q + 1], 0u);
 }
 
-TEST(SlotLayout, CountsTheSlotsAndBackEntriesEachChunkUses) {
-    const SlotLayout l = small_layout();
-    ASSERT_EQ(l.chunk_slots.size(), l.chunks);
-    ASSERT_EQ(l.chunk_backs.size(), l.chunks);
-    EXPECT_EQ(l.chunk_slots[0], 2u);  // sphere 0 owns two bonds
-    EXPECT_EQ(l.chunk_backs[0], 2u);  // sphere 2 is the partner of two
-    EXPECT_EQ(l.chunk_slots[1], 0u);  // spheres 8 and 9 own none
-    EXPECT_EQ(l.chunk_backs[1], 1u);  // sphere 9 is the partner of one
-}
-
 TEST(SlotLayout, RefusesAnUnsortedList) {
     SlotLayout l;
     l.build(3, {1, 0}, {2, 1});
