@@ -958,19 +958,19 @@ public:
             for (std::size_t i = c * SlotLayout::kChunk; i < std::min(n, (c + 1) * SlotLayout::kChunk); ++i) {
                 const std::size_t l = i % SlotLayout::kChunk;
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
-                for (std::size_t q = 0; q < Q; ++q) {  // read, then zeroed for the ring's next chunk
+                // The sphere's back entries, q = 0, 1, ... while back_lanes marks its lane (as the AVX-512
+                // sum: every bond rewrites its entry each step, the ring's other entries are stale).
+                for (std::size_t q = 0; q < Q && ((layout.back_lanes[c * Q + q] >> l) & 1u) != 0; ++q) {
                     const std::size_t e = (back_entry[ci] * Q + q) * 3 * SlotLayout::kChunk + l;
-                    double* f = sched.f_back.data() + e;
+                    const double* f = sched.f_back.data() + e;
                     sx += f[0];
                     sy += f[8];
                     sz += f[16];
-                    f[0] = f[8] = f[16] = 0;
                     if constexpr (Rotations) {
-                        double* t = sched.t_back.data() + e;
+                        const double* t = sched.t_back.data() + e;
                         qx += t[0];
                         qy += t[8];
                         qz += t[16];
-                        t[0] = t[8] = t[16] = 0;
                     }
                 }
                 for (std::size_t r = 0; r < S; ++r) {

@@ -11,9 +11,9 @@
 // ring of recent chunks the kernels' schedule places (bonded_model.hpp). A sphere's force is then the sum of
 // its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
 // (a, b), a < b (the specimens' order), that is the reference kernel's order (all bonds in ascending bond
-// index) exactly, so the fast kernels are bit-identical to it. Missing bonds count as +0 entries (the scalar
-// sum zeroes the ring's entries once read, the AVX-512 sum reads only the lanes back_lanes marks), which
-// change no sum (a sum that starts at +0 is never -0).
+// index) exactly, so the fast kernels are bit-identical to it. Every bond rewrites its back entry each step
+// and the sums read only the entries back_lanes marks (the ring's others hold stale values), so a missing
+// bond adds nothing.
 //
 // In a lattice numbered row by row the partners of consecutive spheres' r-th bonds are consecutive spheres
 // (a fixed offset along a row), so the kernels load them with unit-stride loads, not index gathers.
