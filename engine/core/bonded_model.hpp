@@ -23,6 +23,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -42,6 +43,7 @@
 #include "engine/core/particles.hpp"
 #include "engine/core/probe.hpp"
 #include "engine/core/slot_layout.hpp"
+#include "engine/core/thread_balance.hpp"
 #include "engine/core/unbonded_contacts.hpp"
 
 namespace gmdem {
@@ -250,6 +252,14 @@ public:
     }
 
     BondKernel kernel() const { return kernel_; }
+    // The slot kernels' work shares per thread: fixed (normalised; tests, timing) or, when empty, adaptive
+    // (thread_balance.hpp). Numbers never depend on them.
+    void set_thread_shares(const std::vector<double>& shares) {
+        fixed_shares_ = shares;
+        balance_.reset(0);
+        schedule_.threads = 0;  // rebuilt at the next step
+    }
+    const ThreadBalance& thread_balance() const { return balance_; }
     // What runs: "reference", "scalar", "simd" (AVX-512 bonds and sums) or "simd-sum" (scalar law, AVX-512
     // sums).
     const char* kernel_description() const {
@@ -535,11 +545,12 @@ public:
     // one of its bonds, so no sphere moves before every bond that reads it is computed). The forces on the
     // owners and on the partners ("back entries") live only in rings of recent chunks that stay in cache (a
     // block for the owners; about one row, or one layer of a multi-layer sheet, for the partners).
-    // On T threads `order_` is cut into T ranges of equal work. A "cross" bond joins two ranges: the thread
-    // of its partner's range computes it first thing, before its own spheres move, and flags that it is done;
-    // the thread of its owner's range waits for that flag (set long before, normally) before its first block
-    // holding such an owner. No barrier inside a step. Every bond's result and every sum's order are
-    // independent of T: bit-identical on any thread count.
+    // On T threads `order_` is cut into T ranges, one per thread, of the threads' shares of the work (equal
+    // at first, then as ThreadBalance measures the cores' speeds, thread_balance.hpp). A "cross" bond joins
+    // two ranges: the thread of its partner's range computes it first thing, before its own spheres move, and
+    // flags that it is done; the thread of its owner's range waits for that flag (set long before, normally)
+    // before its first block holding such an owner. No barrier inside a step. Every bond's result and every
+    // sum's order are independent of T and of the cut: bit-identical on any thread count and any shares.
     struct Block {
         std::uint32_t bond_begin, bond_end;  // positions in order_
         std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
@@ -573,6 +584,10 @@ public:
     };
     Schedule schedule_;
     std::vector<std::uint32_t> order_;
+    ThreadBalance balance_;             // the threads' shares of the pass (the schedule's ranges)
+    std::vector<double> fixed_shares_;  // set_thread_shares; empty: adaptive
+    std::vector<double> busy_s_;        // per thread, this step: seconds computing (not waiting)
+    std::vector<double> on_cpu_s_;      // per thread, this step: of those, seconds it held a core
 
     // order_: sphere order. The schedule is correct for any order; interleaving the layers of a multi-layer
     // sheet row by row (shorter reuse distances) measured slower than sphere order (more memory streams).
@@ -582,7 +597,10 @@ public:
     }
 
     Schedule& schedule_for(int threads) {
+        if (balance_.threads() != static_cast<std::size_t>(threads))
+            balance_.reset(static_cast<std::size_t>(threads), fixed_shares_);
         if (schedule_.threads == threads) return schedule_;
+        const std::vector<double>& share = balance_.shares();
         Schedule s;
         s.threads = threads;
         const std::size_t chunks = layout.chunks, S = layout.owned_slots, Q = layout.back_slots;
@@ -591,19 +609,22 @@ public:
         auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) {
             return layout.partner[(c * S + r) * K + l];
         };
-        // Ranges of equal work: a bond is computed by its partner's range, a sphere's sum by its own; a bond
-        // between two ranges costs its thread about 1.6 times a bond inside one (remote data). Split once
-        // with every bond alike, then again with the bonds that split made cross weighted.
+        // Ranges of the threads' shares of the work (equal, or as ThreadBalance measured the threads' speeds):
+        // a bond is computed by its partner's range, a sphere's sum by its own; a bond between two ranges
+        // costs its thread about 1.6 times a bond inside one (remote data). Split once with every bond alike,
+        // then again with the bonds that split made cross weighted.
         auto split = [&](const std::vector<double>& work) {
             double total = 0;
             for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
             std::vector<std::size_t> range(T + 1, chunks);
             range[0] = 0;
-            double acc = 0;
+            double acc = 0, upto = share[0];
             for (std::size_t q = 0, t = 1; q < chunks && t < T; ++q) {
                 acc += work[order_[q]];
-                while (t < T && acc >= total * static_cast<double>(t) / static_cast<double>(T))
+                while (t < T && acc >= total * upto) {
                     range[t++] = q + 1;
+                    if (t < T) upto += share[t - 1];
+                }
             }
             return range;
         };
@@ -786,10 +807,15 @@ public:
             }
             return sum_integrate_scalar(list, e - b, own, own_t, entry, back, sched);
         };
+        busy_s_.assign(static_cast<std::size_t>(sched.threads), 0.0);
+        on_cpu_s_.assign(busy_s_.size(), 0.0);
+        const double pass_start = omp_get_wtime();
 #pragma omp parallel if (parallel) reduction(+ : broke_now) reduction(max : util, vmax2)
         {
             const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
             const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+            const double start = omp_get_wtime(), start_cpu = thread_cpu_seconds();
+            double waited = 0;
             const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
             if (probe_on)  // the probe's forces on my spheres, before any of them moves
                 for (std::size_t r = r0; r < r1; ++r)
@@ -809,7 +835,8 @@ public:
                 const std::size_t start = sched.range[r];
                 for (const Block& blk : sched.blocks[r]) {
                     if (blk.wait) {
-                        for (std::uint32_t t : sched.wait_for[r]) wait_for_flag(sched.done[t].step, epoch);
+                        for (std::uint32_t t : sched.wait_for[r])
+                            waited += wait_for_flag(sched.done[t].step, epoch);
                     }
                     const std::size_t at = (blk.bond_begin - start) % sched.ring * per_chunk;
                     bonds(order_.data() + blk.bond_begin, blk.bond_end - blk.bond_begin,
@@ -818,7 +845,12 @@ public:
                     vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
             }
+            if (tid < busy_s_.size()) {
+                busy_s_[tid] = omp_get_wtime() - start - waited;
+                on_cpu_s_[tid] = thread_cpu_seconds() - start_cpu - waited;
+            }
         }
+        const double pass_s = omp_get_wtime() - pass_start;
         broken_bonds += broke_now;
         max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
@@ -827,10 +859,27 @@ public:
         for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
         finish_step();
+        if (parallel && busy_s_.size() > 1 &&
+            balance_.observe(busy_s_.data(), on_cpu_s_.data(), busy_s_.size(), pass_s)) {
+            const double t0 = omp_get_wtime();
+            schedule_.threads = 0;  // the next pass runs on ranges of the new shares
+            schedule_for(static_cast<int>(busy_s_.size()));
+            balance_.rebuilt(omp_get_wtime() - t0);
+        }
     }
 
-    // Waits (spinning briefly, then yielding the core) until another thread has published this step's flag.
-    static void wait_for_flag(const std::atomic<std::uint64_t>& flag, std::uint64_t epoch) {
+    // CPU time of the calling thread [s]: what it ran, without the time another process held its core.
+    static double thread_cpu_seconds() {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    }
+
+    // Waits (spinning briefly, then yielding the core) until another thread has published this step's flag;
+    // returns the seconds it waited (0 when the flag was already set).
+    static double wait_for_flag(const std::atomic<std::uint64_t>& flag, std::uint64_t epoch) {
+        if (flag.load(std::memory_order_acquire) == epoch) return 0;
+        const double t0 = omp_get_wtime();
         for (unsigned spins = 0; flag.load(std::memory_order_acquire) != epoch; ++spins) {
             if (spins < 4096) {
 #if defined(__x86_64__)
@@ -840,6 +889,7 @@ public:
                 std::this_thread::yield();
             }
         }
+        return omp_get_wtime() - t0;
     }
 
     void fill_simd_args(simd::SlotBondArgs& ba, simd::SumIntegrateArgs& sa) {

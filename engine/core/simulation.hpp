@@ -25,6 +25,9 @@ struct SimulationOptions {
     double mass_scaling = 1.0;     // uniform density scaling
     int threads = 0;               // 0: leave OpenMP's default
     BondKernel kernel = BondKernel::Auto;  // bond_kernel.hpp: all give the same result; auto is the fastest
+    // The threads' shares of a step's work on the slot kernels (thread_balance.hpp): empty, adaptive to the
+    // cores' measured speeds; else fixed (normalised). The result never depends on them.
+    std::vector<double> thread_shares;
     // Puncture probe (absent for tensile).
     bool probe = false;
     ProbeGeometry probe_geometry;
@@ -82,6 +85,10 @@ public:
     virtual std::size_t memory_bytes() const = 0;  // engine state held for this simulation
     virtual std::string kernel_name() const = 0;   // the step kernel that runs (bond_kernel.hpp)
     virtual std::size_t step_traffic_bytes() const = 0;  // lower bound of one step's memory traffic
+    // The slot kernels' work shares per thread now (empty before a parallel step) and how often the adaptive
+    // balance has moved them (thread_balance.hpp).
+    virtual std::vector<double> thread_shares() const = 0;
+    virtual std::size_t thread_rebalances() const = 0;
 };
 
 std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,

@@ -36,6 +36,7 @@ public:
         model_.bond_a = s.bond_i;
         model_.bond_b = s.bond_j;
         model_.init(m, 2, o.kernel);
+        model_.set_thread_shares(o.thread_shares);
         model_.integ.local_damping = o.local_damping;
         model_.integ.viscous_damping_per_s = o.viscous_damping_per_s;
         if (o.probe) {
@@ -106,6 +107,8 @@ public:
     std::size_t memory_bytes() const override { return model_.memory_bytes(); }
     std::string kernel_name() const override { return model_.kernel_description(); }
     std::size_t step_traffic_bytes() const override { return model_.step_traffic_bytes(); }
+    std::vector<double> thread_shares() const override { return model_.thread_balance().shares(); }
+    std::size_t thread_rebalances() const override { return model_.thread_balance().rebalances(); }
 
     BondedModel<Law, Rotations>& model() { return model_; }
 

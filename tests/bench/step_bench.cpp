@@ -59,6 +59,12 @@ void report(benchmark::State& state, const bench::Prepared& p, int threads,
     const double traffic = static_cast<double>(p.sim->step_traffic_bytes());
     state.counters["traffic_bytes_per_bond_step"] = traffic / bonds;
     state.counters["GB_per_s"] = benchmark::Counter(traffic * iters * 1e-9, benchmark::Counter::kIsRate);
+    // The adaptive balance of the threads (engine/core/thread_balance.hpp): thread 0's share of the pass at
+    // the end, and how often the shares moved during the timed steps and the warm-up.
+    if (const std::vector<double> shares = p.sim->thread_shares(); shares.size() > 1) {
+        state.counters["thread0_share"] = shares[0];
+        state.counters["rebalances"] = static_cast<double>(p.sim->thread_rebalances());
+    }
     if (!step_seconds.empty()) {
         std::sort(step_seconds.begin(), step_seconds.end());
         auto at = [&](double q) {

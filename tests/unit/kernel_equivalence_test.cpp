@@ -240,7 +240,7 @@ TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
 // Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a
 // strip pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each
 // thread for its own spheres).
-Trace run_large(BondKernel k, int threads, bool with_probe) {
+Trace run_large(BondKernel k, int threads, bool with_probe, std::vector<double> thread_shares = {}) {
     omp_set_num_threads(threads);
     const Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
     nlohmann::json sj = {{"shape", "rectangle"},
@@ -252,6 +252,7 @@ Trace run_large(BondKernel k, int threads, bool with_probe) {
     EXPECT_GT(s.size() + s.bonds(), 4 * kParallelFromWork) << "must be large enough to run in parallel";
     SimulationOptions o;
     o.kernel = k;
+    o.thread_shares = std::move(thread_shares);
     if (with_probe) {
         o.probe = true;
         o.probe_geometry.radius_m = 3e-3;
@@ -291,5 +292,21 @@ TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
                 << bond_kernel_name(k) << " on 2 threads vs the reference on 1"
                 << (with_probe ? ", probe" : "");
         }
+    }
+}
+
+// The threads' shares of the pass move with the cores' measured speeds (thread_balance.hpp); the cut between
+// the two ranges must not change a number: lopsided fixed cuts either way give the 1-thread reference's
+// numbers on the slot kernels.
+TEST(KernelEquivalenceThreads, AnyCutOfThePassBetweenTwoThreadsGivesTheSameNumbers) {
+    for (bool with_probe : {false, true}) {
+        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
+        for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd})
+            for (const std::vector<double>& shares : {std::vector<double>{0.15, 0.85}, {0.8, 0.2}}) {
+                const Trace t2 = run_large(k, 2, with_probe, shares);
+                EXPECT_EQ(mismatches(ref1, t2), 0u)
+                    << bond_kernel_name(k) << " on 2 threads with shares " << shares[0] << " / " << shares[1]
+                    << (with_probe ? ", probe" : "");
+            }
     }
 }
