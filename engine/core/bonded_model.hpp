@@ -809,12 +809,13 @@ public:
         };
         busy_s_.assign(static_cast<std::size_t>(sched.threads), 0.0);
         on_cpu_s_.assign(busy_s_.size(), 0.0);
+        const bool sample_cpu = parallel && step_count % ThreadBalance::kCpuSampleSteps == 0;
         const double pass_start = omp_get_wtime();
 #pragma omp parallel if (parallel) reduction(+ : broke_now) reduction(max : util, vmax2)
         {
             const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
             const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
-            const double start = omp_get_wtime(), start_cpu = thread_cpu_seconds();
+            const double start = omp_get_wtime(), start_cpu = sample_cpu ? thread_cpu_seconds() : 0;
             double waited = 0;
             const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
             if (probe_on)  // the probe's forces on my spheres, before any of them moves
@@ -847,7 +848,7 @@ public:
             }
             if (tid < busy_s_.size()) {
                 busy_s_[tid] = omp_get_wtime() - start - waited;
-                on_cpu_s_[tid] = thread_cpu_seconds() - start_cpu - waited;
+                if (sample_cpu) on_cpu_s_[tid] = thread_cpu_seconds() - start_cpu - waited;
             }
         }
         const double pass_s = omp_get_wtime() - pass_start;
@@ -860,7 +861,7 @@ public:
         max_speed = std::sqrt(vmax2);
         finish_step();
         if (parallel && busy_s_.size() > 1 &&
-            balance_.observe(busy_s_.data(), on_cpu_s_.data(), busy_s_.size(), pass_s)) {
+            balance_.observe(busy_s_.data(), sample_cpu ? on_cpu_s_.data() : nullptr, busy_s_.size(), pass_s)) {
             const double t0 = omp_get_wtime();
             schedule_.threads = 0;  // the next pass runs on ranges of the new shares
             schedule_for(static_cast<int>(busy_s_.size()));

@@ -23,6 +23,7 @@ class ThreadBalance {
     static constexpr double kTolerance = 0.04;         // slowest thread's busy time above the mean [fraction]
     static constexpr double kRebuildBudget = 0.02;     // rebuilds' time per step time, at most [fraction]
     static constexpr std::size_t kPersistWindows = 2;  // windows in a row with the same thread slowest
+    static constexpr std::size_t kCpuSampleSteps = 8;  // steps per CPU-time reading (the caller's)
     static constexpr double kOnCoreFraction = 0.95;    // CPU time per busy time of a window that counts
     static constexpr double kStepFraction = 0.5;       // of the way to the measured speeds' shares
 
@@ -39,6 +40,7 @@ class ThreadBalance {
         }
         busy_s_.assign(threads, 0);
         on_cpu_s_.assign(threads, 0);
+        sampled_busy_s_.assign(threads, 0);
         steps_ = 0;
         step_s_ = 0;
     }
@@ -48,13 +50,18 @@ class ThreadBalance {
     std::size_t rebalances() const { return rebalances_; }
 
     // One step's busy seconds per thread (wall time computing, not waiting for another thread), the part of
-    // them each thread held its core (its CPU time), and the step's wall time. True when the shares changed:
-    // the caller rebuilds its schedule, and reports the rebuild's time.
+    // them each thread held its core (its CPU time; nullptr on the steps that did not read it: a CPU clock
+    // read is a system call of ~1.3 us here, so the caller reads it every kCpuSampleSteps steps), and the
+    // step's wall time. True when the shares changed: the caller rebuilds its schedule, and reports the
+    // rebuild's time.
     bool observe(const double* busy_s, const double* on_cpu_s, std::size_t threads, double step_wall_s) {
         if (fixed_ || threads != shares_.size() || threads < 2) return false;
         for (std::size_t t = 0; t < threads; ++t) {
             busy_s_[t] += busy_s[t];
-            on_cpu_s_[t] += on_cpu_s[t];
+            if (on_cpu_s) {
+                sampled_busy_s_[t] += busy_s[t];
+                on_cpu_s_[t] += on_cpu_s[t];
+            }
         }
         step_s_ += step_wall_s;
         if (++steps_ < window_steps_) return false;
@@ -70,9 +77,10 @@ class ThreadBalance {
             static_cast<std::size_t>(std::max_element(busy_s_.begin(), busy_s_.end()) - busy_s_.begin());
         // A thread that shared its core with another process (CPU time well under its busy time) was slow
         // for want of the core, in whole time slices that no cut can predict: such a window says nothing.
-        bool on_core = true;
+        bool on_core = true;  // and a window without a CPU-time sample does not count either
         for (std::size_t t = 0; t < threads; ++t)
-            on_core = on_core && on_cpu_s_[t] >= kOnCoreFraction * busy_s_[t];
+            on_core =
+                on_core && sampled_busy_s_[t] > 0 && on_cpu_s_[t] >= kOnCoreFraction * sampled_busy_s_[t];
         const bool uneven = measured && on_core && slowest > mean * (1 + kTolerance);
         // A core that is slower for minutes is slower window after window; one that lost a time slice or two
         // to another process is not (and no cut helps it): act on kPersistWindows windows in a row with the
@@ -109,6 +117,7 @@ class ThreadBalance {
         }
         std::fill(busy_s_.begin(), busy_s_.end(), 0.0);
         std::fill(on_cpu_s_.begin(), on_cpu_s_.end(), 0.0);
+        std::fill(sampled_busy_s_.begin(), sampled_busy_s_.end(), 0.0);
         steps_ = 0;
         step_s_ = 0;
         last_step_s_ = mean_step_s;
@@ -126,7 +135,7 @@ class ThreadBalance {
     std::size_t window_steps() const { return window_steps_; }
 
   private:
-    std::vector<double> shares_, busy_s_, on_cpu_s_;
+    std::vector<double> shares_, busy_s_, on_cpu_s_, sampled_busy_s_;
     std::size_t steps_ = 0, window_steps_ = kMinWindowSteps, rebalances_ = 0, streak_ = 0, streak_thread_ = 0;
     double step_s_ = 0, last_step_s_ = 0;
     bool fixed_ = false;

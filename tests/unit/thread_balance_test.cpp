@@ -80,6 +80,27 @@ TEST(ThreadBalance, IgnoresWindowsInWhichAThreadLostItsCoreToAnotherProcess) {
         }
     EXPECT_EQ(b.rebalances(), 0u);
     EXPECT_DOUBLE_EQ(b.shares()[0], 0.5);
+    // Nor does a window in which no step read the CPU clock.
+    for (int w = 0; w < 10; ++w)
+        for (std::size_t i = 0; i < b.window_steps(); ++i) {
+            const double busy[2] = {0.5, 1.0};
+            EXPECT_FALSE(b.observe(busy, nullptr, 2, 1.0));
+        }
+    EXPECT_EQ(b.rebalances(), 0u);
+}
+
+TEST(ThreadBalance, JudgesTheCoresFromTheStepsThatReadTheCpuClock) {
+    ThreadBalance b;
+    b.reset(2);
+    // Thread 1 at half speed; one step in kCpuSampleSteps reads the CPU clock (on its core all the time).
+    for (int w = 0; w < 2; ++w)
+        for (std::size_t i = 0; i < b.window_steps(); ++i) {
+            const double busy[2] = {b.shares()[0], b.shares()[1] / 0.5};
+            const bool moved =
+                b.observe(busy, i % ThreadBalance::kCpuSampleSteps == 0 ? busy : nullptr, 2, 1.0);
+            EXPECT_EQ(moved, w == 1 && i + 1 == b.window_steps());
+        }
+    EXPECT_GT(b.shares()[0], 0.5);
 }
 
 TEST(ThreadBalance, WaitsForTheSameThreadToBeSlowestWindowAfterWindow) {
