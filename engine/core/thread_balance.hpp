@@ -52,8 +52,8 @@ class ThreadBalance {
     // One step's busy seconds per thread (wall time computing, not waiting for another thread), the part of
     // them each thread held its core (its CPU time; nullptr on the steps that did not read it: a CPU clock
     // read is a system call of ~1.3 us here, so the caller reads it every kCpuSampleSteps steps), and the
-    // step's wall time. True when the shares changed: the caller rebuilds its schedule, and reports the
-    // rebuild's time.
+    // wall time of the step's parallel pass (the rebuild budget's measure of a step). True when the shares
+    // changed: the caller rebuilds its schedule, and reports the rebuild's time.
     bool observe(const double* busy_s, const double* on_cpu_s, std::size_t threads, double step_wall_s) {
         if (fixed_ || threads != shares_.size() || threads < 2) return false;
         for (std::size_t t = 0; t < threads; ++t) {
@@ -71,8 +71,7 @@ class ThreadBalance {
             slowest = std::max(slowest, b);
         }
         const double mean_step_s = step_s_ / static_cast<double>(steps_);
-        const bool measured =
-            mean > 0 && std::all_of(busy_s_.begin(), busy_s_.end(), [](double b) { return b > 0; });
+        const bool measured = std::all_of(busy_s_.begin(), busy_s_.end(), [](double b) { return b > 0; });
         const std::size_t slow_thread =
             static_cast<std::size_t>(std::max_element(busy_s_.begin(), busy_s_.end()) - busy_s_.begin());
         // A thread that shared its core with another process (CPU time well under its busy time) was slow
