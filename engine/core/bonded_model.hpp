@@ -19,6 +19,8 @@
 //     it at once. Spheres that unbonded contacts or the probe may touch this step ("deferred") get their
 //     bond sum in that sweep and are integrated after contacts and probe have added to it, serially, as in
 //     the reference.
+// Both kernels sum the groups' reactions by fixed windows of sphere indices (group_reaction_sums.hpp); the
+// slot kernels' threads sum the windows inside their ranges at the end of their pass, from their own cache.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -39,6 +41,7 @@
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/contact_kinematics.hpp"
+#include "engine/core/group_reaction_sums.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/particles.hpp"
 #include "engine/core/probe.hpp"
@@ -244,9 +247,10 @@ public:
         }
         group_velocity.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_force.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
-        group_members.assign(static_cast<std::size_t>(groups) + 1, {});
         for (std::size_t i = 0; i < n; ++i)
-            if (p.group[i] > 0) group_members.at(p.group[i]).push_back(static_cast<std::uint32_t>(i));
+            if (p.group[i] > groups) throw std::invalid_argument("sphere in a kinematic group above the last");
+        reactions_.init(p.group, static_cast<std::size_t>(groups));
+        reaction_deferred_.assign(reactions_.windows(), 0);
         contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn, m);  // no direction: the isotropic mean
         contact_material = m;
     }
@@ -309,7 +313,7 @@ public:
         for (const auto& v : schedule_.own_t) b += bytes(v);
         b += bytes(schedule_.cross) + bytes(order_) + bytes(schedule_.sum_order) + bytes(schedule_.sum_entry);
         b += bytes(deferred_flag) + bytes(group_pad) + bytes(deferred_list) + layout.memory_bytes();
-        return b + bytes(adj_offset) + bytes(adj) + contacts.memory_bytes();
+        return b + bytes(adj_offset) + bytes(adj) + contacts.memory_bytes() + reactions_.memory_bytes();
     }
 
     // Memory traffic of one step if every array it touches went to memory once per access [bytes], counted as
@@ -412,7 +416,8 @@ public:
     SlotLayout layout;
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
     std::vector<std::uint32_t> adj_offset, adj;
-    std::vector<std::vector<std::uint32_t>> group_members;
+    GroupReactionSums reactions_;
+    std::vector<std::uint8_t> reaction_deferred_;  // slot kernels, per window: holds a deferred sphere
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
     std::vector<std::uint32_t> deferred_list;
     // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the
@@ -480,6 +485,7 @@ public:
             prepare_probe();
             apply_probe();
         }
+        for (std::uint32_t w : reactions_.windows_with_members()) sum_reaction_window(w);
         group_reactions();
         integrate();
         finish_step();
@@ -576,6 +582,8 @@ public:
         std::vector<std::int32_t> cross_index;             // per chunk: its entry in cross_f, or -1
         std::vector<CrossIn> cross_in;                     // per range
         std::vector<std::vector<std::uint32_t>> wait_for;  // per range: the ranges computing its cross bonds
+        std::vector<std::vector<std::uint32_t>> reaction_windows;  // per range: group windows inside it
+        std::vector<std::uint8_t> reaction_in_pass;  // per window: summed by a range's thread in the pass
         std::unique_ptr<DoneFlag[]> done;       // per range: the step its cross-in bonds are done for
         KernelVector<double> cross_f, cross_t;  // owner forces (torques) of the cross bonds
         std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
@@ -694,6 +702,13 @@ public:
             }
         }
         s.done = std::make_unique<DoneFlag[]>(T);
+        // The group reaction windows wholly inside a range are summed by its thread at the end of its pass.
+        s.reaction_windows.resize(T);
+        s.reaction_in_pass.assign(reactions_.windows(), 0);
+        for (std::size_t r = 0; r < T; ++r) {
+            s.reaction_windows[r] = reactions_.windows_inside(s.range[r] * K, s.range[r + 1] * K);
+            for (std::uint32_t w : s.reaction_windows[r]) s.reaction_in_pass[w] = 1;
+        }
         // A chunk's owner forces wait in their ring from its position to its sum, its back entries from its
         // first owner (or the start of the pass, for cross bonds) to its sum: the rings outlast that, with a
         // block of margin (a block computes its bonds before it sums).
@@ -845,6 +860,9 @@ public:
                           Rotations ? own_t + at : nullptr, nullptr, broke_now, util);
                     vmax2 = std::max(vmax2, sums(blk.sum_begin, blk.sum_end, own, own_t));
                 }
+                // My spheres' forces are final now, but for the deferred ones'.
+                for (std::uint32_t w : sched.reaction_windows[r])
+                    if (!reaction_deferred_[w]) sum_reaction_window(w);
             }
             if (tid < busy_s_.size()) {
                 busy_s_[tid] = omp_get_wtime() - start - waited;
@@ -856,6 +874,8 @@ public:
         max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
         if (probe_on) finish_probe_forces();
+        for (std::uint32_t w : reactions_.windows_with_members())
+            if (!sched.reaction_in_pass[w] || reaction_deferred_[w]) sum_reaction_window(w);
         group_reactions();
         for (std::uint32_t i : deferred_list) vmax2 = std::max(vmax2, integrate_particle(i));
         max_speed = std::sqrt(vmax2);
@@ -1075,6 +1095,8 @@ public:
         std::sort(deferred_list.begin(), deferred_list.end());
         deferred_list.erase(std::unique(deferred_list.begin(), deferred_list.end()), deferred_list.end());
         for (std::uint32_t i : deferred_list) deferred_flag[i] = 1;
+        std::fill(reaction_deferred_.begin(), reaction_deferred_.end(), 0);
+        for (std::uint32_t i : deferred_list) reaction_deferred_[GroupReactionSums::window_of(i)] = 1;
         // Free probe candidates that are not deferred get the probe's force in the pass.
         for (std::uint32_t i : probe_flagged_) {
             probe_flag_[i] = 0;
@@ -1093,19 +1115,14 @@ public:
     }
 
     // ---- shared by both kernels ----
-    // Reaction of each kinematic group, summed in a fixed order, and the work of the boundaries.
+    void sum_reaction_window(std::uint32_t w) { reactions_.sum_window(w, p.fx.data(), p.fy.data(), p.fz.data()); }
+
+    // Reaction of each kinematic group (its windows summed this step, group_reaction_sums.hpp), and the work
+    // of the boundaries.
     void group_reactions() {
         const double dt = integ.dt;
-        for (std::size_t g = 1; g < group_members.size(); ++g) {
-            // Three independent left-to-right sums (Vec3 +=, member order), kept in registers.
-            double sx = 0, sy = 0, sz = 0;
-            const double *fx = p.fx.data(), *fy = p.fy.data(), *fz = p.fz.data();
-            for (std::uint32_t i : group_members[g]) {
-                sx += fx[i];
-                sy += fy[i];
-                sz += fz[i];
-            }
-            const Vec3 s{sx, sy, sz};
+        for (std::size_t g = 1; g < group_force.size(); ++g) {
+            const Vec3 s = reactions_.total(g);
             group_force[g] = s;
             // The machine holds the group against the bonds: it applies -s and does work -s . v dt.
             external_work_J -= dot(s, group_velocity[g]) * dt;
