@@ -46,6 +46,7 @@
 #include "engine/core/particles.hpp"
 #include "engine/core/probe.hpp"
 #include "engine/core/slot_layout.hpp"
+#include "engine/core/step_team.hpp"
 #include "engine/core/thread_balance.hpp"
 #include "engine/core/unbonded_contacts.hpp"
 
@@ -363,6 +364,20 @@ public:
         return kernel_ == BondKernel::Reference ? bond_s[k] : slot_s.get(layout.slot_of_bond[k]);
     }
 
+    // body(begin, end) over contiguous parts of [0, n), one per thread of the step, on the threads the step
+    // runs on: the slot kernels' team, or OpenMP's for the reference kernel.
+    template <class F>
+    void for_each_part(std::size_t n, const F& body) const {
+        const std::size_t T = static_cast<std::size_t>(step_threads());
+        auto part = [&](std::size_t t) { body(n * t / T, n * (t + 1) / T); };
+        if (kernel_ == BondKernel::Reference) {
+#pragma omp parallel for schedule(static) num_threads(T)
+            for (std::size_t t = 0; t < T; ++t) part(t);
+        } else {
+            run_on(T, part);
+        }
+    }
+
     void step() {
         if (kernel_ == BondKernel::Reference)
             step_reference();
@@ -557,6 +572,8 @@ public:
     // flags that it is done; the thread of its owner's range waits for that flag (set long before, normally)
     // before its first block holding such an owner. No barrier inside a step. Every bond's result and every
     // sum's order are independent of T and of the cut: bit-identical on any thread count and any shares.
+    // The T threads are a StepTeam (step_team.hpp) kept from step to step, not an OpenMP team: libgomp makes a
+    // system call at every fork and join.
     struct Block {
         std::uint32_t bond_begin, bond_end;  // positions in order_
         std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
@@ -596,6 +613,29 @@ public:
     std::vector<double> fixed_shares_;  // set_thread_shares; empty: adaptive
     std::vector<double> busy_s_;        // per thread, this step: seconds computing (not waiting)
     std::vector<double> on_cpu_s_;      // per thread, this step: of those, seconds it held a core
+    struct alignas(64) ThreadOut {      // per thread, this step: bonds broken, largest utilisation^2, speed^2
+        std::uint64_t broke = 0;
+        double utilization_sq = 0, speed_sq = 0;
+    };
+    std::vector<ThreadOut> thread_out_;
+    mutable std::unique_ptr<StepTeam> team_;  // the pass's threads, kept from step to step
+
+    // Threads of the pass: OpenMP's thread count for the caller (SimulationOptions::threads sets it), one
+    // inside a parallel region.
+    static int step_threads() { return omp_in_parallel() ? 1 : std::max(1, omp_get_max_threads()); }
+    // fn(t) for t < threads, on the team (one thread: on the caller, the team kept for the next pass).
+    template <class F>
+    void run_on(std::size_t threads, F& fn) const {
+        if (threads <= 1) {
+            fn(std::size_t{0});
+            return;
+        }
+        if (!team_ || team_->threads() != threads) {
+            team_.reset();
+            team_ = std::make_unique<StepTeam>(threads);
+        }
+        team_->run(fn);
+    }
 
     // order_: sphere order. The schedule is correct for any order; interleaving the layers of a multi-layer
     // sheet row by row (shorter reuse distances) measured slower than sphere order (more memory streams).
@@ -773,14 +813,12 @@ public:
         if (probe.present) prepare_probe();
         refresh_deferred();
         const bool parallel = nb + n > kParallelFrom;
-        Schedule& sched = schedule_for(parallel ? omp_get_max_threads() : 1);
+        Schedule& sched = schedule_for(parallel ? step_threads() : 1);
         const std::size_t ranges = sched.blocks.size(), S = layout.owned_slots;
         const std::size_t per_chunk = S * 3 * SlotLayout::kChunk;
         const std::uint8_t* cross = sched.cross.empty() ? nullptr : sched.cross.data();
         const std::uint64_t epoch = step_count;
         const bool probe_on = probe.present;
-        std::uint64_t broke_now = 0;
-        double util = 0, vmax2 = 0;
         simd::SlotBondArgs ba{};
         simd::SumIntegrateArgs sa{};
         if (simd_bonds_ || simd_sum_) fill_simd_args(ba, sa);
@@ -822,16 +860,16 @@ public:
             }
             return sum_integrate_scalar(list, e - b, own, own_t, entry, back, sched);
         };
-        busy_s_.assign(static_cast<std::size_t>(sched.threads), 0.0);
-        on_cpu_s_.assign(busy_s_.size(), 0.0);
+        const std::size_t nt = static_cast<std::size_t>(sched.threads);
+        busy_s_.assign(nt, 0.0);
+        on_cpu_s_.assign(nt, 0.0);
+        thread_out_.assign(nt, ThreadOut{});
         const bool sample_cpu = parallel && step_count % ThreadBalance::kCpuSampleSteps == 0;
         const double pass_start = omp_get_wtime();
-#pragma omp parallel if (parallel) reduction(+ : broke_now) reduction(max : util, vmax2)
-        {
-            const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-            const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+        auto pass = [&](std::size_t tid) {
             const double start = omp_get_wtime(), start_cpu = sample_cpu ? thread_cpu_seconds() : 0;
-            double waited = 0;
+            double waited = 0, util = 0, vmax2 = 0;
+            std::uint64_t broke_now = 0;
             const std::size_t r0 = ranges * tid / nt, r1 = ranges * (tid + 1) / nt;
             if (probe_on)  // the probe's forces on my spheres, before any of them moves
                 for (std::size_t r = r0; r < r1; ++r)
@@ -864,13 +902,18 @@ public:
                 for (std::uint32_t w : sched.reaction_windows[r])
                     if (!reaction_deferred_[w]) sum_reaction_window(w);
             }
-            if (tid < busy_s_.size()) {
-                busy_s_[tid] = omp_get_wtime() - start - waited;
-                if (sample_cpu) on_cpu_s_[tid] = thread_cpu_seconds() - start_cpu - waited;
-            }
-        }
+            busy_s_[tid] = omp_get_wtime() - start - waited;
+            if (sample_cpu) on_cpu_s_[tid] = thread_cpu_seconds() - start_cpu - waited;
+            thread_out_[tid] = ThreadOut{broke_now, util, vmax2};
+        };
+        run_on(nt, pass);
         const double pass_s = omp_get_wtime() - pass_start;
-        broken_bonds += broke_now;
+        double util = 0, vmax2 = 0;
+        for (const ThreadOut& o : thread_out_) {
+            broken_bonds += o.broke;
+            util = std::max(util, o.utilization_sq);
+            vmax2 = std::max(vmax2, o.speed_sq);
+        }
         max_utilization = std::sqrt(util);
         contacts.template apply<Rotations>(p, dt);
         if (probe_on) finish_probe_forces();

@@ -2,6 +2,7 @@
 // The protocols drive a simulation through this interface: one virtual call per step, never per bond.
 // make_simulation picks the compiled BondedModel for the parameter set's bond law (bond_law_registry.cpp).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,6 +90,10 @@ public:
     // balance has moved them (thread_balance.hpp).
     virtual std::vector<double> thread_shares() const = 0;
     virtual std::size_t thread_rebalances() const = 0;
+    // body(begin, end) over contiguous parts of [0, n), one per thread of the step, on the threads the step
+    // runs on (a second set of threads, such as an OpenMP team, would spin against them between steps):
+    // for per-sphere loops between steps (protocol/fire_relaxation.cpp). body must not throw.
+    virtual void for_each_part(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) const = 0;
 };
 
 std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,

@@ -57,6 +57,9 @@ public:
     }
 
     void step() override { model_.step(); }
+    void for_each_part(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) const override {
+        model_.for_each_part(n, body);
+    }
     const Particles& particles() const override { return model_.p; }
     Particles& particles_for_relaxation() override { return model_.p; }
     void set_dt(double dt_s) override { model_.integ.dt = dt_s; }

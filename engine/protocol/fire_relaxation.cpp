@@ -28,18 +28,30 @@ bool has_rotations(const Particles& p) {
 // result is the same bits on any thread count.
 constexpr std::size_t kParallelFromSpheres = 50'000;
 
+// body(i) for every i < n, on the step's threads (Simulation::for_each_part) from kParallelFromSpheres on.
+template <class F>
+void for_each_sphere(const Simulation& sim, std::size_t n, const F& body) {
+    auto part = [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) body(i);
+    };
+    if (n >= kParallelFromSpheres)
+        sim.for_each_part(n, part);
+    else
+        part(0, n);
+}
+
 struct FireSums {
     double power = 0, f2 = 0, v2 = 0, t2 = 0, w2 = 0, f2_max = 0;
 };
 
 // F.v, |F|^2, |v|^2 (and their rotational terms) over the free spheres, and the largest |F_i|^2: partial sums
 // over fixed blocks of spheres, added in block order whatever thread summed each.
-FireSums fire_sums(const Particles& p, bool rot, std::vector<FireSums>& partial) {
+FireSums fire_sums(const Simulation& sim, bool rot, std::vector<FireSums>& partial) {
     constexpr std::size_t kBlock = 4096;
+    const Particles& p = sim.particles();
     const std::size_t n = p.size(), blocks = (n + kBlock - 1) / kBlock;
     partial.assign(blocks, FireSums{});
-#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
-    for (std::size_t b = 0; b < blocks; ++b) {
+    auto block = [&](std::size_t b) {
         FireSums q;
         for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
             if (p.group[i] != kFree) continue;
@@ -55,7 +67,13 @@ FireSums fire_sums(const Particles& p, bool rot, std::vector<FireSums>& partial)
             }
         }
         partial[b] = q;
-    }
+    };
+    if (n >= kParallelFromSpheres)
+        sim.for_each_part(blocks, [&](std::size_t b0, std::size_t b1) {
+            for (std::size_t b = b0; b < b1; ++b) block(b);
+        });
+    else
+        for (std::size_t b = 0; b < blocks; ++b) block(b);
     FireSums t;
     for (const FireSums& q : partial) {
         t.power += q.power;
@@ -72,20 +90,18 @@ FireSums fire_sums(const Particles& p, bool rot, std::vector<FireSums>& partial)
 
 double residual_force_N(const Simulation& sim) {
     std::vector<FireSums> partial;
-    return std::sqrt(fire_sums(sim.particles(), false, partial).f2);  // as fire_relax measures it
+    return std::sqrt(fire_sums(sim, false, partial).f2);  // as fire_relax measures it
 }
 
 void halt_free_spheres(Simulation& sim) {
     Particles& p = sim.particles_for_relaxation();
     const double dt = sim.dt();
     const bool rot = has_rotations(p);
-    const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
-    for (std::size_t i = 0; i < n; ++i) {
-        if (p.group[i] != kFree) continue;
+    for_each_sphere(sim, p.size(), [&](std::size_t i) {
+        if (p.group[i] != kFree) return;
         set_velocity(p, i, dt, 0, 0, 0);
         if (rot) p.wx[i] = p.wy[i] = p.wz[i] = 0;  // no orientation state: the kernel integrates w dt itself
-    }
+    });
 }
 
 FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function<double()>& force_scale_N,
@@ -102,9 +118,8 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
     // A new step size from the next step on, keeping x - v dt (v scaled by old / new).
     auto change_dt = [&](double next) {
         const double s = dt / next;
-#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
-        for (std::size_t i = 0; i < n; ++i) {
-            if (p.group[i] != kFree) continue;
+        for_each_sphere(sim, n, [&](std::size_t i) {
+            if (p.group[i] != kFree) return;
             p.vx[i] *= s;
             p.vy[i] *= s;
             p.vz[i] *= s;
@@ -113,7 +128,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
                 p.wy[i] *= s;
                 p.wz[i] *= s;
             }
-        }
+        });
         dt = next;
         sim.set_dt(dt);
     };
@@ -129,7 +144,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
         }
         sim.step();  // forces at x, then v += F/m dt, x += v dt
         ++r.iterations;
-        const FireSums sum = fire_sums(p, rot, partial);
+        const FireSums sum = fire_sums(sim, rot, partial);
         const double power = sum.power, f2 = sum.f2, v2 = sum.v2, t2 = sum.t2, w2 = sum.w2,
                      f2_max = sum.f2_max;
         r.residual_N = std::sqrt(f2);
@@ -146,9 +161,8 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
             // v <- (1 - alpha) v + alpha |v| F / |F| (Bitzek et al. 2006, eq. 2, global norms).
             const double mix = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0;
             const double mix_w = t2 > 0 ? alpha * std::sqrt(w2 / t2) : 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelFromSpheres)
-            for (std::size_t i = 0; i < n; ++i) {
-                if (p.group[i] != kFree) continue;
+            for_each_sphere(sim, n, [&](std::size_t i) {
+                if (p.group[i] != kFree) return;
                 set_velocity(p, i, dt, (1 - alpha) * p.vx[i] + mix * p.fx[i],
                              (1 - alpha) * p.vy[i] + mix * p.fy[i], (1 - alpha) * p.vz[i] + mix * p.fz[i]);
                 if (rot) {
@@ -156,7 +170,7 @@ FireResult fire_relax(Simulation& sim, const FireOptions& o, const std::function
                     p.wy[i] = (1 - alpha) * p.wy[i] + mix_w * p.ty[i];
                     p.wz[i] = (1 - alpha) * p.wz[i] + mix_w * p.tz[i];
                 }
-            }
+            });
             if (++positive > o.n_min) {
                 alpha *= o.f_alpha;
                 if (dt < dt_max) change_dt(std::min(dt * o.f_inc, dt_max));
@@ -182,8 +196,7 @@ std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, con
     const double dt = sim.dt();
     double d_max = std::abs(boundary_m);
     const std::size_t nd = d.empty() ? 0 : n;
-#pragma omp parallel for schedule(static) reduction(max : d_max) if (nd >= kParallelFromSpheres)
-    for (std::size_t i = 0; i < nd; ++i)
+    for (std::size_t i = 0; i < nd; ++i)  // once per displacement, serially
         if (p.group[i] == kFree)
             d_max = std::max(d_max, std::sqrt(d[3 * i] * d[3 * i] + d[3 * i + 1] * d[3 * i + 1] +
                                               d[3 * i + 2] * d[3 * i + 2]));
@@ -192,9 +205,8 @@ std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, con
     const double share = 1.0 / static_cast<double>(chunks);
     for (std::uint64_t c = 0; c < chunks; ++c) {
         halt_free_spheres(sim);
-#pragma omp parallel for schedule(static) if (nd >= kParallelFromSpheres)
-        for (std::size_t i = 0; i < nd; ++i) {
-            if (p.group[i] != kFree) continue;
+        for_each_sphere(sim, nd, [&](std::size_t i) {
+            if (p.group[i] != kFree) return;
             const double dx = d[3 * i] * share, dy = d[3 * i + 1] * share, dz = d[3 * i + 2] * share;
             p.x[i] += dx;  // moved with v = d / dt: x - v dt is kept
             p.y[i] += dy;
@@ -202,7 +214,7 @@ std::uint64_t displace_with_boundary(Simulation& sim, LoadingDriver& driver, con
             p.vx[i] = dx / dt;
             p.vy[i] = dy / dt;
             p.vz[i] = dz / dt;
-        }
+        });
         driver.set_speed(sim, boundary_m * share / dt);
         sim.step();
     }
