@@ -35,7 +35,8 @@ class GroupReactionSums {
         partial_.assign(windows_ * groups_, Vec3{});
         with_members_.clear();
         for (std::size_t w = 0; w < windows_; ++w)
-            if (offset_[(w + 1) * groups_] > offset_[w * groups_]) with_members_.push_back(static_cast<std::uint32_t>(w));
+            if (offset_[(w + 1) * groups_] > offset_[w * groups_])
+                with_members_.push_back(static_cast<std::uint32_t>(w));
     }
 
     std::size_t windows() const { return windows_; }

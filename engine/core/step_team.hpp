@@ -47,7 +47,7 @@ class StepTeam {
         call_ = [](void* f, std::size_t t) { (*static_cast<F*>(f))(t); };
         pending_.store(static_cast<std::uint32_t>(workers_.size()), std::memory_order_relaxed);
         epoch_.fetch_add(1, std::memory_order_release);  // publishes job_, call_ and pending_
-        epoch_.notify_all();                              // a system call only if a worker sleeps
+        epoch_.notify_all();                             // a system call only if a worker sleeps
         fn(std::size_t{0});
         wait_until([&] { return pending_.load(std::memory_order_acquire) == 0; }, pending_, nullptr);
     }
@@ -67,7 +67,8 @@ class StepTeam {
 #endif
                 continue;
             }
-            const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double waited =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             if (waited < kSpinSeconds) continue;
             if (waited < kYieldSeconds || asleep_value == nullptr) {
                 std::this_thread::yield();
@@ -91,7 +92,7 @@ class StepTeam {
     std::vector<std::thread> workers_;
     void* job_ = nullptr;
     void (*call_)(void*, std::size_t) = nullptr;
-    alignas(64) std::atomic<std::uint32_t> epoch_{0};  // one more per run (and at the end)
+    alignas(64) std::atomic<std::uint32_t> epoch_{0};    // one more per run (and at the end)
     alignas(64) std::atomic<std::uint32_t> pending_{0};  // workers yet to finish this run
     std::atomic<bool> stop_{false};
 };

@@ -41,7 +41,8 @@ TEST(StepTeam, WorkersRunConcurrentlyWithTheCaller) {
     StepTeam team(2);
     std::atomic<int> flag{0};
     auto fn = [&](std::size_t t) {
-        if (t == 1) flag.store(1, std::memory_order_release);
+        if (t == 1)
+            flag.store(1, std::memory_order_release);
         else
             while (flag.load(std::memory_order_acquire) == 0) std::this_thread::yield();
     };
@@ -71,7 +72,8 @@ TEST(StepTeam, DestroyingAnIdleOrSleepingTeamJoinsItsWorkers) {
             if (t == 0) ++ran;
         };
         team->run(fn);
-        if (sleep_first) std::this_thread::sleep_for(std::chrono::duration<double>(3 * StepTeam::kYieldSeconds));
+        if (sleep_first)
+            std::this_thread::sleep_for(std::chrono::duration<double>(3 * StepTeam::kYieldSeconds));
         team.reset();  // returns only once the workers have exited
         EXPECT_EQ(ran, 1);
     }
