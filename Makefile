@@ -8,7 +8,7 @@ LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
 
-.PHONY: deps build test test-asan bench serve validate crosscheck fuzz format clean
+.PHONY: deps build test test-asan bench serve validate crosscheck fuzz format format-check clean
 
 deps:
 	@scripts/install-deps
@@ -51,8 +51,14 @@ fuzz:
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
 	tests/fuzz/run-fuzz $(FUZZ_DIR) 60
 
-format:
-	find engine server tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+CXX_SOURCES = find engine server tests \( -name '*.cpp' -o -name '*.hpp' \) -print0
+
+format: deps
+	$(CXX_SOURCES) | xargs -0 clang-format -i
+
+# Fails, naming each file and line, where a C++ file differs from what `make format` would make of it.
+format-check: deps
+	$(CXX_SOURCES) | xargs -0 clang-format --dry-run --Werror
 
 clean:
 	rm -rf build

@@ -51,14 +51,20 @@ int main(int argc, char** argv) {
     std::size_t max_particles = 2'000'000;
     app.add_option("--listen", listen, "HOST:PORT to listen on (loopback by default)")->capture_default_str();
     app.add_option("--data-dir", data_dir, "folder for gmdem.sqlite and artifacts/")->capture_default_str();
-    app.add_option("--workers", workers, "jobs run at once (default: cores / threads-per-job; 0: queue only)");
+    app.add_option("--workers", workers,
+                   "jobs run at once (default: cores / threads-per-job; 0: queue only)");
     app.add_option("--threads-per-job", threads_per_job, "engine threads each job runs with")
         ->capture_default_str()
         ->check(CLI::Range(1, 1024));
-    app.add_option("--io-threads", io_threads, "HTTP I/O threads")->capture_default_str()->check(CLI::Range(1, 64));
-    app.add_option("--token-file", token_file, "file whose first line is the bearer token every route but /v1/health needs");
-    app.add_option("--schema-dir", schema_dir, "folder of the JSON Schemas, openapi.json and parameter-sets/");
-    app.add_option("--max-particles", max_particles, "largest specimen (spheres) a job may ask for")->capture_default_str();
+    app.add_option("--io-threads", io_threads, "HTTP I/O threads")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 64));
+    app.add_option("--token-file", token_file,
+                   "file whose first line is the bearer token every route but /v1/health needs");
+    app.add_option("--schema-dir", schema_dir,
+                   "folder of the JSON Schemas, openapi.json and parameter-sets/");
+    app.add_option("--max-particles", max_particles, "largest specimen (spheres) a job may ask for")
+        ->capture_default_str();
     CLI11_PARSE(app, argc, argv);
 
     // Signals are taken by sigwait() below; every thread started from here on inherits the mask.
@@ -70,23 +76,27 @@ int main(int argc, char** argv) {
     signal(SIGPIPE, SIG_IGN);
 
     try {
-        if (workers < 0) workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads_per_job);
+        if (workers < 0)
+            workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads_per_job);
         const fs::path data(data_dir);
         fs::create_directories(data / "artifacts");
         const fs::path schemas = schema_dir.empty() ? gmdem::io::default_schema_dir() : fs::path(schema_dir);
 
         Store store(data / "gmdem.sqlite");
         if (int n = store.recover_interrupted_jobs(); n > 0)
-            std::cerr << "gmdemd: " << n << " job(s) were running when the daemon last stopped; requeued or failed\n";
+            std::cerr << "gmdemd: " << n
+                      << " job(s) were running when the daemon last stopped; requeued or failed\n";
         JobValidator validator(schemas, max_particles);
         if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
-            std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets") << "\n";
+            std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets")
+                      << "\n";
         if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
             std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
         KindRegistry kinds;
         register_builtin_kinds(kinds);
         Metrics metrics;
-        JobLifecycle lifecycle(store, kinds, &metrics, {data / "artifacts", threads_per_job, std::chrono::milliseconds(250)});
+        JobLifecycle lifecycle(store, kinds, &metrics,
+                               {data / "artifacts", threads_per_job, std::chrono::milliseconds(250)});
         // Sweep and calibration children are ordinary jobs; a sweep runs up to `workers` of them at once.
         ChildJobs children(store, validator, workers);
         lifecycle.set_child_jobs(&children);
@@ -108,10 +118,10 @@ int main(int argc, char** argv) {
         http::HttpServer server(handler, so);
         server.start();
         executor.start();
-        std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":" << server.port()
-                  << " (data " << data.string() << ", " << workers << " worker(s) x " << threads_per_job
-                  << " thread(s), schemas " << schemas.string() << (context.token.empty() ? "" : ", token required")
-                  << ")" << std::endl;
+        std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":"
+                  << server.port() << " (data " << data.string() << ", " << workers << " worker(s) x "
+                  << threads_per_job << " thread(s), schemas " << schemas.string()
+                  << (context.token.empty() ? "" : ", token required") << ")" << std::endl;
 
         int sig = 0;
         sigwait(&signals, &sig);

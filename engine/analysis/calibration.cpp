@@ -29,14 +29,21 @@ double number_or(const json& obj, const char* key, double fallback) {
 }
 
 json error_entry(double simulated, double target, bool fitted) {
-    return {{"simulated", simulated}, {"target", target}, {"relative_error", simulated / target - 1.0},
+    return {{"simulated", simulated},
+            {"target", target},
+            {"relative_error", simulated / target - 1.0},
             {"fitted", fitted}};
 }
 
 class Calibrator {
-public:
-    Calibrator(const json& spec, const ChildPreparer& prepare, const ChildRunner& run, const CalibrationHooks& hooks)
-        : spec_(spec), prepare_(prepare), run_(run), hooks_(hooks), start_(std::chrono::steady_clock::now()) {}
+  public:
+    Calibrator(const json& spec, const ChildPreparer& prepare, const ChildRunner& run,
+               const CalibrationHooks& hooks)
+        : spec_(spec),
+          prepare_(prepare),
+          run_(run),
+          hooks_(hooks),
+          start_(std::chrono::steady_clock::now()) {}
 
     json calibrate() {
         try {
@@ -50,7 +57,7 @@ public:
         }
     }
 
-private:
+  private:
     json calibrate_steps() {
         read_spec();
         // The start point, also the first point of the E_i search.
@@ -99,8 +106,8 @@ private:
             }
             const double err = response(s).modulus_MPa / st_->modulus_MPa - 1.0;
             if (std::abs(err) <= tol_modulus_) break;
-            notes_.push_back("round " + std::to_string(round) + ": Cn = Cs moved the modulus by " + num(100 * err) +
-                             " % from its target; E_i searched again");
+            notes_.push_back("round " + std::to_string(round) + ": Cn = Cs moved the modulus by " +
+                             num(100 * err) + " % from its target; E_i searched again");
         }
         rounds_ = round;
         return finish(E, C, s);
@@ -113,8 +120,8 @@ private:
 
     CalibrationTargets targets_;
     std::optional<SpecimenTargets> st_;
-    json base_;     // the resolved tensile job
-    json params_;   // the complete start parameters
+    json base_;    // the resolved tensile job
+    json params_;  // the complete start parameters
     std::string stem_ = "calibration";
     double alpha_ = 0.3, e0_ = 0, c0_ = 0;
     double tol_modulus_ = 0.01, tol_yield_ = 0.01;
@@ -133,13 +140,16 @@ private:
     void read_spec() {
         try {
             if (!spec_.is_object()) throw std::invalid_argument("a calibration must be an object");
-            if (spec_.contains("label") && spec_["label"].is_string()) stem_ = spec_["label"].get<std::string>();
+            if (spec_.contains("label") && spec_["label"].is_string())
+                stem_ = spec_["label"].get<std::string>();
             if (!spec_.contains("targets")) throw std::invalid_argument("/targets: required key is missing");
             targets_ = parse_calibration_targets(spec_["targets"]);
-            if (!spec_.contains("base") || !spec_["base"].is_object() || spec_["base"].value("kind", "") != "tensile")
+            if (!spec_.contains("base") || !spec_["base"].is_object() ||
+                spec_["base"].value("kind", "") != "tensile")
                 throw std::invalid_argument("/base: must be a tensile job");
             if (targets_.puncture_resistance_N && !spec_.contains("puncture"))
-                throw std::invalid_argument("/puncture: a puncture target needs a puncture job to predict it with");
+                throw std::invalid_argument(
+                    "/puncture: a puncture target needs a puncture job to predict it with");
             if (spec_.contains("puncture") &&
                 (!spec_["puncture"].is_object() || spec_["puncture"].value("kind", "") != "puncture"))
                 throw std::invalid_argument("/puncture: must be a puncture job");
@@ -149,7 +159,8 @@ private:
             tol_yield_ = number_or(tol, "yield_strength_relative", 0.01);
             max_iter_ = static_cast<int>(number_or(spec_, "max_iterations_per_parameter", 8));
             if (!(alpha_ > 0) || !(tol_modulus_ > 0) || !(tol_yield_ > 0) || max_iter_ < 1)
-                throw std::invalid_argument("stiffness_ratio and tolerances must be > 0, max_iterations_per_parameter >= 1");
+                throw std::invalid_argument(
+                    "stiffness_ratio and tolerances must be > 0, max_iterations_per_parameter >= 1");
         } catch (const std::invalid_argument& e) {
             fail(std::string("bad calibration: ") + e.what());
         }
@@ -163,10 +174,13 @@ private:
         const json initial = spec_.value("initial", json::object());
         e0_ = number_or(initial, "particle_modulus_Pa", params_.value("particle_modulus_Pa", 0.0));
         c0_ = number_or(initial, "cohesion_Pa", params_.value("normal_cohesion_Pa", 0.0));
-        if (!(e0_ > 0) || !(c0_ > 0)) fail("the start point needs particle_modulus_Pa > 0 and cohesion_Pa > 0");
-        if (std::abs(params_.value("shear_cohesion_Pa", c0_) - params_.value("normal_cohesion_Pa", c0_)) > 0 &&
+        if (!(e0_ > 0) || !(c0_ > 0))
+            fail("the start point needs particle_modulus_Pa > 0 and cohesion_Pa > 0");
+        if (std::abs(params_.value("shear_cohesion_Pa", c0_) - params_.value("normal_cohesion_Pa", c0_)) >
+                0 &&
             !spec_.value("initial", json::object()).contains("cohesion_Pa"))
-            notes_.push_back("the base set has Cs != Cn; the calibration holds Cs = Cn = " + num(c0_) + " Pa from the start");
+            notes_.push_back("the base set has Cs != Cn; the calibration holds Cs = Cn = " + num(c0_) +
+                             " Pa from the start");
     }
 
     json parameters_at(double E, double C) const {
@@ -226,34 +240,49 @@ private:
         const double ey = r.yield_strength_kN_per_m / st_->yield_strength_kN_per_m - 1.0;
         const double score = std::max(std::abs(em) / tol_modulus_, std::abs(ey) / tol_yield_);
         if (!best_.set || score < best_.score) {
-            best_ = {true, E, C, score,
+            best_ = {true,
+                     E,
+                     C,
+                     score,
                      {{"modulus_MPa", error_entry(r.modulus_MPa, st_->modulus_MPa, true)},
-                      {"yield_strength_kN_per_m", error_entry(r.yield_strength_kN_per_m, st_->yield_strength_kN_per_m, true)}}};
+                      {"yield_strength_kN_per_m",
+                       error_entry(r.yield_strength_kN_per_m, st_->yield_strength_kN_per_m, true)}}};
         }
     }
 
-    void record_search(const char* parameter, const char* metric, int round, const RootSearchResult& r, double held) {
+    void record_search(const char* parameter, const char* metric, int round, const RootSearchResult& r,
+                       double held) {
         json points = json::array();
         for (const auto& p : r.points)
-            points.push_back({{"parameter", p.parameter}, {"response", p.response}, {"relative_error", p.relative_error},
+            points.push_back({{"parameter", p.parameter},
+                              {"response", p.response},
+                              {"relative_error", p.relative_error},
                               {"step", p.step}});
-        searches_.push_back({{"parameter", parameter},
-                             {"metric", metric},
-                             {"round", round},
-                             {"held", {{std::string(parameter) == "particle_modulus_Pa" ? "cohesion_Pa" : "particle_modulus_Pa", held}}},
-                             {"converged", r.converged},
-                             {"evaluations", r.evaluations},
-                             {"exponent", r.exponent},
-                             {"points", std::move(points)},
-                             {"reason", r.reason}});
+        searches_.push_back(
+            {{"parameter", parameter},
+             {"metric", metric},
+             {"round", round},
+             {"held",
+              {{std::string(parameter) == "particle_modulus_Pa" ? "cohesion_Pa" : "particle_modulus_Pa",
+                held}}},
+             {"converged", r.converged},
+             {"evaluations", r.evaluations},
+             {"exponent", r.exponent},
+             {"points", std::move(points)},
+             {"reason", r.reason}});
     }
 
     json iterations() const {
-        return {{"particle_modulus_Pa", e_runs_}, {"cohesion_Pa", c_runs_}, {"rounds", rounds_}, {"runs", runs_},
+        return {{"particle_modulus_Pa", e_runs_},
+                {"cohesion_Pa", c_runs_},
+                {"rounds", rounds_},
+                {"runs", runs_},
                 {"max_per_parameter", max_iter_}};
     }
 
-    double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+    double wall() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
 
     json targets_doc() const {
         json t = spec_.value("targets", json::object());
@@ -276,25 +305,34 @@ private:
     }
 
     static json reference() {
-        return {{"paper_table3", {{"particle_modulus_Pa", 3.0e9}, {"normal_cohesion_Pa", 1.0e9}, {"shear_cohesion_Pa", 1.0e9},
-                                  {"stiffness_ratio", 0.3}}},
+        return {{"paper_table3",
+                 {{"particle_modulus_Pa", 3.0e9},
+                  {"normal_cohesion_Pa", 1.0e9},
+                  {"shear_cohesion_Pa", 1.0e9},
+                  {"stiffness_ratio", 0.3}}},
                 {"note", "the paper's Table 3 values, for comparison only; the calibration never uses them"}};
     }
 
     [[noreturn]] void fail(const std::string& reason) {
-        json doc = {{"status", "failed"}, {"reason", reason}, {"targets", targets_doc()},
-                    {"specimen_targets", specimen_targets_doc()}, {"notes", notes_}, {"searches", searches_},
+        json doc = {{"status", "failed"},       {"reason", reason},
+                    {"targets", targets_doc()}, {"specimen_targets", specimen_targets_doc()},
+                    {"notes", notes_},          {"searches", searches_},
                     {"reference", reference()}};
         json final_errors = nullptr;
         if (best_.set) {
-            doc["best"] = {{"particle_modulus_Pa", best_.E}, {"cohesion_Pa", best_.C}, {"errors", best_.errors},
+            doc["best"] = {{"particle_modulus_Pa", best_.E},
+                           {"cohesion_Pa", best_.C},
+                           {"errors", best_.errors},
                            {"parameters", parameters_at(best_.E, best_.C)}};
             final_errors = best_.errors;
         } else {
             doc["best"] = nullptr;
         }
-        doc["provenance"] = {{"targets", targets_doc()}, {"children", children_}, {"iterations", iterations()},
-                             {"final_errors", final_errors}, {"wall_seconds", wall()}};
+        doc["provenance"] = {{"targets", targets_doc()},
+                             {"children", children_},
+                             {"iterations", iterations()},
+                             {"final_errors", final_errors},
+                             {"wall_seconds", wall()}};
         throw CalibrationFailed(reason, std::move(doc));
     }
 
@@ -302,9 +340,11 @@ private:
         if (!spec_.contains("puncture")) return nullptr;
         json job = spec_["puncture"];
         job["parameters"] = {{"inline", params}};
-        const std::string label = stem_ + " [puncture prediction: E_i=" + num(params["particle_modulus_Pa"].get<double>()) +
-                                  " Pa, Cn=Cs=" + num(params["normal_cohesion_Pa"].get<double>()) + " Pa]";
-        json out = {{"fitted", false}, {"note", "a prediction with the calibrated set, not fitted (the paper's validation)"}};
+        const std::string label =
+            stem_ + " [puncture prediction: E_i=" + num(params["particle_modulus_Pa"].get<double>()) +
+            " Pa, Cn=Cs=" + num(params["normal_cohesion_Pa"].get<double>()) + " Pa]";
+        json out = {{"fitted", false},
+                    {"note", "a prediction with the calibrated set, not fitted (the paper's validation)"}};
         try {
             job = prepare_(job);
             const json s = run_child(job, label);
@@ -332,14 +372,15 @@ private:
         // reports the last force, not a yield point.
         const std::string stop = s.value("stop_reason", std::string());
         if (stop == "travel limit" || stop == "step limit")
-            fail("the calibrated point E_i = " + num(E) + " Pa, Cn = Cs = " + num(C) + " Pa stopped at its " + stop +
-                 " before the peak (elongation " + num(s.value("elongation_at_yield", 0.0)) +
+            fail("the calibrated point E_i = " + num(E) + " Pa, Cn = Cs = " + num(C) + " Pa stopped at its " +
+                 stop + " before the peak (elongation " + num(s.value("elongation_at_yield", 0.0)) +
                  "): raise base.loading.max_strain (or numerics.max_steps)");
         const json params = parameters_at(E, C);
         const TensileResponse r = response(s);
         json final_errors = {
             {"modulus_MPa", error_entry(r.modulus_MPa, st_->modulus_MPa, true)},
-            {"yield_strength_kN_per_m", error_entry(r.yield_strength_kN_per_m, st_->yield_strength_kN_per_m, true)},
+            {"yield_strength_kN_per_m",
+             error_entry(r.yield_strength_kN_per_m, st_->yield_strength_kN_per_m, true)},
             {"elongation_at_yield", error_entry(r.elongation_at_yield, st_->elongation_at_yield, false)}};
         const json puncture = run_puncture(params);
         if (puncture.is_object() && puncture.contains("relative_error"))
@@ -347,19 +388,22 @@ private:
                 error_entry(puncture["predicted_N"].get<double>(), puncture["target_N"].get<double>(), false);
 
         const std::string name = spec_.value("output_set", std::string("calibrated"));
-        std::string source = "gmdem calibration (Meidani et al. 2017, section 3): alpha fixed at " + num(alpha_) +
-                             ", E_i to the " + (st_->modulus_from_secant ? std::string("secant modulus ") : std::string("modulus ")) +
-                             num(st_->modulus_MPa) + " MPa, Cn = Cs to the yield strength " +
-                             num(st_->yield_strength_kN_per_m) + " kN/m on the " + num(st_->specimen_thickness_mm) +
-                             " mm specimen (sheet targets " + num(targets_.yield_strength_kN_per_m) + " kN/m, " +
-                             num(100 * targets_.elongation_at_yield) + " % at yield, " + num(targets_.thickness_mm) +
-                             " mm; " + targets_.strain_definition + " strain); " + std::to_string(runs_) + " runs.";
+        std::string source =
+            "gmdem calibration (Meidani et al. 2017, section 3): alpha fixed at " + num(alpha_) +
+            ", E_i to the " +
+            (st_->modulus_from_secant ? std::string("secant modulus ") : std::string("modulus ")) +
+            num(st_->modulus_MPa) + " MPa, Cn = Cs to the yield strength " +
+            num(st_->yield_strength_kN_per_m) + " kN/m on the " + num(st_->specimen_thickness_mm) +
+            " mm specimen (sheet targets " + num(targets_.yield_strength_kN_per_m) + " kN/m, " +
+            num(100 * targets_.elongation_at_yield) + " % at yield, " + num(targets_.thickness_mm) + " mm; " +
+            targets_.strain_definition + " strain); " + std::to_string(runs_) + " runs.";
         json doc = {{"status", "converged"},
                     {"parameters", params},
-                    {"parameter_set", {{"name", name},
-                                       {"description", "Calibrated by gmdem against index-test targets: " + stem_},
-                                       {"source", source},
-                                       {"parameters", params}}},
+                    {"parameter_set",
+                     {{"name", name},
+                      {"description", "Calibrated by gmdem against index-test targets: " + stem_},
+                      {"source", source},
+                      {"parameters", params}}},
                     {"targets", targets_doc()},
                     {"specimen_targets", specimen_targets_doc()},
                     {"notes", notes_},
@@ -367,8 +411,11 @@ private:
                     {"final", final_errors},
                     {"puncture", puncture},
                     {"reference", reference()}};
-        doc["provenance"] = {{"targets", targets_doc()}, {"children", children_}, {"iterations", iterations()},
-                             {"final_errors", final_errors}, {"wall_seconds", wall()}};
+        doc["provenance"] = {{"targets", targets_doc()},
+                             {"children", children_},
+                             {"iterations", iterations()},
+                             {"final_errors", final_errors},
+                             {"wall_seconds", wall()}};
         return doc;
     }
 };

@@ -47,7 +47,7 @@ struct CalibrationHooks {
 //    "provenance": {"targets", "children": [{label, job, summary}], "iterations", "final_errors",
 //                   "wall_seconds"}}
 // Throws CalibrationFailed (non-convergence, a failed child, a bad spec) and io::JobCancelled.
-nlohmann::json run_calibration(const nlohmann::json& spec, const ChildPreparer& prepare, const ChildRunner& run,
-                               const CalibrationHooks& hooks = {});
+nlohmann::json run_calibration(const nlohmann::json& spec, const ChildPreparer& prepare,
+                               const ChildRunner& run, const CalibrationHooks& hooks = {});
 
 }  // namespace gmdem::analysis

@@ -22,13 +22,13 @@ namespace gmdem::analysis {
 
 struct CalibrationTargets {
     double yield_strength_kN_per_m = 0;
-    double elongation_at_yield = 0;         // strain (0.12 = 12 %)
+    double elongation_at_yield = 0;  // strain (0.12 = 12 %)
     std::optional<double> modulus_MPa;
     std::optional<double> puncture_resistance_N;
-    double thickness_mm = 0;                // the sheet's
-    std::string strain_definition = "d6693-grip";   // "d6693-grip" | "gauge-marks"
-    std::string thickness_scaling = "proportional"; // "proportional" | "none"
-    std::string modulus_definition = "initial";     // "initial" | "secant" (only read with modulus_MPa)
+    double thickness_mm = 0;                         // the sheet's
+    std::string strain_definition = "d6693-grip";    // "d6693-grip" | "gauge-marks"
+    std::string thickness_scaling = "proportional";  // "proportional" | "none"
+    std::string modulus_definition = "initial";      // "initial" | "secant" (only read with modulus_MPa)
 };
 
 // Throws std::invalid_argument naming the key for a missing or non-positive number or an unknown option.
@@ -37,13 +37,13 @@ CalibrationTargets parse_calibration_targets(const nlohmann::json& targets);
 // The targets the tensile specimen must reach.
 struct SpecimenTargets {
     double specimen_thickness_mm = 0;
-    double thickness_factor = 1;           // what forces and forces per width are multiplied by
-    double yield_strength_kN_per_m = 0;    // scaled
+    double thickness_factor = 1;         // what forces and forces per width are multiplied by
+    double yield_strength_kN_per_m = 0;  // scaled
     double elongation_at_yield = 0;
-    double modulus_MPa = 0;                // given, or the derived secant
-    std::string modulus_metric;            // "initial" | "secant"
-    bool modulus_from_secant = false;      // true when no modulus was given
-    std::string note;                      // the scaling and modulus choice in words
+    double modulus_MPa = 0;            // given, or the derived secant
+    std::string modulus_metric;        // "initial" | "secant"
+    bool modulus_from_secant = false;  // true when no modulus was given
+    std::string note;                  // the scaling and modulus choice in words
 };
 SpecimenTargets specimen_targets(const CalibrationTargets& t, double specimen_thickness_mm);
 

@@ -30,7 +30,8 @@ ChildPreparer make_child_preparer(const io::SchemaRegistry* registry, io::Parame
         } catch (const std::exception& e) {
             throw io::JobError(std::string("child job's parameters cannot be resolved: ") + e.what());
         }
-        if (!resolved.errors.empty()) throw io::JobError("child job is invalid: " + join_errors(resolved.errors));
+        if (!resolved.errors.empty())
+            throw io::JobError("child job is invalid: " + join_errors(resolved.errors));
         return resolved.job;
     };
 }

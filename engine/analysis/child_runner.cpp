@@ -9,7 +9,9 @@ ChildRunner in_process_child_runner(InProcessRunnerOptions options) {
         ctx.threads = options.threads;
         ctx.cancel = options.cancel;
         if (options.on_child_progress)
-            ctx.on_progress = [&options, &label](const io::Progress& p) { options.on_child_progress(label, p); };
+            ctx.on_progress = [&options, &label](const io::Progress& p) {
+                options.on_child_progress(label, p);
+            };
         try {
             return io::run_job(job, ctx).summary;
         } catch (const io::JobError&) {

@@ -18,7 +18,7 @@ namespace gmdem::analysis {
 using ChildRunner = std::function<nlohmann::json(const nlohmann::json& job, const std::string& label)>;
 
 struct InProcessRunnerOptions {
-    int threads = 0;                        // engine threads per child (0: the job's numerics.threads / all)
+    int threads = 0;  // engine threads per child (0: the job's numerics.threads / all)
     const std::atomic<bool>* cancel = nullptr;  // polled by every child (io::RunContext::cancel)
     // Called before each child starts (label) and with each child's progress; either may be empty.
     std::function<void(const std::string& label)> on_child_start;

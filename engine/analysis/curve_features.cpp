@@ -22,7 +22,8 @@ double Curve::at(double xq, bool zero_beyond_end) const {
 }
 
 Curve curve_from_rows(const nlohmann::json& rows, const std::string& pointer) {
-    if (!rows.is_array() || rows.size() < 3) throw std::invalid_argument(pointer + ": a curve needs at least 3 rows");
+    if (!rows.is_array() || rows.size() < 3)
+        throw std::invalid_argument(pointer + ": a curve needs at least 3 rows");
     std::vector<std::pair<double, double>> pts;
     pts.reserve(rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -122,10 +123,13 @@ CurveFeatures curve_features(const Curve& c) {
     return f;
 }
 
+std::size_t post_peak_start(const Curve& measured) {
+    return measured.x.empty() ? 0 : peak_index(measured);
+}
 
-std::size_t post_peak_start(const Curve& measured) { return measured.x.empty() ? 0 : peak_index(measured); }
-
-std::size_t loaded_end(const Curve& measured) { return measured.x.empty() ? 0 : break_index(measured); }
+std::size_t loaded_end(const Curve& measured) {
+    return measured.x.empty() ? 0 : break_index(measured);
+}
 
 double post_peak_fraction_on(const Curve& model, const Curve& measured, bool zero_beyond_end) {
     if (measured.x.empty()) return -1;
@@ -134,11 +138,13 @@ double post_peak_fraction_on(const Curve& model, const Curve& measured, bool zer
     if (!(peak > 0) || measured.size() - ip - 1 < 3) return -1;
     double s = 0;
     std::size_t n = 0;
-    for (std::size_t i = ip + 1; i < measured.size(); ++i, ++n) s += model.at(measured.x[i], zero_beyond_end) / peak;
+    for (std::size_t i = ip + 1; i < measured.size(); ++i, ++n)
+        s += model.at(measured.x[i], zero_beyond_end) / peak;
     return s / static_cast<double>(n);
 }
 
-ComparedPoints::ComparedPoints(const Curve& model, bool model_broke, const Curve& measured) : measured_(&measured) {
+ComparedPoints::ComparedPoints(const Curve& model, bool model_broke, const Curve& measured)
+    : measured_(&measured) {
     end_ = loaded_end(measured);
     x_end_ = end_ < measured.size() ? measured.x[end_] : 1e300;
     if (measured.x.empty()) return;
@@ -155,7 +161,9 @@ bool ComparedPoints::at(double x) const {
     return std::abs(x - model_break_) >= band_ && std::abs(x - measured_break_) >= band_;
 }
 
-bool ComparedPoints::operator()(std::size_t i) const { return i < end_ && at(measured_->x[i]); }
+bool ComparedPoints::operator()(std::size_t i) const {
+    return i < end_ && at(measured_->x[i]);
+}
 
 namespace {
 
@@ -172,7 +180,8 @@ void over_range(const Curve& model, bool broke, const Curve& measured, double lo
 
 }  // namespace
 
-double normalised_rmse(const Curve& model, const Curve& measured, bool zero_beyond_end, double lo, double hi) {
+double normalised_rmse(const Curve& model, const Curve& measured, bool zero_beyond_end, double lo,
+                       double hi) {
     double s = 0;
     std::size_t n = 0;
     over_range(model, zero_beyond_end, measured, lo, hi, [&](std::size_t i, double peak) {

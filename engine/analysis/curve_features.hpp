@@ -24,9 +24,11 @@ struct Curve {
 Curve curve_from_rows(const nlohmann::json& rows, const std::string& pointer);
 
 struct CurveFeatures {
-    double peak = 0;          // the largest y
-    double x_at_peak = 0;     // at the break for a curve that breaks at its peak, else the first point >= 0.98 peak
-    double initial_slope = 0; // least-squares slope of the rising branch where y <= 0.25 peak (at least 3 points)
+    double peak = 0;  // the largest y
+    double x_at_peak =
+        0;  // at the break for a curve that breaks at its peak, else the first point >= 0.98 peak
+    double initial_slope =
+        0;  // least-squares slope of the rising branch where y <= 0.25 peak (at least 3 points)
     double secant_slope = 0;  // peak / x_at_peak
     // Mean of y / peak over (x_at_peak, x_end] of the curve it is measured on; -1 when that range holds fewer
     // than 3 points of the measured curve (nothing measured after the peak).
@@ -35,8 +37,8 @@ struct CurveFeatures {
 
 CurveFeatures curve_features(const Curve& c);
 
-// Where a measured curve's post-peak range starts: the last point at or above 0.95 x peak (on a flat-topped or
-// noisy curve the largest value can fall well before the yield point).
+// Where a measured curve's post-peak range starts: the last point at or above 0.95 x peak (on a flat-topped
+// or noisy curve the largest value can fall well before the yield point).
 std::size_t post_peak_start(const Curve& measured);
 // One past the last point of the loaded range: the curve up to its break (the first point after the post-peak
 // start below 0.1 x peak); a broken specimen's record after that carries no force and no information but the
@@ -52,12 +54,12 @@ double post_peak_fraction_on(const Curve& model, const Curve& measured, bool zer
 // when `model_broke`), where a strain offset of one recording interval would swing the residual between 0
 // and the whole peak: the break's position is compared by the error in strain at peak instead.
 class ComparedPoints {
-public:
+  public:
     ComparedPoints(const Curve& model, bool model_broke, const Curve& measured);
     bool operator()(std::size_t i) const;  // i: index into the measured curve
     bool at(double x) const;               // the same test by abscissa (for points of a thinned copy)
 
-private:
+  private:
     std::size_t end_ = 0;
     double x_end_ = 0, band_ = 0, model_break_ = 1e300, measured_break_ = 1e300;
     const Curve* measured_ = nullptr;
@@ -72,7 +74,8 @@ double normalised_rmse(const Curve& model, const Curve& measured, bool zero_beyo
 // Mean signed (model - measured) / measured peak over the compared points with lo <= x / x_at_peak < hi.
 double mean_residual(const Curve& model, const Curve& measured, bool zero_beyond_end, double lo, double hi);
 
-// Picks at most n points of the loaded range of `measured` evenly by index (always the peak and its last point).
+// Picks at most n points of the loaded range of `measured` evenly by index (always the peak and its last
+// point).
 Curve thinned(const Curve& measured, std::size_t n);
 
 }  // namespace gmdem::analysis

@@ -60,8 +60,9 @@ std::string sanitized_set_name(const std::string& s) {
 }
 
 class Analysis {
-public:
-    Analysis(const json& spec, const ChildPreparer& prepare, const CurveRunner& run, const DiscrepancyHooks& hooks)
+  public:
+    Analysis(const json& spec, const ChildPreparer& prepare, const CurveRunner& run,
+             const DiscrepancyHooks& hooks)
         : spec_(spec), prepare_(prepare), hooks_(hooks), start_(std::chrono::steady_clock::now()) {
         run_ = [this, &run](const json& job, const std::string& label) {
             io::RunOutcome out = run(job, label);
@@ -84,7 +85,8 @@ public:
         const auto base_cmp = evaluate_model(data_, sim, baseline_, all, "discrepancy baseline");
         if (has_fit_templates_) fitter = choose_fit_simulator(sim, fit_sim);
         const auto base_cmp_fit =
-            fitter == &sim ? base_cmp : evaluate_model(data_, *fitter, baseline_, all, "discrepancy baseline (reduced)");
+            fitter == &sim ? base_cmp
+                           : evaluate_model(data_, *fitter, baseline_, all, "discrepancy baseline (reduced)");
 
         const NoiseFloor noise = noise_floor(data_);
         ExtensionContext ctx = extension_context(sim);
@@ -128,33 +130,36 @@ public:
             std::string why;
             if (ho.folds > 0) {
                 keep = ho.after <= (1.0 - min_gain_) * ho.before;
-                why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " + std::to_string(ho.folds) +
-                      " held-out condition(s): " + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
-                      " % reduction)";
+                why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " +
+                      std::to_string(ho.folds) + " held-out condition(s): " + (keep ? "kept" : "dropped") +
+                      " (needs a " + num(100 * min_gain_) + " % reduction)";
             } else {
                 keep = full.aic_change <= -10.0;
-                why = "no condition can be held out without losing the effect; information criterion change " +
-                      num(full.aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
-                      "; not validated on held-out data";
+                why =
+                    "no condition can be held out without losing the effect; information criterion change " +
+                    num(full.aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
+                    "; not validated on held-out data";
             }
             json params = json::array();
             for (std::size_t j = 0; j < x.parameters.size(); ++j)
-                params.push_back({{"name", x.parameters[j].name},
-                                  {"value", full.extension.values[j]},
-                                  {"standard_error", std::isfinite(full.sigma[j]) ? json(full.sigma[j]) : json(nullptr)},
-                                  {"unit", x.parameters[j].unit},
-                                  {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
+                params.push_back(
+                    {{"name", x.parameters[j].name},
+                     {"value", full.extension.values[j]},
+                     {"standard_error", std::isfinite(full.sigma[j]) ? json(full.sigma[j]) : json(nullptr)},
+                     {"unit", x.parameters[j].unit},
+                     {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
             json f = {{"effect", effect_name(c.effect)},
                       {"evidence", c.evidence},
                       {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
                       {"parameters", params},
                       {"level", full.level},
-                      {"fit", {{"objective_before", full.baseline_objective},
-                               {"objective_after", full.objective},
-                               {"evaluations", full.evaluations},
-                               {"converged", full.converged},
-                               {"information_criterion_change", full.aic_change},
-                               {"notes", full.notes}}},
+                      {"fit",
+                       {{"objective_before", full.baseline_objective},
+                        {"objective_after", full.objective},
+                        {"evaluations", full.evaluations},
+                        {"converged", full.converged},
+                        {"information_criterion_change", full.aic_change},
+                        {"notes", full.notes}}},
                       {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
                       {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
                       {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
@@ -196,19 +201,21 @@ public:
         }
         const json selected = apply_extensions(baseline_, applied, ctx, applied.empty() ? 1.0 : level);
         phase_ = "selected";
-        const auto final_cmp =
-            applied.empty() ? base_cmp : evaluate_model(data_, sim, selected, all, "discrepancy selected model");
+        const auto final_cmp = applied.empty()
+                                   ? base_cmp
+                                   : evaluate_model(data_, sim, selected, all, "discrepancy selected model");
         const json unexplained = unexplained_structure(data_, final_cmp, noise, dopts_);
 
         DiscrepancyOutcome out;
-        out.result = report(diag, noise, findings, unexplained, base_cmp, final_cmp, selected, applied, ctx, sim);
+        out.result =
+            report(diag, noise, findings, unexplained, base_cmp, final_cmp, selected, applied, ctx, sim);
         if (has_fit_templates_) out.result["fit_specimen"] = reduced_note_;
         out.overlays = overlays(sim, selected, applied.empty());
         out.table = table(base_cmp, final_cmp);
         return out;
     }
 
-private:
+  private:
     const json& spec_;
     const ChildPreparer& prepare_;
     const DiscrepancyHooks& hooks_;
@@ -241,8 +248,9 @@ private:
             const json& ds = spec_["dataset"];
             if (ds.is_object() && ds.contains("resolved_from")) dataset_ref_ = ds["resolved_from"];
             if (ds.is_string())
-                throw std::invalid_argument("/dataset: names a stored dataset; it must be resolved to "
-                                            "{\"inline\": ...} before the analysis runs (the server and CLI do so)");
+                throw std::invalid_argument(
+                    "/dataset: names a stored dataset; it must be resolved to "
+                    "{\"inline\": ...} before the analysis runs (the server and CLI do so)");
             start_set_ = spec_.value("start", std::string("calibrate"));
             data_ = parse_measured_dataset(ds, start_set_ == "calibrate");
             if (spec_.contains("parameters")) start_parameters_ = spec_["parameters"];
@@ -271,8 +279,9 @@ private:
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);
             if (!(dopts_.t_critical > 0) || !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 ||
                 max_iterations_ < 1 || !(reduced_tolerance_ > 0))
-                throw std::invalid_argument("/options: t_critical > 0, 0 <= min_gain < 1, curve_points >= 5, "
-                                            "max_fit_iterations >= 1, reduced_tolerance > 0");
+                throw std::invalid_argument(
+                    "/options: t_critical > 0, 0 <= min_gain < 1, curve_points >= 5, "
+                    "max_fit_iterations >= 1, reduced_tolerance > 0");
             output_set_ = spec_.value("output_set", sanitized_set_name(data_.name));
         } catch (const std::invalid_argument& e) {
             throw io::JobError(std::string("bad discrepancy job: ") + e.what());
@@ -319,20 +328,24 @@ private:
         json base = tensile_job_at(ref, start_parameters_);
         double x_end = 0;
         for (const std::size_t t : ref.tests)
-            x_end = std::max(x_end, data_.tests[t].curve ? data_.tests[t].curve->x_end() : 1.5 * data_.tests[t].x_at_peak);
+            x_end = std::max(
+                x_end, data_.tests[t].curve ? data_.tests[t].curve->x_end() : 1.5 * data_.tests[t].x_at_peak);
         // The calibration's trial points may break far beyond the measured range: room to break; its brittle
         // runs need only their peak, so they stop once the force has halved.
-        base["loading"]["max_strain"] = std::max({base["loading"].value("max_strain", 0.0), 1.05 * x_end, 1.0});
-        base["loading"]["stop_force_fraction"] = std::max(base["loading"].value("stop_force_fraction", 0.0), 0.5);
+        base["loading"]["max_strain"] =
+            std::max({base["loading"].value("max_strain", 0.0), 1.05 * x_end, 1.0});
+        base["loading"]["stop_force_fraction"] =
+            std::max(base["loading"].value("stop_force_fraction", 0.0), 0.5);
         base["label"] = "discrepancy baseline calibration";
         const json cal = {{"kind", "calibration"},
                           {"label", "discrepancy " + data_.name + ": baseline"},
                           {"base", base},
-                          {"targets", {{"yield_strength_kN_per_m", peak},
-                                       {"elongation_at_yield", x},
-                                       {"thickness_mm", ref.thickness_mm},
-                                       {"strain_definition", "d6693-grip"},
-                                       {"thickness_scaling", "proportional"}}},
+                          {"targets",
+                           {{"yield_strength_kN_per_m", peak},
+                            {"elongation_at_yield", x},
+                            {"thickness_mm", ref.thickness_mm},
+                            {"strain_definition", "d6693-grip"},
+                            {"thickness_scaling", "proportional"}}},
                           {"stiffness_ratio", stiffness_ratio_},
                           {"tolerances", {{"modulus_relative", 0.01}, {"yield_strength_relative", 0.01}}},
                           {"max_iterations_per_parameter", 8}};
@@ -363,22 +376,28 @@ private:
             for (const auto& c : checks)
                 if (c["kind"] == g.kind) first_of_kind = false;
             if (!first_of_kind) continue;
-            const SimulatedTest a = full.simulate(data_, g, baseline_, "discrepancy full-specimen check @ " + g.key);
-            const SimulatedTest b = reduced.simulate(data_, g, baseline_, "discrepancy reduced-specimen check @ " + g.key);
+            const SimulatedTest a =
+                full.simulate(data_, g, baseline_, "discrepancy full-specimen check @ " + g.key);
+            const SimulatedTest b =
+                reduced.simulate(data_, g, baseline_, "discrepancy reduced-specimen check @ " + g.key);
             const double err = normalised_rmse(b.curve, a.curve, b.broke);
             const double peak = b.peak() / a.peak() - 1.0;
             const bool pass = err <= reduced_tolerance_ && std::abs(peak) <= reduced_tolerance_;
             ok = ok && pass;
-            checks.push_back({{"kind", g.kind}, {"condition", g.key}, {"curve_nrmse", err}, {"peak_difference", peak},
+            checks.push_back({{"kind", g.kind},
+                              {"condition", g.key},
+                              {"curve_nrmse", err},
+                              {"peak_difference", peak},
                               {"passed", pass}});
         }
-        reduced_note_ = {{"tolerance", reduced_tolerance_},
-                         {"checks", checks},
-                         {"used_for_fits", ok},
-                         {"note", ok ? "the reduced specimens reproduce the full ones within the tolerance at the "
-                                       "baseline: fits ran on them; the selected model is confirmed on the full specimens"
-                                     : "the reduced specimens differ from the full ones by more than the tolerance: "
-                                       "every fit ran on the full specimens"}};
+        reduced_note_ = {
+            {"tolerance", reduced_tolerance_},
+            {"checks", checks},
+            {"used_for_fits", ok},
+            {"note", ok ? "the reduced specimens reproduce the full ones within the tolerance at the "
+                          "baseline: fits ran on them; the selected model is confirmed on the full specimens"
+                        : "the reduced specimens differ from the full ones by more than the tolerance: "
+                          "every fit ran on the full specimens"}};
         return ok ? &reduced : &full;
     }
 
@@ -388,10 +407,12 @@ private:
         const SimulatedTest s = sim.simulate(data_, ref, baseline_, "discrepancy baseline @ " + ref.key);
         const json& spec = s.summary.at("specimen");
         const double gauge_mm = spec.value("gauge_length_mm", 0.0);
-        ctx.reference_strain_rate_per_s = io::physical_strain_rate_per_s(sim.job_for(data_, ref, baseline_), gauge_mm * 1e-3);
+        ctx.reference_strain_rate_per_s =
+            io::physical_strain_rate_per_s(sim.job_for(data_, ref, baseline_), gauge_mm * 1e-3);
         ctx.reference_temperature_C = ref.temperature_C;
-        // A yielded row of bonds carries the whole post-peak elongation (localisation), so its plastic elongation
-        // must reach (strain range after the peak) x gauge / sphere diameter; twice that, at least 1.
+        // A yielded row of bonds carries the whole post-peak elongation (localisation), so its plastic
+        // elongation must reach (strain range after the peak) x gauge / sphere diameter; twice that, at
+        // least 1.
         double range = 0;
         for (const auto& t : data_.tests)
             if (t.kind == "tensile" && t.curve) range = std::max(range, t.curve->x_end() - t.x_at_peak);
@@ -402,13 +423,15 @@ private:
 
     json report(const Diagnosis& diag, const NoiseFloor& noise, const json& findings, const json& unexplained,
                 const std::vector<TestComparison>& base_cmp, const std::vector<TestComparison>& final_cmp,
-                const json& selected, const std::vector<AppliedExtension>& applied, const ExtensionContext& ctx,
-                const TestSimulator& sim) const {
+                const json& selected, const std::vector<AppliedExtension>& applied,
+                const ExtensionContext& ctx, const TestSimulator& sim) const {
         json tests = json::array();
         for (std::size_t i = 0; i < data_.tests.size(); ++i) {
             const MeasuredTest& m = data_.tests[i];
             const ConditionGroup& g = data_.groups[m.group];
-            json conditions = {{"kind", m.kind}, {"speed_mm_min", m.speed_mm_min}, {"temperature_C", m.temperature_C},
+            json conditions = {{"kind", m.kind},
+                               {"speed_mm_min", m.speed_mm_min},
+                               {"temperature_C", m.temperature_C},
                                {"thickness_mm", m.thickness_mm}};
             if (!m.direction.empty()) conditions["direction"] = m.direction;
             tests.push_back({{"id", m.id},
@@ -429,49 +452,57 @@ private:
             return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
         };
         const ConditionGroup& ref = data_.groups[data_.reference_group];
-        json r = {{"status", "completed"},
-                  {"kind", "discrepancy"},
-                  {"dataset", {{"name", data_.name}, {"tests", data_.tests.size()}, {"conditions", data_.groups.size()}}},
-                  {"reference_condition", ref.key},
-                  {"baseline", {{"parameters", baseline_}, {"source", baseline_source_}}},
-                  {"noise_floor", noise_json(noise)},
-                  {"diagnosis", diag.tested},
-                  {"findings", kept_findings},
-                  {"candidates", all},
-                  {"unexplained", unexplained},
-                  {"data_support", data_support(data_, noise)},
-                  {"tests", tests},
-                  {"error_rms", {{"baseline", rms(base_cmp)}, {"selected", rms(final_cmp)}}},
-                  {"selected", {{"effects", names},
-                                {"bond_law", selected.value("bond_law", std::string())},
-                                {"parameters", selected},
-                                {"reference_strain_rate_per_s", ctx.reference_strain_rate_per_s},
-                                {"reference_temperature_C", ctx.reference_temperature_C}}},
-                  {"parameter_set", {{"name", output_set_},
-                                     {"description", "selected by a discrepancy analysis of dataset '" + data_.name +
-                                                         "': baseline " +
-                                                         (start_set_ == "calibrate" ? std::string("calibrated on ") + ref.key
-                                                                                    : "set " + start_set_) +
-                                                         (names.empty() ? std::string(", no extension kept")
-                                                                        : ", extended with " + names.dump())},
-                                     {"source", "gmdem discrepancy job"},
-                                     {"parameters", selected}}},
-                  {"provenance", {{"dataset", dataset_ref_},
-                                  {"runs", runs_},
-                                  {"cache_hits", sim.cache_hits()},
-                                  {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()},
-                                  {"rules", {{"t_critical", dopts_.t_critical},
-                                             {"min_gain", min_gain_},
-                                             {"keep_rule", "held-out error (leave one condition out, the reference "
-                                                           "condition never held out) reduced by at least min_gain; "
-                                                           "where no condition can be held out, information criterion "
-                                                           "change <= -10"}}}}},
-                  {"notes", notes_}};
+        json r = {
+            {"status", "completed"},
+            {"kind", "discrepancy"},
+            {"dataset",
+             {{"name", data_.name}, {"tests", data_.tests.size()}, {"conditions", data_.groups.size()}}},
+            {"reference_condition", ref.key},
+            {"baseline", {{"parameters", baseline_}, {"source", baseline_source_}}},
+            {"noise_floor", noise_json(noise)},
+            {"diagnosis", diag.tested},
+            {"findings", kept_findings},
+            {"candidates", all},
+            {"unexplained", unexplained},
+            {"data_support", data_support(data_, noise)},
+            {"tests", tests},
+            {"error_rms", {{"baseline", rms(base_cmp)}, {"selected", rms(final_cmp)}}},
+            {"selected",
+             {{"effects", names},
+              {"bond_law", selected.value("bond_law", std::string())},
+              {"parameters", selected},
+              {"reference_strain_rate_per_s", ctx.reference_strain_rate_per_s},
+              {"reference_temperature_C", ctx.reference_temperature_C}}},
+            {"parameter_set",
+             {{"name", output_set_},
+              {"description",
+               "selected by a discrepancy analysis of dataset '" + data_.name + "': baseline " +
+                   (start_set_ == "calibrate" ? std::string("calibrated on ") + ref.key
+                                              : "set " + start_set_) +
+                   (names.empty() ? std::string(", no extension kept") : ", extended with " + names.dump())},
+              {"source", "gmdem discrepancy job"},
+              {"parameters", selected}}},
+            {"provenance",
+             {{"dataset", dataset_ref_},
+              {"runs", runs_},
+              {"cache_hits", sim.cache_hits()},
+              {"wall_seconds",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()},
+              {"rules",
+               {{"t_critical", dopts_.t_critical},
+                {"min_gain", min_gain_},
+                {"keep_rule",
+                 "held-out error (leave one condition out, the reference "
+                 "condition never held out) reduced by at least min_gain; "
+                 "where no condition can be held out, information criterion "
+                 "change <= -10"}}}}},
+            {"notes", notes_}};
         if (findings.empty() && unexplained.empty())
             r["summary"] = "the baseline matches every test within the noise floor: no finding";
         else
-            r["summary"] = std::to_string(kept_findings.size()) + " finding(s) kept of " + std::to_string(findings.size()) +
-                           " candidate(s); " + std::to_string(unexplained.size()) + " unexplained pattern(s)";
+            r["summary"] = std::to_string(kept_findings.size()) + " finding(s) kept of " +
+                           std::to_string(findings.size()) + " candidate(s); " +
+                           std::to_string(unexplained.size()) + " unexplained pattern(s)";
         return r;
     }
 
@@ -480,7 +511,8 @@ private:
         for (const auto& m : data_.tests) {
             const ConditionGroup& g = data_.groups[m.group];
             const SimulatedTest b = sim.simulate(data_, g, baseline_, "discrepancy baseline @ " + g.key);
-            const SimulatedTest e = same ? b : sim.simulate(data_, g, selected, "discrepancy selected model @ " + g.key);
+            const SimulatedTest e =
+                same ? b : sim.simulate(data_, g, selected, "discrepancy selected model @ " + g.key);
             json mx = json::array(), my = json::array();
             double x_end = m.x_at_peak * 1.5;
             if (m.curve) {
@@ -515,16 +547,19 @@ private:
         return {{"dataset", data_.name}, {"tests", tests}};
     }
 
-    json table(const std::vector<TestComparison>& base_cmp, const std::vector<TestComparison>& final_cmp) const {
+    json table(const std::vector<TestComparison>& base_cmp,
+               const std::vector<TestComparison>& final_cmp) const {
         json rows = json::array();
         for (std::size_t i = 0; i < data_.tests.size(); ++i) {
             const MeasuredTest& m = data_.tests[i];
-            rows.push_back({static_cast<double>(i + 1), static_cast<double>(m.group + 1), m.speed_mm_min, m.temperature_C,
-                            m.direction == "XMD" ? 1.0 : 0.0, base_cmp[i].error, final_cmp[i].error,
-                            std::exp(-base_cmp[i].peak_log_ratio) - 1.0, std::exp(-final_cmp[i].peak_log_ratio) - 1.0});
+            rows.push_back({static_cast<double>(i + 1), static_cast<double>(m.group + 1), m.speed_mm_min,
+                            m.temperature_C, m.direction == "XMD" ? 1.0 : 0.0, base_cmp[i].error,
+                            final_cmp[i].error, std::exp(-base_cmp[i].peak_log_ratio) - 1.0,
+                            std::exp(-final_cmp[i].peak_log_ratio) - 1.0});
         }
-        return {{"columns", {"test", "condition", "speed_mm_min", "temperature_C", "xmd", "baseline_error",
-                             "selected_error", "baseline_peak_error", "selected_peak_error"}},
+        return {{"columns",
+                 {"test", "condition", "speed_mm_min", "temperature_C", "xmd", "baseline_error",
+                  "selected_error", "baseline_peak_error", "selected_peak_error"}},
                 {"rows", rows}};
     }
 };

@@ -45,8 +45,8 @@ struct DiscrepancyOutcome {
 };
 
 // Throws io::JobError with the reason (bad spec, a failed calibration or child), io::JobCancelled.
-DiscrepancyOutcome run_discrepancy(const nlohmann::json& spec, const ChildPreparer& prepare, const CurveRunner& run,
-                                   const DiscrepancyHooks& hooks = {});
+DiscrepancyOutcome run_discrepancy(const nlohmann::json& spec, const ChildPreparer& prepare,
+                                   const CurveRunner& run, const DiscrepancyHooks& hooks = {});
 
 // The default tensile / puncture templates (the paper's 1-layer specimens; see schemas/examples).
 nlohmann::json default_discrepancy_templates();

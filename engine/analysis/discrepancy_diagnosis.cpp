@@ -56,12 +56,15 @@ struct ConditionFit {
     int dof = 0;
 };
 
-ConditionFit fit_conditions(const MeasuredDataset& d, const std::vector<TestComparison>& cmp, const NoiseFloor& noise) {
+ConditionFit fit_conditions(const MeasuredDataset& d, const std::vector<TestComparison>& cmp,
+                            const NoiseFloor& noise) {
     ConditionFit f;
     f.rate = varies_within_a_kind(d, [](const MeasuredTest& t) { return std::log10(t.speed_mm_min); });
     f.temperature = varies_within_a_kind(d, [](const MeasuredTest& t) { return t.temperature_C; });
-    f.direction = varies_within_a_kind(d, [](const MeasuredTest& t) { return t.direction == "XMD" ? 1.0 : 0.0; }) &&
-                  std::any_of(d.tests.begin(), d.tests.end(), [](const MeasuredTest& t) { return t.direction == "MD"; });
+    f.direction =
+        varies_within_a_kind(d, [](const MeasuredTest& t) { return t.direction == "XMD" ? 1.0 : 0.0; }) &&
+        std::any_of(d.tests.begin(), d.tests.end(),
+                    [](const MeasuredTest& t) { return t.direction == "MD"; });
     std::vector<std::string> kinds;
     for (const auto& t : d.tests)
         if (std::find(kinds.begin(), kinds.end(), t.kind) == kinds.end()) kinds.push_back(t.kind);
@@ -125,8 +128,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                    const DiagnosisOptions& o, const std::set<Effect>& allowed) {
     Diagnosis out;
     out.tested = json::array();
-    auto consider = [&](Effect e, bool assessable, double t, double size, double hint, json evidence, bool large,
-                        const std::string& why) {
+    auto consider = [&](Effect e, bool assessable, double t, double size, double hint, json evidence,
+                        bool large, const std::string& why) {
         json row = {{"effect", effect_name(e)}, {"assessable", assessable}};
         if (assessable) {
             row["t"] = t;
@@ -137,24 +140,28 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
         row["why"] = why;
         if (significant && !allowed.count(e)) row["why"] = why + " (not among the effects this job may try)";
         out.tested.push_back(row);
-        if (significant && allowed.count(e)) out.candidates.push_back({e, t, size, hint, std::move(evidence)});
+        if (significant && allowed.count(e))
+            out.candidates.push_back({e, t, size, hint, std::move(evidence)});
     };
 
     const ConditionFit cf = fit_conditions(d, cmp, noise);
-    const std::string sd_note = "residual sd " + num(cf.residual_sd) + ", replicate sd " + num(noise.peak_log_sd);
+    const std::string sd_note =
+        "residual sd " + num(cf.residual_sd) + ", replicate sd " + num(noise.peak_log_sd);
     {
         const double total = std::abs(cf.b_rate) * cf.span_rate;
         const double pct = 100 * (std::exp(cf.b_rate) - 1);
-        consider(Effect::RateDependence, cf.rate, cf.t_rate, cf.b_rate / std::log(10.0), cf.b_rate / std::log(10.0),
-                 {{"peak_change_percent_per_decade_of_speed", pct},
-                  {"t", cf.t_rate},
-                  {"speed_range_decades", cf.span_rate},
-                  {"speeds_mm_min", d.distinct_speeds()},
-                  {"implied_rate_exponent", cf.b_rate / std::log(10.0)}},
-                 total > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
-                 cf.rate ? "measured/model peak changes " + num(pct) + " % per decade of speed (t = " + num(cf.t_rate) +
-                               ", " + sd_note + ")"
-                         : "the speed does not vary within a test kind (or is confounded with another condition)");
+        consider(
+            Effect::RateDependence, cf.rate, cf.t_rate, cf.b_rate / std::log(10.0),
+            cf.b_rate / std::log(10.0),
+            {{"peak_change_percent_per_decade_of_speed", pct},
+             {"t", cf.t_rate},
+             {"speed_range_decades", cf.span_rate},
+             {"speeds_mm_min", d.distinct_speeds()},
+             {"implied_rate_exponent", cf.b_rate / std::log(10.0)}},
+            total > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
+            cf.rate ? "measured/model peak changes " + num(pct) +
+                          " % per decade of speed (t = " + num(cf.t_rate) + ", " + sd_note + ")"
+                    : "the speed does not vary within a test kind (or is confounded with another condition)");
     }
     {
         const double total = std::abs(cf.b_temp) * cf.span_temp;
@@ -164,8 +171,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                   {"temperature_range_C", cf.span_temp},
                   {"temperatures_C", d.distinct_temperatures()}},
                  total > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
-                 cf.temperature ? "measured/model peak changes " + num(100 * cf.b_temp) + " % per C (t = " +
-                                      num(cf.t_temp) + ", " + sd_note + ")"
+                 cf.temperature ? "measured/model peak changes " + num(100 * cf.b_temp) +
+                                      " % per C (t = " + num(cf.t_temp) + ", " + sd_note + ")"
                                 : "the temperature does not vary within a test kind (or is confounded)");
     }
     {
@@ -173,8 +180,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
         consider(Effect::Anisotropy, cf.direction, cf.t_dir, ratio, -cf.b_dir,
                  {{"xmd_to_md_peak_ratio", ratio}, {"t", cf.t_dir}},
                  std::abs(cf.b_dir) > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
-                 cf.direction ? "measured/model peak XMD/MD ratio " + num(ratio) + " (t = " + num(cf.t_dir) + ", " +
-                                    sd_note + ")"
+                 cf.direction ? "measured/model peak XMD/MD ratio " + num(ratio) + " (t = " + num(cf.t_dir) +
+                                    ", " + sd_note + ")"
                               : "the tests do not cover both MD and XMD within a test kind");
     }
     std::vector<double> shape, post;
@@ -188,9 +195,10 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
         consider(Effect::PreYieldNonlinearity, m.n >= 2, m.t, ratio, ratio,
                  {{"initial_slope_over_secant_measured_to_model", ratio}, {"t", m.t}, {"tests", m.n}},
                  m.mean > std::log(o.min_shape_ratio),
-                 m.n >= 2 ? "the measured initial slope / secant to peak is " + num(ratio) + " x the model's (t = " +
-                                num(m.t) + " over " + std::to_string(m.n) + " curves)"
-                          : "fewer than 2 measured curves: the pre-yield shape cannot be compared");
+                 m.n >= 2
+                     ? "the measured initial slope / secant to peak is " + num(ratio) +
+                           " x the model's (t = " + num(m.t) + " over " + std::to_string(m.n) + " curves)"
+                     : "fewer than 2 measured curves: the pre-yield shape cannot be compared");
     }
     {
         const MeanT m = mean_t(post, noise.post_peak_sd);
@@ -208,17 +216,18 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                   {"t", m.t},
                   {"tests", m.n}},
                  m.mean > o.min_post_peak_excess,
-                 m.n >= 2 ? "after its peak the measurement carries " + num(m.mean) +
-                                " x peak more force on average than the model (t = " + num(m.t) + ")"
-                          : "fewer than 2 measured curves reach past their peak: ductility cannot be compared");
+                 m.n >= 2
+                     ? "after its peak the measurement carries " + num(m.mean) +
+                           " x peak more force on average than the model (t = " + num(m.t) + ")"
+                     : "fewer than 2 measured curves reach past their peak: ductility cannot be compared");
     }
     std::sort(out.candidates.begin(), out.candidates.end(),
               [](const Candidate& a, const Candidate& b) { return std::abs(a.t) > std::abs(b.t); });
     return out;
 }
 
-json unexplained_structure(const MeasuredDataset& d, const std::vector<TestComparison>& cmp, const NoiseFloor& noise,
-                           const DiagnosisOptions& o) {
+json unexplained_structure(const MeasuredDataset& d, const std::vector<TestComparison>& cmp,
+                           const NoiseFloor& noise, const DiagnosisOptions& o) {
     json out = json::array();
     const double region_floor = std::max(o.min_region_residual, 3 * noise.curve_nrmse);
     for (std::size_t r = 0; r < 3; ++r) {
@@ -236,14 +245,17 @@ json unexplained_structure(const MeasuredDataset& d, const std::vector<TestCompa
         if (std::abs(m.mean) < region_floor || std::abs(m.t) < o.t_critical) continue;
         std::sort(lo_x.begin(), lo_x.end());
         std::sort(hi_x.begin(), hi_x.end());
-        out.push_back({{"where", {{"region", kRegions[r].name},
-                                  {"from", lo_x[lo_x.size() / 2]},
-                                  {"to", hi_x[hi_x.size() / 2]},
-                                  {"axis", "strain or displacement_mm (median over the tests)"}}},
-                       {"evidence", {{"mean_residual_fraction_of_peak", m.mean}, {"t", m.t}, {"tests", m.n}}},
-                       {"note", std::string("the model is ") + (m.mean > 0 ? "above" : "below") +
-                                    " the measurements by " + num(100 * std::abs(m.mean)) +
-                                    " % of the peak on average in this region, after every candidate effect was tried"}});
+        out.push_back(
+            {{"where",
+              {{"region", kRegions[r].name},
+               {"from", lo_x[lo_x.size() / 2]},
+               {"to", hi_x[hi_x.size() / 2]},
+               {"axis", "strain or displacement_mm (median over the tests)"}}},
+             {"evidence", {{"mean_residual_fraction_of_peak", m.mean}, {"t", m.t}, {"tests", m.n}}},
+             {"note",
+              std::string("the model is ") + (m.mean > 0 ? "above" : "below") + " the measurements by " +
+                  num(100 * std::abs(m.mean)) +
+                  " % of the peak on average in this region, after every candidate effect was tried"}});
     }
     std::map<std::string, std::vector<double>> by_kind;
     for (const auto& c : cmp) by_kind[d.tests[c.test].kind].push_back(c.peak_log_ratio);
@@ -252,12 +264,15 @@ json unexplained_structure(const MeasuredDataset& d, const std::vector<TestCompa
         const bool large = std::abs(m.mean) >= std::max(o.min_kind_offset, 3 * noise.peak_log_sd);
         if (!large || std::abs(m.t) < o.t_critical) continue;
         const double model_over_measured = std::exp(-m.mean);
-        out.push_back({{"where", {{"kind", kind}, {"metric", "peak"}}},
-                       {"evidence", {{"model_to_measured_peak_ratio", model_over_measured}, {"t", m.t}, {"tests", m.n}}},
-                       {"note", "the model's " + kind + " peak is " + num(model_over_measured) +
-                                    " x the measured one on average; no effect of the vocabulary maps to an offset of "
-                                    "one test kind" +
-                                    (noise.assumed ? " (the noise floor is assumed, not measured: weak evidence)" : "")}});
+        out.push_back(
+            {{"where", {{"kind", kind}, {"metric", "peak"}}},
+             {"evidence",
+              {{"model_to_measured_peak_ratio", model_over_measured}, {"t", m.t}, {"tests", m.n}}},
+             {"note",
+              "the model's " + kind + " peak is " + num(model_over_measured) +
+                  " x the measured one on average; no effect of the vocabulary maps to an offset of "
+                  "one test kind" +
+                  (noise.assumed ? " (the noise floor is assumed, not measured: weak evidence)" : "")}});
     }
     return out;
 }
@@ -266,20 +281,26 @@ json data_support(const MeasuredDataset& d, const NoiseFloor& noise) {
     json s = json::array();
     std::size_t curves = 0;
     for (const auto& t : d.tests) curves += t.curve ? 1 : 0;
-    s.push_back(std::to_string(d.tests.size()) + " tests in " + std::to_string(d.groups.size()) + " conditions, " +
-                std::to_string(curves) + " with a measured curve.");
+    s.push_back(std::to_string(d.tests.size()) + " tests in " + std::to_string(d.groups.size()) +
+                " conditions, " + std::to_string(curves) + " with a measured curve.");
     if (noise.assumed)
-        s.push_back("No replicates: the noise floor is assumed, not measured, so no departure can be shown to exceed "
-                    "the scatter of the test; every finding would be a guess and none is named with confidence.");
+        s.push_back(
+            "No replicates: the noise floor is assumed, not measured, so no departure can be shown to exceed "
+            "the scatter of the test; every finding would be a guess and none is named with confidence.");
     if (curves < 2)
-        s.push_back("Summary values only: the curve shape (pre_yield_nonlinearity, post_yield_ductility) cannot be "
-                    "assessed; a linear-to-brittle model matches any single peak and strain at peak by construction.");
+        s.push_back(
+            "Summary values only: the curve shape (pre_yield_nonlinearity, post_yield_ductility) cannot be "
+            "assessed; a linear-to-brittle model matches any single peak and strain at peak by "
+            "construction.");
     if (!varies_within_a_kind(d, [](const MeasuredTest& t) { return std::log10(t.speed_mm_min); }))
-        s.push_back("One speed per test kind: rate_dependence cannot be separated from the difference between kinds.");
+        s.push_back(
+            "One speed per test kind: rate_dependence cannot be separated from the difference between "
+            "kinds.");
     if (!varies_within_a_kind(d, [](const MeasuredTest& t) { return t.temperature_C; }))
         s.push_back("One temperature: temperature_dependence cannot be assessed.");
     if (d.distinct_directions().size() < 2 ||
-        std::none_of(d.tests.begin(), d.tests.end(), [](const MeasuredTest& t) { return t.direction == "XMD"; }))
+        std::none_of(d.tests.begin(), d.tests.end(),
+                     [](const MeasuredTest& t) { return t.direction == "XMD"; }))
         s.push_back("Directions not both given (MD and XMD): anisotropy cannot be assessed.");
     return s;
 }

@@ -23,12 +23,13 @@
 namespace gmdem::analysis {
 
 struct DiagnosisOptions {
-    double t_critical = 4.0;              // significance of a pattern (several effects are tested at once)
-    double min_condition_effect = 0.03;   // smallest peak change over the data's range of a condition (ln units)
-    double min_shape_ratio = 1.25;        // smallest measured/model ratio of (initial slope / secant)
-    double min_post_peak_excess = 0.10;   // smallest excess of mean post-peak force, in fractions of the peak
-    double min_region_residual = 0.05;    // smallest unexplained mean residual in a curve region (/ peak)
-    double min_kind_offset = 0.10;        // smallest unexplained peak offset of a test kind (ln units)
+    double t_critical = 4.0;  // significance of a pattern (several effects are tested at once)
+    double min_condition_effect =
+        0.03;                       // smallest peak change over the data's range of a condition (ln units)
+    double min_shape_ratio = 1.25;  // smallest measured/model ratio of (initial slope / secant)
+    double min_post_peak_excess = 0.10;  // smallest excess of mean post-peak force, in fractions of the peak
+    double min_region_residual = 0.05;   // smallest unexplained mean residual in a curve region (/ peak)
+    double min_kind_offset = 0.10;       // smallest unexplained peak offset of a test kind (ln units)
 };
 
 struct Candidate {

@@ -24,7 +24,8 @@ void set_dotted_path(nlohmann::json& job, const std::string& path, const nlohman
     if (keys.size() >= 3 && keys[0] == "parameters" && keys[1] == "overrides" && job.is_object()) {
         nlohmann::json& params = job["parameters"];
         if (params.is_string()) {
-            params = nlohmann::json{{"set", params.get<std::string>()}, {"overrides", nlohmann::json::object()}};
+            params =
+                nlohmann::json{{"set", params.get<std::string>()}, {"overrides", nlohmann::json::object()}};
         } else if (params.is_object() && params.contains("inline")) {
             keys[1] = "inline";  // inline parameters take the value directly
             params.erase("resolved_from");

@@ -33,7 +33,8 @@ struct Points {
     std::vector<double> model, measured, weight;
 };
 
-Points points_for(const FitSetup& s, const json& params, const std::vector<std::size_t>& tests, const std::string& label) {
+Points points_for(const FitSetup& s, const json& params, const std::vector<std::size_t>& tests,
+                  const std::string& label) {
     Points p;
     const MeasuredDataset& d = *s.data;
     for (const std::size_t t : tests) {
@@ -138,10 +139,11 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
     }
     {
         const json base = apply_extensions(s.baseline, s.fixed, s.context, 1.0);
-        r.baseline_objective = score(points_for(s, base, fit_tests, "discrepancy: model without " +
-                                                                        std::string(effect_name(x.effect))),
-                                     false)
-                                   .sse;
+        r.baseline_objective =
+            score(points_for(s, base, fit_tests,
+                             "discrepancy: model without " + std::string(effect_name(x.effect))),
+                  false)
+                .sse;
     }
     Evaluation cur = eval(u);
     // Alternative starts (Extension::alternative_starts) when no start was given: the best one is the
@@ -161,8 +163,9 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
                 cur = ea;
             }
         }
-    if (!cur.ok) throw io::JobError(std::string("the ") + effect_name(x.effect) + " extension cannot run at its start point " +
-                                    values_label(x, to_values(u)));
+    if (!cur.ok)
+        throw io::JobError(std::string("the ") + effect_name(x.effect) +
+                           " extension cannot run at its start point " + values_label(x, to_values(u)));
     Eigen::MatrixXd J(cur.r.size(), static_cast<Eigen::Index>(np));
     double mu = 1e-2;
     const double h = 0.04;
@@ -204,7 +207,8 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         }
         if (r.converged) break;
     }
-    if (!r.converged) r.notes.push_back("stopped at the iteration limit (" + std::to_string(s.max_iterations) + ")");
+    if (!r.converged)
+        r.notes.push_back("stopped at the iteration limit (" + std::to_string(s.max_iterations) + ")");
     r.extension.values = to_values(u);
     r.level = cur.level;
     r.objective = cur.sse;
@@ -247,11 +251,16 @@ bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::siz
         return std::any_of(m.begin(), m.end(), [](const auto& kv) { return kv.second.size() >= 2; });
     };
     switch (e) {
-        case Effect::RateDependence: return two(speeds);
-        case Effect::TemperatureDependence: return two(temps);
-        case Effect::Anisotropy: return dirs.size() >= 2;
-        case Effect::PreYieldNonlinearity: return curve;
-        case Effect::PostYieldDuctility: return post;
+        case Effect::RateDependence:
+            return two(speeds);
+        case Effect::TemperatureDependence:
+            return two(temps);
+        case Effect::Anisotropy:
+            return dirs.size() >= 2;
+        case Effect::PreYieldNonlinearity:
+            return curve;
+        case Effect::PostYieldDuctility:
+            return post;
     }
     return false;
 }
@@ -271,7 +280,8 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
             if (d.tests[t].group != g) fit.push_back(t);
         if (!identifiable(d, x.effect, fit)) {
             ++h.skipped;
-            h.detail.push_back({{"held_out", d.groups[g].key}, {"skipped", "the effect cannot be identified without it"}});
+            h.detail.push_back(
+                {{"held_out", d.groups[g].key}, {"skipped", "the effect cannot be identified without it"}});
             continue;
         }
         const FitResult fold = fit_extension(fold_setup, x, fit, &full.extension.values);

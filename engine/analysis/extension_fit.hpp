@@ -27,22 +27,22 @@ namespace gmdem::analysis {
 struct FitSetup {
     const MeasuredDataset* data = nullptr;
     TestSimulator* simulator = nullptr;
-    nlohmann::json baseline;                 // the calibrated baseline parameters (complete set)
-    std::vector<AppliedExtension> fixed;     // other extensions, held at their values
+    nlohmann::json baseline;              // the calibrated baseline parameters (complete set)
+    std::vector<AppliedExtension> fixed;  // other extensions, held at their values
     ExtensionContext context;
-    std::size_t curve_points = 40;           // measured points per curve the objective uses
+    std::size_t curve_points = 40;  // measured points per curve the objective uses
     int max_iterations = 8;
 };
 
 struct FitResult {
     AppliedExtension extension;
-    std::vector<double> sigma;   // one standard error per parameter (linearised, residual-scaled)
+    std::vector<double> sigma;  // one standard error per parameter (linearised, residual-scaled)
     double level = 1;
-    double objective = 0;        // the objective at the fit
+    double objective = 0;  // the objective at the fit
     double baseline_objective = 0;
     int evaluations = 0;
     bool converged = false;
-    double aic_change = 0;       // n ln(SSE / SSE_baseline) + 2 k, k = parameters + level
+    double aic_change = 0;  // n ln(SSE / SSE_baseline) + 2 k, k = parameters + level
     std::vector<std::string> notes;
 };
 
@@ -53,13 +53,15 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
 nlohmann::json fitted_parameters(const FitSetup& s, const FitResult& r);
 
 // Simulates the tests' conditions with a parameter set and compares each test.
-std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulator& sim, const nlohmann::json& params,
+std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulator& sim,
+                                           const nlohmann::json& params,
                                            const std::vector<std::size_t>& tests, const std::string& label);
 
 struct HeldOut {
     int folds = 0, skipped = 0;
     double before = 0, after = 0;  // RMS of the held-out tests' errors: baseline, extended
-    nlohmann::json detail = nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
+    nlohmann::json detail =
+        nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
 };
 
 // `baseline_cmp`: the baseline's comparison for every test of the dataset (indexed by test).

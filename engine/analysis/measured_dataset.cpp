@@ -64,7 +64,8 @@ MeasuredDataset parse_measured_dataset(const json& input, bool need_tensile) {
     if (!doc.contains("material") || !doc["material"].is_object())
         throw std::invalid_argument("/dataset/material: required object is missing");
     d.thickness_mm = number_at(doc["material"], "thickness_mm", 0);
-    if (!(d.thickness_mm > 0)) throw std::invalid_argument("/dataset/material/thickness_mm: must be a number > 0");
+    if (!(d.thickness_mm > 0))
+        throw std::invalid_argument("/dataset/material/thickness_mm: must be a number > 0");
     if (!doc.contains("tests") || !doc["tests"].is_array() || doc["tests"].empty())
         throw std::invalid_argument("/dataset/tests: must be a non-empty list");
     std::map<std::string, std::size_t> group_of;
@@ -104,11 +105,12 @@ MeasuredDataset parse_measured_dataset(const json& input, bool need_tensile) {
             }
         }
         if (!(m.peak > 0))
-            throw std::invalid_argument(ptr + ": needs a curve or a summary with " +
-                                        (m.kind == "tensile" ? "yield_strength_kN_per_m" : "puncture_resistance_N") +
-                                        " > 0");
-        const std::string key = m.kind + " " + fmt(m.speed_mm_min) + " mm/min " + fmt(m.temperature_C) + " C" +
-                                (m.direction.empty() ? "" : " " + m.direction) + " " + fmt(m.thickness_mm) + " mm";
+            throw std::invalid_argument(
+                ptr + ": needs a curve or a summary with " +
+                (m.kind == "tensile" ? "yield_strength_kN_per_m" : "puncture_resistance_N") + " > 0");
+        const std::string key = m.kind + " " + fmt(m.speed_mm_min) + " mm/min " + fmt(m.temperature_C) +
+                                " C" + (m.direction.empty() ? "" : " " + m.direction) + " " +
+                                fmt(m.thickness_mm) + " mm";
         auto [it, inserted] = group_of.try_emplace(key, d.groups.size());
         if (inserted) {
             ConditionGroup g;
@@ -139,8 +141,9 @@ MeasuredDataset parse_measured_dataset(const json& input, bool need_tensile) {
             d.reference_group = g;
     }
     if (need_tensile && !found)
-        throw std::invalid_argument("/dataset/tests: the baseline is calibrated on tensile tests and the dataset has none "
-                                    "(give \"start\": a parameter-set name to skip the calibration)");
+        throw std::invalid_argument(
+            "/dataset/tests: the baseline is calibrated on tensile tests and the dataset has none "
+            "(give \"start\": a parameter-set name to skip the calibration)");
     return d;
 }
 

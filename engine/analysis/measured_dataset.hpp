@@ -15,22 +15,22 @@ namespace gmdem::analysis {
 
 struct MeasuredTest {
     std::string id;
-    std::string kind;            // "tensile" | "puncture"
+    std::string kind;  // "tensile" | "puncture"
     std::string standard;
-    double speed_mm_min = 0;     // the lab's crosshead / probe speed
+    double speed_mm_min = 0;  // the lab's crosshead / probe speed
     double temperature_C = 23;
     std::string direction;       // "MD" | "XMD" | "" (not stated)
     double thickness_mm = 0;     // the test's own (override) or the material's
     std::optional<Curve> curve;  // x: strain or displacement [mm]; y: kN/m or N
     // Summary values (from the dataset's summary, or read off the curve when there is one).
-    double peak = 0;             // yield strength [kN/m] or puncture resistance [N]
-    double x_at_peak = 0;        // elongation at yield [-] or displacement at peak [mm]; 0 when unknown
-    std::size_t group = 0;       // index into MeasuredDataset::groups
+    double peak = 0;        // yield strength [kN/m] or puncture resistance [N]
+    double x_at_peak = 0;   // elongation at yield [-] or displacement at peak [mm]; 0 when unknown
+    std::size_t group = 0;  // index into MeasuredDataset::groups
 };
 
 // One test condition; its tests are replicates.
 struct ConditionGroup {
-    std::string key;             // e.g. "tensile 50 mm/min 23 C MD 1.5 mm"
+    std::string key;  // e.g. "tensile 50 mm/min 23 C MD 1.5 mm"
     std::string kind;
     double speed_mm_min = 0, temperature_C = 23, thickness_mm = 0;
     std::string direction;
@@ -39,7 +39,7 @@ struct ConditionGroup {
 
 struct MeasuredDataset {
     std::string name;
-    double thickness_mm = 0;     // the material's
+    double thickness_mm = 0;  // the material's
     std::vector<MeasuredTest> tests;
     std::vector<ConditionGroup> groups;
     std::size_t reference_group = 0;  // the tensile condition the baseline is calibrated on

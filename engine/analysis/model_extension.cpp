@@ -9,18 +9,24 @@ using nlohmann::json;
 
 const char* effect_name(Effect e) {
     switch (e) {
-        case Effect::PreYieldNonlinearity: return "pre_yield_nonlinearity";
-        case Effect::PostYieldDuctility: return "post_yield_ductility";
-        case Effect::RateDependence: return "rate_dependence";
-        case Effect::TemperatureDependence: return "temperature_dependence";
-        case Effect::Anisotropy: return "anisotropy";
+        case Effect::PreYieldNonlinearity:
+            return "pre_yield_nonlinearity";
+        case Effect::PostYieldDuctility:
+            return "post_yield_ductility";
+        case Effect::RateDependence:
+            return "rate_dependence";
+        case Effect::TemperatureDependence:
+            return "temperature_dependence";
+        case Effect::Anisotropy:
+            return "anisotropy";
     }
     return "?";
 }
 
 const std::vector<Effect>& all_effects() {
     static const std::vector<Effect> all = {Effect::PreYieldNonlinearity, Effect::PostYieldDuctility,
-                                            Effect::RateDependence, Effect::TemperatureDependence, Effect::Anisotropy};
+                                            Effect::RateDependence, Effect::TemperatureDependence,
+                                            Effect::Anisotropy};
     return all;
 }
 
@@ -37,8 +43,10 @@ Extension extension_for(Effect e, double hint) {
     switch (e) {
         case Effect::PreYieldNonlinearity:
             x.law_component = "elastoplastic";
-            x.description = "elastoplastic bond with a curved pre-yield branch F = Fy (1 - (1 - e/u_y)^n) (Jeon & Yoo 1997), "
-                            "its elongation at the strength u_y scaled by yield_elongation_factor (through E)";
+            x.description =
+                "elastoplastic bond with a curved pre-yield branch F = Fy (1 - (1 - e/u_y)^n) (Jeon & Yoo "
+                "1997), "
+                "its elongation at the strength u_y scaled by yield_elongation_factor (through E)";
             // The branch ends with a zero tangent at the bond strength, so on a specimen whose strain is not
             // uniform (the D6693 dog bone) its most strained bonds plateau first and the peak comes earlier;
             // the elongation at the strength (u_y = Fy / Kn, moved by E alone, the strengths kept) lets the
@@ -48,8 +56,9 @@ Extension extension_for(Effect e, double hint) {
             break;
         case Effect::PostYieldDuctility:
             x.law_component = "elastoplastic";
-            x.description = "elastoplastic bond: yields at yield_fraction x Cn A, then follows hardening_ratio x Kn "
-                            "(< 0 softens) until its ultimate plastic elongation";
+            x.description =
+                "elastoplastic bond: yields at yield_fraction x Cn A, then follows hardening_ratio x Kn "
+                "(< 0 softens) until its ultimate plastic elongation";
             x.parameters = {{"yield_fraction", "-", 0.4, 1.0, clampi(hint, 0.5, 0.95)},
                             {"hardening_ratio", "-", -0.5, 0.3, -0.05}};
             // Softening strong enough to drop after yield, and a yield at the peak that softens to the draw.
@@ -57,19 +66,23 @@ Extension extension_for(Effect e, double hint) {
             break;
         case Effect::RateDependence:
             x.law_component = "rate-dependent";
-            x.description = "bond strength and stiffness x (rate / rate_ref)^m at the physical lab strain rate "
-                            "(power-law form of the Eyring law)";
+            x.description =
+                "bond strength and stiffness x (rate / rate_ref)^m at the physical lab strain rate "
+                "(power-law form of the Eyring law)";
             x.parameters = {{"rate_exponent", "-", -0.1, 0.3, clampi(hint, -0.09, 0.25)}};
             break;
         case Effect::TemperatureDependence:
             x.law_component = "rate-dependent";
-            x.description = "bond strength and stiffness x (1 + c (T - T_ref)), the linear shift of HDPE's yield "
-                            "stress near room temperature";
-            x.parameters = {{"temperature_coefficient_per_C", "1/C", -0.03, 0.03, clampi(hint, -0.025, 0.025)}};
+            x.description =
+                "bond strength and stiffness x (1 + c (T - T_ref)), the linear shift of HDPE's yield "
+                "stress near room temperature";
+            x.parameters = {
+                {"temperature_coefficient_per_C", "1/C", -0.03, 0.03, clampi(hint, -0.025, 0.025)}};
             break;
         case Effect::Anisotropy:
             x.law_component = "anisotropic";
-            x.description = "bond strength and stiffness x (1 + a cos 2 theta), theta from the machine direction";
+            x.description =
+                "bond strength and stiffness x (1 + a cos 2 theta), theta from the machine direction";
             x.parameters = {{"anisotropy", "-", -0.6, 0.6, clampi(hint, -0.5, 0.5)}};
             break;
     }
@@ -82,15 +95,17 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
     for (const auto& x : extensions) {
         const auto& v = x.values;
         auto need = [&](std::size_t n) {
-            if (v.size() != n) throw std::invalid_argument(std::string("extension ") + effect_name(x.effect) +
-                                                           " takes " + std::to_string(n) + " values");
+            if (v.size() != n)
+                throw std::invalid_argument(std::string("extension ") + effect_name(x.effect) + " takes " +
+                                            std::to_string(n) + " values");
         };
         switch (x.effect) {
             case Effect::PreYieldNonlinearity:
                 need(2);
                 elastoplastic = true;
                 p["nonlinearity_exponent"] = v[0];
-                p["particle_modulus_Pa"] = p.value("particle_modulus_Pa", 0.0) / v[1];  // u_y = Fy / Kn x v[1]
+                p["particle_modulus_Pa"] =
+                    p.value("particle_modulus_Pa", 0.0) / v[1];  // u_y = Fy / Kn x v[1]
                 break;
             case Effect::PostYieldDuctility:
                 need(2);
@@ -112,7 +127,8 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
                 p["temperature_coefficient_strength_per_C"] = v[0];
                 p["temperature_coefficient_stiffness_per_C"] = v[0];
                 p["reference_temperature_C"] = ctx.reference_temperature_C;
-                if (!p.contains("reference_strain_rate_per_s") || !(p["reference_strain_rate_per_s"].get<double>() > 0))
+                if (!p.contains("reference_strain_rate_per_s") ||
+                    !(p["reference_strain_rate_per_s"].get<double>() > 0))
                     p["reference_strain_rate_per_s"] = ctx.reference_strain_rate_per_s;
                 break;
             case Effect::Anisotropy:
@@ -124,8 +140,8 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
         }
     }
     std::string law;
-    for (const auto& [on, name] : {std::pair{elastoplastic, "elastoplastic"}, std::pair{rate, "rate-dependent"},
-                                   std::pair{aniso, "anisotropic"}})
+    for (const auto& [on, name] : {std::pair{elastoplastic, "elastoplastic"},
+                                   std::pair{rate, "rate-dependent"}, std::pair{aniso, "anisotropic"}})
         if (on) law += (law.empty() ? "" : "+") + std::string(name);
     p["bond_law"] = law.empty() ? "cohesive-brittle" : law;
     if (level != 1.0)

@@ -1,13 +1,15 @@
 #pragma once
 // The named effects the discrepancy analysis can find, and for each the bond-law extension that carries its
 // physics (engine/core/bond_law_*.hpp) and the few parameters a fit adjusts:
-//   pre_yield_nonlinearity  elastoplastic bond, Jeon & Yoo pre-yield exponent n (initial tangent = n x secant)
-//   post_yield_ductility    elastoplastic bond: yield force below breakage (yield_fraction), post-yield slope
-//                           (hardening_ratio, < 0 softens); the ultimate plastic elongation is set long enough
-//                           to carry the measured range (stated in the result)
-//   rate_dependence         rate-dependent bond: strength and stiffness x (rate / rate_ref)^m, the PHYSICAL lab rate
-//   temperature_dependence  rate-dependent bond: strength and stiffness x (1 + c (T - T_ref))
-//   anisotropy              anisotropic bond: strength and stiffness x (1 + a cos 2 theta) to the machine direction
+//   pre_yield_nonlinearity  elastoplastic bond, Jeon & Yoo pre-yield exponent n (initial tangent = n x
+//   secant) post_yield_ductility    elastoplastic bond: yield force below breakage (yield_fraction),
+//   post-yield slope
+//                           (hardening_ratio, < 0 softens); the ultimate plastic elongation is set long
+//                           enough to carry the measured range (stated in the result)
+//   rate_dependence         rate-dependent bond: strength and stiffness x (rate / rate_ref)^m, the PHYSICAL
+//   lab rate temperature_dependence  rate-dependent bond: strength and stiffness x (1 + c (T - T_ref))
+//   anisotropy              anisotropic bond: strength and stiffness x (1 + a cos 2 theta) to the machine
+//   direction
 // The references (rate_ref, T_ref) are the reference condition's, where the baseline was calibrated, so each
 // extension leaves the calibrated condition where it was.
 #include <optional>
@@ -18,15 +20,21 @@
 
 namespace gmdem::analysis {
 
-enum class Effect { PreYieldNonlinearity, PostYieldDuctility, RateDependence, TemperatureDependence, Anisotropy };
+enum class Effect {
+    PreYieldNonlinearity,
+    PostYieldDuctility,
+    RateDependence,
+    TemperatureDependence,
+    Anisotropy
+};
 
 const char* effect_name(Effect e);
 std::optional<Effect> effect_from_name(const std::string& name);
 const std::vector<Effect>& all_effects();
 
 struct ExtensionParameter {
-    std::string name;   // e.g. "nonlinearity_exponent"
-    std::string unit;   // "-", "1/C"
+    std::string name;  // e.g. "nonlinearity_exponent"
+    std::string unit;  // "-", "1/C"
     double lo = 0, hi = 0;
     double initial = 0;
 };
@@ -43,7 +51,7 @@ struct Extension {
 struct ExtensionContext {
     double reference_strain_rate_per_s = 0;  // the reference condition's physical strain rate
     double reference_temperature_C = 23;
-    double plastic_elongation_limit = 10;    // ultimate_plastic_strain for post_yield_ductility [-, of rA + rB]
+    double plastic_elongation_limit = 10;  // ultimate_plastic_strain for post_yield_ductility [-, of rA + rB]
 };
 
 // The extension for an effect, with its parameters' bounds and a start value from the evidence

@@ -38,15 +38,19 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
     auto add = [&](double p, double r, const char* step) {
         RootSearchPoint pt{p, r, r / target - 1.0, step};
         res.points.push_back(pt);
-        if (res.points.size() == 1 || std::abs(pt.relative_error) < std::abs(res.best.relative_error)) res.best = pt;
+        if (res.points.size() == 1 || std::abs(pt.relative_error) < std::abs(res.best.relative_error))
+            res.best = pt;
         return pt;
     };
     auto bad_response = [&](const RootSearchPoint& pt) {
         if (pt.response > 0 && std::isfinite(pt.response)) return false;
-        res.reason = "the response at " + num(pt.parameter) + " is " + num(pt.response) + ", not a positive number";
+        res.reason =
+            "the response at " + num(pt.parameter) + " is " + num(pt.response) + ", not a positive number";
         return true;
     };
-    auto done = [&](const RootSearchPoint& pt) { return std::abs(pt.relative_error) <= o.relative_tolerance; };
+    auto done = [&](const RootSearchPoint& pt) {
+        return std::abs(pt.relative_error) <= o.relative_tolerance;
+    };
 
     double r0 = 0;
     if (start_response) {
@@ -83,12 +87,13 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
                 res.exponent = b;
                 step = "secant";
             } else if (same_side && std::abs(dr) <= 1e-9) {
-                res.reason = "the response does not change with the parameter (" + num(cur.response) + " at " +
-                             num(prev.parameter) + " and " + num(cur.parameter) + ")";
+                res.reason = "the response does not change with the parameter (" + num(cur.response) +
+                             " at " + num(prev.parameter) + " and " + num(cur.parameter) + ")";
                 return res;
             } else if (same_side && std::isfinite(slope)) {
-                res.reason = "the response does not increase with the parameter: " + num(prev.response) + " at " +
-                             num(prev.parameter) + " but " + num(cur.response) + " at " + num(cur.parameter);
+                res.reason = "the response does not increase with the parameter: " + num(prev.response) +
+                             " at " + num(prev.parameter) + " but " + num(cur.response) + " at " +
+                             num(cur.parameter);
                 return res;
             }
         }
@@ -123,8 +128,9 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
         bool repeated = false;
         for (const auto& pt : res.points) repeated = repeated || std::abs(pt.parameter / next - 1.0) < 1e-12;
         if (repeated) {
-            res.reason = "the target needs a value outside [" + num(o.min_parameter) + ", " + num(o.max_parameter) +
-                         "] (best " + num(res.best.parameter) + ", error " + pct(res.best.relative_error) + ")";
+            res.reason = "the target needs a value outside [" + num(o.min_parameter) + ", " +
+                         num(o.max_parameter) + "] (best " + num(res.best.parameter) + ", error " +
+                         pct(res.best.relative_error) + ")";
             return res;
         }
 
@@ -142,9 +148,10 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
         slow_steps = std::abs(pt.relative_error) > 0.5 * previous_best ? slow_steps + 1 : 0;
         force_bisection = slow_steps >= 2;
     }
-    res.reason = "no value within " + pct(o.relative_tolerance).substr(1) + " of the target " + num(target) + " after " +
-                 std::to_string(res.evaluations) + " evaluations; best " + num(res.best.parameter) + " gave " +
-                 num(res.best.response) + " (error " + pct(res.best.relative_error) + ")";
+    res.reason = "no value within " + pct(o.relative_tolerance).substr(1) + " of the target " + num(target) +
+                 " after " + std::to_string(res.evaluations) + " evaluations; best " +
+                 num(res.best.parameter) + " gave " + num(res.best.response) + " (error " +
+                 pct(res.best.relative_error) + ")";
     return res;
 }
 

@@ -6,8 +6,8 @@
 // (b = prior_exponent, 1 by default: p1 = p0 target / r0), the next ones secant (b from the two latest
 // points). Safeguards: b is clamped to [min_exponent, max_exponent] (and falls back to the prior when the
 // two points do not give a positive slope); once the target is bracketed, a step that leaves the bracket
-// (or follows two steps that did not halve the error) is replaced by log-space bisection; before that, one step changes p by at
-// most max_step_factor. A near-proportional response converges in 2-4 evaluations.
+// (or follows two steps that did not halve the error) is replaced by log-space bisection; before that, one
+// step changes p by at most max_step_factor. A near-proportional response converges in 2-4 evaluations.
 #include <functional>
 #include <optional>
 #include <string>
@@ -16,15 +16,15 @@
 namespace gmdem::analysis {
 
 struct RootSearchOptions {
-    double target = 0;                  // the response to reach (> 0)
-    double relative_tolerance = 0.01;   // |r / target - 1| <= this
-    int max_evaluations = 8;            // new evaluations (the given start point is not counted)
-    double prior_exponent = 1.0;        // b of the first step
+    double target = 0;                 // the response to reach (> 0)
+    double relative_tolerance = 0.01;  // |r / target - 1| <= this
+    int max_evaluations = 8;           // new evaluations (the given start point is not counted)
+    double prior_exponent = 1.0;       // b of the first step
     double min_exponent = 0.1;
     double max_exponent = 10.0;
-    double max_step_factor = 10.0;      // before bracketing: p changes by at most this factor per step
-    double min_parameter = 0;           // > 0: never evaluate below this
-    double max_parameter = 0;           // > 0: never evaluate above this
+    double max_step_factor = 10.0;  // before bracketing: p changes by at most this factor per step
+    double min_parameter = 0;       // > 0: never evaluate below this
+    double max_parameter = 0;       // > 0: never evaluate above this
 };
 
 struct RootSearchPoint {

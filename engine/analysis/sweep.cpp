@@ -35,18 +35,22 @@ std::string point_text(const std::vector<std::string>& paths, const json& point)
 
 void check_spec(const json& spec) {
     if (!spec.is_object()) throw std::invalid_argument("a sweep must be an object");
-    if (!spec.contains("base") || !spec["base"].is_object()) throw std::invalid_argument("/base: must be a job object");
+    if (!spec.contains("base") || !spec["base"].is_object())
+        throw std::invalid_argument("/base: must be a job object");
     const bool has_list = spec.contains("overrides");
     const bool has_grid = spec.contains("grid");
-    if (has_list == has_grid) throw std::invalid_argument("a sweep needs exactly one of 'overrides' (a list) and 'grid'");
+    if (has_list == has_grid)
+        throw std::invalid_argument("a sweep needs exactly one of 'overrides' (a list) and 'grid'");
     if (has_list) {
         if (!spec["overrides"].is_array() || spec["overrides"].empty())
             throw std::invalid_argument("/overrides: must be a non-empty list of {path: value} objects");
         for (std::size_t i = 0; i < spec["overrides"].size(); ++i)
             if (!spec["overrides"][i].is_object() || spec["overrides"][i].empty())
-                throw std::invalid_argument("/overrides/" + std::to_string(i) + ": must be a non-empty {path: value} object");
+                throw std::invalid_argument("/overrides/" + std::to_string(i) +
+                                            ": must be a non-empty {path: value} object");
         if (spec["overrides"].size() > kMaxSweepChildren)
-            throw std::invalid_argument("/overrides: more than " + std::to_string(kMaxSweepChildren) + " children");
+            throw std::invalid_argument("/overrides: more than " + std::to_string(kMaxSweepChildren) +
+                                        " children");
     } else {
         if (!spec["grid"].is_object() || spec["grid"].empty())
             throw std::invalid_argument("/grid: must be a non-empty {path: [values]} object");
@@ -56,7 +60,8 @@ void check_spec(const json& spec) {
                 throw std::invalid_argument("/grid/" + path + ": must be a non-empty list of values");
             n *= values.size();
             if (n > kMaxSweepChildren)
-                throw std::invalid_argument("/grid: more than " + std::to_string(kMaxSweepChildren) + " children");
+                throw std::invalid_argument("/grid: more than " + std::to_string(kMaxSweepChildren) +
+                                            " children");
         }
     }
 }
@@ -104,8 +109,10 @@ std::vector<SweepChild> expand_sweep(const json& spec) {
     const std::vector<std::string> paths = sweep_override_paths(spec);
     const json& base = spec["base"];
     std::string stem = "sweep";
-    if (spec.contains("label") && spec["label"].is_string()) stem = spec["label"].get<std::string>();
-    else if (base.contains("label") && base["label"].is_string()) stem = base["label"].get<std::string>();
+    if (spec.contains("label") && spec["label"].is_string())
+        stem = spec["label"].get<std::string>();
+    else if (base.contains("label") && base["label"].is_string())
+        stem = base["label"].get<std::string>();
 
     const std::vector<json> points = sweep_points(spec);
     std::vector<SweepChild> children;
@@ -134,8 +141,8 @@ std::vector<SweepChild> expand_sweep(const json& spec) {
 
 const std::vector<std::string>& sweep_metric_columns() {
     static const std::vector<std::string> columns = {
-        "peak_force_N",       "yield_strength_kN_per_m", "elongation_at_yield", "secant_modulus_MPa",
-        "initial_modulus_MPa", "puncture_resistance_N",  "broken_bonds",        "steps",
+        "peak_force_N",        "yield_strength_kN_per_m", "elongation_at_yield", "secant_modulus_MPa",
+        "initial_modulus_MPa", "puncture_resistance_N",   "broken_bonds",        "steps",
         "wall_seconds"};
     return columns;
 }
@@ -151,7 +158,8 @@ json sweep_table(const std::vector<std::string>& override_paths, const std::vect
     json rows = json::array();
     for (std::size_t i = 0; i < children.size(); ++i) {
         json row = json::array();
-        for (const auto& p : override_paths) row.push_back(children[i].point.contains(p) ? children[i].point.at(p) : json());
+        for (const auto& p : override_paths)
+            row.push_back(children[i].point.contains(p) ? children[i].point.at(p) : json());
         const json& s = outcomes[i].summary;
         for (const auto& m : sweep_metric_columns())
             row.push_back(outcomes[i].succeeded && s.is_object() && s.contains(m) ? s.at(m) : json());
@@ -162,14 +170,15 @@ json sweep_table(const std::vector<std::string>& override_paths, const std::vect
     return {{"columns", std::move(columns)}, {"rows", std::move(rows)}};
 }
 
-json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner& run, const SweepHooks& hooks) {
+json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner& run,
+               const SweepHooks& hooks) {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<std::string> paths = sweep_override_paths(spec);
     const std::vector<SweepChild> children = expand_sweep(spec);
     std::vector<SweepChildOutcome> outcomes(children.size());
     std::vector<json> entries(children.size());
     std::size_t succeeded = 0, done = 0;
-    std::mutex mutex;              // guards succeeded, done, the hook
+    std::mutex mutex;               // guards succeeded, done, the hook
     std::atomic<bool> stop{false};  // a child was cancelled: start no other
     std::exception_ptr cancelled;
     auto run_one = [&](std::size_t i) {
@@ -188,10 +197,15 @@ json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner
         } catch (const std::exception& e) {
             out.error = e.what();
         }
-        json entry = {{"index", child.index}, {"label", child.label}, {"point", child.point},
-                      {"status", out.succeeded ? "succeeded" : "failed"}, {"job", job}};
-        if (out.succeeded) entry["summary"] = out.summary;
-        else entry["error"] = out.error;
+        json entry = {{"index", child.index},
+                      {"label", child.label},
+                      {"point", child.point},
+                      {"status", out.succeeded ? "succeeded" : "failed"},
+                      {"job", job}};
+        if (out.succeeded)
+            entry["summary"] = out.summary;
+        else
+            entry["error"] = out.error;
         entries[i] = std::move(entry);
         outcomes[i] = std::move(out);
         std::lock_guard lock(mutex);
@@ -214,11 +228,12 @@ json run_sweep(const json& spec, const ChildPreparer& prepare, const ChildRunner
     if (cancelled) std::rethrow_exception(cancelled);
     json listed = json::array();
     for (auto& e : entries) listed.push_back(std::move(e));
-    return {{"table", sweep_table(paths, children, outcomes)},
-            {"children", std::move(listed)},
-            {"succeeded", succeeded},
-            {"failed", children.size() - succeeded},
-            {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+    return {
+        {"table", sweep_table(paths, children, outcomes)},
+        {"children", std::move(listed)},
+        {"succeeded", succeeded},
+        {"failed", children.size() - succeeded},
+        {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
 }
 
 }  // namespace gmdem::analysis

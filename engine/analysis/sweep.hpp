@@ -50,7 +50,8 @@ struct SweepChildOutcome {
 
 // {"columns": [paths..., metrics..., "status", "error"], "rows": [[...], ...]}: one row per child, in
 // order; a metric absent from a summary is null; status is "succeeded" or "failed", error "" or the reason.
-nlohmann::json sweep_table(const std::vector<std::string>& override_paths, const std::vector<SweepChild>& children,
+nlohmann::json sweep_table(const std::vector<std::string>& override_paths,
+                           const std::vector<SweepChild>& children,
                            const std::vector<SweepChildOutcome>& outcomes);
 
 struct SweepHooks {

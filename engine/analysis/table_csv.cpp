@@ -21,8 +21,8 @@ std::string field(const nlohmann::json& v) {
 }  // namespace
 
 void write_table_csv(const nlohmann::json& table, std::ostream& out) {
-    if (!table.is_object() || !table.contains("columns") || !table["columns"].is_array() || !table.contains("rows") ||
-        !table["rows"].is_array())
+    if (!table.is_object() || !table.contains("columns") || !table["columns"].is_array() ||
+        !table.contains("rows") || !table["rows"].is_array())
         throw std::invalid_argument("a table needs 'columns' and 'rows' arrays");
     const auto& columns = table["columns"];
     for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << field(columns[i]);
@@ -30,7 +30,8 @@ void write_table_csv(const nlohmann::json& table, std::ostream& out) {
     for (std::size_t r = 0; r < table["rows"].size(); ++r) {
         const auto& row = table["rows"][r];
         if (!row.is_array() || row.size() != columns.size())
-            throw std::invalid_argument("table row " + std::to_string(r) + " does not have one value per column");
+            throw std::invalid_argument("table row " + std::to_string(r) +
+                                        " does not have one value per column");
         for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << field(row[i]);
         out << "\n";
     }

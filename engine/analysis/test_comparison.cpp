@@ -66,7 +66,8 @@ NoiseFloor noise_floor(const MeasuredDataset& d) {
             lp.push_back(std::log(m.peak));
             if (m.curve) {
                 const CurveFeatures f = curve_features(*m.curve);
-                if (f.secant_slope > 0 && f.initial_slope > 0) ls.push_back(std::log(f.initial_slope / f.secant_slope));
+                if (f.secant_slope > 0 && f.initial_slope > 0)
+                    ls.push_back(std::log(f.initial_slope / f.secant_slope));
                 if (f.post_peak_fraction >= 0) pp.push_back(f.post_peak_fraction);
                 curves.push_back(&*m.curve);
             }
@@ -112,9 +113,10 @@ json noise_json(const NoiseFloor& n) {
               {"initial_slope_shape_relative_sd", n.shape_log_sd},
               {"post_peak_force_sd", n.post_peak_sd},
               {"curve_nrmse", n.curve_nrmse}};
-    j["source"] = n.assumed ? "assumed: the dataset has no replicates (tests with identical conditions), so the noise "
-                              "floor is not measured; these are typical index-test scatters"
-                            : "pooled scatter of the replicates about their condition means";
+    j["source"] =
+        n.assumed ? "assumed: the dataset has no replicates (tests with identical conditions), so the noise "
+                    "floor is not measured; these are typical index-test scatters"
+                  : "pooled scatter of the replicates about their condition means";
     return j;
 }
 

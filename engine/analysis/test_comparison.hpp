@@ -17,7 +17,8 @@ struct Region {
     const char* name;
     double lo, hi;
 };
-inline constexpr Region kRegions[] = {{"initial", 0.0, 0.4}, {"pre_peak", 0.4, 1.0}, {"post_peak", 1.0, 1e300}};
+inline constexpr Region kRegions[] = {
+    {"initial", 0.0, 0.4}, {"pre_peak", 0.4, 1.0}, {"post_peak", 1.0, 1e300}};
 
 struct TestComparison {
     std::size_t test = 0;
@@ -28,10 +29,11 @@ struct TestComparison {
     // ln(k0/ksec measured) - ln(k0/ksec simulated): > 0 when the measurement is more curved before its peak
     // than the model (k0: initial slope, ksec: secant to the peak).
     double shape_log_ratio = 0;
-    double post_peak_excess = 0;  // measured - simulated mean force after the peak / measured peak (-1 flag: none)
+    double post_peak_excess =
+        0;  // measured - simulated mean force after the peak / measured peak (-1 flag: none)
     bool has_post_peak = false;
     double region_residual[3] = {0, 0, 0};  // mean (simulated - measured) / peak per kRegions entry
-    double error = 0;             // the test's error: nrmse for curves, |peak_log_ratio| for summaries
+    double error = 0;  // the test's error: nrmse for curves, |peak_log_ratio| for summaries
 };
 
 TestComparison compare_test(const MeasuredTest& m, std::size_t index, const SimulatedTest& sim);

@@ -33,7 +33,9 @@ CurveRunner in_process_curve_runner(InProcessRunnerOptions options) {
         ctx.threads = options.threads;
         ctx.cancel = options.cancel;
         if (options.on_child_progress)
-            ctx.on_progress = [&options, &label](const io::Progress& p) { options.on_child_progress(label, p); };
+            ctx.on_progress = [&options, &label](const io::Progress& p) {
+                options.on_child_progress(label, p);
+            };
         try {
             return io::run_job(job, ctx);
         } catch (const io::JobError&) {
@@ -47,10 +49,13 @@ CurveRunner in_process_curve_runner(InProcessRunnerOptions options) {
 }
 
 ChildRunner summary_runner(CurveRunner run) {
-    return [run = std::move(run)](const json& job, const std::string& label) { return run(job, label).summary; };
+    return
+        [run = std::move(run)](const json& job, const std::string& label) { return run(job, label).summary; };
 }
 
-double SimulatedTest::peak() const { return curve_features(curve).peak; }
+double SimulatedTest::peak() const {
+    return curve_features(curve).peak;
+}
 
 bool law_reads_rate(const json& parameters) {
     return parameters.value("bond_law", std::string()).find("rate-dependent") != std::string::npos;
@@ -62,12 +67,15 @@ bool law_reads_direction(const json& parameters) {
 
 TestSimulator::TestSimulator(json templates, ChildPreparer prepare, CurveRunner run,
                              std::function<void(const std::string&)> on_run)
-    : templates_(std::move(templates)), prepare_(std::move(prepare)), run_(std::move(run)), on_run_(std::move(on_run)) {}
+    : templates_(std::move(templates)),
+      prepare_(std::move(prepare)),
+      run_(std::move(run)),
+      on_run_(std::move(on_run)) {}
 
 json TestSimulator::job_for(const MeasuredDataset& d, const ConditionGroup& g, const json& parameters) const {
     if (!templates_.contains(g.kind) || !templates_[g.kind].is_object())
-        throw io::JobError("the dataset has " + g.kind + " tests and the discrepancy job gives no /" + g.kind +
-                           " job to simulate them with");
+        throw io::JobError("the dataset has " + g.kind + " tests and the discrepancy job gives no /" +
+                           g.kind + " job to simulate them with");
     json job = templates_[g.kind];
     job["kind"] = g.kind;
     job["parameters"] = {{"inline", parameters}};
@@ -90,8 +98,8 @@ json TestSimulator::job_for(const MeasuredDataset& d, const ConditionGroup& g, c
     return job;
 }
 
-SimulatedTest TestSimulator::simulate(const MeasuredDataset& d, const ConditionGroup& g, const json& parameters,
-                                      const std::string& label) {
+SimulatedTest TestSimulator::simulate(const MeasuredDataset& d, const ConditionGroup& g,
+                                      const json& parameters, const std::string& label) {
     json job = job_for(d, g, parameters);
     json key = job;
     key.erase("label");
@@ -125,8 +133,10 @@ SimulatedTest TestSimulator::simulate(const MeasuredDataset& d, const ConditionG
     const std::size_t cf = column(out.curve, "force_N");
     const double per = g.kind == "tensile" ? number_in(spec, "narrow_width_mm") : 1.0;  // N/mm = kN/m
     json rows = json::array();
-    for (const auto& r : out.curve.at("rows")) rows.push_back({r[cx], r[cf].get<double>() / per * thickness_factor});
-    if (rows.size() < 3) throw io::JobError("the simulation of '" + g.key + "' recorded fewer than 3 curve points");
+    for (const auto& r : out.curve.at("rows"))
+        rows.push_back({r[cx], r[cf].get<double>() / per * thickness_factor});
+    if (rows.size() < 3)
+        throw io::JobError("the simulation of '" + g.key + "' recorded fewer than 3 curve points");
     sim.curve = curve_from_rows(rows, "simulated");
     return sim;
 }

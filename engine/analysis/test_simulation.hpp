@@ -29,34 +29,36 @@ CurveRunner in_process_curve_runner(InProcessRunnerOptions options = {});
 ChildRunner summary_runner(CurveRunner run);
 
 struct SimulatedTest {
-    Curve curve;            // in the dataset's units
-    nlohmann::json summary; // the child's summary
-    bool broke = false;     // the run ended on the force-drop rule: no force beyond the curve's end
+    Curve curve;             // in the dataset's units
+    nlohmann::json summary;  // the child's summary
+    bool broke = false;      // the run ended on the force-drop rule: no force beyond the curve's end
     double peak() const;
 };
 
 class TestSimulator {
-public:
+  public:
     // templates: {"tensile": job or null, "puncture": job or null}; each holds specimen/loading/numerics
     // (its "parameters" are replaced). on_run: called after each run that was not a cache hit.
     TestSimulator(nlohmann::json templates, ChildPreparer prepare, CurveRunner run,
                   std::function<void(const std::string& label)> on_run = {});
 
     // The job that simulates group g of the dataset with a complete parameter set.
-    nlohmann::json job_for(const MeasuredDataset& d, const ConditionGroup& g, const nlohmann::json& parameters) const;
-    SimulatedTest simulate(const MeasuredDataset& d, const ConditionGroup& g, const nlohmann::json& parameters,
-                           const std::string& label);
+    nlohmann::json job_for(const MeasuredDataset& d, const ConditionGroup& g,
+                           const nlohmann::json& parameters) const;
+    SimulatedTest simulate(const MeasuredDataset& d, const ConditionGroup& g,
+                           const nlohmann::json& parameters, const std::string& label);
 
     int runs() const { return runs_; }
     int cache_hits() const { return hits_; }
     const nlohmann::json& children() const { return children_; }  // [{label, job, summary}] of the runs made
 
-private:
+  private:
     nlohmann::json templates_;
     ChildPreparer prepare_;
     CurveRunner run_;
     std::function<void(const std::string&)> on_run_;
-    std::map<std::string, std::pair<io::RunOutcome, nlohmann::json>> cache_;  // key -> (outcome, prepared job)
+    std::map<std::string, std::pair<io::RunOutcome, nlohmann::json>>
+        cache_;  // key -> (outcome, prepared job)
     nlohmann::json children_ = nlohmann::json::array();
     int runs_ = 0, hits_ = 0;
 };

@@ -12,8 +12,8 @@
 #include "engine/analysis/child_preparation.hpp"
 #include "engine/analysis/child_runner.hpp"
 #include "engine/cli/commands.hpp"
-#include "engine/cli/run_options.hpp"
 #include "engine/cli/job_input.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/staging_dir.hpp"
 #include "engine/io/parameter_resolution.hpp"
 
@@ -24,7 +24,6 @@ namespace {
 struct CalibrateArgs : RunOptions {
     std::string file;
 };
-
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& doc) {
     std::ofstream out(path, std::ios::binary);
@@ -47,7 +46,8 @@ int run_calibrate_command(const CalibrateArgs& args) {
         std::cerr << args.file << ": /kind: gmdem calibrate takes a job of kind \"calibration\"\n";
         return kExitBadInput;
     }
-    const std::filesystem::path schema_dir = args.schema_dir.empty() ? io::default_schema_dir() : std::filesystem::path(args.schema_dir);
+    const std::filesystem::path schema_dir =
+        args.schema_dir.empty() ? io::default_schema_dir() : std::filesystem::path(args.schema_dir);
     const io::SchemaRegistry registry = io::SchemaRegistry::load(schema_dir);
     io::JobLimits limits;
     limits.max_particles = args.max_particles;
@@ -78,8 +78,9 @@ int run_calibrate_command(const CalibrateArgs& args) {
     analysis::CalibrationHooks hooks;
     if (!args.quiet)
         hooks.on_child_done = [](const std::string&, const nlohmann::json& s, int runs, int) {
-            std::fprintf(stderr, "gmdem:   run %d done: yield %.4g kN/m, secant %.4g MPa, initial %.4g MPa, %.1f s\n", runs,
-                         s.value("yield_strength_kN_per_m", 0.0), s.value("secant_modulus_MPa", 0.0),
+            std::fprintf(stderr,
+                         "gmdem:   run %d done: yield %.4g kN/m, secant %.4g MPa, initial %.4g MPa, %.1f s\n",
+                         runs, s.value("yield_strength_kN_per_m", 0.0), s.value("secant_modulus_MPa", 0.0),
                          s.value("initial_modulus_MPa", 0.0), s.value("wall_seconds", 0.0));
             std::fflush(stderr);
         };
@@ -88,7 +89,8 @@ int run_calibrate_command(const CalibrateArgs& args) {
     int code = kExitOk;
     std::string failure;
     try {
-        result = analysis::run_calibration(prepared.job, prepare, analysis::in_process_child_runner(ro), hooks);
+        result =
+            analysis::run_calibration(prepared.job, prepare, analysis::in_process_child_runner(ro), hooks);
     } catch (const analysis::CalibrationFailed& e) {
         result = e.result;
         failure = e.what();
@@ -111,12 +113,15 @@ int run_calibrate_command(const CalibrateArgs& args) {
         std::cerr << "gmdem: --out " << args.out_dir << ": writing the results failed: " << e.what() << "\n";
         return kExitJobFailed;
     }
-    nlohmann::json brief = {{"status", result["status"]}, {"final", result.value("final", nlohmann::json())},
+    nlohmann::json brief = {{"status", result["status"]},
+                            {"final", result.value("final", nlohmann::json())},
                             {"puncture", result.value("puncture", nlohmann::json())},
                             {"iterations", result["provenance"]["iterations"]},
                             {"wall_seconds", result["provenance"]["wall_seconds"]}};
-    if (code == kExitOk) brief["parameters"] = result["parameters"];
-    else brief["best"] = result.value("best", nlohmann::json());
+    if (code == kExitOk)
+        brief["parameters"] = result["parameters"];
+    else
+        brief["best"] = result.value("best", nlohmann::json());
     std::cout << brief.dump(2) << "\n";
     if (code != kExitOk) std::cerr << args.file << ": the calibration did not converge: " << failure << "\n";
     return code;
@@ -129,9 +134,11 @@ void add_calibrate_command(CLI::App& app, int& exit_code) {
     auto* cmd = app.add_subcommand(
         "calibrate",
         "Run a calibration job (the paper's section 3: alpha fixed, E_i to the modulus, Cn = Cs to the yield "
-        "strength, then a puncture prediction); write DIR/result.json and DIR/parameter-set.json. Exit 1 when "
+        "strength, then a puncture prediction); write DIR/result.json and DIR/parameter-set.json. Exit 1 "
+        "when "
         "it does not converge (result.json then holds the best point and why)");
-    cmd->add_option("calibration", args->file, "calibration job file (JSON, kind \"calibration\")")->required();
+    cmd->add_option("calibration", args->file, "calibration job file (JSON, kind \"calibration\")")
+        ->required();
     add_run_options(cmd, *args, "engine threads per child", "child specimens");
     cmd->callback([args, &exit_code] { exit_code = run_calibrate_command(*args); });
 }

@@ -1,7 +1,8 @@
-// gmdem discrepancy JOB.json --out DIR: the discrepancy analysis in this process (engine/analysis/discrepancy.hpp).
-// A named dataset is read from the schema folder's datasets/ (NAME.json, revision 1). Writes DIR/result.json
-// (the report), DIR/overlays.json (measured, baseline and extended curves per test, for plots),
-// DIR/errors.csv (per-test errors) and DIR/parameter-set.json (the selected model); prints the findings.
+// gmdem discrepancy JOB.json --out DIR: the discrepancy analysis in this process
+// (engine/analysis/discrepancy.hpp). A named dataset is read from the schema folder's datasets/ (NAME.json,
+// revision 1). Writes DIR/result.json (the report), DIR/overlays.json (measured, baseline and extended curves
+// per test, for plots), DIR/errors.csv (per-test errors) and DIR/parameter-set.json (the selected model);
+// prints the findings.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -34,20 +35,23 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 
 void print_findings(const nlohmann::json& r) {
     std::printf("%s\n", r.value("summary", std::string()).c_str());
-    std::printf("%-24s %-6s %10s %10s %8s  %s\n", "effect", "kept", "held-out", "after", "gain", "parameters");
+    std::printf("%-24s %-6s %10s %10s %8s  %s\n", "effect", "kept", "held-out", "after", "gain",
+                "parameters");
     for (const auto& f : r["candidates"]) {
         std::string params;
         for (const auto& p : f["parameters"]) {
             char buf[96];
-            std::snprintf(buf, sizeof buf, "%s=%.4g ", p["name"].get<std::string>().c_str(), p["value"].get<double>());
+            std::snprintf(buf, sizeof buf, "%s=%.4g ", p["name"].get<std::string>().c_str(),
+                          p["value"].get<double>());
             params += buf;
         }
         const auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : -1.0; };
         std::printf("%-24s %-6s %10.4f %10.4f %8.3f  %s\n", f["effect"].get<std::string>().c_str(),
-                    f["kept"].get<bool>() ? "yes" : "no", num(f["heldout_error_before"]), num(f["heldout_error_after"]),
-                    num(f["gain"]), params.c_str());
+                    f["kept"].get<bool>() ? "yes" : "no", num(f["heldout_error_before"]),
+                    num(f["heldout_error_after"]), num(f["gain"]), params.c_str());
     }
-    for (const auto& u : r["unexplained"]) std::printf("unexplained: %s\n", u["note"].get<std::string>().c_str());
+    for (const auto& u : r["unexplained"])
+        std::printf("unexplained: %s\n", u["note"].get<std::string>().c_str());
     for (const auto& s : r["data_support"]) std::printf("data: %s\n", s.get<std::string>().c_str());
 }
 
@@ -69,10 +73,11 @@ int run_discrepancy_command(const DiscrepancyArgs& args) {
         args.schema_dir.empty() ? io::default_schema_dir() : std::filesystem::path(args.schema_dir);
     const io::SchemaRegistry registry = io::SchemaRegistry::load(schema_dir);
     nlohmann::json job = prepared.job;
-    const io::DatasetResolution ds =
-        io::resolve_dataset(job["dataset"], io::directory_datasets(schema_dir / "datasets", &registry), &registry);
+    const io::DatasetResolution ds = io::resolve_dataset(
+        job["dataset"], io::directory_datasets(schema_dir / "datasets", &registry), &registry);
     if (!ds.errors.empty()) {
-        for (const auto& e : ds.errors) std::cerr << args.file << ": " << e.pointer << ": " << e.message << "\n";
+        for (const auto& e : ds.errors)
+            std::cerr << args.file << ": " << e.pointer << ": " << e.message << "\n";
         return kExitBadInput;
     }
     job["dataset"] = ds.dataset;
@@ -84,7 +89,8 @@ int run_discrepancy_command(const DiscrepancyArgs& args) {
     // Parameter sets named by start / parameters are bad input (exit 2), found before any run.
     for (const char* member : {"start", "parameters"}) {
         if (!job.contains(member) || job[member] == "calibrate") continue;
-        nlohmann::json probe = job.contains("tensile") ? job["tensile"] : analysis::default_discrepancy_templates()["tensile"];
+        nlohmann::json probe =
+            job.contains("tensile") ? job["tensile"] : analysis::default_discrepancy_templates()["tensile"];
         probe["kind"] = "tensile";
         probe["parameters"] = job[member];
         try {
@@ -121,7 +127,8 @@ int run_discrepancy_command(const DiscrepancyArgs& args) {
         return kExitJobFailed;
     }
     out.result["job"] = job;
-    out.result["job"]["dataset"].erase("inline");  // the dataset is in the report's provenance by name/revision
+    out.result["job"]["dataset"].erase(
+        "inline");  // the dataset is in the report's provenance by name/revision
     try {
         write_text(staging->path() / "result.json", out.result.dump(2) + "\n");
         write_text(staging->path() / "overlays.json", out.overlays.dump() + "\n");
@@ -145,7 +152,8 @@ void add_discrepancy_command(CLI::App& app, int& exit_code) {
     auto args = std::make_shared<DiscrepancyArgs>();
     auto* cmd = app.add_subcommand(
         "discrepancy",
-        "Run a discrepancy job: calibrate the paper's model on measured data, find where it departs, name the "
+        "Run a discrepancy job: calibrate the paper's model on measured data, find where it departs, name "
+        "the "
         "cause, fit the extension and measure its held-out gain; write DIR/result.json, overlays.json, "
         "errors.csv and parameter-set.json");
     cmd->add_option("job", args->file, "discrepancy job file (JSON, kind \"discrepancy\")")->required();

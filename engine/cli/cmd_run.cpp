@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "engine/cli/commands.hpp"
-#include "engine/cli/run_options.hpp"
 #include "engine/cli/curve_csv.hpp"
 #include "engine/cli/job_input.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/staging_dir.hpp"
 #include "engine/io/job_runner.hpp"
 
@@ -21,7 +21,6 @@ struct RunArgs : RunOptions {
     std::string job_file;
 };
 
-
 void write_text(const std::filesystem::path& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
     out << text;
@@ -31,7 +30,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 
 // Progress to stderr: at most one line per second unless the fraction moved by 5 %.
 class ProgressPrinter {
-public:
+  public:
     explicit ProgressPrinter(bool quiet) : quiet_(quiet) {}
     void operator()(const io::Progress& p) {
         if (quiet_) return;
@@ -45,7 +44,7 @@ public:
         std::fflush(stderr);
     }
 
-private:
+  private:
     bool quiet_;
     bool printed_ = false;
     double last_fraction_ = 0;

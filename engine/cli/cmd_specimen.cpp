@@ -41,7 +41,8 @@ nlohmann::json describe(const specimen::Specimen& s, const nlohmann::json& job) 
         {"sphere_diameter_mm", s.sphere_diameter * mm},
         {"nominal_thickness_mm", s.nominal_thickness * mm},
         {"lattice_angle_deg", s.lattice_angle_rad * 180.0 / 3.14159265358979323846},
-        {"mean_bonds_per_sphere", s.size() ? 2.0 * static_cast<double>(s.bonds()) / static_cast<double>(s.size()) : 0.0},
+        {"mean_bonds_per_sphere",
+         s.size() ? 2.0 * static_cast<double>(s.bonds()) / static_cast<double>(s.size()) : 0.0},
         {"estimated_particles", io::estimate_job_particles(job)},
     };
     if (job.value("kind", "") == "tensile") {
@@ -67,10 +68,13 @@ nlohmann::json describe(const specimen::Specimen& s, const nlohmann::json& job) 
 
 void add_specimen_command(CLI::App& app, int& exit_code) {
     auto args = std::make_shared<SpecimenArgs>();
-    auto* cmd = app.add_subcommand("specimen", "Build a job's specimen and print its counts and geometry as JSON");
+    auto* cmd =
+        app.add_subcommand("specimen", "Build a job's specimen and print its counts and geometry as JSON");
     cmd->add_option("job", args->job_file, "job file (JSON)")->required();
-    cmd->add_option("--schema-dir", args->schema_dir, "folder of *.schema.json (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", args->max_particles, "refuse specimens estimated above this many spheres")
+    cmd->add_option("--schema-dir", args->schema_dir,
+                    "folder of *.schema.json (default: $GMDEM_SCHEMA_DIR or the installed one)");
+    cmd->add_option("--max-particles", args->max_particles,
+                    "refuse specimens estimated above this many spheres")
         ->check(CLI::PositiveNumber);
     cmd->callback([args, &exit_code] {
         InputOptions options;
@@ -85,7 +89,8 @@ void add_specimen_command(CLI::App& app, int& exit_code) {
         }
 #if GMDEM_CLI_HAVE_BUILD_SPECIMEN
         try {
-            const auto s = specimen::build_specimen(prepared.job["kind"].get<std::string>(), prepared.job["specimen"]);
+            const auto s =
+                specimen::build_specimen(prepared.job["kind"].get<std::string>(), prepared.job["specimen"]);
             std::cout << describe(s, prepared.job).dump(2) << "\n";
             exit_code = kExitOk;
         } catch (const std::invalid_argument& e) {

@@ -12,8 +12,8 @@
 #include "engine/analysis/sweep.hpp"
 #include "engine/analysis/table_csv.hpp"
 #include "engine/cli/commands.hpp"
-#include "engine/cli/run_options.hpp"
 #include "engine/cli/job_input.hpp"
+#include "engine/cli/run_options.hpp"
 #include "engine/cli/staging_dir.hpp"
 #include "engine/io/parameter_resolution.hpp"
 
@@ -24,7 +24,6 @@ namespace {
 struct SweepArgs : RunOptions {
     std::string file;
 };
-
 
 int run_sweep_command(const SweepArgs& args) {
     InputOptions options;
@@ -40,7 +39,8 @@ int run_sweep_command(const SweepArgs& args) {
         std::cerr << args.file << ": /kind: gmdem sweep takes a job of kind \"sweep\"\n";
         return kExitBadInput;
     }
-    const std::filesystem::path schema_dir = args.schema_dir.empty() ? io::default_schema_dir() : std::filesystem::path(args.schema_dir);
+    const std::filesystem::path schema_dir =
+        args.schema_dir.empty() ? io::default_schema_dir() : std::filesystem::path(args.schema_dir);
     const io::SchemaRegistry registry = io::SchemaRegistry::load(schema_dir);
     io::JobLimits limits;
     limits.max_particles = args.max_particles;
@@ -65,7 +65,8 @@ int run_sweep_command(const SweepArgs& args) {
     hooks.on_child_done = [quiet](std::size_t done, std::size_t all, const analysis::SweepChild& child,
                                   const analysis::SweepChildOutcome& out) {
         if (quiet) return;
-        std::fprintf(stderr, "gmdem: child %zu/%zu %s: %s\n", done, all, out.succeeded ? "succeeded" : "failed",
+        std::fprintf(stderr, "gmdem: child %zu/%zu %s: %s\n", done, all,
+                     out.succeeded ? "succeeded" : "failed",
                      out.succeeded ? child.label.c_str() : (child.label + ": " + out.error).c_str());
         std::fflush(stderr);
     };
@@ -101,7 +102,8 @@ int run_sweep_command(const SweepArgs& args) {
     std::cout << result["table"].dump(2) << "\n";
     const auto failed = result["failed"].get<std::size_t>();
     if (failed > 0) {
-        std::cerr << args.file << ": " << failed << " of " << result["children"].size() << " children failed (see "
+        std::cerr << args.file << ": " << failed << " of " << result["children"].size()
+                  << " children failed (see "
                   << "the table's error column)\n";
         return kExitJobFailed;
     }

@@ -16,12 +16,16 @@ struct ValidateArgs {
 
 void add_validate_command(CLI::App& app, int& exit_code) {
     auto args = std::make_shared<ValidateArgs>();
-    auto* cmd = app.add_subcommand("validate",
-                                   "Check a job: schema, semantic checks, parameter set. Prints \"ok\", or one line per "
-                                   "error \"POINTER: message\" and exits 2");
+    auto* cmd = app.add_subcommand(
+        "validate",
+        "Check a job: schema, semantic checks, parameter set. Prints \"ok\", or one line per "
+        "error \"POINTER: message\" and exits 2");
     cmd->add_option("job", args->job_file, "job file (JSON)")->required();
-    cmd->add_option("--schema-dir", args->schema_dir, "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", args->max_particles, "refuse specimens estimated above this many spheres")
+    cmd->add_option(
+        "--schema-dir", args->schema_dir,
+        "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
+    cmd->add_option("--max-particles", args->max_particles,
+                    "refuse specimens estimated above this many spheres")
         ->check(CLI::PositiveNumber);
     cmd->callback([args, &exit_code] {
         InputOptions options;

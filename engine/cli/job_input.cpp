@@ -43,15 +43,16 @@ PreparedJob prepare_job(const std::filesystem::path& job_file, const InputOption
         return out;
     }
 
-    const std::filesystem::path schema_dir = options.schema_dir.empty() ? io::default_schema_dir() : options.schema_dir;
+    const std::filesystem::path schema_dir =
+        options.schema_dir.empty() ? io::default_schema_dir() : options.schema_dir;
     std::optional<io::SchemaRegistry> registry;
     try {
         registry = io::SchemaRegistry::load(schema_dir);
     } catch (const std::exception& e) {
         out.exit_code = kExitUnreadable;
         out.failure_is_the_file = false;
-        out.failure = std::string("cannot load the schemas: ") + e.what() +
-                      " (set --schema-dir or GMDEM_SCHEMA_DIR)";
+        out.failure =
+            std::string("cannot load the schemas: ") + e.what() + " (set --schema-dir or GMDEM_SCHEMA_DIR)";
         return out;
     }
     if (!registry->has("job")) {
@@ -77,7 +78,8 @@ PreparedJob prepare_job(const std::filesystem::path& job_file, const InputOption
 
 void print_input_errors(const std::string& file_label, const PreparedJob& prepared) {
     if (!prepared.failure.empty())
-        std::cerr << (prepared.failure_is_the_file ? file_label : std::string("gmdem")) << ": " << prepared.failure << "\n";
+        std::cerr << (prepared.failure_is_the_file ? file_label : std::string("gmdem")) << ": "
+                  << prepared.failure << "\n";
     for (const auto& e : prepared.errors) std::cerr << file_label << ": " << io::format_error(e) << "\n";
 }
 

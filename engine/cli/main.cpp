@@ -7,8 +7,9 @@
 #include "engine/cli/job_input.hpp"
 
 int main(int argc, char** argv) {
-    CLI::App app{"gmdem: DEM simulation of HDPE geomembrane index tests (ASTM D6693 tensile, ASTM D4833 puncture).\n"
-                 "Exit codes: 0 ok, 1 the job failed while running, 2 bad input, 3 unreadable file."};
+    CLI::App app{
+        "gmdem: DEM simulation of HDPE geomembrane index tests (ASTM D6693 tensile, ASTM D4833 puncture).\n"
+        "Exit codes: 0 ok, 1 the job failed while running, 2 bad input, 3 unreadable file."};
     app.require_subcommand(1);
     int exit_code = gmdem::cli::kExitOk;
     gmdem::cli::add_run_command(app, exit_code);

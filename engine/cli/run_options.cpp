@@ -8,13 +8,17 @@
 
 namespace gmdem::cli {
 
-void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& what_threads, const std::string& what_particles) {
+void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& what_threads,
+                     const std::string& what_particles) {
     cmd->add_option("--out,-o", o.out_dir, "result folder (must not exist unless --force)")->required();
-    cmd->add_option("--threads,-j", o.threads, what_threads + " (0: the job's numerics.threads, or all cores)")
+    cmd->add_option("--threads,-j", o.threads,
+                    what_threads + " (0: the job's numerics.threads, or all cores)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--schema-dir", o.schema_dir,
-                    "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
-    cmd->add_option("--max-particles", o.max_particles, "refuse " + what_particles + " estimated above this many spheres")
+    cmd->add_option(
+        "--schema-dir", o.schema_dir,
+        "folder of *.schema.json and parameter-sets/ (default: $GMDEM_SCHEMA_DIR or the installed one)");
+    cmd->add_option("--max-particles", o.max_particles,
+                    "refuse " + what_particles + " estimated above this many spheres")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--force", o.force, "replace DIR if it exists");
     cmd->add_flag("--quiet,-q", o.quiet, "no progress lines");
@@ -22,7 +26,9 @@ void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& what_threa
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+extern "C" void on_interrupt(int) {
+    g_interrupted.store(true);
+}
 }  // namespace
 
 std::unique_ptr<StagingDir> open_out_dir(const RunOptions& o, int& exit_code) {

@@ -23,7 +23,8 @@ struct RunOptions {
 
 // --out/-o, --threads/-j, --schema-dir, --max-particles, --force, --quiet/-q on cmd, bound to o.
 // what_threads / what_particles finish the help lines ("engine threads", "specimens" or "child specimens").
-void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& what_threads, const std::string& what_particles);
+void add_run_options(CLI::App* cmd, RunOptions& o, const std::string& what_threads,
+                     const std::string& what_particles);
 
 // The result folder staged for --out: refuses an existing folder unless --force (exit 2) and reports one
 // that cannot be created (exit 3); on failure returns null with exit_code set.

@@ -33,8 +33,10 @@ StagingDir::StagingDir(std::filesystem::path final_dir) : final_(std::move(final
     staging_ = make_unique_dir(final_.string() + ".tmp-");
     // mkdtemp makes it 0700; a result folder is as readable as any other folder.
     using std::filesystem::perms;
-    std::filesystem::permissions(staging_, perms::owner_all | perms::group_read | perms::group_exec |
-                                               perms::others_read | perms::others_exec, ec);
+    std::filesystem::permissions(
+        staging_,
+        perms::owner_all | perms::group_read | perms::group_exec | perms::others_read | perms::others_exec,
+        ec);
 }
 
 StagingDir::~StagingDir() {
@@ -47,7 +49,8 @@ void StagingDir::commit(bool replace_existing) {
     std::error_code ec;
     std::filesystem::path aside;
     if (std::filesystem::exists(final_, ec)) {
-        if (!replace_existing) throw std::runtime_error(final_.string() + " already exists (use --force to replace it)");
+        if (!replace_existing)
+            throw std::runtime_error(final_.string() + " already exists (use --force to replace it)");
         aside = make_unique_dir(final_.string() + ".old-");
         // POSIX rename() replaces an empty directory.
         std::filesystem::rename(final_, aside, ec);
@@ -59,7 +62,8 @@ void StagingDir::commit(bool replace_existing) {
             std::error_code ignore;
             std::filesystem::rename(aside, final_, ignore);
         }
-        throw std::runtime_error("cannot rename " + staging_.string() + " to " + final_.string() + ": " + ec.message());
+        throw std::runtime_error("cannot rename " + staging_.string() + " to " + final_.string() + ": " +
+                                 ec.message());
     }
     committed_ = true;
     if (!aside.empty()) std::filesystem::remove_all(aside, ec);

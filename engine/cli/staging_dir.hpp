@@ -6,7 +6,7 @@
 namespace gmdem::cli {
 
 class StagingDir {
-public:
+  public:
     // Throws std::runtime_error when the parent folder cannot be created or the staging folder made.
     explicit StagingDir(std::filesystem::path final_dir);
     ~StagingDir();
@@ -20,7 +20,7 @@ public:
     // aside first and removed after the rename; otherwise an existing one is an error. Throws on failure.
     void commit(bool replace_existing);
 
-private:
+  private:
     std::filesystem::path final_;
     std::filesystem::path staging_;
     bool committed_ = false;

@@ -41,7 +41,7 @@ struct SlotBondArgs {
     bool avoid_granular_ratcheting = true;      // shear kinematics (contact_kinematics.hpp)
     const std::uint32_t* partner = nullptr;     // per slot
     const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
-    const void* constants = nullptr;  // the law's Constants, one (uniform) or one per slot
+    const void* constants = nullptr;            // the law's Constants, one (uniform) or one per slot
     bool uniform_constants = true;
     double* shear = nullptr;         // shear force history, 3-vector per slot
     double* plastic = nullptr;       // elastoplastic law: plastic elongation per slot [m]

@@ -1,18 +1,18 @@
 #pragma once
-// Anisotropic bond (issue 6 item 2d: anisotropy). HDPE sheet is stronger along its machine direction (MD) than
-// across it (XMD) (Xue et al. 2013; GRI-GM13 lists MD and XMD separately). A wrapper around another law: each
-// bond's stiffness (E_i) and strengths (Cn, Cs) are scaled at construction by
+// Anisotropic bond (issue 6 item 2d: anisotropy). HDPE sheet is stronger along its machine direction (MD)
+// than across it (XMD) (Xue et al. 2013; GRI-GM13 lists MD and XMD separately). A wrapper around another law:
+// each bond's stiffness (E_i) and strengths (Cn, Cs) are scaled at construction by
 //   s = 1 + a cos(2 theta),   cos(2 theta) = (d_MD^2 - d_XMD^2) / |d|^2
-// for the bond's initial direction d, so an in-plane bond at angle theta to the MD gets exactly 1 + a cos(2 theta)
-// (MD bonds 1 + a, XMD bonds 1 - a, 45 degrees 1) and a through-thickness bond (d along z) is unscaled: the
-// mean over in-plane directions is 1. a_stiffness = anisotropy_stiffness, a_strength = anisotropy_strength.
-// The MD is at LawConditions::machine_direction_rad from the specimen's x axis (the pulling axis); when the
-// direction is not known the law applies its mean (no scaling).
-// Read a together with the specimen's lattice_angle_deg: the hexagonal lattice is itself anisotropic in strength
-// (pulled along its rows vs across them, 0 vs 90 degrees, the strengths differ by ~1.44x, measured in
-// tests/unit/lattice_anisotropy_test.cpp), so a fitted a is the material's MD/XMD contrast only for a fixed lattice
-// angle, and the same a gives different macroscopic ratios at different lattice angles.
-// Per-bond constants differ, so the model keeps one constants record per bond (more memory traffic per step).
+// for the bond's initial direction d, so an in-plane bond at angle theta to the MD gets exactly 1 + a cos(2
+// theta) (MD bonds 1 + a, XMD bonds 1 - a, 45 degrees 1) and a through-thickness bond (d along z) is
+// unscaled: the mean over in-plane directions is 1. a_stiffness = anisotropy_stiffness, a_strength =
+// anisotropy_strength. The MD is at LawConditions::machine_direction_rad from the specimen's x axis (the
+// pulling axis); when the direction is not known the law applies its mean (no scaling). Read a together with
+// the specimen's lattice_angle_deg: the hexagonal lattice is itself anisotropic in strength (pulled along its
+// rows vs across them, 0 vs 90 degrees, the strengths differ by ~1.44x, measured in
+// tests/unit/lattice_anisotropy_test.cpp), so a fitted a is the material's MD/XMD contrast only for a fixed
+// lattice angle, and the same a gives different macroscopic ratios at different lattice angles. Per-bond
+// constants differ, so the model keeps one constants record per bond (more memory traffic per step).
 #include <cmath>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
@@ -34,9 +34,11 @@ inline double machine_direction_cos2(const LawConditions& c, const Vec3& d) {
 template <class Base, const char* Name>
 struct AnisotropicLaw : Base {
     static constexpr const char* name = Name;
-    static typename Base::Constants constants(const Material& m, double ra, double rb, const Vec3& initial_direction) {
+    static typename Base::Constants constants(const Material& m, double ra, double rb,
+                                              const Vec3& initial_direction) {
         const double c2 = machine_direction_cos2(m.conditions, initial_direction);
-        const BondScaleFactors f{1.0 + m.anisotropy_strength * c2, 1.0 + m.anisotropy_stiffness * c2};  // 1 + a cos 2theta
+        const BondScaleFactors f{1.0 + m.anisotropy_strength * c2,
+                                 1.0 + m.anisotropy_stiffness * c2};  // 1 + a cos 2theta
         return Base::constants(scaled_bond_material(m, f), ra, rb, initial_direction);
     }
 };
@@ -44,7 +46,8 @@ struct AnisotropicLaw : Base {
 inline constexpr char kAnisotropicName[] = "anisotropic";
 inline constexpr char kElastoplasticAnisotropicName[] = "elastoplastic+anisotropic";
 inline constexpr char kRateDependentAnisotropicName[] = "rate-dependent+anisotropic";
-inline constexpr char kElastoplasticRateDependentAnisotropicName[] = "elastoplastic+rate-dependent+anisotropic";
+inline constexpr char kElastoplasticRateDependentAnisotropicName[] =
+    "elastoplastic+rate-dependent+anisotropic";
 using AnisotropicBrittleLaw = AnisotropicLaw<CohesiveBrittleLaw<false>, kAnisotropicName>;
 using AnisotropicElastoplasticLaw = AnisotropicLaw<ElastoplasticLaw, kElastoplasticAnisotropicName>;
 using AnisotropicRateDependentLaw = AnisotropicLaw<RateDependentBrittleLaw, kRateDependentAnisotropicName>;

@@ -40,8 +40,8 @@ struct CohesiveBrittleLaw {
         BondStatus status = BondStatus::Bonded;
     };
     struct Output {
-        Vec3 force_on_a;                    // sphere B gets the opposite
-        Vec3 moment_on_b;                   // bending + twisting moment; sphere A gets the opposite
+        Vec3 force_on_a;            // sphere B gets the opposite
+        Vec3 moment_on_b;           // bending + twisting moment; sphere A gets the opposite
         double utilization_sq = 0;  // intact bond: (largest of -Fn / (Cn A) and Fs / (Fn tan(phi) + Cs A))^2
         bool broke_now = false;
     };
@@ -50,7 +50,7 @@ struct CohesiveBrittleLaw {
     static Constants constants(const Material& m, double ra, double rb, const Vec3& /*initial_direction*/) {
         Constants c;
         const double ka = 2.0 * m.particle_modulus_Pa * ra, kb = 2.0 * m.particle_modulus_Pa * rb;
-        c.kn = ka * kb / (ka + kb);  // eq. 6
+        c.kn = ka * kb / (ka + kb);       // eq. 6
         c.ks = m.stiffness_ratio * c.kn;  // K_T = alpha K_N
         const double rmean = 0.5 * (ra + rb);
         c.kr = m.rolling_stiffness_beta * rmean * rmean * c.ks;  // eq. 9
@@ -68,7 +68,8 @@ struct CohesiveBrittleLaw {
 
     // Inlined into every kernel loop (engine/core/bonded_model.hpp): a call per bond costs more than the law.
     template <bool Rotations>
-    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
+    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k,
+                                                 double dt) {
         Output out;
         const PairFrame f = pair_frame<Rotations>(k, dt);
         if (s.status == BondStatus::Separated) {
@@ -129,12 +130,14 @@ struct CohesiveBrittleLaw {
         return e;
     }
 
-private:
+  private:
     // Incremental bending and twisting moments (eqs. 7-8; YADE useIncrementalForm).
     template <bool Rotations>
-    static void update_moments(const Constants& c, State& s, const PairKinematics& k, const PairFrame& f, double dt) {
+    static void update_moments(const Constants& c, State& s, const PairKinematics& k, const PairFrame& f,
+                               double dt) {
         if constexpr (!Rotations) {
-            (void)k; (void)dt;
+            (void)k;
+            (void)dt;
             return;
         } else {
             const Vec3 rel_w = k.wb - k.wa;

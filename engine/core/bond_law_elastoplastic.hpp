@@ -2,19 +2,20 @@
 // Elastoplastic bond (issue 6 item 2d: pre_yield_nonlinearity, post_yield_ductility). The paper's law is
 // linear to a brittle break; HDPE yields, draws and hardens. In the normal direction this bond follows a
 // monotonic backbone curve in the elongation e = -un = |d| - (rA + rB):
-//   0 <= e <= u_y:  F = Fy (1 - ((u_y - e) / u_y)^n)   Jeon & Yoo 1997 pre-yield form (n = 1: linear, F = Kn e)
-//   e >  u_y:       F = max(0, Fy + Kh (e - u_y))       bilinear post-yield, Kh = hardening_ratio Kn (< 0 softens)
+//   0 <= e <= u_y:  F = Fy (1 - ((u_y - e) / u_y)^n)   Jeon & Yoo 1997 pre-yield form (n = 1: linear, F = Kn
+//   e) e >  u_y:       F = max(0, Fy + Kh (e - u_y))       bilinear post-yield, Kh = hardening_ratio Kn (< 0
+//   softens)
 // with Fy = yield_fraction Cn A and u_y = Fy / Kn, so the secant to yield is the paper's Kn (eq. 6) and the
 // yield point does not move with n; the initial tangent is K0 = n Kn (n times the secant, HDPE-NOTES).
-// Off the backbone the bond is elastic with K0 about a plastic elongation u_p (YADE's unp semantics, CohFrictPhys:
-// Fn = Kn (un - unp)): tension T = K0 (e - u_p), never above the backbone; when the trial force exceeds it the
-// force returns to the backbone and u_p = e - F_b(e) / K0 grows (it never shrinks). Compression is elastic.
-// For n > 1 the curved branch is reached by flow, so u_p at the yield point is u_y (1 - 1/n); unloading from
-// anywhere is linear with K0.
-// Breakage: the post-yield plastic elongation u_p - u_y (1 - 1/n) exceeds ultimate_plastic_strain (rA + rB), or
-// the force exceeds Cn A (eq. 10), or shear exceeds Fn tan(phi) + Cs A (eq. 11, as the paper's law). Shear is the
-// paper's incremental spring Ks = alpha Kn (eq. 3). At the defaults (yield_fraction 1, hardening 0, n 1,
-// ultimate_plastic_strain 0) the bond is the paper's law. Moments are not carried (rotations may be on).
+// Off the backbone the bond is elastic with K0 about a plastic elongation u_p (YADE's unp semantics,
+// CohFrictPhys: Fn = Kn (un - unp)): tension T = K0 (e - u_p), never above the backbone; when the trial force
+// exceeds it the force returns to the backbone and u_p = e - F_b(e) / K0 grows (it never shrinks).
+// Compression is elastic. For n > 1 the curved branch is reached by flow, so u_p at the yield point is u_y (1
+// - 1/n); unloading from anywhere is linear with K0. Breakage: the post-yield plastic elongation u_p - u_y (1
+// - 1/n) exceeds ultimate_plastic_strain (rA + rB), or the force exceeds Cn A (eq. 10), or shear exceeds Fn
+// tan(phi) + Cs A (eq. 11, as the paper's law). Shear is the paper's incremental spring Ks = alpha Kn (eq.
+// 3). At the defaults (yield_fraction 1, hardening 0, n 1, ultimate_plastic_strain 0) the bond is the paper's
+// law. Moments are not carried (rotations may be on).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,17 +33,17 @@ struct ElastoplasticLaw {
     static constexpr const char* name = "elastoplastic";
 
     struct Constants {
-        double kn = 0;              // [N/m] K0 = n Kn: initial tangent, unloading and compression stiffness
-        double ks = 0;              // [N/m] alpha Kn (eq. 3's spring uses the paper's Kn)
-        double kr = 0, ktw = 0;     // [N m/rad] eq. 9, only for the time step (no moments carried)
+        double kn = 0;           // [N/m] K0 = n Kn: initial tangent, unloading and compression stiffness
+        double ks = 0;           // [N/m] alpha Kn (eq. 3's spring uses the paper's Kn)
+        double kr = 0, ktw = 0;  // [N m/rad] eq. 9, only for the time step (no moments carried)
         double fn_max = 0, fs_max = 0;  // [N] Cn A, Cs A (eqs. 10-11)
         double tan_phi = 0;
-        double fy = 0;              // [N] yield force
-        double uy_m = 0;            // [m] elongation at yield on the backbone
-        double exponent = 1;        // n
-        double kh = 0;              // [N/m] post-yield backbone slope
-        double up_yield_m = 0;      // [m] plastic elongation at the yield point, u_y (1 - 1/n)
-        double up_break_m = 0;      // [m] plastic elongation at break
+        double fy = 0;          // [N] yield force
+        double uy_m = 0;        // [m] elongation at yield on the backbone
+        double exponent = 1;    // n
+        double kh = 0;          // [N/m] post-yield backbone slope
+        double up_yield_m = 0;  // [m] plastic elongation at the yield point, u_y (1 - 1/n)
+        double up_break_m = 0;  // [m] plastic elongation at break
         bool operator==(const Constants&) const = default;
     };
     struct State {
@@ -53,8 +54,9 @@ struct ElastoplasticLaw {
     struct Output {
         Vec3 force_on_a;
         Vec3 moment_on_b;
-        // (largest of the tension's, the post-yield u_p / its limit, Fs / (Fn tan phi + Cs A))^2; the tension's is
-        // T / (Cn A), or e / u_y when the bond breaks at its yield point (no plastic span): see compute().
+        // (largest of the tension's, the post-yield u_p / its limit, Fs / (Fn tan phi + Cs A))^2; the
+        // tension's is T / (Cn A), or e / u_y when the bond breaks at its yield point (no plastic span): see
+        // compute().
         double utilization_sq = 0;
         bool broke_now = false;
     };
@@ -87,14 +89,16 @@ struct ElastoplasticLaw {
     static double backbone(const Constants& c, double e) {
         if (e < c.uy_m) {
             if (c.exponent == 1.0) return c.kn * e;
-            // Jeon & Yoo 1997; the power in basic operations, as the AVX-512 kernel repeats it (power_function.hpp)
+            // Jeon & Yoo 1997; the power in basic operations, as the AVX-512 kernel repeats it
+            // (power_function.hpp)
             return c.fy * (1.0 - power_of_positive((c.uy_m - e) / c.uy_m, c.exponent));
         }
         return std::max(0.0, c.fy + c.kh * (e - c.uy_m));  // bilinear hardening / softening
     }
 
     template <bool Rotations>
-    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k, double dt) {
+    [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k,
+                                                 double dt) {
         Output out;
         const PairFrame f = pair_frame<Rotations>(k, dt);
         if (s.status == BondStatus::Separated) {
@@ -115,8 +119,9 @@ struct ElastoplasticLaw {
                 }
             }
             const double fn = -tension;  // > 0 in compression
-            bool breaks = tension > c.fn_max || s.plastic_elongation_m > c.up_break_m;  // eq. 10; ductile limit
-            const double max_fs = c.fs_max + fn * c.tan_phi;  // eq. 11
+            bool breaks =
+                tension > c.fn_max || s.plastic_elongation_m > c.up_break_m;  // eq. 10; ductile limit
+            const double max_fs = c.fs_max + fn * c.tan_phi;                  // eq. 11
             if (!breaks) breaks = norm2(s.shear_force) > std::max(0.0, max_fs) * std::max(0.0, max_fs);
             if (!breaks) {
                 const double span = c.up_break_m - c.up_yield_m;
@@ -127,7 +132,8 @@ struct ElastoplasticLaw {
                 const double ut = span <= 0 && c.uy_m > 0 ? std::max(0.0, e) / c.uy_m
                                   : c.fn_max > 0          ? std::max(0.0, tension) / c.fn_max
                                                           : 0.0;
-                const double up = span > 0 ? std::max(0.0, s.plastic_elongation_m - c.up_yield_m) / span : 0.0;
+                const double up =
+                    span > 0 ? std::max(0.0, s.plastic_elongation_m - c.up_yield_m) / span : 0.0;
                 const double us = max_fs > 0 ? std::sqrt(norm2(s.shear_force)) / max_fs : 0.0;
                 const double u = std::max({ut, up, us});
                 out.utilization_sq = u * u;

@@ -3,8 +3,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_law_anisotropic.hpp"
+#include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/bond_law_rate_dependent.hpp"
 #include "engine/core/simulation_impl.hpp"
@@ -17,7 +17,8 @@ using Factory = std::function<std::unique_ptr<Simulation>(const Material&, const
 
 template <class Law>
 Factory factory_for() {
-    return [](const Material& m, const specimen::Specimen& s, const SimulationOptions& o) -> std::unique_ptr<Simulation> {
+    return [](const Material& m, const specimen::Specimen& s,
+              const SimulationOptions& o) -> std::unique_ptr<Simulation> {
         if (m.rotations) return std::make_unique<SimulationImpl<Law, true>>(m, s, o);
         return std::make_unique<SimulationImpl<Law, false>>(m, s, o);
     };
@@ -40,17 +41,20 @@ const std::map<std::string, Factory>& registry() {
 
 }  // namespace
 
-std::unique_ptr<Simulation> make_simulation(const Material& m, const specimen::Specimen& s, const SimulationOptions& o) {
+std::unique_ptr<Simulation> make_simulation(const Material& m, const specimen::Specimen& s,
+                                            const SimulationOptions& o) {
     if (o.threads > 0) omp_set_num_threads(o.threads);
     std::string name = m.bond_law;
     if (name == "cohesive-brittle" && m.moment_transfer) name = "cohesive-brittle+moments";
     if (m.moment_transfer && name != "cohesive-brittle+moments")
-        throw std::invalid_argument("parameters.moment_transfer: only bond_law cohesive-brittle carries moments");
+        throw std::invalid_argument(
+            "parameters.moment_transfer: only bond_law cohesive-brittle carries moments");
     if (m.moment_transfer && !m.rotations)
         throw std::invalid_argument("parameters.moment_transfer needs parameters.rotations = true");
     const auto& laws = registry();
     const auto it = laws.find(name);
-    if (it == laws.end()) throw std::invalid_argument("parameters.bond_law: unknown bond law '" + m.bond_law + "'");
+    if (it == laws.end())
+        throw std::invalid_argument("parameters.bond_law: unknown bond law '" + m.bond_law + "'");
     return it->second(m, s, o);
 }
 

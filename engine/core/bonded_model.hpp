@@ -53,20 +53,20 @@
 namespace gmdem {
 
 struct Integration {
-    double local_damping = 0.2;         // Cundall non-viscous damping coefficient (YADE default 0.2)
-    double viscous_damping_per_s = 0;   // mass-proportional viscous damping: f -= c m v
-    double dt = 0;                      // [s]
+    double local_damping = 0.2;        // Cundall non-viscous damping coefficient (YADE default 0.2)
+    double viscous_damping_per_s = 0;  // mass-proportional viscous damping: f -= c m v
+    double dt = 0;                     // [s]
 };
 
 struct ProbeState {
     bool present = false;
     ProbeGeometry geometry;
-    double face_z = 0;           // [m]
-    double velocity_z = 0;       // [m/s]
-    double stiffness_N_m = 0;    // penalty stiffness
-    double tan_phi = 0;          // probe-sphere friction
-    double force_z = 0;          // force the spheres exert on the probe along z at the last step [N]
-    double ks_N_m = 0;           // tangential penalty stiffness (friction only)
+    double face_z = 0;         // [m]
+    double velocity_z = 0;     // [m/s]
+    double stiffness_N_m = 0;  // penalty stiffness
+    double tan_phi = 0;        // probe-sphere friction
+    double force_z = 0;        // force the spheres exert on the probe along z at the last step [N]
+    double ks_N_m = 0;         // tangential penalty stiffness (friction only)
 };
 
 // Per-slot bond states of the slot kernels: an array of the law's State (any law), or for the laws with an
@@ -141,24 +141,25 @@ struct SlotStates<ElastoplasticLaw::State> : SlotShearStatus {
     }
 };
 
-// The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law and the elastoplastic law,
-// each with the wrappers that only change its constants (rate dependence, anisotropy).
+// The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law and the elastoplastic
+// law, each with the wrappers that only change its constants (rate dependence, anisotropy).
 enum class SimdLaw { None, Brittle, Elastoplastic };
 template <class Law>
 inline constexpr SimdLaw simd_law_of =
-    (std::is_same_v<Law, CohesiveBrittleLaw<false>> || std::is_base_of_v<CohesiveBrittleLaw<false>, Law>) &&
-            std::is_same_v<typename Law::State, CohesiveBrittleLaw<false>::State> &&
-            std::is_same_v<typename Law::Constants, CohesiveBrittleLaw<false>::Constants>
+    (std::is_same_v<Law, CohesiveBrittleLaw<false>> ||
+     std::is_base_of_v<CohesiveBrittleLaw<false>,
+                       Law>)&&std::is_same_v<typename Law::State, CohesiveBrittleLaw<false>::State>&& std::
+            is_same_v<typename Law::Constants, CohesiveBrittleLaw<false>::Constants>
         ? SimdLaw::Brittle
-    : (std::is_same_v<Law, ElastoplasticLaw> || std::is_base_of_v<ElastoplasticLaw, Law>) &&
-            std::is_same_v<typename Law::State, ElastoplasticLaw::State> &&
-            std::is_same_v<typename Law::Constants, ElastoplasticLaw::Constants>
+    : (std::is_same_v<Law, ElastoplasticLaw> || std::is_base_of_v<ElastoplasticLaw, Law>)&&std::is_same_v<
+          typename Law::State, ElastoplasticLaw::State>&& std::is_same_v<typename Law::Constants,
+                                                                         ElastoplasticLaw::Constants>
         ? SimdLaw::Elastoplastic
         : SimdLaw::None;
 
 template <class Law, bool Rotations>
 class BondedModel {
-public:
+  public:
     using Constants = typename Law::Constants;
     using State = typename Law::State;
     static constexpr bool kSimdCapable = !Rotations && simd_law_of<Law> != SimdLaw::None;
@@ -167,15 +168,15 @@ public:
     std::vector<std::uint32_t> bond_a, bond_b;
     Integration integ;
     ProbeState probe;
-    std::vector<Vec3> group_velocity;   // prescribed velocity per kinematic group (index 0 unused)
-    std::vector<Vec3> group_force;      // force the bonds exert on each group at the last step [N]
+    std::vector<Vec3> group_velocity;  // prescribed velocity per kinematic group (index 0 unused)
+    std::vector<Vec3> group_force;     // force the bonds exert on each group at the last step [N]
     double time_s = 0;
     std::uint64_t step_count = 0;
     std::uint64_t broken_bonds = 0;
-    double external_work_J = 0;       // work done by the boundaries (grips, clamp, probe)
-    double damping_dissipation_J = 0; // not tracked per component; derived by energy balance when needed
-    double max_speed = 0;             // max |v| of the last step [m/s]
-    double max_utilization = 0;       // largest load / strength of any intact bond at the last step
+    double external_work_J = 0;        // work done by the boundaries (grips, clamp, probe)
+    double damping_dissipation_J = 0;  // not tracked per component; derived by energy balance when needed
+    double max_speed = 0;              // max |v| of the last step [m/s]
+    double max_utilization = 0;        // largest load / strength of any intact bond at the last step
 
     // kernel: Auto resolves as bond_kernel.hpp says; Simd falls back to Scalar where it does not apply.
     void init(const Material& m, int groups, BondKernel kernel = BondKernel::Auto) {
@@ -200,7 +201,10 @@ public:
         }
         // CSR: for each particle, its bonds in ascending bond order, with the side it is on.
         adj_offset.assign(n + 1, 0);
-        for (std::size_t k = 0; k < nb; ++k) { ++adj_offset[bond_a[k] + 1]; ++adj_offset[bond_b[k] + 1]; }
+        for (std::size_t k = 0; k < nb; ++k) {
+            ++adj_offset[bond_a[k] + 1];
+            ++adj_offset[bond_b[k] + 1];
+        }
         for (std::size_t i = 0; i < n; ++i) adj_offset[i + 1] += adj_offset[i];
         adj.assign(2 * nb, 0);
         std::vector<std::uint32_t> fill(adj_offset.begin(), adj_offset.end() - 1);
@@ -249,10 +253,12 @@ public:
         group_velocity.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         group_force.assign(static_cast<std::size_t>(groups) + 1, Vec3{});
         for (std::size_t i = 0; i < n; ++i)
-            if (p.group[i] > groups) throw std::invalid_argument("sphere in a kinematic group above the last");
+            if (p.group[i] > groups)
+                throw std::invalid_argument("sphere in a kinematic group above the last");
         reactions_.init(p.group, static_cast<std::size_t>(groups));
         reaction_deferred_.assign(reactions_.windows(), 0);
-        contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn, m);  // no direction: the isotropic mean
+        contacts.init(p, adj_offset, adj, bond_a, bond_b, Law::constants(m, 1, 1, Vec3{}).kn,
+                      m);  // no direction: the isotropic mean
         contact_material = m;
     }
 
@@ -300,8 +306,9 @@ public:
     std::size_t memory_bytes() const {
         auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
         std::size_t b = 0;
-        for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.wx, &p.wy, &p.wz, &p.tx,
-                              &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
+        for (const auto* v : {&p.x,    &p.y,        &p.z,           &p.vx, &p.vy, &p.vz, &p.fx, &p.fy,
+                              &p.fz,   &p.wx,       &p.wy,          &p.wz, &p.tx, &p.ty, &p.tz, &p.radius,
+                              &p.mass, &p.inv_mass, &p.inv_inertia, &p.x0, &p.y0, &p.z0})
             b += bytes(*v);
         b += bytes(p.group) + bytes(bond_a) + bytes(bond_b) + bytes(bond_c) + bytes(bond_s) +
              slot_s.memory_bytes();
@@ -418,7 +425,9 @@ public:
         const double fn = constants(k).kn * (p.radius[a] + p.radius[b] - dist);
         return (s.status == BondStatus::Touching && fn < 0) ? 0 : fn;
     }
-    double bond_shear_force(std::size_t k) const { return norm(bond_state(k).shear_force); }
+    double bond_shear_force(std::size_t k) const {
+        return norm(bond_state(k).shear_force);
+    }
 
   private:
     BondKernel kernel_ = BondKernel::Reference;
@@ -432,7 +441,7 @@ public:
     std::vector<double> fbx, fby, fbz, tax, tay, taz, tbx, tby, tbz;  // reference kernel: per bond
     std::vector<std::uint32_t> adj_offset, adj;
     GroupReactionSums reactions_;
-    std::vector<std::uint8_t> reaction_deferred_;  // slot kernels, per window: holds a deferred sphere
+    std::vector<std::uint8_t> reaction_deferred_;        // slot kernels, per window: holds a deferred sphere
     std::vector<std::uint8_t> deferred_flag, group_pad;  // slot kernels, n_pad long
     std::vector<std::uint32_t> deferred_list;
     // Slot kernels: the probe's force on each candidate this step, and per sphere for those added in the
@@ -478,7 +487,9 @@ public:
                     kin.wb = p.angular_velocity(b);
                 }
                 const auto out = Law::template compute<Rotations>(bond_c[k * c_stride], bond_s[k], kin, dt);
-                fbx[k] = out.force_on_a.x; fby[k] = out.force_on_a.y; fbz[k] = out.force_on_a.z;
+                fbx[k] = out.force_on_a.x;
+                fby[k] = out.force_on_a.y;
+                fbz[k] = out.force_on_a.z;
                 if constexpr (Rotations) store_torques(k, kin, out);
                 broke_now += out.broke_now ? 1 : 0;
                 util = std::max(util, out.utilization_sq);
@@ -488,8 +499,14 @@ public:
                 double sx = 0, sy = 0, sz = 0, qx = 0, qy = 0, qz = 0;
                 for (std::uint32_t e = adj_offset[i]; e < adj_offset[i + 1]; ++e)
                     add_bond_force(adj[e], sx, sy, sz, qx, qy, qz);
-                p.fx[i] = sx; p.fy[i] = sy; p.fz[i] = sz;
-                if constexpr (Rotations) { p.tx[i] = qx; p.ty[i] = qy; p.tz[i] = qz; }
+                p.fx[i] = sx;
+                p.fy[i] = sy;
+                p.fz[i] = sz;
+                if constexpr (Rotations) {
+                    p.tx[i] = qx;
+                    p.ty[i] = qy;
+                    p.tz[i] = qz;
+                }
             }
         }
         broken_bonds += broke_now;
@@ -572,8 +589,8 @@ public:
     // flags that it is done; the thread of its owner's range waits for that flag (set long before, normally)
     // before its first block holding such an owner. No barrier inside a step. Every bond's result and every
     // sum's order are independent of T and of the cut: bit-identical on any thread count and any shares.
-    // The T threads are a StepTeam (step_team.hpp) kept from step to step, not an OpenMP team: libgomp makes a
-    // system call at every fork and join.
+    // The T threads are a StepTeam (step_team.hpp) kept from step to step, not an OpenMP team: libgomp makes
+    // a system call at every fork and join.
     struct Block {
         std::uint32_t bond_begin, bond_end;  // positions in order_
         std::uint32_t sum_begin, sum_end;    // entries of sum_order / sum_entry / sum_back
@@ -601,8 +618,8 @@ public:
         std::vector<std::vector<std::uint32_t>> wait_for;  // per range: the ranges computing its cross bonds
         std::vector<std::vector<std::uint32_t>> reaction_windows;  // per range: group windows inside it
         std::vector<std::uint8_t> reaction_in_pass;  // per window: summed by a range's thread in the pass
-        std::unique_ptr<DoneFlag[]> done;       // per range: the step its cross-in bonds are done for
-        KernelVector<double> cross_f, cross_t;  // owner forces (torques) of the cross bonds
+        std::unique_ptr<DoneFlag[]> done;            // per range: the step its cross-in bonds are done for
+        KernelVector<double> cross_f, cross_t;       // owner forces (torques) of the cross bonds
         std::vector<KernelVector<double>> own_f, own_t;  // per range: the ring of owner forces (torques)
         KernelVector<std::uint32_t> back_entry;  // per slot: index in f_back of the x of its partner's entry
         KernelVector<double> f_back, t_back;     // minus the owner's force; the torque on the partner
@@ -622,7 +639,9 @@ public:
 
     // Threads of the pass: OpenMP's thread count for the caller (SimulationOptions::threads sets it), one
     // inside a parallel region.
-    static int step_threads() { return omp_in_parallel() ? 1 : std::max(1, omp_get_max_threads()); }
+    static int step_threads() {
+        return omp_in_parallel() ? 1 : std::max(1, omp_get_max_threads());
+    }
     // fn(t) for t < threads, on the team (one thread: on the caller, the team kept for the next pass).
     template <class F>
     void run_on(std::size_t threads, F& fn) const {
@@ -657,10 +676,10 @@ public:
         auto partner_of = [&](std::size_t c, std::size_t r, std::size_t l) {
             return layout.partner[(c * S + r) * K + l];
         };
-        // Ranges of the threads' shares of the work (equal, or as ThreadBalance measured the threads' speeds):
-        // a bond is computed by its partner's range, a sphere's sum by its own; a bond between two ranges
-        // costs its thread about 1.6 times a bond inside one (remote data). Split once with every bond alike,
-        // then again with the bonds that split made cross weighted.
+        // Ranges of the threads' shares of the work (equal, or as ThreadBalance measured the threads'
+        // speeds): a bond is computed by its partner's range, a sphere's sum by its own; a bond between two
+        // ranges costs its thread about 1.6 times a bond inside one (remote data). Split once with every bond
+        // alike, then again with the bonds that split made cross weighted.
         auto split = [&](const std::vector<double>& work) {
             double total = 0;
             for (std::size_t q = 0; q < chunks; ++q) total += work[order_[q]];
@@ -924,7 +943,8 @@ public:
         max_speed = std::sqrt(vmax2);
         finish_step();
         if (parallel && busy_s_.size() > 1 &&
-            balance_.observe(busy_s_.data(), sample_cpu ? on_cpu_s_.data() : nullptr, busy_s_.size(), pass_s)) {
+            balance_.observe(busy_s_.data(), sample_cpu ? on_cpu_s_.data() : nullptr, busy_s_.size(),
+                             pass_s)) {
             const double t0 = omp_get_wtime();
             schedule_.threads = 0;  // the next pass runs on ranges of the new shares
             schedule_for(static_cast<int>(busy_s_.size()));
@@ -1158,7 +1178,9 @@ public:
     }
 
     // ---- shared by both kernels ----
-    void sum_reaction_window(std::uint32_t w) { reactions_.sum_window(w, p.fx.data(), p.fy.data(), p.fz.data()); }
+    void sum_reaction_window(std::uint32_t w) {
+        reactions_.sum_window(w, p.fx.data(), p.fy.data(), p.fz.data());
+    }
 
     // Reaction of each kinematic group (its windows summed this step, group_reaction_sums.hpp), and the work
     // of the boundaries.
@@ -1188,7 +1210,8 @@ public:
         probe_candidates.clear();
         ++probe_builds;
         const double r_max = contacts.max_radius();
-        const double skin = contacts.skin() + 2 * std::abs(probe.velocity_z) * integ.dt;  // + one step of probe travel
+        const double skin =
+            contacts.skin() + 2 * std::abs(probe.velocity_z) * integ.dt;  // + one step of probe travel
         const double reach = probe.geometry.radius_m + r_max + skin;
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double dx = p.x[i] - probe.geometry.axis_x, dy = p.y[i] - probe.geometry.axis_y;
@@ -1238,7 +1261,9 @@ public:
             Vec3 f;
             double e = 0;
             if (!probe_force(i, f, e)) continue;
-            p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
+            p.fx[i] += f.x;
+            p.fy[i] += f.y;
+            p.fz[i] += f.z;
             fz -= f.z;
             energy += e;
         }
@@ -1299,10 +1324,16 @@ public:
             const ProbeDistance pd = probe_distance(probe.geometry, probe.face_z, c);
             if (pd.signed_distance >= 0) continue;
             const Vec3 q = c + pd.outward * (-pd.signed_distance);
-            p.x[i] = q.x; p.y[i] = q.y; p.z[i] = q.z;
+            p.x[i] = q.x;
+            p.y[i] = q.y;
+            p.z[i] = q.z;
             const Vec3 v_rel{p.vx[i], p.vy[i], p.vz[i] - probe.velocity_z};
             const double vn = dot(v_rel, pd.outward);
-            if (vn < 0) { p.vx[i] -= vn * pd.outward.x; p.vy[i] -= vn * pd.outward.y; p.vz[i] -= vn * pd.outward.z; }
+            if (vn < 0) {
+                p.vx[i] -= vn * pd.outward.x;
+                p.vy[i] -= vn * pd.outward.y;
+                p.vz[i] -= vn * pd.outward.z;
+            }
         }
     }
 

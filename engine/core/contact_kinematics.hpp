@@ -15,9 +15,9 @@
 namespace gmdem {
 
 struct PairKinematics {
-    Vec3 d;   // x_B - x_A [m]
-    Vec3 dv;  // v_B - v_A [m/s], the velocity that moved the pair during the last step
-    Vec3 wa, wb;  // angular velocities [rad/s] (zero when rotations are blocked)
+    Vec3 d;                 // x_B - x_A [m]
+    Vec3 dv;                // v_B - v_A [m/s], the velocity that moved the pair during the last step
+    Vec3 wa, wb;            // angular velocities [rad/s] (zero when rotations are blocked)
     double ra = 0, rb = 0;  // radii [m]
     bool avoid_granular_ratcheting = true;  // YADE's Ig2_Sphere_Sphere_ScGeom flag, default true
 };
@@ -42,7 +42,8 @@ template <bool Rotations>
     f.un = k.ra + k.rb - f.dist;
     const Vec3 d_prev = k.d - k.dv * dt;
     f.n_prev = d_prev * (1.0 / norm(d_prev));
-    // ScGeom::getIncidentVel: alpha = (rA + rB) / |d| with avoidGranularRatcheting, else 1 (exact: x * 1 = x).
+    // ScGeom::getIncidentVel: alpha = (rA + rB) / |d| with avoidGranularRatcheting, else 1 (exact: x * 1 =
+    // x).
     const double alpha = k.avoid_granular_ratcheting ? (k.ra + k.rb) * inv_dist : 1.0;
     Vec3 rel_v = k.dv * alpha;
     if constexpr (Rotations) {

@@ -10,13 +10,14 @@
 namespace gmdem {
 
 struct ContactForce {
-    Vec3 on_a;        // force on sphere A [N]; sphere B gets -on_a
-    double fn = 0;    // normal force, > 0 in compression [N]
+    Vec3 on_a;      // force on sphere A [N]; sphere B gets -on_a
+    double fn = 0;  // normal force, > 0 in compression [N]
     bool active = false;
 };
 
 // shear_force is the contact's history, already rotated into the current plane and incremented.
-inline ContactForce frictional_contact_force(double kn, double tan_phi, Vec3& shear_force, const PairFrame& f) {
+inline ContactForce frictional_contact_force(double kn, double tan_phi, Vec3& shear_force,
+                                             const PairFrame& f) {
     ContactForce out;
     const double fn = kn * f.un;
     if (fn < 0) {  // lost contact: YADE erases the interaction; a new one starts with zero shear history

@@ -11,35 +11,38 @@ enum class AdhesionArea {
 };
 
 // Conditions of the physical test a law may read (bond laws that do not read them ignore them). Filled per
-// job by io::apply_test_conditions (engine/io/test_conditions.hpp); the references come from the parameter set.
+// job by io::apply_test_conditions (engine/io/test_conditions.hpp); the references come from the parameter
+// set.
 struct LawConditions {
-    double physical_strain_rate_per_s = 0;      // lab strain rate of the test; 0 = unknown (laws use the reference)
-    double reference_strain_rate_per_s = 0.025; // D6693: 50 mm/min over the 33 mm yield gauge (HDPE-NOTES)
+    double physical_strain_rate_per_s =
+        0;  // lab strain rate of the test; 0 = unknown (laws use the reference)
+    double reference_strain_rate_per_s = 0.025;  // D6693: 50 mm/min over the 33 mm yield gauge (HDPE-NOTES)
     double temperature_C = 23;
     double reference_temperature_C = 23;
-    double machine_direction_rad = 0;           // angle of the sheet's machine direction from the specimen's x axis
-    bool direction_known = false;               // false: anisotropic laws apply their orientation mean (no effect)
+    double machine_direction_rad = 0;  // angle of the sheet's machine direction from the specimen's x axis
+    bool direction_known = false;      // false: anisotropic laws apply their orientation mean (no effect)
 };
 
 struct Material {
     std::string bond_law = "cohesive-brittle";
     double particle_modulus_Pa = 0;  // E_i
     double density_kg_m3 = 0;
-    double friction_angle_rad = 0;   // phi_micro
-    double stiffness_ratio = 0.3;    // alpha = Ks / Kn
-    double normal_cohesion_Pa = 0;   // Cn
-    double shear_cohesion_Pa = 0;    // Cs (C_T in the paper)
+    double friction_angle_rad = 0;  // phi_micro
+    double stiffness_ratio = 0.3;   // alpha = Ks / Kn
+    double normal_cohesion_Pa = 0;  // Cn
+    double shear_cohesion_Pa = 0;   // Cs (C_T in the paper)
     AdhesionArea adhesion_area = AdhesionArea::Yade;
-    bool avoid_granular_ratcheting = true;  // YADE's shear kinematics flag (contact_kinematics.hpp), default on
-    bool rotations = false;          // particle rotations (blocked in the paper)
-    bool moment_transfer = false;    // rolling/twisting moments carried by bonds
+    bool avoid_granular_ratcheting =
+        true;                            // YADE's shear kinematics flag (contact_kinematics.hpp), default on
+    bool rotations = false;              // particle rotations (blocked in the paper)
+    bool moment_transfer = false;        // rolling/twisting moments carried by bonds
     double rolling_stiffness_beta = 0;   // beta_r in eq. 9
     double twisting_stiffness_beta = 0;  // same form for twisting
 
     // Model extensions (issue 6 item 2d); each default leaves the paper's law unchanged.
     // elastoplastic (bond_law_elastoplastic.hpp):
-    double yield_fraction = 1.0;           // Fy = yield_fraction Cn A
-    double hardening_ratio = 0.0;          // post-yield slope of the bond's force-elongation curve / Kn (< 0 softens)
+    double yield_fraction = 1.0;   // Fy = yield_fraction Cn A
+    double hardening_ratio = 0.0;  // post-yield slope of the bond's force-elongation curve / Kn (< 0 softens)
     double ultimate_plastic_strain = 0.0;  // post-yield plastic elongation at break / (rA + rB)
     double nonlinearity_exponent = 1.0;    // n of Jeon & Yoo's pre-yield curve (1 = linear)
     // rate-dependent (bond_law_rate_dependent.hpp): s = (rate / rate_ref)^m (1 + c (T - T_ref))
@@ -47,7 +50,8 @@ struct Material {
     double rate_exponent_stiffness = 0.0;
     double temperature_coefficient_strength_per_C = 0.0;
     double temperature_coefficient_stiffness_per_C = 0.0;
-    // anisotropic (bond_law_anisotropic.hpp): s = 1 + a cos(2 theta), theta = bond angle to the machine direction
+    // anisotropic (bond_law_anisotropic.hpp): s = 1 + a cos(2 theta), theta = bond angle to the machine
+    // direction
     double anisotropy_stiffness = 0.0;
     double anisotropy_strength = 0.0;
 

@@ -9,15 +9,15 @@
 namespace gmdem {
 
 struct Particles {
-    std::vector<double> x, y, z;     // position [m]
-    std::vector<double> vx, vy, vz;  // velocity [m/s] (leapfrog: at t - dt/2 while forces are computed)
-    std::vector<double> fx, fy, fz;  // force [N]
-    std::vector<double> wx, wy, wz;  // angular velocity [rad/s] (only with rotations)
-    std::vector<double> tx, ty, tz;  // torque [N m] (only with rotations)
-    std::vector<double> radius;      // [m]
-    std::vector<double> mass;        // [kg], after any mass scaling
-    std::vector<double> inv_mass;    // [1/kg]
-    std::vector<double> inv_inertia; // [1/(kg m^2)], solid sphere I = 2/5 m r^2
+    std::vector<double> x, y, z;      // position [m]
+    std::vector<double> vx, vy, vz;   // velocity [m/s] (leapfrog: at t - dt/2 while forces are computed)
+    std::vector<double> fx, fy, fz;   // force [N]
+    std::vector<double> wx, wy, wz;   // angular velocity [rad/s] (only with rotations)
+    std::vector<double> tx, ty, tz;   // torque [N m] (only with rotations)
+    std::vector<double> radius;       // [m]
+    std::vector<double> mass;         // [kg], after any mass scaling
+    std::vector<double> inv_mass;     // [1/kg]
+    std::vector<double> inv_inertia;  // [1/(kg m^2)], solid sphere I = 2/5 m r^2
     // Kinematic group: 0 = free (Newton), g > 0 = moves with the prescribed velocity of group g.
     std::vector<std::uint8_t> group;
     // Initial positions, for displacements and snapshots.

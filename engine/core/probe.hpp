@@ -1,7 +1,8 @@
 #pragma once
 // ASTM D4833 puncture probe as an analytic rigid body: a solid steel rod of diameter D with a flat end and a
-// 45-degree chamfer of size c, axis along z, flat face at z = face_z, moving along -z. Spheres touch it through
-// a penalty spring normal to the closest point of its surface (frictionless by default, Coulomb otherwise).
+// 45-degree chamfer of size c, axis along z, flat face at z = face_z, moving along -z. Spheres touch it
+// through a penalty spring normal to the closest point of its surface (frictionless by default, Coulomb
+// otherwise).
 #include <algorithm>
 #include <cmath>
 
@@ -10,7 +11,7 @@
 namespace gmdem {
 
 struct ProbeGeometry {
-    double radius_m = 4e-3;   // D/2 (ASTM D4833: 8 mm diameter)
+    double radius_m = 4e-3;     // D/2 (ASTM D4833: 8 mm diameter)
     double chamfer_m = 0.8e-3;  // 45-degree chamfer leg
     double axis_x = 0, axis_y = 0;
 };
@@ -33,14 +34,21 @@ inline ProbeDistance probe_distance(const ProbeGeometry& g, double face_z, const
     auto to3d = [&](double nr, double nh) { return Vec3{nr * er_x, nr * er_y, nh}; };
     const double inv_sqrt2 = 1.0 / std::sqrt(2.0);
     // Inside test: h >= 0, rho <= r_face + h (chamfer line), rho <= R.
-    const double d_face = h;                                   // distance inside from the face plane
-    const double d_chamfer = (r_face + h - rho) * inv_sqrt2;   // from the chamfer line (normal (1,-1)/sqrt2)
-    const double d_side = g.radius_m - rho;                    // from the cylinder
+    const double d_face = h;                                  // distance inside from the face plane
+    const double d_chamfer = (r_face + h - rho) * inv_sqrt2;  // from the chamfer line (normal (1,-1)/sqrt2)
+    const double d_side = g.radius_m - rho;                   // from the cylinder
     if (d_face >= 0 && d_chamfer >= 0 && d_side >= 0) {
         ProbeDistance out;
-        if (d_face <= d_chamfer && d_face <= d_side) { out.signed_distance = -d_face; out.outward = {0, 0, -1}; }
-        else if (d_chamfer <= d_side) { out.signed_distance = -d_chamfer; out.outward = to3d(inv_sqrt2, -inv_sqrt2); }
-        else { out.signed_distance = -d_side; out.outward = to3d(1, 0); }
+        if (d_face <= d_chamfer && d_face <= d_side) {
+            out.signed_distance = -d_face;
+            out.outward = {0, 0, -1};
+        } else if (d_chamfer <= d_side) {
+            out.signed_distance = -d_chamfer;
+            out.outward = to3d(inv_sqrt2, -inv_sqrt2);
+        } else {
+            out.signed_distance = -d_side;
+            out.outward = to3d(1, 0);
+        }
         return out;
     }
     // Outside: closest point on the three boundary segments.
@@ -56,11 +64,17 @@ inline ProbeDistance probe_distance(const ProbeGeometry& g, double face_z, const
     double best = 1e300, qr_best = 0, qh_best = 0;
     auto consider = [&](double qr, double qh) {
         const double d2 = (rho - qr) * (rho - qr) + (h - qh) * (h - qh);
-        if (d2 < best) { best = d2; qr_best = qr; qh_best = qh; }
+        if (d2 < best) {
+            best = d2;
+            qr_best = qr;
+            qh_best = qh;
+        }
     };
     double qr, qh;
-    closest_on_segment(0, 0, r_face, 0, rho, h, qr, qh); consider(qr, qh);
-    closest_on_segment(r_face, 0, g.radius_m, g.chamfer_m, rho, h, qr, qh); consider(qr, qh);
+    closest_on_segment(0, 0, r_face, 0, rho, h, qr, qh);
+    consider(qr, qh);
+    closest_on_segment(r_face, 0, g.radius_m, g.chamfer_m, rho, h, qr, qh);
+    consider(qr, qh);
     consider(g.radius_m, std::max(h, g.chamfer_m));  // cylinder side, semi-infinite upwards
     ProbeDistance out;
     out.signed_distance = std::sqrt(best);

@@ -22,9 +22,9 @@ struct Integration;
 struct SimulationOptions {
     double local_damping = 0.2;
     double viscous_damping_per_s = 0;
-    double timestep_safety = 0.7;  // dt = safety * Gershgorin bound on the critical step
-    double mass_scaling = 1.0;     // uniform density scaling
-    int threads = 0;               // 0: leave OpenMP's default
+    double timestep_safety = 0.7;          // dt = safety * Gershgorin bound on the critical step
+    double mass_scaling = 1.0;             // uniform density scaling
+    int threads = 0;                       // 0: leave OpenMP's default
     BondKernel kernel = BondKernel::Auto;  // bond_kernel.hpp: all give the same result; auto is the fastest
     // The threads' shares of a step's work on the slot kernels (thread_balance.hpp): empty, adaptive to the
     // cores' measured speeds; else fixed (normalised). The result never depends on them.
@@ -40,13 +40,13 @@ struct SimulationOptions {
 enum Group : std::uint8_t { kFree = 0, kFixed = 1, kMoving = 2 };
 
 struct BondForces {
-    std::vector<float> normal_N;   // > 0 compression
+    std::vector<float> normal_N;  // > 0 compression
     std::vector<float> shear_N;
     std::vector<std::uint8_t> broken;  // 1 if the bond has broken
 };
 
 class Simulation {
-public:
+  public:
     virtual ~Simulation() = default;
     virtual void step() = 0;
     virtual const Particles& particles() const = 0;
@@ -82,9 +82,9 @@ public:
     virtual const std::vector<std::uint32_t>& bond_a() const = 0;
     virtual const std::vector<std::uint32_t>& bond_b() const = 0;
     virtual std::string law_name() const = 0;
-    virtual bool finite() const = 0;  // every position and velocity is a finite number
-    virtual std::size_t memory_bytes() const = 0;  // engine state held for this simulation
-    virtual std::string kernel_name() const = 0;   // the step kernel that runs (bond_kernel.hpp)
+    virtual bool finite() const = 0;                     // every position and velocity is a finite number
+    virtual std::size_t memory_bytes() const = 0;        // engine state held for this simulation
+    virtual std::string kernel_name() const = 0;         // the step kernel that runs (bond_kernel.hpp)
     virtual std::size_t step_traffic_bytes() const = 0;  // lower bound of one step's memory traffic
     // The slot kernels' work shares per thread now (empty before a parallel step) and how often the adaptive
     // balance has moved them (thread_balance.hpp).
@@ -93,7 +93,8 @@ public:
     // body(begin, end) over contiguous parts of [0, n), one per thread of the step, on the threads the step
     // runs on (a second set of threads, such as an OpenMP team, would spin against them between steps):
     // for per-sphere loops between steps (protocol/fire_relaxation.cpp). body must not throw.
-    virtual void for_each_part(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) const = 0;
+    virtual void for_each_part(std::size_t n,
+                               const std::function<void(std::size_t, std::size_t)>& body) const = 0;
 };
 
 std::unique_ptr<Simulation> make_simulation(const Material& material, const specimen::Specimen& specimen,

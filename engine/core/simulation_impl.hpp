@@ -11,7 +11,7 @@ namespace gmdem {
 
 template <class Law, bool Rotations>
 class SimulationImpl final : public Simulation {
-public:
+  public:
     SimulationImpl(const Material& m, const specimen::Specimen& s, const SimulationOptions& o) {
         const std::size_t n = s.size();
         auto& p = model_.p;
@@ -28,9 +28,15 @@ public:
             p.inv_inertia[i] = 1.0 / (0.4 * mass * r * r);
             switch (s.tag[i]) {
                 case specimen::Tag::GripFixed:
-                case specimen::Tag::Clamped: p.group[i] = kFixed; break;
-                case specimen::Tag::GripMoving: p.group[i] = kMoving; break;
-                default: p.group[i] = kFree; break;
+                case specimen::Tag::Clamped:
+                    p.group[i] = kFixed;
+                    break;
+                case specimen::Tag::GripMoving:
+                    p.group[i] = kMoving;
+                    break;
+                default:
+                    p.group[i] = kFree;
+                    break;
             }
         }
         model_.bond_a = s.bond_i;
@@ -51,19 +57,23 @@ public:
         }
         critical_dt_ = model_.critical_timestep();
         if (!std::isfinite(critical_dt_) || critical_dt_ <= 0)
-            throw std::invalid_argument("specimen has no free particle with a bond: no time step can be derived");
+            throw std::invalid_argument(
+                "specimen has no free particle with a bond: no time step can be derived");
         model_.integ.dt = o.timestep_safety * critical_dt_;
         weakest_bond_N_ = model_.weakest_bond_strength_N();
     }
 
     void step() override { model_.step(); }
-    void for_each_part(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) const override {
+    void for_each_part(std::size_t n,
+                       const std::function<void(std::size_t, std::size_t)>& body) const override {
         model_.for_each_part(n, body);
     }
     const Particles& particles() const override { return model_.p; }
     Particles& particles_for_relaxation() override { return model_.p; }
     void set_dt(double dt_s) override { model_.integ.dt = dt_s; }
-    void set_group_velocity(int g, const Vec3& v) override { model_.group_velocity.at(static_cast<std::size_t>(g)) = v; }
+    void set_group_velocity(int g, const Vec3& v) override {
+        model_.group_velocity.at(static_cast<std::size_t>(g)) = v;
+    }
     void set_local_damping(double c) override { model_.integ.local_damping = c; }
     double local_damping() const override { return model_.integ.local_damping; }
     Vec3 group_force(int g) const override { return model_.group_force.at(static_cast<std::size_t>(g)); }
@@ -103,7 +113,8 @@ public:
     bool finite() const override {
         const auto& p = model_.p;
         double s = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) s += p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i];
+        for (std::size_t i = 0; i < p.size(); ++i)
+            s += p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i];
         return std::isfinite(s);
     }
 
@@ -115,7 +126,7 @@ public:
 
     BondedModel<Law, Rotations>& model() { return model_; }
 
-private:
+  private:
     BondedModel<Law, Rotations> model_;
     double critical_dt_ = 0;
     double weakest_bond_N_ = 0;

@@ -37,8 +37,9 @@ struct SlotLayout {
     std::size_t back_slots = 0;           // Q: most bonds one sphere is the partner of
     bool usable = true;                   // the bond list is sorted by (a, b) with a < b: these kernels apply
     KernelVector<std::uint32_t> partner;  // [slot(a, r)]: b, or kNone
-    KernelVector<std::uint8_t> back_rank;     // [slot(a, r)]: q, the bond's rank among b's back entries
-    KernelVector<std::uint8_t> back_lanes;    // [chunk Q + q]: bit l when sphere chunk 8 + l has a q-th back entry
+    KernelVector<std::uint8_t> back_rank;  // [slot(a, r)]: q, the bond's rank among b's back entries
+    KernelVector<std::uint8_t>
+        back_lanes;  // [chunk Q + q]: bit l when sphere chunk 8 + l has a q-th back entry
     std::vector<std::uint32_t> slot_of_bond;  // [k]: slot(a, r)
 
     std::size_t slot(std::size_t a, std::size_t r) const {

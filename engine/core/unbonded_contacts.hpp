@@ -16,10 +16,10 @@
 namespace gmdem {
 
 class UnbondedContacts {
-public:
-    void init(const Particles& p, const std::vector<std::uint32_t>& adj_offset, const std::vector<std::uint32_t>& adj,
-              const std::vector<std::uint32_t>& bond_a, const std::vector<std::uint32_t>& bond_b, double kn_unit_radius,
-              const Material& m) {
+  public:
+    void init(const Particles& p, const std::vector<std::uint32_t>& adj_offset,
+              const std::vector<std::uint32_t>& adj, const std::vector<std::uint32_t>& bond_a,
+              const std::vector<std::uint32_t>& bond_b, double kn_unit_radius, const Material& m) {
         adj_offset_ = &adj_offset;
         adj_ = &adj;
         bond_a_ = &bond_a;
@@ -66,7 +66,8 @@ public:
             double moved2 = 0;
             for (std::size_t s = 0; s < placed_.size(); ++s) {
                 const std::uint32_t i = keyed_[s].index;
-                const double dx = p.x[i] - placed_[s].x, dy = p.y[i] - placed_[s].y, dz = p.z[i] - placed_[s].z;
+                const double dx = p.x[i] - placed_[s].x, dy = p.y[i] - placed_[s].y,
+                             dz = p.z[i] - placed_[s].z;
                 moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
             }
             used_skin_ = std::sqrt(moved2);
@@ -90,21 +91,35 @@ public:
                 c.touching = false;
                 continue;
             }
-            if constexpr (Rotations) { k.wa = p.angular_velocity(c.a); k.wb = p.angular_velocity(c.b); }
+            if constexpr (Rotations) {
+                k.wa = p.angular_velocity(c.a);
+                k.wb = p.angular_velocity(c.b);
+            }
             const PairFrame f = pair_frame<Rotations>(k, dt);
             const double kn = kn_of(k.ra, k.rb);
             if (c.touching) rotate_into_current_plane<Rotations>(c.shear, f);
             c.touching = true;
             c.shear -= f.dus * (alpha_ * kn);
             const ContactForce cf = frictional_contact_force(kn, tan_phi_, c.shear, f);
-            if (!cf.active) { c.touching = false; continue; }
-            p.fx[c.a] += cf.on_a.x; p.fy[c.a] += cf.on_a.y; p.fz[c.a] += cf.on_a.z;
-            p.fx[c.b] -= cf.on_a.x; p.fy[c.b] -= cf.on_a.y; p.fz[c.b] -= cf.on_a.z;
+            if (!cf.active) {
+                c.touching = false;
+                continue;
+            }
+            p.fx[c.a] += cf.on_a.x;
+            p.fy[c.a] += cf.on_a.y;
+            p.fz[c.a] += cf.on_a.z;
+            p.fx[c.b] -= cf.on_a.x;
+            p.fy[c.b] -= cf.on_a.y;
+            p.fz[c.b] -= cf.on_a.z;
             if constexpr (Rotations) {
                 const Vec3 ta = cross(f.n, cf.on_a) * (k.ra - 0.5 * f.un);
                 const Vec3 tb = cross(f.n, cf.on_a) * (k.rb - 0.5 * f.un);
-                p.tx[c.a] += ta.x; p.ty[c.a] += ta.y; p.tz[c.a] += ta.z;
-                p.tx[c.b] += tb.x; p.ty[c.b] += tb.y; p.tz[c.b] += tb.z;
+                p.tx[c.a] += ta.x;
+                p.ty[c.a] += ta.y;
+                p.tz[c.a] += ta.z;
+                p.tx[c.b] += tb.x;
+                p.ty[c.b] += tb.y;
+                p.tz[c.b] += tb.z;
             }
         }
     }
@@ -143,7 +158,7 @@ public:
     // Builds the candidate list now, whatever the displacement since the last build.
     void rebuild_now(const Particles& p) { rebuild(p); }
 
-private:
+  private:
     struct Pair {
         std::uint32_t a, b;
         Vec3 shear;
@@ -178,7 +193,8 @@ private:
         const double ddx = v.x - u.x, ddy = v.y - u.y, ddz = v.z - u.z;
         const double reach = u.r + v.r + skin_;
         if (ddx * ddx + ddy * ddy + ddz * ddz > reach * reach) return;
-        const std::uint32_t i = std::min(keyed_[s].index, keyed_[q].index), j = std::max(keyed_[s].index, keyed_[q].index);
+        const std::uint32_t i = std::min(keyed_[s].index, keyed_[q].index),
+                            j = std::max(keyed_[s].index, keyed_[q].index);
         if (p.group[i] > 0 && p.group[i] == p.group[j]) return;  // move rigidly together
         if (bonded(i, j)) return;
         next.push_back(Pair{i, j, Vec3{}, false});
@@ -206,11 +222,15 @@ private:
         double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
         for (std::size_t i = 0; i < n; ++i) {
             const double c[3] = {p.x[i], p.y[i], p.z[i]};
-            for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], c[d]); hi[d] = std::max(hi[d], c[d]); }
+            for (int d = 0; d < 3; ++d) {
+                lo[d] = std::min(lo[d], c[d]);
+                hi[d] = std::max(hi[d], c[d]);
+            }
         }
         std::uint64_t dims[3];
         for (int d = 0; d < 3; ++d)
-            dims[d] = static_cast<std::uint64_t>(std::max(0.0, std::floor((hi[d] - lo[d]) / cell))) + 3;  // + margin
+            dims[d] = static_cast<std::uint64_t>(std::max(0.0, std::floor((hi[d] - lo[d]) / cell))) +
+                      3;  // + margin
         const std::uint64_t row = dims[0], plane = dims[0] * dims[1];
         keyed_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -229,8 +249,8 @@ private:
             placed_[s] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
         }
         std::vector<Pair> next;
-        // Each unordered pair once: within a cell, and from a cell to the 13 of its 26 neighbours with a larger
-        // key (the next cell of its row, and the rows (dz, dy) = (0, 1), (1, -1), (1, 0), (1, 1)).
+        // Each unordered pair once: within a cell, and from a cell to the 13 of its 26 neighbours with a
+        // larger key (the next cell of its row, and the rows (dz, dy) = (0, 1), (1, -1), (1, 0), (1, 1)).
         constexpr int kRows[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
         std::size_t cursor[4] = {};
         for (std::size_t begin = 0; begin < n;) {
@@ -243,9 +263,11 @@ private:
                 for (std::size_t s = begin; s < end; ++s) consider(p, s, q, next);
             for (int r = 0; r < 4; ++r) {
                 // Keys (row centre) - 1 .. + 1; the margin keeps (dx, dy, dz) -> offset one-to-one.
-                const std::uint64_t first = k + static_cast<std::uint64_t>(kRows[r][0]) * plane +
-                                            static_cast<std::uint64_t>(static_cast<std::int64_t>(kRows[r][1]) *
-                                                                       static_cast<std::int64_t>(row)) - 1;
+                const std::uint64_t first =
+                    k + static_cast<std::uint64_t>(kRows[r][0]) * plane +
+                    static_cast<std::uint64_t>(static_cast<std::int64_t>(kRows[r][1]) *
+                                               static_cast<std::int64_t>(row)) -
+                    1;
                 std::size_t& c = cursor[r];
                 while (c < n && keyed_[c].key < first) ++c;
                 for (std::size_t q = c; q < n && keyed_[q].key <= first + 2; ++q)
@@ -253,12 +275,16 @@ private:
             }
             begin = end;
         }
-        std::sort(next.begin(), next.end(), [](const Pair& u, const Pair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
+        std::sort(next.begin(), next.end(),
+                  [](const Pair& u, const Pair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
         // Carry the shear history of pairs that stay candidates.
         std::size_t o = 0;
         for (Pair& q : next) {
             while (o < pairs_.size() && (pairs_[o].a < q.a || (pairs_[o].a == q.a && pairs_[o].b < q.b))) ++o;
-            if (o < pairs_.size() && pairs_[o].a == q.a && pairs_[o].b == q.b) { q.shear = pairs_[o].shear; q.touching = pairs_[o].touching; }
+            if (o < pairs_.size() && pairs_[o].a == q.a && pairs_[o].b == q.b) {
+                q.shear = pairs_[o].shear;
+                q.touching = pairs_[o].touching;
+            }
         }
         pairs_ = std::move(next);
     }

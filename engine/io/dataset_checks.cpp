@@ -63,8 +63,9 @@ std::vector<ValidationError> semantic_check_dataset(const json& dataset) {
                 for (const auto& c : curve["columns"])
                     if (c.is_string()) got.push_back(c.get<std::string>());
                 if (got != want)
-                    errors.push_back({at + "/curve/columns", "a " + kind + " curve's columns must be " + quoted_list(want) +
-                                                                 ", not " + quoted_list(got)});
+                    errors.push_back({at + "/curve/columns", "a " + kind + " curve's columns must be " +
+                                                                 quoted_list(want) + ", not " +
+                                                                 quoted_list(got)});
             }
             if (curve.contains("rows") && curve["rows"].is_array()) {
                 const json& rows = curve["rows"];
@@ -72,8 +73,9 @@ std::vector<ValidationError> semantic_check_dataset(const json& dataset) {
                     if (!rows[r].is_array()) continue;
                     for (std::size_t k = 0; k < rows[r].size(); ++k)
                         if (rows[r][k].is_number() && !std::isfinite(rows[r][k].get<double>())) {
-                            errors.push_back({at + "/curve/rows/" + std::to_string(r) + "/" + std::to_string(k),
-                                              "must be a finite number"});
+                            errors.push_back(
+                                {at + "/curve/rows/" + std::to_string(r) + "/" + std::to_string(k),
+                                 "must be a finite number"});
                         }
                 }
             }
@@ -82,10 +84,12 @@ std::vector<ValidationError> semantic_check_dataset(const json& dataset) {
             const auto& allowed = dataset_summary_keys(kind);
             for (const auto& [key, value] : t["summary"].items()) {
                 if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-                    errors.push_back({at + "/summary/" + json_pointer_escape(key),
-                                      "not a " + kind + " result; a " + kind + " summary holds " + quoted_list(allowed)});
+                    errors.push_back(
+                        {at + "/summary/" + json_pointer_escape(key),
+                         "not a " + kind + " result; a " + kind + " summary holds " + quoted_list(allowed)});
                 else if (value.is_number() && !std::isfinite(value.get<double>()))
-                    errors.push_back({at + "/summary/" + json_pointer_escape(key), "must be a finite number"});
+                    errors.push_back(
+                        {at + "/summary/" + json_pointer_escape(key), "must be a finite number"});
             }
         }
     }
@@ -97,7 +101,8 @@ std::vector<ValidationError> check_dataset(const json& dataset, const SchemaRegi
     // error; a field the schema already faults gets no second message.
     auto errors = registry.validate("dataset", dataset);
     for (auto& e : semantic_check_dataset(dataset)) {
-        const bool seen = std::any_of(errors.begin(), errors.end(), [&](const ValidationError& x) { return x.pointer == e.pointer; });
+        const bool seen = std::any_of(errors.begin(), errors.end(),
+                                      [&](const ValidationError& x) { return x.pointer == e.pointer; });
         if (!seen) errors.push_back(std::move(e));
     }
     return errors;

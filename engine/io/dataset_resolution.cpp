@@ -20,7 +20,8 @@ bool valid_dataset_name(const std::string& name) {
 }  // namespace
 
 DatasetLookup directory_datasets(const std::filesystem::path& dir, const SchemaRegistry* registry) {
-    return [dir, registry](const std::string& name, std::optional<int> revision) -> std::optional<DatasetRevision> {
+    return [dir, registry](const std::string& name,
+                           std::optional<int> revision) -> std::optional<DatasetRevision> {
         if (!valid_dataset_name(name)) return std::nullopt;  // never build a path from a bad name
         const std::filesystem::path path = dir / (name + ".json");
         std::error_code ec;
@@ -37,16 +38,18 @@ DatasetLookup directory_datasets(const std::filesystem::path& dir, const SchemaR
         if (registry && registry->has("dataset")) {
             const auto errors = check_dataset(doc, *registry);
             if (!errors.empty())
-                throw std::runtime_error("dataset file " + path.string() + ": " + format_error(errors.front()));
+                throw std::runtime_error("dataset file " + path.string() + ": " +
+                                         format_error(errors.front()));
         }
         if (!doc.is_object() || doc.value("name", std::string()) != name)
-            throw std::runtime_error("dataset file " + path.string() + ": \"name\" is not the file's name '" + name + "'");
+            throw std::runtime_error("dataset file " + path.string() + ": \"name\" is not the file's name '" +
+                                     name + "'");
         return DatasetRevision{doc, 1};
     };
 }
 
-DatasetResolution resolve_dataset(const json& member, const DatasetLookup& lookup, const SchemaRegistry* registry,
-                                  const std::string& pointer) {
+DatasetResolution resolve_dataset(const json& member, const DatasetLookup& lookup,
+                                  const SchemaRegistry* registry, const std::string& pointer) {
     DatasetResolution out;
     auto fail = [&](std::string where, std::string message) {
         out.errors.push_back({std::move(where), std::move(message)});
@@ -66,9 +69,11 @@ DatasetResolution resolve_dataset(const json& member, const DatasetLookup& looku
     } else if (member.is_object() && member.contains("inline")) {
         if (!member["inline"].is_object()) return fail(pointer + "/inline", "must be a dataset object");
         for (const auto& [k, v] : member.items())
-            if (k != "inline" && k != "resolved_from") return fail(pointer + "/" + json_pointer_escape(k), "unknown key");
+            if (k != "inline" && k != "resolved_from")
+                return fail(pointer + "/" + json_pointer_escape(k), "unknown key");
         check_inline(member["inline"], pointer + "/inline");
-        if (out.errors.empty() && member.contains("resolved_from")) out.dataset["resolved_from"] = member["resolved_from"];
+        if (out.errors.empty() && member.contains("resolved_from"))
+            out.dataset["resolved_from"] = member["resolved_from"];
         return out;
     } else if (member.is_object() && member.contains("tests")) {
         return check_inline(member, pointer);
@@ -76,7 +81,8 @@ DatasetResolution resolve_dataset(const json& member, const DatasetLookup& looku
         for (const auto& [k, v] : member.items())
             if (k != "name" && k != "revision")
                 return fail(pointer + "/" + json_pointer_escape(k),
-                            "unknown key; a dataset reference is {\"name\", \"revision\"?}, an inline dataset has \"tests\"");
+                            "unknown key; a dataset reference is {\"name\", \"revision\"?}, an inline "
+                            "dataset has \"tests\"");
         if (!member.contains("name")) return fail(pointer + "/name", "required key is missing");
         if (!member["name"].is_string()) return fail(pointer + "/name", "must be a string");
         name = member["name"].get<std::string>();
@@ -91,7 +97,8 @@ DatasetResolution resolve_dataset(const json& member, const DatasetLookup& looku
         return fail(pointer, "must be a dataset name, {\"name\", \"revision\"?} or a dataset object");
     }
 
-    if (!valid_dataset_name(name)) return fail(name_pointer, "must match the pattern ^[a-z0-9][a-z0-9._-]{0,63}$");
+    if (!valid_dataset_name(name))
+        return fail(name_pointer, "must match the pattern ^[a-z0-9][a-z0-9._-]{0,63}$");
     std::optional<DatasetRevision> found;
     try {
         found = lookup ? lookup(name, revision) : std::nullopt;
@@ -100,10 +107,12 @@ DatasetResolution resolve_dataset(const json& member, const DatasetLookup& looku
     }
     if (!found) {
         if (revision && lookup && lookup(name, std::nullopt))
-            return fail(pointer + "/revision", "dataset '" + name + "' has no revision " + std::to_string(*revision));
+            return fail(pointer + "/revision",
+                        "dataset '" + name + "' has no revision " + std::to_string(*revision));
         return fail(name_pointer, "no dataset named '" + name + "'");
     }
-    out.dataset = {{"inline", found->document}, {"resolved_from", {{"name", name}, {"revision", found->revision}}}};
+    out.dataset = {{"inline", found->document},
+                   {"resolved_from", {{"name", name}, {"revision", found->revision}}}};
     return out;
 }
 

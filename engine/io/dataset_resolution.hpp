@@ -39,6 +39,7 @@ struct DatasetResolution {
 // member: the job's "dataset" value; pointer: where it sits in the job ("/dataset"). With a registry an
 // inline dataset is checked (check_dataset) and its errors point into it ("/dataset/tests/1/id").
 DatasetResolution resolve_dataset(const nlohmann::json& member, const DatasetLookup& lookup,
-                                  const SchemaRegistry* registry = nullptr, const std::string& pointer = "/dataset");
+                                  const SchemaRegistry* registry = nullptr,
+                                  const std::string& pointer = "/dataset");
 
 }  // namespace gmdem::io

@@ -12,7 +12,7 @@ namespace {
 // calling thread (the error stack is per thread in thread-safe builds) and, for a library built without
 // thread safety, serialises all HDF5 calls of the process.
 class ApiGuard {
-public:
+  public:
     ApiGuard() {
         thread_local bool silenced = false;
         if (!silenced) {
@@ -21,7 +21,7 @@ public:
         }
     }
 
-private:
+  private:
 #ifndef H5_HAVE_THREADSAFE
     static std::recursive_mutex& mutex() {
         static std::recursive_mutex m;
@@ -48,24 +48,36 @@ std::string take_hdf5_error() {
 
 hid_t file_type(H5Type t) {
     switch (t) {
-        case H5Type::f64: return H5T_IEEE_F64LE;
-        case H5Type::f32: return H5T_IEEE_F32LE;
-        case H5Type::i32: return H5T_STD_I32LE;
-        case H5Type::u32: return H5T_STD_U32LE;
-        case H5Type::u8: return H5T_STD_U8LE;
-        case H5Type::other: break;
+        case H5Type::f64:
+            return H5T_IEEE_F64LE;
+        case H5Type::f32:
+            return H5T_IEEE_F32LE;
+        case H5Type::i32:
+            return H5T_STD_I32LE;
+        case H5Type::u32:
+            return H5T_STD_U32LE;
+        case H5Type::u8:
+            return H5T_STD_U8LE;
+        case H5Type::other:
+            break;
     }
     throw std::invalid_argument("HDF5: no file type for element type 'other'");
 }
 
 hid_t memory_type(H5Type t) {
     switch (t) {
-        case H5Type::f64: return H5T_NATIVE_DOUBLE;
-        case H5Type::f32: return H5T_NATIVE_FLOAT;
-        case H5Type::i32: return H5T_NATIVE_INT32;
-        case H5Type::u32: return H5T_NATIVE_UINT32;
-        case H5Type::u8: return H5T_NATIVE_UINT8;
-        case H5Type::other: break;
+        case H5Type::f64:
+            return H5T_NATIVE_DOUBLE;
+        case H5Type::f32:
+            return H5T_NATIVE_FLOAT;
+        case H5Type::i32:
+            return H5T_NATIVE_INT32;
+        case H5Type::u32:
+            return H5T_NATIVE_UINT32;
+        case H5Type::u8:
+            return H5T_NATIVE_UINT8;
+        case H5Type::other:
+            break;
     }
     throw std::invalid_argument("HDF5: no memory type for element type 'other'");
 }
@@ -106,24 +118,34 @@ std::string normalise(std::string_view path) {
 
 std::size_t h5_type_size_bytes(H5Type t) {
     switch (t) {
-        case H5Type::f64: return 8;
+        case H5Type::f64:
+            return 8;
         case H5Type::f32:
         case H5Type::i32:
-        case H5Type::u32: return 4;
-        case H5Type::u8: return 1;
-        case H5Type::other: break;
+        case H5Type::u32:
+            return 4;
+        case H5Type::u8:
+            return 1;
+        case H5Type::other:
+            break;
     }
     return 0;
 }
 
 const char* h5_type_name(H5Type t) {
     switch (t) {
-        case H5Type::f64: return "f64";
-        case H5Type::f32: return "f32";
-        case H5Type::i32: return "i32";
-        case H5Type::u32: return "u32";
-        case H5Type::u8: return "u8";
-        case H5Type::other: break;
+        case H5Type::f64:
+            return "f64";
+        case H5Type::f32:
+            return "f32";
+        case H5Type::i32:
+            return "i32";
+        case H5Type::u32:
+            return "u32";
+        case H5Type::u8:
+            return "u8";
+        case H5Type::other:
+            break;
     }
     return "other";
 }
@@ -171,7 +193,8 @@ H5File::H5File(std::filesystem::path path, H5Handle file, bool writable)
 
 H5File H5File::create(const std::filesystem::path& path) {
     ApiGuard guard;
-    // Format of HDF5 1.8 and later: allows attributes above 64 KiB (dense storage), read by every current tool.
+    // Format of HDF5 1.8 and later: allows attributes above 64 KiB (dense storage), read by every current
+    // tool.
     H5Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     if (!fapl || H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
         const std::string why = take_hdf5_error();
@@ -329,8 +352,9 @@ void H5File::check_size(std::string_view dataset_path, std::size_t n, std::size_
                         std::size_t cols) const {
     if (n != rows * cols)
         throw std::invalid_argument("HDF5: dataset '" + std::string(dataset_path) + "' for file '" +
-                                    path_.string() + "': " + std::to_string(n) + " elements given for shape " +
-                                    std::to_string(rows) + " x " + std::to_string(cols));
+                                    path_.string() + "': " + std::to_string(n) +
+                                    " elements given for shape " + std::to_string(rows) + " x " +
+                                    std::to_string(cols));
 }
 
 void H5File::write_raw(std::string_view dataset_path, H5Type type, const void* data,
@@ -360,7 +384,8 @@ void H5File::write_raw(std::string_view dataset_path, H5Type type, const void* d
         // Chunks of whole rows, about kChunkTargetBytes each.
         std::vector<hsize_t> chunk(hdims);
         const std::uint64_t row_bytes = elem * (rank == 2 ? dims[1] : 1);
-        const std::uint64_t rows = std::max<std::uint64_t>(1, kChunkTargetBytes / std::max<std::uint64_t>(1, row_bytes));
+        const std::uint64_t rows =
+            std::max<std::uint64_t>(1, kChunkTargetBytes / std::max<std::uint64_t>(1, row_bytes));
         chunk[0] = std::min<hsize_t>(hdims[0], rows);
         if (H5Pset_chunk(dcpl.get(), rank, chunk.data()) < 0) fail("cannot chunk", p);
         if (H5Pset_shuffle(dcpl.get()) < 0) fail("cannot set shuffle filter on", p);
@@ -448,7 +473,8 @@ void H5File::write_attribute(std::string_view object_path, std::string_view name
         fail("cannot make string type for attribute", where);
     H5Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     if (!space) fail("cannot create dataspace for attribute", where);
-    H5Handle attr(H5Acreate2(obj.get(), n.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    H5Handle attr(H5Acreate2(obj.get(), n.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                  H5Aclose);
     if (!attr) fail("cannot create attribute", where);
     const std::string buf(value);  // NUL-terminated copy
     if (H5Awrite(attr.get(), type.get(), buf.c_str()) < 0) fail("cannot write attribute", where);
@@ -466,10 +492,20 @@ void H5File::write_numeric_attribute(std::string_view object_path, std::string_v
     if (!delete_if_present(obj.get(), n)) fail("cannot replace attribute", where);
     hid_t ftype = H5T_IEEE_F64LE, mtype = H5T_NATIVE_DOUBLE;
     switch (kind) {
-        case NumKind::f64: break;
-        case NumKind::i64: ftype = H5T_STD_I64LE; mtype = H5T_NATIVE_INT64; break;
-        case NumKind::u64: ftype = H5T_STD_U64LE; mtype = H5T_NATIVE_UINT64; break;
-        case NumKind::u8: ftype = H5T_STD_U8LE; mtype = H5T_NATIVE_UINT8; break;
+        case NumKind::f64:
+            break;
+        case NumKind::i64:
+            ftype = H5T_STD_I64LE;
+            mtype = H5T_NATIVE_INT64;
+            break;
+        case NumKind::u64:
+            ftype = H5T_STD_U64LE;
+            mtype = H5T_NATIVE_UINT64;
+            break;
+        case NumKind::u8:
+            ftype = H5T_STD_U8LE;
+            mtype = H5T_NATIVE_UINT8;
+            break;
     }
     H5Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     if (!space) fail("cannot create dataspace for attribute", where);

@@ -25,23 +25,28 @@ enum class H5Type { f64, f32, i32, u32, u8, other };
 
 template <class T>
 concept H5Element = std::same_as<T, double> || std::same_as<T, float> || std::same_as<T, std::int32_t> ||
-                    std::same_as<T, std::uint32_t> || std::same_as<T, std::uint8_t>;
+    std::same_as<T, std::uint32_t> || std::same_as<T, std::uint8_t>;
 
 template <H5Element T>
 constexpr H5Type h5_type_of() {
-    if constexpr (std::same_as<T, double>) return H5Type::f64;
-    else if constexpr (std::same_as<T, float>) return H5Type::f32;
-    else if constexpr (std::same_as<T, std::int32_t>) return H5Type::i32;
-    else if constexpr (std::same_as<T, std::uint32_t>) return H5Type::u32;
-    else return H5Type::u8;
+    if constexpr (std::same_as<T, double>)
+        return H5Type::f64;
+    else if constexpr (std::same_as<T, float>)
+        return H5Type::f32;
+    else if constexpr (std::same_as<T, std::int32_t>)
+        return H5Type::i32;
+    else if constexpr (std::same_as<T, std::uint32_t>)
+        return H5Type::u32;
+    else
+        return H5Type::u8;
 }
 std::size_t h5_type_size_bytes(H5Type t);  // 8, 4, 4, 4, 1; 0 for other
-const char* h5_type_name(H5Type t);         // "f64", "f32", "i32", "u32", "u8", "other"
+const char* h5_type_name(H5Type t);        // "f64", "f32", "i32", "u32", "u8", "other"
 
 // Owns one HDF5 identifier (file, group, dataset, dataspace, attribute, type, property list) and closes it
 // with the matching H5?close. Move-only.
 class H5Handle {
-public:
+  public:
     using Closer = herr_t (*)(hid_t);
     H5Handle() = default;
     H5Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
@@ -56,7 +61,7 @@ public:
     void reset() noexcept;
     herr_t close();  // closes now and returns the closer's status (negative: failed); no-op when empty
 
-private:
+  private:
     hid_t id_ = H5I_INVALID_HID;
     Closer closer_ = nullptr;
 };
@@ -71,7 +76,7 @@ struct DatasetInfo {
 };
 
 class H5File {
-public:
+  public:
     static constexpr std::size_t kCompressThresholdBytes = 64 * 1024;
     static constexpr unsigned kDeflateLevel = 4;
     static constexpr std::size_t kChunkTargetBytes = 256 * 1024;
@@ -93,7 +98,7 @@ public:
     void close();  // flushes and closes; throws on failure; a closed H5File throws on every other call
 
     // --- structure ---
-    void create_group(std::string_view group_path);  // like mkdir -p; existing groups are fine
+    void create_group(std::string_view group_path);   // like mkdir -p; existing groups are fine
     bool exists(std::string_view object_path) const;  // every component is checked; "/" exists
     bool is_group(std::string_view object_path) const;
     bool is_dataset(std::string_view object_path) const;
@@ -101,7 +106,7 @@ public:
 
     // --- datasets (fails if the dataset exists) ---
     template <std::ranges::contiguous_range R>
-        requires H5Element<std::ranges::range_value_t<R>>
+    requires H5Element<std::ranges::range_value_t<R>>
     void write_dataset(std::string_view dataset_path, const R& data) {
         using T = std::ranges::range_value_t<R>;
         const std::uint64_t dims[1] = {std::ranges::size(data)};
@@ -109,7 +114,7 @@ public:
     }
     // 2-D, row-major: data[r * cols + c]; data must hold rows * cols elements.
     template <std::ranges::contiguous_range R>
-        requires H5Element<std::ranges::range_value_t<R>>
+    requires H5Element<std::ranges::range_value_t<R>>
     void write_dataset(std::string_view dataset_path, const R& data, std::size_t rows, std::size_t cols) {
         using T = std::ranges::range_value_t<R>;
         check_size(dataset_path, std::ranges::size(data), rows, cols);
@@ -130,7 +135,7 @@ public:
     // --- attributes on any object ("/" is the file's root group); an existing attribute is replaced ---
     void write_attribute(std::string_view object_path, std::string_view name, std::string_view value);
     template <class T>
-        requires std::is_arithmetic_v<T>
+    requires std::is_arithmetic_v<T>
     void write_attribute(std::string_view object_path, std::string_view name, T value) {
         if constexpr (std::is_same_v<T, bool>) {
             const std::uint8_t v = value ? 1 : 0;
@@ -152,7 +157,7 @@ public:
     double read_numeric_attribute(std::string_view object_path, std::string_view name) const;
     std::int64_t read_integer_attribute(std::string_view object_path, std::string_view name) const;
 
-private:
+  private:
     enum class NumKind { f64, i64, u64, u8 };
     H5File(std::filesystem::path path, H5Handle file, bool writable);
 

@@ -23,7 +23,8 @@ struct Progress {
 struct RunContext {
     // Called at most a few times a second from the thread running the job.
     std::function<void(const Progress&)> on_progress;
-    // Polled between steps; when it turns true the run stops within one check interval and throws JobCancelled.
+    // Polled between steps; when it turns true the run stops within one check interval and throws
+    // JobCancelled.
     const std::atomic<bool>* cancel = nullptr;
     // Where result.h5 / result.xdmf are written; created if missing. Empty: no artifacts are written.
     std::filesystem::path artifact_dir;

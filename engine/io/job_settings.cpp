@@ -8,7 +8,9 @@
 namespace gmdem::io {
 namespace {
 
-double deg(double d) { return d * std::numbers::pi / 180.0; }
+double deg(double d) {
+    return d * std::numbers::pi / 180.0;
+}
 
 template <class T>
 T get_or(const nlohmann::json& obj, const char* key, T fallback) {
@@ -39,9 +41,12 @@ Material material_from_json(const nlohmann::json& raw) {
     m.friction_angle_rad = deg(p.value("friction_angle_deg", 0.0));
     m.stiffness_ratio = p.value("stiffness_ratio", 0.3);
     const std::string area = p.value("adhesion_area", "yade");
-    if (area == "yade") m.adhesion_area = AdhesionArea::Yade;
-    else if (area == "paper") m.adhesion_area = AdhesionArea::Paper;
-    else throw JobError("/parameters/adhesion_area: must be 'yade' or 'paper'");
+    if (area == "yade")
+        m.adhesion_area = AdhesionArea::Yade;
+    else if (area == "paper")
+        m.adhesion_area = AdhesionArea::Paper;
+    else
+        throw JobError("/parameters/adhesion_area: must be 'yade' or 'paper'");
     if (!p["avoid_granular_ratcheting"].is_boolean())
         throw JobError("/parameters/avoid_granular_ratcheting: must be true or false");
     m.avoid_granular_ratcheting = p["avoid_granular_ratcheting"].get<bool>();
@@ -62,12 +67,16 @@ Material material_from_json(const nlohmann::json& raw) {
     m.anisotropy_strength = p.value("anisotropy_strength", 0.0);
     m.conditions.reference_strain_rate_per_s = p.value("reference_strain_rate_per_s", 0.025);
     m.conditions.reference_temperature_C = p.value("reference_temperature_C", 23.0);
-    if (!(m.yield_fraction > 0 && m.yield_fraction <= 1)) throw JobError("/parameters/yield_fraction: must be in (0, 1]");
+    if (!(m.yield_fraction > 0 && m.yield_fraction <= 1))
+        throw JobError("/parameters/yield_fraction: must be in (0, 1]");
     if (!(m.hardening_ratio < 1)) throw JobError("/parameters/hardening_ratio: must be < 1");
-    if (!(m.ultimate_plastic_strain >= 0)) throw JobError("/parameters/ultimate_plastic_strain: must be >= 0");
+    if (!(m.ultimate_plastic_strain >= 0))
+        throw JobError("/parameters/ultimate_plastic_strain: must be >= 0");
     if (!(m.nonlinearity_exponent >= 1)) throw JobError("/parameters/nonlinearity_exponent: must be >= 1");
-    if (!(std::abs(m.anisotropy_stiffness) < 1)) throw JobError("/parameters/anisotropy_stiffness: must be in (-1, 1)");
-    if (!(std::abs(m.anisotropy_strength) < 1)) throw JobError("/parameters/anisotropy_strength: must be in (-1, 1)");
+    if (!(std::abs(m.anisotropy_stiffness) < 1))
+        throw JobError("/parameters/anisotropy_stiffness: must be in (-1, 1)");
+    if (!(std::abs(m.anisotropy_strength) < 1))
+        throw JobError("/parameters/anisotropy_strength: must be in (-1, 1)");
     if (!(m.conditions.reference_strain_rate_per_s > 0))
         throw JobError("/parameters/reference_strain_rate_per_s: must be > 0");
     if (!(m.particle_modulus_Pa > 0)) throw JobError("/parameters/particle_modulus_Pa: must be > 0");
@@ -78,7 +87,8 @@ Material material_from_json(const nlohmann::json& raw) {
 JobSettings parse_job_settings(const nlohmann::json& job) {
     JobSettings s;
     s.kind = job.at("kind").get<std::string>();
-    if (s.kind != "tensile" && s.kind != "puncture") throw JobError("/kind: run_job handles tensile and puncture jobs");
+    if (s.kind != "tensile" && s.kind != "puncture")
+        throw JobError("/kind: run_job handles tensile and puncture jobs");
     const nlohmann::json& params = member(job, "parameters");
     if (!params.is_object() || !params.contains("inline"))
         throw JobError("/parameters: must be resolved to {\"inline\": {...}} before running");
@@ -109,9 +119,12 @@ JobSettings parse_job_settings(const nlohmann::json& job) {
     s.loading.max_travel_m = get_or(ld, "max_displacement_mm", 30.0) * 1e-3;
     if (!(s.loading.speed_m_s > 0)) throw JobError("/loading/numerical_speed_mm_s: must be > 0");
     const std::string method = get_or(ld, "method", std::string("dynamic"));
-    if (method == "dynamic") s.loading.method = protocol::LoadingOptions::Method::Dynamic;
-    else if (method == "fire") s.loading.method = protocol::LoadingOptions::Method::Fire;
-    else throw JobError("/loading/method: must be 'dynamic' or 'fire', not '" + method + "'");
+    if (method == "dynamic")
+        s.loading.method = protocol::LoadingOptions::Method::Dynamic;
+    else if (method == "fire")
+        s.loading.method = protocol::LoadingOptions::Method::Fire;
+    else
+        throw JobError("/loading/method: must be 'dynamic' or 'fire', not '" + method + "'");
     s.loading.increment_m = get_or(ld, "fire_increment_mm", 0.005) * 1e-3;
     s.loading.elastic_increment_m = get_or(ld, "fire_elastic_increment_mm", 0.5) * 1e-3;
     s.loading.min_increment_m = get_or(ld, "fire_min_increment_mm", 1e-5) * 1e-3;

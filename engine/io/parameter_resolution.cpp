@@ -19,8 +19,10 @@ bool valid_set_name(const std::string& name) {
 
 }  // namespace
 
-ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir, const SchemaRegistry* registry) {
-    return [dir, registry](const std::string& name, std::optional<int> revision) -> std::optional<ParameterSetRevision> {
+ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir,
+                                            const SchemaRegistry* registry) {
+    return [dir, registry](const std::string& name,
+                           std::optional<int> revision) -> std::optional<ParameterSetRevision> {
         if (!valid_set_name(name)) return std::nullopt;  // never build a path from a bad name
         const std::filesystem::path path = dir / (name + ".json");
         std::error_code ec;
@@ -37,13 +39,14 @@ ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir, co
         if (registry && registry->has("parameter-set")) {
             const auto errors = registry->validate("parameter-set", doc);
             if (!errors.empty())
-                throw std::runtime_error("parameter set file " + path.string() + ": " + format_error(errors.front()));
+                throw std::runtime_error("parameter set file " + path.string() + ": " +
+                                         format_error(errors.front()));
         }
         if (!doc.is_object() || !doc.contains("parameters") || !doc["parameters"].is_object())
             throw std::runtime_error("parameter set file " + path.string() + ": no \"parameters\" object");
         if (doc.contains("name") && doc["name"] != name)
-            throw std::runtime_error("parameter set file " + path.string() + ": \"name\" is " + doc["name"].dump() +
-                                     ", not the file's name '" + name + "'");
+            throw std::runtime_error("parameter set file " + path.string() + ": \"name\" is " +
+                                     doc["name"].dump() + ", not the file's name '" + name + "'");
         return ParameterSetRevision{doc["parameters"], 1};
     };
 }
@@ -56,9 +59,9 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
         return out;
     };
 
-    json base;              // parameters before defaults
-    json overrides;         // null when none
-    json resolved_from;     // null for inline
+    json base;                // parameters before defaults
+    json overrides;           // null when none
+    json resolved_from;       // null for inline
     std::string set_pointer;  // where to point for errors of the stored set's own values
 
     if (member.is_string() || (member.is_object() && member.contains("set") && !member.contains("inline"))) {
@@ -86,9 +89,9 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
                 } catch (const std::exception&) {
                 }
                 if (latest)
-                    return fail("/parameters/revision", "parameter set '" + name + "' has no revision " +
-                                                            std::to_string(*revision) + " (latest: " +
-                                                            std::to_string(latest->revision) + ")");
+                    return fail("/parameters/revision",
+                                "parameter set '" + name + "' has no revision " + std::to_string(*revision) +
+                                    " (latest: " + std::to_string(latest->revision) + ")");
             }
             return fail(pointer, "unknown parameter set '" + name + "'");
         }
@@ -107,8 +110,9 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
         if (member.contains("resolved_from")) resolved_from = member["resolved_from"];
         set_pointer = "/parameters/inline";
     } else {
-        return fail("/parameters", "must be a parameter set name, {\"set\": NAME, \"revision\"?: K, \"overrides\"?: {...}} "
-                                   "or {\"inline\": {...}}");
+        return fail("/parameters",
+                    "must be a parameter set name, {\"set\": NAME, \"revision\"?: K, \"overrides\"?: {...}} "
+                    "or {\"inline\": {...}}");
     }
 
     json complete = complete_parameters(base);
@@ -122,9 +126,10 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
             else if (set_pointer == "/parameters/inline")
                 out.errors.push_back({"/parameters/inline" + e.pointer, e.message});
             else
-                out.errors.push_back({set_pointer, "parameter set '" + resolved_from["set"].get<std::string>() +
-                                                       "' revision " + std::to_string(resolved_from["revision"].get<int>()) +
-                                                       ": " + format_error(e)});
+                out.errors.push_back(
+                    {set_pointer, "parameter set '" + resolved_from["set"].get<std::string>() +
+                                      "' revision " + std::to_string(resolved_from["revision"].get<int>()) +
+                                      ": " + format_error(e)});
         }
         if (!out.errors.empty()) return out;
     }
@@ -133,7 +138,8 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
     return out;
 }
 
-JobResolution resolve_job_parameters(const json& job, const ParameterSetLookup& lookup, const SchemaRegistry* registry) {
+JobResolution resolve_job_parameters(const json& job, const ParameterSetLookup& lookup,
+                                     const SchemaRegistry* registry) {
     JobResolution out;
     out.job = job;
     if (!job.is_object() || !job.contains("parameters")) {

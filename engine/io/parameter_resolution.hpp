@@ -28,20 +28,22 @@ using ParameterSetLookup =
 // Sets stored as DIR/NAME.json, each a parameter-set document holding revision 1. When registry is
 // given, each file read is validated against "parameter-set" (a bad file throws std::runtime_error
 // naming it and the first error) and its "name" must equal NAME.
-ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir, const SchemaRegistry* registry = nullptr);
+ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir,
+                                            const SchemaRegistry* registry = nullptr);
 
 struct ParameterResolution {
-    nlohmann::json parameters;             // resolved form (valid only when errors is empty)
-    std::vector<ValidationError> errors;   // pointers relative to the job ("/parameters/set: ...")
+    nlohmann::json parameters;            // resolved form (valid only when errors is empty)
+    std::vector<ValidationError> errors;  // pointers relative to the job ("/parameters/set: ...")
 };
 
 // parameters_member: the job's "parameters" value. With a registry the completed set is validated
 // against "parameters" (errors point at the override or inline key at fault).
-ParameterResolution resolve_parameters(const nlohmann::json& parameters_member, const ParameterSetLookup& lookup,
+ParameterResolution resolve_parameters(const nlohmann::json& parameters_member,
+                                       const ParameterSetLookup& lookup,
                                        const SchemaRegistry* registry = nullptr);
 
 struct JobResolution {
-    nlohmann::json job;                    // the job with "parameters" resolved
+    nlohmann::json job;  // the job with "parameters" resolved
     std::vector<ValidationError> errors;
 };
 JobResolution resolve_job_parameters(const nlohmann::json& job, const ParameterSetLookup& lookup,

@@ -32,9 +32,9 @@ std::vector<std::string> split(std::string_view s, char sep) {
 // Unit tokens a column name may end with, and how they are written.
 std::string unit_token(std::string_view t) {
     static constexpr std::array<std::string_view, 38> kUnits = {
-        "s",  "ms",  "us",  "min", "h",   "m",   "mm",  "um",  "nm",  "km",  "N",  "kN", "mN",
-        "Pa", "kPa", "MPa", "GPa", "J",   "mJ",  "kJ",  "W",   "kg",  "g",   "K",  "C",  "deg",
-        "rad", "Hz", "m2",  "mm2", "m3",  "mm3", "Nm",  "Nmm", "m_s", "mm_s", "mm_min", "1"};
+        "s",   "ms",  "us",  "min", "h",  "m",   "mm", "um",  "nm",  "km",   "N",      "kN", "mN",
+        "Pa",  "kPa", "MPa", "GPa", "J",  "mJ",  "kJ", "W",   "kg",  "g",    "K",      "C",  "deg",
+        "rad", "Hz",  "m2",  "mm2", "m3", "mm3", "Nm", "Nmm", "m_s", "mm_s", "mm_min", "1"};
     if (t == "percent") return "%";
     for (const auto u : kUnits)
         if (u == t) return std::string(u);
@@ -89,9 +89,13 @@ CurveTable CurveTable::from_json(const nlohmann::json& curve) {
             std::vector<double> row;
             row.reserve(r.size());
             for (const auto& v : r) {
-                if (v.is_number()) row.push_back(v.get<double>());
-                else if (v.is_null()) row.push_back(std::numeric_limits<double>::quiet_NaN());
-                else throw std::invalid_argument("curve JSON: row " + std::to_string(i) + " holds a non-number");
+                if (v.is_number())
+                    row.push_back(v.get<double>());
+                else if (v.is_null())
+                    row.push_back(std::numeric_limits<double>::quiet_NaN());
+                else
+                    throw std::invalid_argument("curve JSON: row " + std::to_string(i) +
+                                                " holds a non-number");
             }
             t.rows.push_back(std::move(row));
         }
@@ -166,18 +170,23 @@ void ResultFileWriter::write_attributes(const nlohmann::json& flat_metadata) {
     std::vector<std::pair<std::string, const nlohmann::json*>> flat;
     flatten(flat_metadata, "", flat);
     for (const auto& [key, value] : flat) {
-        if (key.empty() ||
-            std::find(kReservedRootAttributes.begin(), kReservedRootAttributes.end(), key) !=
-                kReservedRootAttributes.end())
+        if (key.empty() || std::find(kReservedRootAttributes.begin(), kReservedRootAttributes.end(), key) !=
+                               kReservedRootAttributes.end())
             continue;
         const nlohmann::json& v = *value;
         if (v.is_null()) continue;
-        if (v.is_boolean()) file_->write_attribute("/", key, v.get<bool>());
-        else if (v.is_number_unsigned()) file_->write_attribute("/", key, v.get<std::uint64_t>());
-        else if (v.is_number_integer()) file_->write_attribute("/", key, v.get<std::int64_t>());
-        else if (v.is_number()) file_->write_attribute("/", key, v.get<double>());
-        else if (v.is_string()) file_->write_attribute("/", key, v.get<std::string>());
-        else file_->write_attribute("/", key, v.dump());  // arrays, empty objects
+        if (v.is_boolean())
+            file_->write_attribute("/", key, v.get<bool>());
+        else if (v.is_number_unsigned())
+            file_->write_attribute("/", key, v.get<std::uint64_t>());
+        else if (v.is_number_integer())
+            file_->write_attribute("/", key, v.get<std::int64_t>());
+        else if (v.is_number())
+            file_->write_attribute("/", key, v.get<double>());
+        else if (v.is_string())
+            file_->write_attribute("/", key, v.get<std::string>());
+        else
+            file_->write_attribute("/", key, v.dump());  // arrays, empty objects
     }
     attributes_written_ = true;
 }
@@ -188,8 +197,8 @@ void ResultFileWriter::write_curve(const CurveTable& curve) {
     for (std::size_t j = 0; j < curve.columns.size(); ++j) {
         const std::string& c = curve.columns[j];
         if (c.empty() || c.find('/') != std::string::npos || c == "." || c == "..")
-            throw std::invalid_argument("result file: curve column " + std::to_string(j) + " has a bad name '" +
-                                        c + "'");
+            throw std::invalid_argument("result file: curve column " + std::to_string(j) +
+                                        " has a bad name '" + c + "'");
         for (std::size_t k = 0; k < j; ++k)
             if (curve.columns[k] == c)
                 throw std::invalid_argument("result file: curve column '" + c + "' appears twice");
@@ -261,12 +270,16 @@ void ResultFileWriter::add_snapshot(const Snapshot& s) {
         bonds[2 * k + 1] = s.bond_j[k];
     }
     file_->write_dataset(g + "/bonds", bonds, m, 2);
-    const std::vector<float> zeros_f(s.bond_normal_force_N.empty() || s.bond_shear_force_N.empty() ? m : 0, 0.0f);
-    file_->write_dataset(g + "/bond_normal_force_N", s.bond_normal_force_N.empty() ? zeros_f : s.bond_normal_force_N);
+    const std::vector<float> zeros_f(s.bond_normal_force_N.empty() || s.bond_shear_force_N.empty() ? m : 0,
+                                     0.0f);
+    file_->write_dataset(g + "/bond_normal_force_N",
+                         s.bond_normal_force_N.empty() ? zeros_f : s.bond_normal_force_N);
     file_->write_attribute(g + "/bond_normal_force_N", "units", "N");
-    file_->write_dataset(g + "/bond_shear_force_N", s.bond_shear_force_N.empty() ? zeros_f : s.bond_shear_force_N);
+    file_->write_dataset(g + "/bond_shear_force_N",
+                         s.bond_shear_force_N.empty() ? zeros_f : s.bond_shear_force_N);
     file_->write_attribute(g + "/bond_shear_force_N", "units", "N");
-    file_->write_dataset(g + "/bond_broken", s.bond_broken.empty() ? std::vector<std::uint8_t>(m, 0) : s.bond_broken);
+    file_->write_dataset(g + "/bond_broken",
+                         s.bond_broken.empty() ? std::vector<std::uint8_t>(m, 0) : s.bond_broken);
 
     file_->write_attribute(g, "time_s", s.time_s);
     file_->write_attribute(g, "strain", s.strain);
@@ -308,7 +321,10 @@ XdmfSeries ResultFileWriter::xdmf_series() const {
         particles.geometry_xyz = positions;
         particles.attributes = {
             {"radius", XdmfCenter::node, XdmfValueKind::scalar, {r.group + "/radius", {n}, H5Type::f64}},
-            {"displacement", XdmfCenter::node, XdmfValueKind::vector, {r.group + "/displacement", {n, 3}, H5Type::f64}},
+            {"displacement",
+             XdmfCenter::node,
+             XdmfValueKind::vector,
+             {r.group + "/displacement", {n, 3}, H5Type::f64}},
             {"tag", XdmfCenter::node, XdmfValueKind::scalar, {r.group + "/tag", {n}, H5Type::u8}},
         };
         step.grids.push_back(std::move(particles));
@@ -320,11 +336,18 @@ XdmfSeries ResultFileWriter::xdmf_series() const {
             bonds.connectivity = {r.group + "/bonds", {m, 2}, H5Type::u32};
             bonds.geometry_xyz = positions;
             bonds.attributes = {
-                {"bond_normal_force_N", XdmfCenter::cell, XdmfValueKind::scalar,
+                {"bond_normal_force_N",
+                 XdmfCenter::cell,
+                 XdmfValueKind::scalar,
                  {r.group + "/bond_normal_force_N", {m}, H5Type::f32}},
-                {"bond_shear_force_N", XdmfCenter::cell, XdmfValueKind::scalar,
+                {"bond_shear_force_N",
+                 XdmfCenter::cell,
+                 XdmfValueKind::scalar,
                  {r.group + "/bond_shear_force_N", {m}, H5Type::f32}},
-                {"bond_broken", XdmfCenter::cell, XdmfValueKind::scalar, {r.group + "/bond_broken", {m}, H5Type::u8}},
+                {"bond_broken",
+                 XdmfCenter::cell,
+                 XdmfValueKind::scalar,
+                 {r.group + "/bond_broken", {m}, H5Type::u8}},
             };
             step.grids.push_back(std::move(bonds));
         }
@@ -345,7 +368,8 @@ void ResultFileWriter::close() {
 
 CurveTable read_curve(const H5File& file) {
     CurveTable t;
-    if (!file.is_group("/curve")) throw std::runtime_error("result file '" + file.path().string() + "' has no /curve");
+    if (!file.is_group("/curve"))
+        throw std::runtime_error("result file '" + file.path().string() + "' has no /curve");
     const nlohmann::json cols = nlohmann::json::parse(file.read_string_attribute("/curve", "columns"));
     std::vector<std::vector<double>> data;
     for (const auto& c : cols) {
@@ -356,9 +380,9 @@ CurveTable read_curve(const H5File& file) {
     t.rows.assign(rows, std::vector<double>(t.columns.size()));
     for (std::size_t j = 0; j < data.size(); ++j) {
         if (data[j].size() != rows)
-            throw std::runtime_error("result file '" + file.path().string() + "': curve column '" + t.columns[j] +
-                                     "' has " + std::to_string(data[j].size()) + " rows, not " +
-                                     std::to_string(rows));
+            throw std::runtime_error("result file '" + file.path().string() + "': curve column '" +
+                                     t.columns[j] + "' has " + std::to_string(data[j].size()) +
+                                     " rows, not " + std::to_string(rows));
         for (std::size_t i = 0; i < rows; ++i) t.rows[i][j] = data[j][i];
     }
     return t;
@@ -376,14 +400,16 @@ std::vector<std::string> check_result_file(const std::filesystem::path& h5_path)
         if (f.has_attribute("/", "summary_json")) {
             try {
                 const auto summary = nlohmann::json::parse(f.read_string_attribute("/", "summary_json"));
-                if (!summary.is_object()) problems.push_back("root attribute 'summary_json' is not a JSON object");
+                if (!summary.is_object())
+                    problems.push_back("root attribute 'summary_json' is not a JSON object");
             } catch (const nlohmann::json::exception& e) {
                 problems.push_back(std::string("root attribute 'summary_json' is not JSON: ") + e.what());
             }
         }
         try {
             const CurveTable curve = read_curve(f);
-            if (f.read_integer_attribute("/curve", "row_count") != static_cast<std::int64_t>(curve.rows.size()))
+            if (f.read_integer_attribute("/curve", "row_count") !=
+                static_cast<std::int64_t>(curve.rows.size()))
                 problems.push_back("curve: attribute row_count does not match the columns' length");
         } catch (const std::exception& e) {
             problems.push_back(std::string("curve: ") + e.what());
@@ -437,7 +463,8 @@ std::vector<std::string> check_result_file(const std::filesystem::path& h5_path)
         if (!names.empty()) {
             std::filesystem::path x = h5_path;
             x.replace_extension(".xdmf");
-            if (!std::filesystem::exists(x)) problems.push_back("the XDMF sidecar " + x.string() + " is missing");
+            if (!std::filesystem::exists(x))
+                problems.push_back("the XDMF sidecar " + x.string() + " is missing");
         }
     } catch (const std::exception& e) {
         problems.push_back(e.what());

@@ -59,8 +59,8 @@ struct CurveTable {
 // Optional (empty = all zeros): ux, uy, uz, tag (size N); bond forces, bond_broken (size M).
 struct Snapshot {
     double time_s = 0;
-    double strain = 0;          // D6693 strain (tensile), 0 for puncture
-    double displacement_m = 0;  // grip or probe travel
+    double strain = 0;               // D6693 strain (tensile), 0 for puncture
+    double displacement_m = 0;       // grip or probe travel
     std::vector<double> x, y, z;     // positions, m
     std::vector<double> ux, uy, uz;  // displacement from start, m
     std::vector<double> radius;      // m
@@ -79,7 +79,7 @@ std::string units_from_column_name(std::string_view column);
 // The destructor closes too (errors swallowed), so a job that fails midway still leaves readable files.
 // Every failure throws: std::invalid_argument for bad input (naming the field), std::runtime_error for I/O.
 class ResultFileWriter {
-public:
+  public:
     explicit ResultFileWriter(std::filesystem::path h5_path);  // creates/truncates the file
     ResultFileWriter(const ResultFileWriter&) = delete;
     ResultFileWriter& operator=(const ResultFileWriter&) = delete;
@@ -96,7 +96,7 @@ public:
     // File names (no folder) this writer produces: {"result.h5", "result.xdmf"}, for RunOutcome::artifacts.
     std::vector<std::string> artifact_names() const;
 
-private:
+  private:
     struct SnapshotRecord {
         std::string group;
         double time_s, strain, displacement_m;

@@ -1,8 +1,8 @@
 // gmdem::io::run_job: job JSON -> specimen, simulation, protocol -> summary, curve and result.h5.
+#include <omp.h>
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <omp.h>
 
 #include "engine/core/simulation.hpp"
 #include "engine/io/job_runner.hpp"
@@ -18,20 +18,25 @@ namespace gmdem::io {
 namespace {
 
 Snapshot to_result_snapshot(const protocol::Snapshot& s, const specimen::Specimen& spec,
-                                              double gauge_length_m) {
+                            double gauge_length_m) {
     Snapshot out;
     out.time_s = s.time_s;
     out.displacement_m = s.travel_m;
     out.strain = gauge_length_m > 0 ? s.travel_m / gauge_length_m : 0.0;
-    out.x = s.x; out.y = s.y; out.z = s.z;
-    out.ux = s.ux; out.uy = s.uy; out.uz = s.uz;
+    out.x = s.x;
+    out.y = s.y;
+    out.z = s.z;
+    out.ux = s.ux;
+    out.uy = s.uy;
+    out.uz = s.uz;
     out.radius = s.radius;
     out.tag.resize(spec.size());
     for (std::size_t i = 0; i < spec.size(); ++i) out.tag[i] = static_cast<std::uint8_t>(spec.tag[i]);
     out.bond_i = spec.bond_i;
     out.bond_j = spec.bond_j;
     out.bond_normal_force_N.resize(s.bonds.normal_N.size());
-    for (std::size_t k = 0; k < s.bonds.normal_N.size(); ++k) out.bond_normal_force_N[k] = -s.bonds.normal_N[k];
+    for (std::size_t k = 0; k < s.bonds.normal_N.size(); ++k)
+        out.bond_normal_force_N[k] = -s.bonds.normal_N[k];
     out.bond_shear_force_N = s.bonds.shear_N;
     out.bond_broken = s.bonds.broken;
     out.label = s.label;
@@ -41,20 +46,21 @@ Snapshot to_result_snapshot(const protocol::Snapshot& s, const specimen::Specime
 nlohmann::json curve_json(const protocol::LoadingResult& r, const specimen::Specimen& spec, bool tensile) {
     nlohmann::json c;
     if (tensile)
-        c["columns"] = {"time_s", "displacement_mm", "strain", "strain_extensometer", "force_N", "reaction_N",
-                        "broken_bonds", "kinetic_energy_J", "elastic_energy_J", "external_work_J", "step"};
-    else
-        c["columns"] = {"time_s", "displacement_mm", "force_N", "broken_bonds", "kinetic_energy_J",
+        c["columns"] = {"time_s",           "displacement_mm", "strain",       "strain_extensometer",
+                        "force_N",          "reaction_N",      "broken_bonds", "kinetic_energy_J",
                         "elastic_energy_J", "external_work_J", "step"};
+    else
+        c["columns"] = {"time_s",           "displacement_mm",  "force_N",         "broken_bonds",
+                        "kinetic_energy_J", "elastic_energy_J", "external_work_J", "step"};
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& p : r.curve) {
         if (tensile)
-            rows.push_back({p.time_s, p.travel_m * 1e3, p.travel_m / spec.gauge_length, p.gauge_strain, p.force_N,
-                            p.reaction_N, static_cast<double>(p.broken_bonds), p.kinetic_J, p.elastic_J, p.work_J,
-                            static_cast<double>(p.step)});
-        else
-            rows.push_back({p.time_s, p.travel_m * 1e3, p.force_N, static_cast<double>(p.broken_bonds), p.kinetic_J,
+            rows.push_back({p.time_s, p.travel_m * 1e3, p.travel_m / spec.gauge_length, p.gauge_strain,
+                            p.force_N, p.reaction_N, static_cast<double>(p.broken_bonds), p.kinetic_J,
                             p.elastic_J, p.work_J, static_cast<double>(p.step)});
+        else
+            rows.push_back({p.time_s, p.travel_m * 1e3, p.force_N, static_cast<double>(p.broken_bonds),
+                            p.kinetic_J, p.elastic_J, p.work_J, static_cast<double>(p.step)});
     }
     c["rows"] = std::move(rows);
     return c;
@@ -105,18 +111,23 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
             pr.fraction = p.fraction;
             pr.step = p.step;
             char buf[160];
-            std::snprintf(buf, sizeof buf, "loading: travel %.3f mm, force %.4g N, peak %.4g N", p.travel_m * 1e3,
-                          p.force_N, p.peak_force_N);
+            std::snprintf(buf, sizeof buf, "loading: travel %.3f mm, force %.4g N, peak %.4g N",
+                          p.travel_m * 1e3, p.force_N, p.peak_force_N);
             pr.message = buf;
             ctx.on_progress(pr);
         };
     }
     const double gauge = tensile ? spec.gauge_length : 0.0;
-    if (writer) hooks.snapshot = [&](const protocol::Snapshot& s) { writer->add_snapshot(to_result_snapshot(s, spec, gauge)); };
+    if (writer)
+        hooks.snapshot = [&](const protocol::Snapshot& s) {
+            writer->add_snapshot(to_result_snapshot(s, spec, gauge));
+        };
 
     std::unique_ptr<protocol::LoadingDriver> driver;
-    if (tensile) driver = std::make_unique<protocol::TensileDriver>(spec);
-    else driver = std::make_unique<protocol::PunctureDriver>();
+    if (tensile)
+        driver = std::make_unique<protocol::TensileDriver>(spec);
+    else
+        driver = std::make_unique<protocol::PunctureDriver>();
 
     protocol::LoadingResult r;
     try {
@@ -158,9 +169,10 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
         {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
         {"physical_speed_mm_min", js.physical_speed_mm_min},
-        {"note", "kinetic / elastic energy before the first bond breaks must stay below the threshold; brittle "
-                 "breakage itself releases kinetic energy at the peak. Halving numerical_speed_mm_s should move "
-                 "the peak by < 2 % (make validate checks it)"}};
+        {"note",
+         "kinetic / elastic energy before the first bond breaks must stay below the threshold; brittle "
+         "breakage itself releases kinetic energy at the peak. Halving numerical_speed_mm_s should move "
+         "the peak by < 2 % (make validate checks it)"}};
     if (lo.method == protocol::LoadingOptions::Method::Fire)
         s["fire"] = {{"increments", r.increments},
                      {"unconverged_increments", r.unconverged_increments},
@@ -172,8 +184,9 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
                      {"increment_mm", lo.increment_m * 1e3},
                      {"elastic_increment_mm", lo.elastic_increment_m * 1e3},
                      {"min_increment_mm", lo.min_increment_m * 1e3},
-                     {"note", "each increment is relaxed to static equilibrium (FIRE); steps count every force "
-                              "evaluation. Halving fire_increment_mm should move the peak by < 2 %"}};
+                     {"note",
+                      "each increment is relaxed to static equilibrium (FIRE); steps count every force "
+                      "evaluation. Halving fire_increment_mm should move the peak by < 2 %"}};
     s["steps_to_peak"] = r.step_at_peak;
     s["broken_bonds"] = sim->broken_bonds();
     s["particles"] = spec.size();
@@ -195,16 +208,18 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         s["specimen"]["opening_diameter_mm"] = 2 * spec.opening_radius * 1e3;
     }
     if (job.contains("conditions")) s["conditions"] = job["conditions"];
-    s["law_conditions"] = {{"physical_strain_rate_per_s", material.conditions.physical_strain_rate_per_s},
-                           {"temperature_C", material.conditions.temperature_C},
-                           {"direction_known", material.conditions.direction_known},
-                           {"machine_direction_deg", material.conditions.machine_direction_rad * 180 / std::numbers::pi}};
+    s["law_conditions"] = {
+        {"physical_strain_rate_per_s", material.conditions.physical_strain_rate_per_s},
+        {"temperature_C", material.conditions.temperature_C},
+        {"direction_known", material.conditions.direction_known},
+        {"machine_direction_deg", material.conditions.machine_direction_rad * 180 / std::numbers::pi}};
 
     RunOutcome out;
     out.summary = s;
     out.curve = curve_json(r, spec, tensile);
     if (writer) {
-        writer->add_snapshot(to_result_snapshot(protocol::take_snapshot(*sim, "end", driver->travel(*sim)), spec, gauge));
+        writer->add_snapshot(
+            to_result_snapshot(protocol::take_snapshot(*sim, "end", driver->travel(*sim)), spec, gauge));
         writer->write_curve(CurveTable::from_json(out.curve));
         writer->write_attributes(s);
         writer->close();

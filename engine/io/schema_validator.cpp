@@ -66,15 +66,23 @@ std::string format_value(const json& v) {
 
 std::string type_name(const json& v) {
     switch (v.type()) {
-        case json::value_t::null: return "null";
-        case json::value_t::boolean: return "a boolean";
+        case json::value_t::null:
+            return "null";
+        case json::value_t::boolean:
+            return "a boolean";
         case json::value_t::number_integer:
-        case json::value_t::number_unsigned: return "an integer";
-        case json::value_t::number_float: return "a number";
-        case json::value_t::string: return "a string";
-        case json::value_t::array: return "an array";
-        case json::value_t::object: return "an object";
-        default: return "a value";
+        case json::value_t::number_unsigned:
+            return "an integer";
+        case json::value_t::number_float:
+            return "a number";
+        case json::value_t::string:
+            return "a string";
+        case json::value_t::array:
+            return "an array";
+        case json::value_t::object:
+            return "an object";
+        default:
+            return "a value";
     }
 }
 
@@ -122,7 +130,7 @@ std::string pointer_of(const std::vector<std::string>& tokens) {
 
 struct SchemaRegistry::Impl {
     std::filesystem::path dir;
-    std::map<std::string, json> documents;  // file name -> raw schema document
+    std::map<std::string, json> documents;                              // file name -> raw schema document
     std::map<std::string, std::unique_ptr<valijson::Schema>> compiled;  // schema name -> compiled
 
     // A schema node and the file it sits in (for resolving "#/..." references).
@@ -146,11 +154,13 @@ struct SchemaRegistry::Impl {
     }
 
     void check_refs(const std::string& file) const {
-        std::function<void(const json&, const std::string&)> walk = [&](const json& node, const std::string& where) {
+        std::function<void(const json&, const std::string&)> walk = [&](const json& node,
+                                                                        const std::string& where) {
             if (node.is_object()) {
                 if (const auto it = node.find("$ref"); it != node.end()) {
                     if (!it->is_string())
-                        throw std::runtime_error("schema file " + (dir / file).string() + ": " + where + "/$ref is not a string");
+                        throw std::runtime_error("schema file " + (dir / file).string() + ": " + where +
+                                                 "/$ref is not a string");
                     // Follow a chain of pure references; it must end at a real schema.
                     std::set<const json*> seen{&node};
                     const json* target = &node;
@@ -160,9 +170,9 @@ struct SchemaRegistry::Impl {
                         std::string next_file;
                         const json* next = resolve_ref(ref, target_file, next_file);
                         if (next == nullptr)
-                            throw std::runtime_error("schema file " + (dir / file).string() + ": " + where +
-                                                     "/$ref '" + ref + "' does not resolve (sibling files: " +
-                                                     (dir).string() + ")");
+                            throw std::runtime_error(
+                                "schema file " + (dir / file).string() + ": " + where + "/$ref '" + ref +
+                                "' does not resolve (sibling files: " + (dir).string() + ")");
                         if (!seen.insert(next).second)
                             throw std::runtime_error("schema file " + (dir / file).string() + ": " + where +
                                                      "/$ref '" + ref + "' refers to itself");
@@ -209,7 +219,8 @@ struct SchemaRegistry::Impl {
             std::vector<Node> next;
             for (const auto& n : current) {
                 const json& s = *n.schema;
-                if (const auto p = s.find("properties"); p != s.end() && p->is_object() && p->contains(token)) {
+                if (const auto p = s.find("properties");
+                    p != s.end() && p->is_object() && p->contains(token)) {
                     expand({&(*p)[token], n.file}, next);
                     continue;
                 }
@@ -230,9 +241,12 @@ struct SchemaRegistry::Impl {
 std::string json_pointer_escape(const std::string& token) {
     std::string out;
     for (char c : token) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
@@ -256,7 +270,8 @@ SchemaRegistry SchemaRegistry::load(const std::filesystem::path& dir) {
             files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());
-    if (files.empty()) throw std::runtime_error("schema directory " + dir.string() + ": no *.schema.json files");
+    if (files.empty())
+        throw std::runtime_error("schema directory " + dir.string() + ": no *.schema.json files");
     for (const auto& path : files) impl->documents[path.filename().string()] = read_json_file(path);
 
     // Check every $ref before valijson sees it: valijson recurses without end on some unresolvable or
@@ -337,10 +352,12 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
     };
     std::vector<ValidationError> wrappers;  // "failed to validate against child schema": only if nothing else
 
-    static const std::regex re_unknown(R"(^Object contains a property that could not be validated using 'properties' or 'additionalProperties' constraints: '(.*)'\.$)");
+    static const std::regex re_unknown(
+        R"(^Object contains a property that could not be validated using 'properties' or 'additionalProperties' constraints: '(.*)'\.$)");
     static const std::regex re_required(R"(^Missing required property '(.*)'\.$)");
     static const std::regex re_compare(R"(^Expected number (greater|less) than (or equal to )?(.*)$)");
-    static const std::regex re_count(R"(^(Array|String|Object) should (contain|be|have) no (more|fewer) than ([0-9]+) .*$)");
+    static const std::regex re_count(
+        R"(^(Array|String|Object) should (contain|be|have) no (more|fewer) than ([0-9]+) .*$)");
 
     valijson::ValidationResults::Error error;
     while (results.popError(error)) {
@@ -348,8 +365,10 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
         for (std::size_t i = 0; i < error.context.size(); ++i) {
             const std::string& c = error.context[i];
             if (i == 0 && c == "<root>") continue;
-            if (c.size() >= 2 && c.front() == '[' && c.back() == ']') tokens.push_back(c.substr(1, c.size() - 2));
-            else tokens.push_back(c);
+            if (c.size() >= 2 && c.front() == '[' && c.back() == ']')
+                tokens.push_back(c.substr(1, c.size() - 2));
+            else
+                tokens.push_back(c);
         }
         const std::string pointer = pointer_of(tokens);
         const json* value = nullptr;
@@ -389,7 +408,8 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
                 const auto t = n.schema->find("type");
                 if (t == n.schema->end()) continue;
                 std::vector<std::string> ts;
-                if (t->is_string()) ts.push_back(t->get<std::string>());
+                if (t->is_string())
+                    ts.push_back(t->get<std::string>());
                 else if (t->is_array())
                     for (const auto& x : *t)
                         if (x.is_string()) ts.push_back(x.get<std::string>());
@@ -425,7 +445,8 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
             for (const auto& n : impl.candidates(name, tokens))
                 if (const auto e = n.schema->find("enum"); e != n.schema->end() && e->is_array())
                     for (const auto& x : *e) allowed.push_back(format_value(x));
-            const std::string what = tokens.size() == 1 && tokens[0] == "kind" ? "unknown kind" : "unknown value";
+            const std::string what =
+                tokens.size() == 1 && tokens[0] == "kind" ? "unknown kind" : "unknown value";
             std::string msg = value ? what + " " + format_value(*value) : what;
             if (!allowed.empty()) msg += "; must be one of " + join_or(allowed);
             add(pointer, msg);
@@ -446,7 +467,8 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
                 }
             add(pointer, pattern.empty() ? "has the wrong format" : "must match the pattern " + pattern);
         } else if (std::regex_match(d, m, re_count)) {
-            const std::string what = m[1] == "Array" ? " items" : (m[1] == "String" ? " characters" : " keys");
+            const std::string what =
+                m[1] == "Array" ? " items" : (m[1] == "String" ? " characters" : " keys");
             const std::string bound = m[3] == "more" ? "at most " : "at least ";
             add(pointer, "must have " + bound + m[4].str() + what);
         } else if (d.rfind("Failed to validate", 0) == 0 || d.rfind("Cannot validate item", 0) == 0) {
@@ -466,16 +488,21 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
     // reasons for the same field are joined.
     std::vector<ValidationError> merged;
     for (const auto& e : out) {
-        auto it = std::find_if(merged.begin(), merged.end(), [&](const ValidationError& x) { return x.pointer == e.pointer; });
+        auto it = std::find_if(merged.begin(), merged.end(),
+                               [&](const ValidationError& x) { return x.pointer == e.pointer; });
         if (it == merged.end()) {
             merged.push_back(e);
             continue;
         }
-        const bool new_is_type = e.message.rfind("must be ", 0) == 0 && e.message.find(", not ") != std::string::npos;
-        const bool old_is_type = it->message.rfind("must be ", 0) == 0 && it->message.find(", not ") != std::string::npos;
+        const bool new_is_type =
+            e.message.rfind("must be ", 0) == 0 && e.message.find(", not ") != std::string::npos;
+        const bool old_is_type =
+            it->message.rfind("must be ", 0) == 0 && it->message.find(", not ") != std::string::npos;
         if (old_is_type) continue;
-        if (new_is_type) it->message = e.message;
-        else it->message += "; " + e.message;
+        if (new_is_type)
+            it->message = e.message;
+        else
+            it->message += "; " + e.message;
     }
     return merged;
 }

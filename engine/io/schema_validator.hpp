@@ -20,7 +20,7 @@ struct ValidationError {
 std::string format_error(const ValidationError& error);
 
 class SchemaRegistry {
-public:
+  public:
     // Loads every *.schema.json in dir; a file NAME.schema.json is the schema "NAME". $ref to a sibling
     // file ("parameters.schema.json#/properties/x") is resolved by reading it from dir.
     // Throws std::runtime_error naming the file when a schema cannot be read, parsed or compiled.
@@ -38,7 +38,7 @@ public:
 
     struct Impl;
 
-private:
+  private:
     std::shared_ptr<const Impl> impl_;
 };
 

@@ -48,10 +48,13 @@ const json& member(const json& obj, const char* key) {
 bool is_tensile_shape(const std::string& s) {
     return s == "astm-d6693-iv" || s == "paper-block-d6693" || s == "rectangle";
 }
-bool is_puncture_shape(const std::string& s) { return s == "astm-d4833-disc"; }
+bool is_puncture_shape(const std::string& s) {
+    return s == "astm-d4833-disc";
+}
 
-// Local estimate (used when engine/specimen/build.hpp is absent or its estimate throws): in-plane area / area per sphere of a
-// hexagonal layer (sqrt(3)/2 d^2), times the layers. Good to a few per cent, which is all a limit needs.
+// Local estimate (used when engine/specimen/build.hpp is absent or its estimate throws): in-plane area / area
+// per sphere of a hexagonal layer (sqrt(3)/2 d^2), times the layers. Good to a few per cent, which is all a
+// limit needs.
 std::size_t local_estimate(const std::string& kind, const json& spec) {
     const double d = number_or(spec, "sphere_diameter_mm", 0.3);
     const double scale = number_or(spec, "scale", 1.0);
@@ -110,8 +113,9 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
 
     // Shape / kind.
     if (kind == "tensile" && is_puncture_shape(shape)) {
-        error("/specimen/shape", "'" + shape + "' is a puncture shape; a tensile job takes astm-d6693-iv, "
-                                 "paper-block-d6693 or rectangle");
+        error("/specimen/shape", "'" + shape +
+                                     "' is a puncture shape; a tensile job takes astm-d6693-iv, "
+                                     "paper-block-d6693 or rectangle");
         return errors;
     }
     if (kind == "puncture" && is_tensile_shape(shape)) {
@@ -129,8 +133,10 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
         const std::string what = e.what();
         static const std::regex re(R"(^specimen\.([A-Za-z0-9_]+): (.*)$)");
         std::smatch m;
-        if (std::regex_match(what, m, re)) error("/specimen/" + m[1].str(), m[2].str());
-        else error("/specimen", what);
+        if (std::regex_match(what, m, re))
+            error("/specimen/" + m[1].str(), m[2].str());
+        else
+            error("/specimen", what);
         return errors;
     }
 #else
@@ -145,12 +151,12 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
     if (loading.contains("stop_force_fraction")) {
         const double f = number_or(loading, "stop_force_fraction", 0.5);
         if (!(f >= 0.0 && f < 1.0))
-            error("/loading/stop_force_fraction", "must be in [0, 1): 0 never stops on force, " + num(f) +
-                                                      " would stop before the peak");
+            error("/loading/stop_force_fraction",
+                  "must be in [0, 1): 0 never stops on force, " + num(f) + " would stop before the peak");
     }
 
-    // Method 'fire': adaptive_speed does not apply, and the increments are ordered min <= increment <= elastic
-    // (the schema bounds each one).
+    // Method 'fire': adaptive_speed does not apply, and the increments are ordered min <= increment <=
+    // elastic (the schema bounds each one).
     if (string_or(loading, "method", "dynamic") == "fire" && loading.contains("adaptive_speed") &&
         loading["adaptive_speed"].is_boolean() && loading["adaptive_speed"].get<bool>())
         error("/loading/adaptive_speed",
@@ -178,17 +184,21 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
             const double len = number_or(spec, "length_mm", 40) * scale;
             const double grip = number_or(spec, "grip_length_mm", 5) * scale;
             if (2.0 * grip >= len)
-                error("/specimen/grip_length_mm", "the two grip zones (2 x " + num(grip) + " mm) leave no free length in the " +
-                                                      num(len) + " mm strip");
+                error("/specimen/grip_length_mm", "the two grip zones (2 x " + num(grip) +
+                                                      " mm) leave no free length in the " + num(len) +
+                                                      " mm strip");
             if (w < 2.0 * d_mm)
-                error("/specimen/width_mm", "the strip (" + num(w) + " mm) is narrower than two spheres of " +
-                                                num(d_mm) + " mm");
-            if (spec.contains("grip_length_modeled_mm") && number_or(spec, "grip_length_modeled_mm", 2.5) * scale > grip)
-                error("/specimen/grip_length_modeled_mm", "longer than the grip zone grip_length_mm (" + num(grip) + " mm)");
+                error("/specimen/width_mm",
+                      "the strip (" + num(w) + " mm) is narrower than two spheres of " + num(d_mm) + " mm");
+            if (spec.contains("grip_length_modeled_mm") &&
+                number_or(spec, "grip_length_modeled_mm", 2.5) * scale > grip)
+                error("/specimen/grip_length_modeled_mm",
+                      "longer than the grip zone grip_length_mm (" + num(grip) + " mm)");
         } else {
             const double narrow_mm = 6.0 * scale;
             if (narrow_mm < 3.0 * d_mm)
-                error("/specimen/sphere_diameter_mm", "spheres of " + num(d_mm) + " mm leave fewer than 3 across the " +
+                error("/specimen/sphere_diameter_mm", "spheres of " + num(d_mm) +
+                                                          " mm leave fewer than 3 across the " +
                                                           num(narrow_mm) + " mm narrow section");
         }
         const double max_strain = number_or(loading, "max_strain", 0.6);
@@ -196,33 +206,39 @@ std::vector<ValidationError> semantic_check_job(const json& job, const JobLimits
             for (std::size_t i = 0; i < it->size(); ++i)
                 if ((*it)[i].is_number() && (*it)[i].get<double>() > max_strain)
                     error("/numerics/snapshot_strains/" + std::to_string(i),
-                          "strain " + num((*it)[i].get<double>()) + " is beyond loading.max_strain (" + num(max_strain) +
-                              "); the snapshot would never be taken");
+                          "strain " + num((*it)[i].get<double>()) + " is beyond loading.max_strain (" +
+                              num(max_strain) + "); the snapshot would never be taken");
     } else {
         const double disc_mm = number_or(spec, "diameter_mm", 50) * scale;
         const double opening_mm = number_or(spec, "opening_diameter_mm", 45) * scale;
         if (opening_mm >= disc_mm)
-            error("/specimen/opening_diameter_mm", "the opening (" + num(opening_mm) + " mm) must be smaller than the disc (" +
-                                                       num(disc_mm) + " mm): the clamp holds the ring outside it");
+            error("/specimen/opening_diameter_mm", "the opening (" + num(opening_mm) +
+                                                       " mm) must be smaller than the disc (" + num(disc_mm) +
+                                                       " mm): the clamp holds the ring outside it");
         const json& probe = member(job, "probe");
         const double probe_mm = number_or(probe, "diameter_mm", 8);
         const double chamfer_mm = number_or(probe, "chamfer_mm", 0.8);
         if (probe_mm >= opening_mm)
-            error("/probe/diameter_mm", "the probe (" + num(probe_mm) + " mm) must be narrower than the opening (" +
-                                            num(opening_mm) + " mm after scale)");
+            error("/probe/diameter_mm", "the probe (" + num(probe_mm) +
+                                            " mm) must be narrower than the opening (" + num(opening_mm) +
+                                            " mm after scale)");
         if (chamfer_mm >= probe_mm / 2.0)
-            error("/probe/chamfer_mm", "the chamfer (" + num(chamfer_mm) + " mm) must be smaller than the probe radius (" +
+            error("/probe/chamfer_mm", "the chamfer (" + num(chamfer_mm) +
+                                           " mm) must be smaller than the probe radius (" +
                                            num(probe_mm / 2.0) + " mm)");
         if (opening_mm < 4.0 * d_mm)
-            error("/specimen/sphere_diameter_mm", "spheres of " + num(d_mm) + " mm leave fewer than 4 across the " +
-                                                      num(opening_mm) + " mm opening");
+            error("/specimen/sphere_diameter_mm", "spheres of " + num(d_mm) +
+                                                      " mm leave fewer than 4 across the " + num(opening_mm) +
+                                                      " mm opening");
         const double max_disp = number_or(loading, "max_displacement_mm", 40);
-        if (const auto it = numerics.find("snapshot_displacements_mm"); it != numerics.end() && it->is_array())
+        if (const auto it = numerics.find("snapshot_displacements_mm");
+            it != numerics.end() && it->is_array())
             for (std::size_t i = 0; i < it->size(); ++i)
                 if ((*it)[i].is_number() && (*it)[i].get<double>() > max_disp)
                     error("/numerics/snapshot_displacements_mm/" + std::to_string(i),
-                          "travel " + num((*it)[i].get<double>()) + " mm is beyond loading.max_displacement_mm (" +
-                              num(max_disp) + " mm); the snapshot would never be taken");
+                          "travel " + num((*it)[i].get<double>()) +
+                              " mm is beyond loading.max_displacement_mm (" + num(max_disp) +
+                              " mm); the snapshot would never be taken");
     }
     return errors;
 }

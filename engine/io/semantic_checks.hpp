@@ -18,7 +18,8 @@ struct JobLimits {
 // rectangle-only keys on another shape, grip zones longer than the strip, spheres too large for the
 // narrow section, a puncture probe not narrower than the opening, an opening not smaller than the disc,
 // a chamfer wider than the probe radius, snapshots beyond max_strain / max_displacement_mm, a stop
-// fraction outside [0, 1), FIRE increments out of order (min <= increment <= elastic), adaptive_speed with method 'fire'.
+// fraction outside [0, 1), FIRE increments out of order (min <= increment <= elastic), adaptive_speed with
+// method 'fire'.
 std::vector<ValidationError> semantic_check_job(const nlohmann::json& job, const JobLimits& limits);
 
 // The estimated sphere count of a job's specimen (what the limit is checked against); 0 for a kind

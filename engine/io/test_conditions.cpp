@@ -23,7 +23,8 @@ double physical_strain_rate_per_s(const nlohmann::json& job, double gauge_length
     const std::string kind = job.value("kind", "");
     const nlohmann::json& loading = member(job, "loading");
     const nlohmann::json& spec = member(job, "specimen");
-    const double speed_mm_min = number_or(loading, "physical_speed_mm_min", kind == "puncture" ? 300.0 : 50.0);
+    const double speed_mm_min =
+        number_or(loading, "physical_speed_mm_min", kind == "puncture" ? 300.0 : 50.0);
     const double speed_m_s = speed_mm_min * 1e-3 / 60.0;
     if (kind == "puncture") {
         const double opening_mm = number_or(spec, "opening_diameter_mm", 45.0);
@@ -46,9 +47,12 @@ void apply_test_conditions(Material& m, const nlohmann::json& job, double gauge_
     m.conditions.machine_direction_rad = 0;
     if (cond.contains("direction") && cond["direction"].is_string()) {
         const std::string d = cond["direction"].get<std::string>();
-        if (d == "MD") m.conditions.machine_direction_rad = 0;
-        else if (d == "XMD") m.conditions.machine_direction_rad = 0.5 * std::numbers::pi;
-        else throw JobError("/conditions/direction: must be MD or XMD");
+        if (d == "MD")
+            m.conditions.machine_direction_rad = 0;
+        else if (d == "XMD")
+            m.conditions.machine_direction_rad = 0.5 * std::numbers::pi;
+        else
+            throw JobError("/conditions/direction: must be MD or XMD");
         m.conditions.direction_known = true;
     }
 }

@@ -13,14 +13,30 @@ std::string escape_xml(std::string_view s) {
     out.reserve(s.size());
     for (const char c : s) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            case '\n': out += "&#10;"; break;
-            case '\r': out += "&#13;"; break;
-            case '\t': out += "&#9;"; break;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&apos;";
+                break;
+            case '\n':
+                out += "&#10;";
+                break;
+            case '\r':
+                out += "&#13;";
+                break;
+            case '\t':
+                out += "&#9;";
+                break;
             default:
                 // Other control characters are not allowed in XML 1.0; drop them.
                 if (static_cast<unsigned char>(c) >= 0x20) out += c;
@@ -45,7 +61,7 @@ std::string dims_text(const XdmfArray& a) {
 }
 
 class Xml {
-public:
+  public:
     void line(int depth, const std::string& text) {
         out_.append(static_cast<std::size_t>(depth) * 2, ' ');
         out_ += text;
@@ -53,7 +69,7 @@ public:
     }
     std::string take() { return std::move(out_); }
 
-private:
+  private:
     std::string out_;
 };
 
@@ -92,9 +108,10 @@ void grid(Xml& xml, int depth, const std::string& h5_file, const XdmfGrid& g) {
     for (const auto& a : g.attributes) {
         const std::uint64_t expected = a.center == XdmfCenter::node ? g.geometry_xyz.dims[0] : elements;
         if (a.data.dims.empty() || a.data.dims[0] != expected)
-            throw std::invalid_argument("XDMF: attribute '" + a.name + "' of grid '" + g.name + "' has " +
-                                        (a.data.dims.empty() ? std::string("no") : std::to_string(a.data.dims[0])) +
-                                        " rows, expected " + std::to_string(expected));
+            throw std::invalid_argument(
+                "XDMF: attribute '" + a.name + "' of grid '" + g.name + "' has " +
+                (a.data.dims.empty() ? std::string("no") : std::to_string(a.data.dims[0])) +
+                " rows, expected " + std::to_string(expected));
         if (a.kind == XdmfValueKind::vector && (a.data.dims.size() != 2 || a.data.dims[1] != 3))
             throw std::invalid_argument("XDMF: vector attribute '" + a.name + "' must be n x 3");
         xml.line(depth + 1, "<Attribute Name=\"" + escape_xml(a.name) + "\" AttributeType=\"" +
@@ -110,12 +127,18 @@ void grid(Xml& xml, int depth, const std::string& h5_file, const XdmfGrid& g) {
 
 std::pair<const char*, int> xdmf_number_type(H5Type type) {
     switch (type) {
-        case H5Type::f64: return {"Float", 8};
-        case H5Type::f32: return {"Float", 4};
-        case H5Type::i32: return {"Int", 4};
-        case H5Type::u32: return {"UInt", 4};
-        case H5Type::u8: return {"UChar", 1};
-        case H5Type::other: break;
+        case H5Type::f64:
+            return {"Float", 8};
+        case H5Type::f32:
+            return {"Float", 4};
+        case H5Type::i32:
+            return {"Int", 4};
+        case H5Type::u32:
+            return {"UInt", 4};
+        case H5Type::u8:
+            return {"UChar", 1};
+        case H5Type::other:
+            break;
     }
     throw std::invalid_argument("XDMF: element type 'other' has no NumberType");
 }
@@ -132,7 +155,8 @@ std::string xdmf_document(const XdmfSeries& series) {
                         "\" GridType=\"Collection\" CollectionType=\"Spatial\">");
         xml.line(4, "<Time Value=\"" + format_double(step.time_s) + "\"/>");
         for (const auto& [name, value] : step.information)
-            xml.line(4, "<Information Name=\"" + escape_xml(name) + "\" Value=\"" + escape_xml(value) + "\"/>");
+            xml.line(4,
+                     "<Information Name=\"" + escape_xml(name) + "\" Value=\"" + escape_xml(value) + "\"/>");
         for (const auto& g : step.grids) grid(xml, 4, series.h5_file_name, g);
         xml.line(3, "</Grid>");
     }

@@ -45,10 +45,10 @@ struct LoadingOptions {
 
 struct CurvePoint {
     double time_s = 0;
-    double travel_m = 0;       // grip or probe displacement from the start
-    double force_N = 0;        // force the machine applies (grip pull, probe push), > 0
-    double reaction_N = 0;     // tensile: reaction at the fixed grip; puncture: 0
-    double gauge_strain = 0;   // tensile: extensometer strain from the gauge-mark spheres
+    double travel_m = 0;      // grip or probe displacement from the start
+    double force_N = 0;       // force the machine applies (grip pull, probe push), > 0
+    double reaction_N = 0;    // tensile: reaction at the fixed grip; puncture: 0
+    double gauge_strain = 0;  // tensile: extensometer strain from the gauge-mark spheres
     std::uint64_t step = 0;
     std::uint64_t broken_bonds = 0;
     double kinetic_J = 0, elastic_J = 0, work_J = 0;
@@ -87,8 +87,9 @@ struct LoadingResult {
     // (points above 20 % of the peak force).
     double ke_to_elastic_at_peak = 0;
     double ke_to_elastic_max_pre_peak = 0;
-    double ke_to_elastic_max_pre_failure = 0;  // the same before the first bond broke: the loading's own inertia
-    double travel_at_slowdown_m = -1;          // adaptive: travel where the speed dropped (-1: never)
+    double ke_to_elastic_max_pre_failure =
+        0;                             // the same before the first bond broke: the loading's own inertia
+    double travel_at_slowdown_m = -1;  // adaptive: travel where the speed dropped (-1: never)
     // fire: increments taken, those that hit FIRE's iteration limit, and the largest |F| / force scale left
     // at a recorded point before the peak.
     std::uint64_t increments = 0, unconverged_increments = 0;
@@ -124,8 +125,9 @@ LoadingResult run_loading(Simulation& sim, LoadingDriver& driver, const LoadingO
 
 Snapshot take_snapshot(const Simulation& sim, const std::string& label, double travel_m);
 
-// Passes every snapshot travel (sorted) that `travel_m` has reached since `next` to hooks.snapshot; advances next.
-void take_due_snapshots(const Simulation& sim, const std::vector<double>& snapshot_travels_m, std::size_t& next,
-                        double travel_m, const LoadingHooks& hooks);
+// Passes every snapshot travel (sorted) that `travel_m` has reached since `next` to hooks.snapshot; advances
+// next.
+void take_due_snapshots(const Simulation& sim, const std::vector<double>& snapshot_travels_m,
+                        std::size_t& next, double travel_m, const LoadingHooks& hooks);
 
 }  // namespace gmdem::protocol

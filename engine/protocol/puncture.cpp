@@ -17,8 +17,12 @@ void PunctureDriver::set_speed(Simulation& sim, double v) {
     speed_ = v;
     sim.set_probe(sim.probe_face_z(), -v);
 }
-double PunctureDriver::travel(const Simulation& sim) const { return face_z0_ - sim.probe_face_z(); }
-double PunctureDriver::force(const Simulation& sim) const { return sim.probe_force_z(); }
+double PunctureDriver::travel(const Simulation& sim) const {
+    return face_z0_ - sim.probe_face_z();
+}
+double PunctureDriver::force(const Simulation& sim) const {
+    return sim.probe_force_z();
+}
 
 PunctureMetrics puncture_metrics(const LoadingResult& r) {
     return PunctureMetrics{r.peak_force_N, r.travel_at_peak_m * 1e3};

@@ -7,13 +7,13 @@
 namespace gmdem::protocol {
 
 class PunctureDriver final : public LoadingDriver {
-public:
+  public:
     void start(Simulation& sim) override;
     void set_speed(Simulation& sim, double speed_m_s) override;
     double travel(const Simulation& sim) const override;
     double force(const Simulation& sim) const override;
 
-private:
+  private:
     double face_z0_ = 0;
     double speed_ = 0;
 };

@@ -7,10 +7,15 @@ namespace gmdem::protocol {
 TensileDriver::TensileDriver(const specimen::Specimen& s) : spec_(s) {
     bool found = false;
     for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.tag[i] == specimen::Tag::GripMoving) { grip_probe_ = static_cast<std::uint32_t>(i); found = true; break; }
+        if (s.tag[i] == specimen::Tag::GripMoving) {
+            grip_probe_ = static_cast<std::uint32_t>(i);
+            found = true;
+            break;
+        }
     bool fixed = false;
     for (auto t : s.tag) fixed = fixed || t == specimen::Tag::GripFixed;
-    if (!found || !fixed) throw std::invalid_argument("specimen: a tensile specimen needs spheres in both grips");
+    if (!found || !fixed)
+        throw std::invalid_argument("specimen: a tensile specimen needs spheres in both grips");
     if (!(s.gauge_length > 0)) throw std::invalid_argument("specimen: the gauge length must be > 0");
 }
 
@@ -26,11 +31,19 @@ void TensileDriver::start(Simulation& sim) {
     sim.set_group_velocity(kFixed, Vec3{});
 }
 
-void TensileDriver::set_speed(Simulation& sim, double v) { sim.set_group_velocity(kMoving, Vec3{v, 0, 0}); }
-double TensileDriver::travel(const Simulation& sim) const { return sim.particles().x[grip_probe_] - grip_x0_; }
+void TensileDriver::set_speed(Simulation& sim, double v) {
+    sim.set_group_velocity(kMoving, Vec3{v, 0, 0});
+}
+double TensileDriver::travel(const Simulation& sim) const {
+    return sim.particles().x[grip_probe_] - grip_x0_;
+}
 // The bonds pull the moving grip back (-x); the machine holds it with the opposite force.
-double TensileDriver::force(const Simulation& sim) const { return -sim.group_force(kMoving).x; }
-double TensileDriver::reaction(const Simulation& sim) const { return sim.group_force(kFixed).x; }
+double TensileDriver::force(const Simulation& sim) const {
+    return -sim.group_force(kMoving).x;
+}
+double TensileDriver::reaction(const Simulation& sim) const {
+    return sim.group_force(kFixed).x;
+}
 double TensileDriver::gauge_strain(const Simulation& sim) const {
     if (spec_.gauge_mark_a.empty() || spec_.gauge_mark_b.empty() || mark_separation0_ <= 0) return 0;
     return (mean_x(sim, spec_.gauge_mark_b) - mean_x(sim, spec_.gauge_mark_a)) / mark_separation0_ - 1.0;
@@ -51,9 +64,14 @@ TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen&
         const double e = c.travel_m / s.gauge_length;
         if (e <= 0 || e > 0.01 || c.step > r.step_at_peak) continue;
         const double sigma = c.force_N / area;
-        n += 1; sx += e; sy += sigma; sxx += e * e; sxy += e * sigma;
+        n += 1;
+        sx += e;
+        sy += sigma;
+        sxx += e * e;
+        sxy += e * sigma;
     }
-    if (n >= 3 && (n * sxx - sx * sx) > 0) m.initial_modulus_MPa = (n * sxy - sx * sy) / (n * sxx - sx * sx) / 1e6;
+    if (n >= 3 && (n * sxx - sx * sx) > 0)
+        m.initial_modulus_MPa = (n * sxy - sx * sy) / (n * sxx - sx * sx) / 1e6;
     return m;
 }
 

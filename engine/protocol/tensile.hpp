@@ -8,7 +8,7 @@
 namespace gmdem::protocol {
 
 class TensileDriver final : public LoadingDriver {
-public:
+  public:
     explicit TensileDriver(const specimen::Specimen& s);
     void start(Simulation& sim) override;
     void set_speed(Simulation& sim, double speed_m_s) override;
@@ -17,9 +17,9 @@ public:
     double reaction(const Simulation& sim) const override;
     double gauge_strain(const Simulation& sim) const override;
 
-private:
+  private:
     const specimen::Specimen& spec_;
-    double grip_x0_ = 0;      // mean x of the moving grip at the start
+    double grip_x0_ = 0;            // mean x of the moving grip at the start
     std::uint32_t grip_probe_ = 0;  // one sphere of the moving grip (they move rigidly)
     double mark_separation0_ = 0;
     double mean_x(const Simulation& sim, const std::vector<std::uint32_t>& idx) const;
@@ -28,11 +28,11 @@ private:
 // Index metrics of a tensile curve (D6693 section 11: yield strength per width, elongation at yield).
 struct TensileMetrics {
     double peak_force_N = 0;
-    double yield_strength_kN_per_m = 0;          // peak force / narrow width
-    double elongation_at_yield = 0;              // D6693: grip displacement at peak / gauge length
+    double yield_strength_kN_per_m = 0;  // peak force / narrow width
+    double elongation_at_yield = 0;      // D6693: grip displacement at peak / gauge length
     double elongation_at_yield_extensometer = 0;
-    double secant_modulus_MPa = 0;               // stress at yield / D6693 strain at yield, nominal thickness
-    double initial_modulus_MPa = 0;              // least-squares tangent over the first 1 % D6693 strain
+    double secant_modulus_MPa = 0;   // stress at yield / D6693 strain at yield, nominal thickness
+    double initial_modulus_MPa = 0;  // least-squares tangent over the first 1 % D6693 strain
     double displacement_at_peak_mm = 0;
 };
 TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen& s);

@@ -33,11 +33,12 @@ TensileLayout type_iv_layout(const SpecimenInput& in) {
     const TypeIVDimsMm iv;
     const double k = in.scale * kMm;
     TensileLayout t;
-    t.grip_inner_half_m = iv.grip_separation / 2 * k;                         // D6693: grips 64 mm apart
-    t.half_length_m = t.grip_inner_half_m + in.grip_length_modeled_mm * k;     // paper 2.2.1: 2.5 mm of each grip
-    t.mark_x_m = iv.gauge_length / 2 * k;                                      // D6693: 33 mm gauge length
+    t.grip_inner_half_m = iv.grip_separation / 2 * k;  // D6693: grips 64 mm apart
+    t.half_length_m =
+        t.grip_inner_half_m + in.grip_length_modeled_mm * k;  // paper 2.2.1: 2.5 mm of each grip
+    t.mark_x_m = iv.gauge_length / 2 * k;                     // D6693: 33 mm gauge length
     t.gauge_length_m = iv.gauge_length * k;
-    t.narrow_width_m = iv.narrow_width * k;                                    // D638 Type IV W = 6 mm
+    t.narrow_width_m = iv.narrow_width * k;  // D638 Type IV W = 6 mm
     return t;
 }
 
@@ -134,9 +135,10 @@ Specimen build_specimen(const std::string& job_kind, const nlohmann::json& speci
     } else if (in.shape == "paper-block-d6693") {
         const TensileLayout t = block_layout(in);
         const LatticeSpec base = lattice_spec(in);
-        s = fill_hex_lattice(RectangleOutline(2 * t.half_length_m, t.narrow_width_m),
-                             paper_block::lattice_for(2 * t.half_length_m, t.narrow_width_m, base.sphere_diameter_m,
-                                                      base.lattice_angle_rad, base.layers));
+        s = fill_hex_lattice(
+            RectangleOutline(2 * t.half_length_m, t.narrow_width_m),
+            paper_block::lattice_for(2 * t.half_length_m, t.narrow_width_m, base.sphere_diameter_m,
+                                     base.lattice_angle_rad, base.layers));
         require(s.size() > 0, "scale", "too small for sphere_diameter_mm: no sphere in the outline");
         finish_tensile(s, t);
     } else {  // astm-d4833-disc (parse_specimen_input admits nothing else for a puncture job)

@@ -43,7 +43,7 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
     const double e1x = d * std::cos(a), e1y = d * std::sin(a);
     const double e2x = d * std::cos(a + std::numbers::pi / 3), e2y = d * std::sin(a + std::numbers::pi / 3);
     const double bx = (e1x + e2x) / 3, by = (e1y + e2y) / 3;  // B-layer shift: centroid of an A triangle
-    const double det = e1x * e2y - e1y * e2x;                  // = d^2 sin(60 deg) > 0
+    const double det = e1x * e2y - e1y * e2x;                 // = d^2 sin(60 deg) > 0
     const double hz = hcp_layer_spacing_m(d);
 
     // Lattice-index range covering the outline's box for both layer offsets (A and B), plus a margin.
@@ -65,7 +65,8 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
     IndexRange r{static_cast<long>(std::floor(umin)) - 1, static_cast<long>(std::ceil(umax)) + 1,
                  static_cast<long>(std::floor(vmin)) - 1, static_cast<long>(std::ceil(vmax)) + 1};
     const double sites_per_layer = static_cast<double>(r.ni()) * static_cast<double>(r.nj());
-    if (sites_per_layer * layers > 2.0e9) throw std::invalid_argument("specimen too large for the lattice index");
+    if (sites_per_layer * layers > 2.0e9)
+        throw std::invalid_argument("specimen too large for the lattice index");
 
     // Site table: sphere index of (layer, i, j), or kNone outside the outline.
     const std::size_t ni = static_cast<std::size_t>(r.ni()), nj = static_cast<std::size_t>(r.nj());
@@ -88,13 +89,15 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
     for (long j = r.j0; j <= r.j1; ++j) {
         for (int l = 0; l < layers; ++l) {
             const bool b_layer = (l % 2) == 1;
-            const double ox = spec.origin_x_m + (b_layer ? bx : 0.0), oy = spec.origin_y_m + (b_layer ? by : 0.0);
+            const double ox = spec.origin_x_m + (b_layer ? bx : 0.0),
+                         oy = spec.origin_y_m + (b_layer ? by : 0.0);
             const double z = l * hz;
             for (long i = r.i0; i <= r.i1; ++i) {
                 const double px = ox + static_cast<double>(i) * e1x + static_cast<double>(j) * e2x;
                 const double py = oy + static_cast<double>(i) * e1y + static_cast<double>(j) * e2y;
                 if (!outline.contains(px, py)) continue;
-                if (s.x.size() >= kNone) throw std::invalid_argument("specimen too large (sphere index overflow)");
+                if (s.x.size() >= kNone)
+                    throw std::invalid_argument("specimen too large (sphere index overflow)");
                 site[slot(l, i, j)] = static_cast<std::uint32_t>(s.x.size());
                 s.x.push_back(px);
                 s.y.push_back(py);
@@ -121,8 +124,8 @@ Specimen fill_hex_lattice(const Outline& outline, const LatticeSpec& spec) {
                 std::array<std::uint32_t, 12> nb{at(l, i + 1, j), at(l, i, j + 1), at(l, i - 1, j + 1),
                                                  at(l, i - 1, j), at(l, i, j - 1), at(l, i + 1, j - 1)};
                 // Adjacent layers (ABAB stacking, see header): an A site is a vertex of the triangles under
-                // B(i,j), B(i-1,j), B(i,j-1); a B site lies over the A sites (i,j), (i+1,j), (i,j+1). Both the
-                // layer above and the one below.
+                // B(i,j), B(i-1,j), B(i,j-1); a B site lies over the A sites (i,j), (i+1,j), (i,j+1). Both
+                // the layer above and the one below.
                 if (!b_layer) {
                     nb[6] = at(l + 1, i, j), nb[7] = at(l + 1, i - 1, j), nb[8] = at(l + 1, i, j - 1);
                     nb[9] = at(l - 1, i, j), nb[10] = at(l - 1, i - 1, j), nb[11] = at(l - 1, i, j - 1);

@@ -14,7 +14,7 @@ struct Box2 {
 };
 
 class Outline {
-public:
+  public:
     virtual ~Outline() = default;
     // True when the point (x, y) [m] is inside the closed outline (boundary included).
     virtual bool contains(double x_m, double y_m) const = 0;

@@ -43,7 +43,8 @@ double TypeIVOutline::half_width_m(double x_m) const {
 }
 
 bool TypeIVOutline::contains(double x_m, double y_m) const {
-    return std::abs(x_m) <= half_length_ * (1 + kOutlineEdgeTol) && std::abs(y_m) <= half_width_m(x_m) * (1 + kOutlineEdgeTol);
+    return std::abs(x_m) <= half_length_ * (1 + kOutlineEdgeTol) &&
+           std::abs(y_m) <= half_width_m(x_m) * (1 + kOutlineEdgeTol);
 }
 
 Box2 TypeIVOutline::bounds() const {

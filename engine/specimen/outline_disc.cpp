@@ -13,6 +13,8 @@ bool DiscOutline::contains(double x_m, double y_m) const {
     return x_m * x_m + y_m * y_m <= radius_m_ * radius_m_ * (1 + 2 * kOutlineEdgeTol);
 }
 
-Box2 DiscOutline::bounds() const { return {-radius_m_, radius_m_, -radius_m_, radius_m_}; }
+Box2 DiscOutline::bounds() const {
+    return {-radius_m_, radius_m_, -radius_m_, radius_m_};
+}
 
 }  // namespace gmdem::specimen

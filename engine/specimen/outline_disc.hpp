@@ -5,13 +5,13 @@
 namespace gmdem::specimen {
 
 class DiscOutline final : public Outline {
-public:
+  public:
     explicit DiscOutline(double radius_m);
     bool contains(double x_m, double y_m) const override;
     Box2 bounds() const override;
     double radius_m() const { return radius_m_; }
 
-private:
+  private:
     double radius_m_ = 0;
 };
 

@@ -12,9 +12,12 @@ RectangleOutline::RectangleOutline(double length_m, double width_m)
 }
 
 bool RectangleOutline::contains(double x_m, double y_m) const {
-    return std::abs(x_m) <= half_length_m_ * (1 + kOutlineEdgeTol) && std::abs(y_m) <= half_width_m_ * (1 + kOutlineEdgeTol);
+    return std::abs(x_m) <= half_length_m_ * (1 + kOutlineEdgeTol) &&
+           std::abs(y_m) <= half_width_m_ * (1 + kOutlineEdgeTol);
 }
 
-Box2 RectangleOutline::bounds() const { return {-half_length_m_, half_length_m_, -half_width_m_, half_width_m_}; }
+Box2 RectangleOutline::bounds() const {
+    return {-half_length_m_, half_length_m_, -half_width_m_, half_width_m_};
+}
 
 }  // namespace gmdem::specimen

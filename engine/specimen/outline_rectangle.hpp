@@ -5,12 +5,12 @@
 namespace gmdem::specimen {
 
 class RectangleOutline final : public Outline {
-public:
+  public:
     RectangleOutline(double length_m, double width_m);
     bool contains(double x_m, double y_m) const override;
     Box2 bounds() const override;
 
-private:
+  private:
     double half_length_m_ = 0, half_width_m_ = 0;
 };
 

@@ -5,8 +5,12 @@
 
 namespace gmdem::specimen::paper_block {
 
-double length_mm() { return kColumns * kReferenceDiameterMm; }
-double width_mm() { return kRows * kReferenceDiameterMm * std::sqrt(3.0) / 2.0; }
+double length_mm() {
+    return kColumns * kReferenceDiameterMm;
+}
+double width_mm() {
+    return kRows * kReferenceDiameterMm * std::sqrt(3.0) / 2.0;
+}
 
 LatticeSpec lattice_for(double length_m, double width_m, double sphere_diameter_m, double lattice_angle_rad,
                         int layers) {

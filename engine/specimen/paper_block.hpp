@@ -10,15 +10,15 @@
 // - 28,564 = 2^2 x 37 x 193. An exhaustive search of m rows alternating n and n' (|n - n'| <= 1) sites
 //   gives, besides degenerate strips: 37 x 772, 74 x 386, 137 x 208/209, 139 x 205/206, 148 x 193,
 //   296 x 96/97, 386 x 74, 411 x 69/70, 417 x 68/69. Only 74 x 386 fits the 115 x 19 mm specimen with rows
-//   along the pulling axis (across it, 386 x 74 and 411 x 69/70 span 100 x 21.9 and 106.5 x 20.7 mm). 74 rows of pitch d sqrt(3)/2 = 0.2598 mm span 18.97 mm
-//   between centres: the 19 mm overall width WO. 386 columns of pitch 0.3 mm span 115.5 mm: about the
-//   115 mm overall length LO. So the paper's sheet is the lattice YADE's pack.regularHexa lays over a
-//   ~115.5 x 19 mm box with every site kept: regularHexa takes int(dim/a) + 1 sites per row and
-//   int(dim_y/(a sqrt(3)/2)) + 1 rows from the predicate's bounding box; for 115 x 19 exactly that is
-//   384 x 74 = 28,416 (0.5 % short), 386 needs a length in [115.5, 115.8) mm (or a slightly negative gap,
-//   a = 2r + gap in (0.2965, 0.2987] mm, with the 115 x 19 box). A scan of boxes on a 0.1 mm grid with
-//   regularHexa's lattice phase (first site at the box corner + r) finds 28,564 exactly only for: every
-//   site kept, 115.5-115.7 x 19.0-19.2 mm; centre inside, 115.9 x 19.2-19.3 mm; sphere inside (what
+//   along the pulling axis (across it, 386 x 74 and 411 x 69/70 span 100 x 21.9 and 106.5 x 20.7 mm). 74 rows
+//   of pitch d sqrt(3)/2 = 0.2598 mm span 18.97 mm between centres: the 19 mm overall width WO. 386 columns
+//   of pitch 0.3 mm span 115.5 mm: about the 115 mm overall length LO. So the paper's sheet is the lattice
+//   YADE's pack.regularHexa lays over a ~115.5 x 19 mm box with every site kept: regularHexa takes int(dim/a)
+//   + 1 sites per row and int(dim_y/(a sqrt(3)/2)) + 1 rows from the predicate's bounding box; for 115 x 19
+//   exactly that is 384 x 74 = 28,416 (0.5 % short), 386 needs a length in [115.5, 115.8) mm (or a slightly
+//   negative gap, a = 2r + gap in (0.2965, 0.2987] mm, with the 115 x 19 box). A scan of boxes on a 0.1 mm
+//   grid with regularHexa's lattice phase (first site at the box corner + r) finds 28,564 exactly only for:
+//   every site kept, 115.5-115.7 x 19.0-19.2 mm; centre inside, 115.9 x 19.2-19.3 mm; sphere inside (what
 //   regularHexa's own predicate(pt, radius) call with pack.inAlignedBox does), 116.0-116.1 x 19.3-19.5 mm.
 //   The 115 x 19 mm box itself gives 28,416 / 27,959 / 27,540 under those three conventions.
 //   Exact 6 x 28,564 for 6 layers also points at a full rectangular block (every layer holds the whole
@@ -42,8 +42,8 @@
 
 namespace gmdem::specimen::paper_block {
 
-inline constexpr int kColumns = 386;                // spheres per row (along x)
-inline constexpr int kRows = 74;                    // rows (across the width)
+inline constexpr int kColumns = 386;                 // spheres per row (along x)
+inline constexpr int kRows = 74;                     // rows (across the width)
 inline constexpr double kReferenceDiameterMm = 0.3;  // the paper's sphere diameter
 
 // Block sides before scaling [mm]: 386 x 0.3 = 115.8 and 74 x 0.3 sqrt(3)/2 = 19.2258.

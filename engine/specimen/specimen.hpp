@@ -29,11 +29,11 @@ struct Specimen {
     double sphere_diameter = 0;
     double nominal_thickness = 0;  // thickness the stress is computed on (user input or lattice height)
     double narrow_width = 0;       // tensile: width of the narrow section (force per width uses it)
-    double gauge_length = 0;       // tensile: D6693 yield gauge length (33 mm scaled; rectangle: grip separation)
+    double gauge_length = 0;  // tensile: D6693 yield gauge length (33 mm scaled; rectangle: grip separation)
     double gauge_mark_separation = 0;  // tensile: initial distance between the gauge marks
-    double grip_separation = 0;    // tensile: initial distance between the inner edges of the grips
-    double opening_radius = 0;     // puncture: radius of the clamp's ring opening
-    double lattice_angle_rad = 0;  // in-plane orientation of the hexagonal lattice's rows w.r.t. +x
+    double grip_separation = 0;        // tensile: initial distance between the inner edges of the grips
+    double opening_radius = 0;         // puncture: radius of the clamp's ring opening
+    double lattice_angle_rad = 0;      // in-plane orientation of the hexagonal lattice's rows w.r.t. +x
     int layers = 1;
 
     std::size_t size() const { return x.size(); }

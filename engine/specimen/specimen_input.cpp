@@ -25,7 +25,8 @@ std::string num(double v) {
 }
 
 // A number in (lo, hi] (lo_open) or [lo, hi]; absent: the default `fallback`.
-double number(const nlohmann::json& j, std::string_view key, double fallback, double lo, double hi, bool lo_open) {
+double number(const nlohmann::json& j, std::string_view key, double fallback, double lo, double hi,
+              bool lo_open) {
     const auto it = j.find(std::string(key));
     if (it == j.end()) return fallback;
     if (!it->is_number()) fail(key, "must be a number, got " + std::string(it->type_name()));
@@ -36,12 +37,19 @@ double number(const nlohmann::json& j, std::string_view key, double fallback, do
     return v;
 }
 
-constexpr std::array<std::string_view, 7> kCommonKeys{"shape", "sphere_diameter_mm", "layers", "lattice_angle_deg",
-                                                       "scale", "nominal_thickness_mm", "grip_length_modeled_mm"};
+constexpr std::array<std::string_view, 7> kCommonKeys{"shape",
+                                                      "sphere_diameter_mm",
+                                                      "layers",
+                                                      "lattice_angle_deg",
+                                                      "scale",
+                                                      "nominal_thickness_mm",
+                                                      "grip_length_modeled_mm"};
 constexpr std::array<std::string_view, 3> kTensileKeys{"width_mm", "length_mm", "grip_length_mm"};
 constexpr std::array<std::string_view, 2> kPunctureKeys{"diameter_mm", "opening_diameter_mm"};
 
-bool in(std::string_view k, auto const& keys) { return std::find(keys.begin(), keys.end(), k) != keys.end(); }
+bool in(std::string_view k, auto const& keys) {
+    return std::find(keys.begin(), keys.end(), k) != keys.end();
+}
 
 }  // namespace
 
@@ -81,7 +89,8 @@ SpecimenInput parse_specimen_input(const std::string& job_kind, const nlohmann::
     }
     in_.lattice_angle_deg = number(j, "lattice_angle_deg", 0, -180, 180, false);
     in_.scale = number(j, "scale", 1.0, 0, 10, true);
-    if (j.contains("nominal_thickness_mm")) in_.nominal_thickness_mm = number(j, "nominal_thickness_mm", 0, 0, 100, true);
+    if (j.contains("nominal_thickness_mm"))
+        in_.nominal_thickness_mm = number(j, "nominal_thickness_mm", 0, 0, 100, true);
 
     if (tensile) {
         in_.grip_length_modeled_mm = number(j, "grip_length_modeled_mm", 2.5, 0, 1000, true);
@@ -89,21 +98,24 @@ SpecimenInput parse_specimen_input(const std::string& job_kind, const nlohmann::
         in_.length_mm = number(j, "length_mm", 40, 0, 10000, true);
         in_.grip_length_mm = number(j, "grip_length_mm", 5, 0, 1000, true);
         if (in_.shape == "rectangle" && !(2 * in_.grip_length_mm < in_.length_mm))
-            fail("grip_length_mm", "two grips of " + num(in_.grip_length_mm) + " mm leave nothing of length_mm " +
-                                       num(in_.length_mm) + " mm between them");
+            fail("grip_length_mm", "two grips of " + num(in_.grip_length_mm) +
+                                       " mm leave nothing of length_mm " + num(in_.length_mm) +
+                                       " mm between them");
         if (in_.shape == "astm-d6693-iv") {
             const TypeIVDimsMm iv;
             const double max_grip_mm = (iv.overall_length - iv.grip_separation) / 2;  // 25.5 mm
             if (in_.grip_length_modeled_mm > max_grip_mm)
-                fail("grip_length_modeled_mm", num(in_.grip_length_modeled_mm) + " mm is longer than the Type IV grip (" +
+                fail("grip_length_modeled_mm", num(in_.grip_length_modeled_mm) +
+                                                   " mm is longer than the Type IV grip (" +
                                                    num(max_grip_mm) + " mm)");
         }
     } else {
         in_.diameter_mm = number(j, "diameter_mm", 50, 0, 10000, true);
         in_.opening_diameter_mm = number(j, "opening_diameter_mm", 45, 0, 10000, true);
         if (!(in_.opening_diameter_mm < in_.diameter_mm))
-            fail("opening_diameter_mm", num(in_.opening_diameter_mm) + " mm must be smaller than diameter_mm (" +
-                                            num(in_.diameter_mm) + " mm), or nothing is clamped");
+            fail("opening_diameter_mm", num(in_.opening_diameter_mm) +
+                                            " mm must be smaller than diameter_mm (" + num(in_.diameter_mm) +
+                                            " mm), or nothing is clamped");
     }
     return in_;
 }

@@ -15,9 +15,9 @@ struct SpecimenInput {
     double lattice_angle_deg = 0;
     double scale = 1.0;
     std::optional<double> nominal_thickness_mm;
-    double grip_length_modeled_mm = 2.5;  // tensile
+    double grip_length_modeled_mm = 2.5;                      // tensile
     double width_mm = 6, length_mm = 40, grip_length_mm = 5;  // rectangle
-    double diameter_mm = 50, opening_diameter_mm = 45;       // puncture disc
+    double diameter_mm = 50, opening_diameter_mm = 45;        // puncture disc
 };
 
 // Throws std::invalid_argument naming the field ("specimen.layers: ...") on a wrong type, a value out of

@@ -15,8 +15,10 @@ constexpr double kEdgeTol = 1e-9;
 void tag_grips(Specimen& s, double inner_half_separation_m) {
     const double edge = inner_half_separation_m * (1 + kEdgeTol);
     for (std::size_t k = 0; k < s.size(); ++k) {
-        if (s.x[k] < -edge) s.tag[k] = Tag::GripFixed;
-        else if (s.x[k] > edge) s.tag[k] = Tag::GripMoving;
+        if (s.x[k] < -edge)
+            s.tag[k] = Tag::GripFixed;
+        else if (s.x[k] > edge)
+            s.tag[k] = Tag::GripMoving;
     }
     s.grip_separation = 2 * inner_half_separation_m;
 }
@@ -44,7 +46,8 @@ void set_gauge_marks(Specimen& s, double mark_a_x_m, double mark_b_x_m) {
             sum_b += s.x[k];
         }
     }
-    if (s.gauge_mark_a.empty() || s.gauge_mark_b.empty()) throw std::invalid_argument("a gauge mark holds no sphere");
+    if (s.gauge_mark_a.empty() || s.gauge_mark_b.empty())
+        throw std::invalid_argument("a gauge mark holds no sphere");
     s.gauge_mark_separation = sum_b / static_cast<double>(s.gauge_mark_b.size()) -
                               sum_a / static_cast<double>(s.gauge_mark_a.size());
 }

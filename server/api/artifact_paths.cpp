@@ -16,9 +16,12 @@ bool valid_artifact_name(const std::string& name) {
     return true;
 }
 
-fs::path job_artifact_dir(const fs::path& root, const std::string& job_id) { return root / job_id; }
+fs::path job_artifact_dir(const fs::path& root, const std::string& job_id) {
+    return root / job_id;
+}
 
-std::optional<fs::path> artifact_file(const fs::path& root, const std::string& job_id, const std::string& name) {
+std::optional<fs::path> artifact_file(const fs::path& root, const std::string& job_id,
+                                      const std::string& name) {
     if (!looks_like_job_id(job_id) || !valid_artifact_name(name)) return std::nullopt;
     std::error_code ec;
     const fs::path dir = fs::canonical(job_artifact_dir(root, job_id), ec);

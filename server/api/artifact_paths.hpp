@@ -10,8 +10,8 @@ namespace gmdem::server::api {
 bool valid_artifact_name(const std::string& name);
 std::filesystem::path job_artifact_dir(const std::filesystem::path& root, const std::string& job_id);
 // The regular file (no symlink) for name inside the job's folder, or nullopt.
-std::optional<std::filesystem::path> artifact_file(const std::filesystem::path& root, const std::string& job_id,
-                                                   const std::string& name);
+std::optional<std::filesystem::path> artifact_file(const std::filesystem::path& root,
+                                                   const std::string& job_id, const std::string& name);
 std::string artifact_content_type(const std::string& name);
 
 }  // namespace gmdem::server::api

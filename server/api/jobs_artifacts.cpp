@@ -18,7 +18,8 @@ Response jobs_artifacts_list(ApiContext& c, const Request&, const PathParams& p)
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(job_artifact_dir(c.artifacts_root, job->id), ec)) {
         const std::string name = entry.path().filename().string();
-        if (entry.is_regular_file() && !entry.is_symlink() && valid_artifact_name(name)) names.push_back(name);
+        if (entry.is_regular_file() && !entry.is_symlink() && valid_artifact_name(name))
+            names.push_back(name);
     }
     std::sort(names.begin(), names.end());
     for (const auto& name : names) {
@@ -39,7 +40,8 @@ Response jobs_artifact_get(ApiContext& c, const Request&, const PathParams& p) {
     if (!job) return error;
     const std::string& name = p.at("name");
     if (!valid_artifact_name(name))
-        return http::not_found("artifact names are made of A-Z a-z 0-9 . _ - only; no artifact '" + name + "'");
+        return http::not_found("artifact names are made of A-Z a-z 0-9 . _ - only; no artifact '" + name +
+                               "'");
     auto file = artifact_file(c.artifacts_root, job->id, name);
     if (!file) return http::not_found("job " + job->id + " has no artifact '" + name + "'");
     Response r;

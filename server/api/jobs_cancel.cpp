@@ -11,12 +11,14 @@ namespace gmdem::server::api {
 Response jobs_cancel(ApiContext& c, const Request&, const PathParams& p) {
     const std::string& id = p.at("id");
     std::vector<std::string> running_children;  // a sweep's children: cancelled with it
-    const auto outcome = looks_like_job_id(id) ? c.store.request_cancel(id, &running_children) : CancelOutcome::NotFound;
+    const auto outcome =
+        looks_like_job_id(id) ? c.store.request_cancel(id, &running_children) : CancelOutcome::NotFound;
     if (outcome == CancelOutcome::NotFound) return http::not_found("no job with id '" + id + "'");
     auto job = c.store.get_job(id);
     if (outcome == CancelOutcome::AlreadyFinished)
-        return http::problem(409, "job-finished", "Job already finished",
-                             "job " + id + " is " + job->status + "; only queued or running jobs can be cancelled");
+        return http::problem(
+            409, "job-finished", "Job already finished",
+            "job " + id + " is " + job->status + "; only queued or running jobs can be cancelled");
     if (c.executor) {
         if (outcome == CancelOutcome::RequestedRunning) c.executor->cancel(id);
         for (const auto& child : running_children) c.executor->cancel(child);

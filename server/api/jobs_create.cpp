@@ -28,7 +28,9 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
     if (!errors.empty()) return http::validation_problem("the job is not valid; see errors", errors);
     const std::string kind_name = body->value("kind", "");
     const JobKind* kind = c.kinds.find(kind_name);
-    if (!kind) return http::validation_problem("unknown job kind", {{"/kind", "this server has no kind '" + kind_name + "'"}});
+    if (!kind)
+        return http::validation_problem("unknown job kind",
+                                        {{"/kind", "this server has no kind '" + kind_name + "'"}});
     // Sweep and calibration jobs have no parameters of their own: their children are resolved one by one.
     ResolvedParameters resolved;
     if (body->contains("parameters")) {
@@ -40,7 +42,8 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
     nlohmann::json resolved_dataset;
     if (body->contains("dataset")) {
         auto d = resolve_dataset((*body)["dataset"], c.store, &c.validator.registry());
-        if (!d.errors.empty()) return http::validation_problem("the job's dataset cannot be resolved", d.errors);
+        if (!d.errors.empty())
+            return http::validation_problem("the job's dataset cannot be resolved", d.errors);
         resolved_dataset = std::move(d.dataset);
     }
 
@@ -66,7 +69,8 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
         return http::problem(422, "idempotency-key-reused", "Idempotency-Key reused",
                              "Idempotency-Key '" + key + "' was used for job " + result.job.id +
                                  " with a different body; use a new key for a different job");
-    Response r = json_response(result.outcome == InsertOutcome::Created ? 201 : 200, job_view(result.job, true));
+    Response r =
+        json_response(result.outcome == InsertOutcome::Created ? 201 : 200, job_view(result.job, true));
     r.headers.emplace_back("Location", "/v1/jobs/" + result.job.id);
     if (result.outcome == InsertOutcome::Created && c.executor) c.executor->wake();
     return r;

@@ -42,8 +42,9 @@ Response jobs_curve(ApiContext& c, const Request& req, const PathParams& p) {
         return http::problem(400, "bad-query", "Bad query parameter", "format must be json or csv");
     auto curve = job->has_curve ? c.store.curve(job->id) : std::nullopt;
     if (!curve)
-        return http::problem(409, "no-curve", "No curve yet",
-                             "job " + job->id + " is " + job->status + "; its curve exists once it has succeeded");
+        return http::problem(
+            409, "no-curve", "No curve yet",
+            "job " + job->id + " is " + job->status + "; its curve exists once it has succeeded");
     if (format == "json") return json_response(200, *curve);
     Response r;
     r.content_type = "text/csv; charset=utf-8";

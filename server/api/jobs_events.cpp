@@ -49,7 +49,8 @@ Response jobs_events(ApiContext& c, const Request& req, const PathParams& p) {
             // A job that ended before its terminal event existed (older rows): stop on the stored status.
             auto now = store.get_job(id);
             if (!now || is_terminal_status(now->status)) {
-                chunk.text = "event: status\ndata: {\"status\":\"" + (now ? now->status : std::string("gone")) + "\"}\n\n";
+                chunk.text = "event: status\ndata: {\"status\":\"" +
+                             (now ? now->status : std::string("gone")) + "\"}\n\n";
                 chunk.done = true;
             }
         }

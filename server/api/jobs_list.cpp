@@ -30,7 +30,10 @@ Response bad_query(const std::string& detail) {
 Response jobs_list(ApiContext& c, const Request& req, const PathParams&) {
     const auto q = req.query();
     JobFilter f;
-    auto get = [&](const char* k) { auto it = q.find(k); return it == q.end() ? std::string() : it->second; };
+    auto get = [&](const char* k) {
+        auto it = q.find(k);
+        return it == q.end() ? std::string() : it->second;
+    };
     f.status = get("status");
     f.kind = get("kind");
     f.label = get("label");

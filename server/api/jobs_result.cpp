@@ -10,7 +10,8 @@ Response jobs_result(ApiContext& c, const Request&, const PathParams& p) {
     auto job = find_job(c.store, p.at("id"), error);
     if (!job) return error;
     if (job->status != kSucceeded || job->summary.is_null()) {
-        std::string detail = "job " + job->id + " is " + job->status + "; a result exists once it has succeeded";
+        std::string detail =
+            "job " + job->id + " is " + job->status + "; a result exists once it has succeeded";
         if (!job->problem.is_null()) detail += " (it failed: " + job->problem.value("detail", "") + ")";
         return http::problem(409, "no-result", "No result yet", detail);
     }

@@ -8,7 +8,9 @@ namespace gmdem::server::api {
 using nlohmann::json;
 
 namespace {
-json time_or_null(const std::string& t) { return t.empty() ? json(nullptr) : json(t); }
+json time_or_null(const std::string& t) {
+    return t.empty() ? json(nullptr) : json(t);
+}
 }  // namespace
 
 json job_view(const JobRecord& j, bool full) {
@@ -19,7 +21,8 @@ json job_view(const JobRecord& j, bool full) {
         {"label", j.label},
         {"priority", j.priority},
         {"status", j.status},
-        {"progress", {{"fraction", j.progress_fraction}, {"step", j.progress_step}, {"message", j.progress_message}}},
+        {"progress",
+         {{"fraction", j.progress_fraction}, {"step", j.progress_step}, {"message", j.progress_message}}},
         {"created_at", j.created_at},
         {"started_at", time_or_null(j.started_at)},
         {"finished_at", time_or_null(j.finished_at)},
@@ -35,12 +38,14 @@ json job_view(const JobRecord& j, bool full) {
           {"artifacts", self + "/artifacts"},
           {"children", "/v1/jobs?parent_id=" + j.id}}},
     };
-    json params = {{"set", j.parameter_set.empty() ? json(nullptr) : json(j.parameter_set)},
-                   {"revision", j.parameter_set_revision > 0 ? json(j.parameter_set_revision) : json(nullptr)}};
+    json params = {
+        {"set", j.parameter_set.empty() ? json(nullptr) : json(j.parameter_set)},
+        {"revision", j.parameter_set_revision > 0 ? json(j.parameter_set_revision) : json(nullptr)}};
     if (full) params["resolved"] = j.resolved_parameters;
     v["parameters"] = params;
     if (!j.resolved_dataset.is_null()) {
-        const json& from = j.resolved_dataset.contains("resolved_from") ? j.resolved_dataset["resolved_from"] : json();
+        const json& from =
+            j.resolved_dataset.contains("resolved_from") ? j.resolved_dataset["resolved_from"] : json();
         v["dataset"] = {{"name", from.is_object() ? from.value("name", json()) : json()},
                         {"revision", from.is_object() ? from.value("revision", json()) : json()}};
     }

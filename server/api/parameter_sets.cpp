@@ -15,11 +15,13 @@ Response parameter_sets_create(ApiContext& c, const Request& req, const PathPara
     auto body = parse_json_body(req, error);
     if (!body) return error;
     auto errors = c.validator.validate("parameter-set", *body);
-    if (!errors.empty()) return http::validation_problem("the parameter set is not valid; see errors", errors);
+    if (!errors.empty())
+        return http::validation_problem("the parameter set is not valid; see errors", errors);
     auto set = c.store.put_parameter_set(body->at("name").get<std::string>(), body->value("description", ""),
                                          body->at("parameters"));
     Response r = json_response(201, parameter_set_view(set));
-    r.headers.emplace_back("Location", "/v1/parameter-sets/" + set.name + "?revision=" + std::to_string(set.revision));
+    r.headers.emplace_back("Location",
+                           "/v1/parameter-sets/" + set.name + "?revision=" + std::to_string(set.revision));
     return r;
 }
 
@@ -43,7 +45,8 @@ Response parameter_sets_get(ApiContext& c, const Request& req, const PathParams&
     }
     auto set = c.store.get_parameter_set(name, revision);
     if (!set)
-        return http::not_found(revision ? "parameter set '" + name + "' has no revision " + std::to_string(revision)
+        return http::not_found(revision ? "parameter set '" + name + "' has no revision " +
+                                              std::to_string(revision)
                                         : "no parameter set named '" + name + "'");
     return json_response(200, parameter_set_view(*set));
 }

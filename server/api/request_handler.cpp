@@ -10,7 +10,9 @@
 
 namespace gmdem::server::api {
 
-RequestHandler::RequestHandler(ApiContext& context) : context_(context) { register_routes(router_, context_); }
+RequestHandler::RequestHandler(ApiContext& context) : context_(context) {
+    register_routes(router_, context_);
+}
 
 http::Response RequestHandler::route(const http::Request& request) {
     if (request.body.size() > context_.max_body_bytes) {
@@ -37,14 +39,15 @@ http::Response RequestHandler::handle(const http::Request& request) {
     http::Response r = route(request);
     context_.metrics.count_request(r.route, r.status);
     if (context_.log) {
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         char buf[64];
         std::snprintf(buf, sizeof buf, "%d %.1fms", r.status, ms);
         std::string target = request.target.substr(0, 200);
         for (char& ch : target)
             if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
-        context_.log(now_rfc3339() + " " + request.remote + " " + request.method.substr(0, 16) + " " + target + " " +
-                     buf);
+        context_.log(now_rfc3339() + " " + request.remote + " " + request.method.substr(0, 16) + " " +
+                     target + " " + buf);
     }
     return r;
 }

@@ -10,12 +10,12 @@
 namespace gmdem::server::api {
 
 class RequestHandler {
-public:
+  public:
     explicit RequestHandler(ApiContext& context);
     http::Response handle(const http::Request& request);
     ApiContext& context() { return context_; }
 
-private:
+  private:
     http::Response route(const http::Request& request);
     ApiContext& context_;
     http::Router router_;

@@ -22,7 +22,8 @@ std::optional<Response> check_bearer_token(const Request& request, const std::st
     const std::string auth = request.header("authorization");
     const std::string prefix = "Bearer ";
     std::string given;
-    if (auth.size() > prefix.size() && auth.compare(0, prefix.size(), prefix) == 0) given = auth.substr(prefix.size());
+    if (auth.size() > prefix.size() && auth.compare(0, prefix.size(), prefix) == 0)
+        given = auth.substr(prefix.size());
     if (!given.empty() && constant_time_equal(given, token)) return std::nullopt;
     Response r = problem(401, "unauthorized", "Unauthorized",
                          auth.empty() ? "this server needs an 'Authorization: Bearer <token>' header"

@@ -9,19 +9,19 @@
 namespace gmdem::server::http {
 
 class Drainable {
-public:
+  public:
     virtual ~Drainable() = default;
     virtual void drain() = 0;  // called from any thread; closes when the current response is written
 };
 
 class ConnectionTracker {
-public:
+  public:
     void add(const std::shared_ptr<Drainable>& session);
     void drain_all();
     std::size_t live();
     bool draining() const { return draining_; }
 
-private:
+  private:
     std::mutex mutex_;
     std::list<std::weak_ptr<Drainable>> sessions_;
     std::atomic<bool> draining_{false};

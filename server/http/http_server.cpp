@@ -31,18 +31,23 @@ HttpServer::HttpServer(api::RequestHandler& handler, ServerOptions options)
     SessionOptions so;
     so.body_limit_bytes = options.body_limit_bytes;
     so.read_timeout = options.read_timeout;
-    impl_->listener = std::make_shared<Listener>(impl_->ioc, net::ip::tcp::endpoint(address, options.port), handler,
-                                                 impl_->tracker, so);
+    impl_->listener = std::make_shared<Listener>(impl_->ioc, net::ip::tcp::endpoint(address, options.port),
+                                                 handler, impl_->tracker, so);
 }
 
-HttpServer::~HttpServer() { stop(std::chrono::milliseconds(0)); }
+HttpServer::~HttpServer() {
+    stop(std::chrono::milliseconds(0));
+}
 
 void HttpServer::start() {
     impl_->listener->run();
-    for (int i = 0; i < std::max(1, impl_->options.io_threads); ++i) impl_->threads.emplace_back([this] { impl_->ioc.run(); });
+    for (int i = 0; i < std::max(1, impl_->options.io_threads); ++i)
+        impl_->threads.emplace_back([this] { impl_->ioc.run(); });
 }
 
-std::uint16_t HttpServer::port() const { return impl_->listener->port(); }
+std::uint16_t HttpServer::port() const {
+    return impl_->listener->port();
+}
 
 void HttpServer::stop(std::chrono::milliseconds grace) {
     if (impl_->threads.empty()) return;
@@ -67,7 +72,8 @@ void parse_listen_address(const std::string& text, std::string& host, std::uint1
         p = text.substr(close + 2);
     } else {
         const auto colon = text.rfind(':');
-        if (colon == std::string::npos) throw std::invalid_argument("--listen: expected HOST:PORT, got '" + text + "'");
+        if (colon == std::string::npos)
+            throw std::invalid_argument("--listen: expected HOST:PORT, got '" + text + "'");
         h = text.substr(0, colon);
         p = text.substr(colon + 1);
     }

@@ -19,7 +19,7 @@ struct ServerOptions {
 };
 
 class HttpServer {
-public:
+  public:
     HttpServer(api::RequestHandler& handler, ServerOptions options);  // binds; throws if it cannot
     ~HttpServer();
     void start();
@@ -27,7 +27,7 @@ public:
     // Stop accepting, close idle connections, let in-flight answers finish (up to grace), then stop.
     void stop(std::chrono::milliseconds grace);
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -20,7 +20,9 @@ Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint, api::Req
     acceptor_.listen(net::socket_base::max_listen_connections);
 }
 
-void Listener::run() { do_accept(); }
+void Listener::run() {
+    do_accept();
+}
 
 void Listener::stop() {
     net::post(acceptor_.get_executor(), [self = shared_from_this()] {
@@ -29,10 +31,13 @@ void Listener::stop() {
     });
 }
 
-std::uint16_t Listener::port() const { return acceptor_.local_endpoint().port(); }
+std::uint16_t Listener::port() const {
+    return acceptor_.local_endpoint().port();
+}
 
 void Listener::do_accept() {
-    acceptor_.async_accept(net::make_strand(ioc_), boost::beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
+    acceptor_.async_accept(net::make_strand(ioc_),
+                           boost::beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
 }
 
 void Listener::on_accept(boost::beast::error_code ec, tcp::socket socket) {

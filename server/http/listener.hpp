@@ -10,14 +10,14 @@
 namespace gmdem::server::http {
 
 class Listener : public std::enable_shared_from_this<Listener> {
-public:
+  public:
     Listener(boost::asio::io_context& ioc, const boost::asio::ip::tcp::endpoint& endpoint,
              api::RequestHandler& handler, ConnectionTracker& tracker, SessionOptions options);
     void run();
     void stop();  // closes the acceptor: no new connections
     std::uint16_t port() const;
 
-private:
+  private:
     void do_accept();
     void on_accept(boost::beast::error_code ec, boost::asio::ip::tcp::socket socket);
     boost::asio::io_context& ioc_;

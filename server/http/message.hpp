@@ -13,14 +13,14 @@
 namespace gmdem::server::http {
 
 struct Request {
-    std::string method;                         // "GET", "POST", ...
-    std::string target;                         // as received: path plus optional query
+    std::string method;                          // "GET", "POST", ...
+    std::string target;                          // as received: path plus optional query
     std::map<std::string, std::string> headers;  // names lower-cased
     std::string body;
     std::string remote;  // peer address, for the log line
 
-    std::string path() const;  // target without the query, percent-decoded
-    std::map<std::string, std::string> query() const;  // decoded; a repeated key keeps the last value
+    std::string path() const;                                 // target without the query, percent-decoded
+    std::map<std::string, std::string> query() const;         // decoded; a repeated key keeps the last value
     std::string header(const std::string& lower_name) const;  // "" if absent
 };
 

@@ -5,7 +5,8 @@
 namespace gmdem::server::http {
 
 namespace {
-nlohmann::json base(int status, const std::string& slug, const std::string& title, const std::string& detail) {
+nlohmann::json base(int status, const std::string& slug, const std::string& title,
+                    const std::string& detail) {
     return {{"type", "urn:gmdem:problem:" + slug}, {"title", title}, {"status", status}, {"detail", detail}};
 }
 Response make(int status, const nlohmann::json& body) {
@@ -28,6 +29,8 @@ Response validation_problem(const std::string& detail, const std::vector<FieldEr
     return make(422, body);
 }
 
-Response not_found(const std::string& detail) { return problem(404, "not-found", "Not found", detail); }
+Response not_found(const std::string& detail) {
+    return problem(404, "not-found", "Not found", detail);
+}
 
 }  // namespace gmdem::server::http

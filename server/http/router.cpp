@@ -33,7 +33,8 @@ bool Router::match(const Route& route, const std::vector<std::string>& segments,
             const auto close = pat.find('}');
             const std::string name = pat.substr(1, close - 1);
             const std::string suffix = pat.substr(close + 1);
-            if (seg.size() <= suffix.size() || seg.compare(seg.size() - suffix.size(), suffix.size(), suffix) != 0)
+            if (seg.size() <= suffix.size() ||
+                seg.compare(seg.size() - suffix.size(), suffix.size(), suffix) != 0)
                 return false;
             const std::string value = seg.substr(0, seg.size() - suffix.size());
             if (value.find(':') != std::string::npos) return false;  // "{id}" never swallows ":cancel"

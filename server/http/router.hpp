@@ -15,11 +15,11 @@ using PathParams = std::map<std::string, std::string>;
 using Handler = std::function<Response(const Request&, const PathParams&)>;
 
 class Router {
-public:
+  public:
     void add(const std::string& method, const std::string& pattern, Handler handler);
     Response dispatch(const Request& request) const;
 
-private:
+  private:
     struct Route {
         std::string method, pattern;
         std::vector<std::string> segments;

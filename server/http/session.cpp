@@ -21,14 +21,19 @@ namespace net = boost::asio;
 
 Session::Session(net::ip::tcp::socket&& socket, api::RequestHandler& handler, ConnectionTracker& tracker,
                  SessionOptions options)
-    : stream_(std::move(socket)), timer_(stream_.get_executor()), handler_(handler), tracker_(tracker),
+    : stream_(std::move(socket)),
+      timer_(stream_.get_executor()),
+      handler_(handler),
+      tracker_(tracker),
       options_(options) {
     beast::error_code ec;
     auto ep = stream_.socket().remote_endpoint(ec);
     if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
 }
 
-void Session::run() { net::dispatch(stream_.get_executor(), beast::bind_front_handler(&Session::do_read, shared_from_this())); }
+void Session::run() {
+    net::dispatch(stream_.get_executor(), beast::bind_front_handler(&Session::do_read, shared_from_this()));
+}
 
 void Session::drain() {
     net::post(stream_.get_executor(), [self = shared_from_this()] {
@@ -43,7 +48,8 @@ void Session::do_read() {
     parser_.emplace();
     parser_->body_limit(options_.body_limit_bytes);
     stream_.expires_after(options_.read_timeout);
-    bhttp::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&Session::on_read, shared_from_this()));
+    bhttp::async_read(stream_, buffer_, *parser_,
+                      beast::bind_front_handler(&Session::on_read, shared_from_this()));
 }
 
 void Session::on_read(beast::error_code ec, std::size_t) {
@@ -94,9 +100,11 @@ void Session::send(Response&& res, bool keep_alive, bool head) {
             fill(*empty);
             empty->content_length(msg->body().size());
             response_ = empty;
-            return bhttp::async_write(stream_, *empty, beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
+            return bhttp::async_write(
+                stream_, *empty, beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
         }
-        return bhttp::async_write(stream_, *msg, beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
+        return bhttp::async_write(stream_, *msg,
+                                  beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
     }
     auto msg = std::make_shared<bhttp::response<bhttp::string_body>>();
     fill(*msg);
@@ -105,7 +113,8 @@ void Session::send(Response&& res, bool keep_alive, bool head) {
     msg->prepare_payload();
     if (head) msg->content_length(size);
     response_ = msg;
-    bhttp::async_write(stream_, *msg, beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
+    bhttp::async_write(stream_, *msg,
+                       beast::bind_front_handler(&Session::on_write, shared_from_this(), close));
 }
 
 void Session::on_write(bool close, beast::error_code ec, std::size_t) {
@@ -135,7 +144,8 @@ void Session::poll_events(std::shared_ptr<EventStream> events) {
     } catch (const std::exception&) {
         return do_close();
     }
-    auto next = [self = shared_from_this(), events, done = chunk.done](beast::error_code ec, std::size_t = 0) {
+    auto next = [self = shared_from_this(), events, done = chunk.done](beast::error_code ec,
+                                                                       std::size_t = 0) {
         if (ec || done) return self->do_close();
         self->timer_.expires_after(self->options_.events_poll);
         self->timer_.async_wait([self, events](beast::error_code wait_ec) {
@@ -146,7 +156,8 @@ void Session::poll_events(std::shared_ptr<EventStream> events) {
     if (chunk.text.empty()) return next({});
     auto text = std::make_shared<std::string>(std::move(chunk.text));
     stream_.expires_after(std::chrono::seconds(60));
-    net::async_write(stream_, net::buffer(*text), [text, next](beast::error_code ec, std::size_t n) { next(ec, n); });
+    net::async_write(stream_, net::buffer(*text),
+                     [text, next](beast::error_code ec, std::size_t n) { next(ec, n); });
 }
 
 void Session::do_close() {

@@ -23,13 +23,13 @@ struct SessionOptions {
 };
 
 class Session : public Drainable, public std::enable_shared_from_this<Session> {
-public:
+  public:
     Session(boost::asio::ip::tcp::socket&& socket, api::RequestHandler& handler, ConnectionTracker& tracker,
             SessionOptions options);
     void run();
     void drain() override;
 
-private:
+  private:
     void do_read();
     void on_read(boost::beast::error_code ec, std::size_t bytes);
     void send(Response&& response, bool keep_alive, bool head);

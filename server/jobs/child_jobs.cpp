@@ -11,8 +11,12 @@ namespace gmdem::server {
 
 using nlohmann::json;
 
-ChildJobs::ChildJobs(Store& store, const JobValidator& validator, int parallelism, std::chrono::milliseconds poll_interval)
-    : store_(store), validator_(validator), parallelism_(std::max(1, parallelism)), poll_interval_(poll_interval) {}
+ChildJobs::ChildJobs(Store& store, const JobValidator& validator, int parallelism,
+                     std::chrono::milliseconds poll_interval)
+    : store_(store),
+      validator_(validator),
+      parallelism_(std::max(1, parallelism)),
+      poll_interval_(poll_interval) {}
 
 analysis::ChildPreparer ChildJobs::preparer() const {
     io::JobLimits limits;
@@ -26,7 +30,8 @@ void ChildJobs::cancel_children(const std::string& parent_id) {
         for (const auto& id : running) executor_->cancel(id);
 }
 
-ChildJobRun::ChildJobRun(ChildJobs& jobs, const JobRecord& parent, const std::atomic<bool>* cancel, ChildProgressFn progress)
+ChildJobRun::ChildJobRun(ChildJobs& jobs, const JobRecord& parent, const std::atomic<bool>* cancel,
+                         ChildProgressFn progress)
     : jobs_(jobs), parent_(parent), cancel_(cancel), progress_(std::move(progress)) {}
 
 analysis::ChildRunner ChildJobRun::runner() {
@@ -44,7 +49,9 @@ int ChildJobRun::reused() const {
     return reused_;
 }
 
-bool ChildJobRun::parent_cancelled() { return (cancel_ && cancel_->load()) || store_cancelled_.load(); }
+bool ChildJobRun::parent_cancelled() {
+    return (cancel_ && cancel_->load()) || store_cancelled_.load();
+}
 
 json ChildJobRun::run_child(const json& job, const std::string& label) {
     if (parent_cancelled()) throw io::JobCancelled();
@@ -103,8 +110,9 @@ json ChildJobRun::run_child(const json& job, const std::string& label) {
         if (parent_cancelled()) throw io::JobCancelled();
         throw io::JobError("child job " + id + " was cancelled");
     }
-    const std::string detail = child.problem.is_object() ? child.problem.value("detail", std::string("no reason recorded"))
-                                                         : std::string("no reason recorded");
+    const std::string detail = child.problem.is_object()
+                                   ? child.problem.value("detail", std::string("no reason recorded"))
+                                   : std::string("no reason recorded");
     throw io::JobError("child job " + id + " failed: " + detail);
 }
 

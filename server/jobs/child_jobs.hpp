@@ -36,7 +36,7 @@
 namespace gmdem::server {
 
 class ChildJobs {
-public:
+  public:
     ChildJobs(Store& store, const JobValidator& validator, int parallelism,
               std::chrono::milliseconds poll_interval = std::chrono::milliseconds(100));
     void set_executor(Executor* executor) { executor_ = executor; }  // main: after the executor exists
@@ -51,7 +51,7 @@ public:
     // Cancels the unfinished descendants of parent_id (a parent that ended with children left over).
     void cancel_children(const std::string& parent_id);
 
-private:
+  private:
     Store& store_;
     const JobValidator& validator_;
     Executor* executor_ = nullptr;
@@ -60,11 +60,12 @@ private:
 };
 
 class ChildJobRun {
-public:
+  public:
     // progress (may be empty): (child label, fraction of that child done) while a child runs; called from the
     // runner's threads, so it must be thread-safe.
     using ChildProgressFn = std::function<void(const std::string& label, double fraction)>;
-    ChildJobRun(ChildJobs& jobs, const JobRecord& parent, const std::atomic<bool>* cancel, ChildProgressFn progress = {});
+    ChildJobRun(ChildJobs& jobs, const JobRecord& parent, const std::atomic<bool>* cancel,
+                ChildProgressFn progress = {});
     // The ChildRunner for the engine; valid while this object lives. Thread-safe (parallel sweeps).
     analysis::ChildRunner runner();
     // The job id of the child the runner ran for label ("" if none).
@@ -72,7 +73,7 @@ public:
     // Children found finished from an earlier run of the parent (not run again).
     int reused() const;
 
-private:
+  private:
     nlohmann::json run_child(const nlohmann::json& job, const std::string& label);
     bool parent_cancelled();
     ChildJobs& jobs_;

@@ -13,12 +13,12 @@
 namespace gmdem::server {
 
 class ChildProgress {
-public:
+  public:
     ChildProgress(std::size_t total, std::function<void(const io::Progress&)> report);
     void running(const std::string& label, double fraction);  // a child's own progress while it runs
     void done(const std::string& label, bool succeeded);      // a child ended (or could not start)
 
-private:
+  private:
     void report_locked();
     std::mutex mutex_;
     std::size_t total_, done_ = 0, failed_ = 0;

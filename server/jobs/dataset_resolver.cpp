@@ -5,18 +5,21 @@ namespace gmdem::server {
 using nlohmann::json;
 
 gmdem::io::DatasetLookup store_dataset_lookup(Store& store) {
-    return [&store](const std::string& name, std::optional<int> revision) -> std::optional<gmdem::io::DatasetRevision> {
+    return [&store](const std::string& name,
+                    std::optional<int> revision) -> std::optional<gmdem::io::DatasetRevision> {
         auto d = store.get_dataset(name, revision.value_or(0));
         if (!d) return std::nullopt;
         return gmdem::io::DatasetRevision{d->document, d->revision};
     };
 }
 
-gmdem::io::DatasetResolution resolve_dataset(const json& member, Store& store, const gmdem::io::SchemaRegistry* registry) {
+gmdem::io::DatasetResolution resolve_dataset(const json& member, Store& store,
+                                             const gmdem::io::SchemaRegistry* registry) {
     return gmdem::io::resolve_dataset(member, store_dataset_lookup(store), registry, "/dataset");
 }
 
-ResolvedJobDataset resolve_job_dataset(const json& job, Store& store, const gmdem::io::SchemaRegistry* registry) {
+ResolvedJobDataset resolve_job_dataset(const json& job, Store& store,
+                                       const gmdem::io::SchemaRegistry* registry) {
     ResolvedJobDataset out{job, {}};
     if (!job.is_object() || !job.contains("dataset")) return out;
     auto r = resolve_dataset(job["dataset"], store, registry);

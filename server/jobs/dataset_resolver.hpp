@@ -29,6 +29,7 @@ struct ResolvedJobDataset {
     nlohmann::json job;
     std::vector<gmdem::io::ValidationError> errors;
 };
-ResolvedJobDataset resolve_job_dataset(const nlohmann::json& job, Store& store, const gmdem::io::SchemaRegistry* registry);
+ResolvedJobDataset resolve_job_dataset(const nlohmann::json& job, Store& store,
+                                       const gmdem::io::SchemaRegistry* registry);
 
 }  // namespace gmdem::server

@@ -2,6 +2,8 @@
 
 namespace gmdem::server {
 
-RunOutcome run_engine_job(const nlohmann::json& job, const RunContext& ctx) { return gmdem::io::run_job(job, ctx); }
+RunOutcome run_engine_job(const nlohmann::json& job, const RunContext& ctx) {
+    return gmdem::io::run_job(job, ctx);
+}
 
 }  // namespace gmdem::server

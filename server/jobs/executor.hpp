@@ -9,7 +9,7 @@
 namespace gmdem::server {
 
 class Executor {
-public:
+  public:
     virtual ~Executor() = default;
     virtual void start() = 0;
     // A job was queued: look for work now rather than at the next poll.

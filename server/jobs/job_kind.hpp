@@ -36,17 +36,17 @@ struct JobKind {
     // Optional, for kinds whose work is child jobs (sweep, calibration, discrepancy): when set and the daemon
     // has a ChildJobs service, the executor calls this instead of `run`, so every child is a job of its own
     // (parent_id = this job). `run` stays the in-process fallback (tests, a store without the service).
-    std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx, const ParentRun& parent)> run_with_children =
-        nullptr;
+    std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx, const ParentRun& parent)>
+        run_with_children = nullptr;
 };
 
 class KindRegistry {
-public:
+  public:
     void add(JobKind kind);  // replaces a kind of the same name (tests register fakes this way)
     const JobKind* find(const std::string& name) const;
     std::vector<std::string> names() const;
 
-private:
+  private:
     std::map<std::string, JobKind> kinds_;
 };
 
@@ -54,7 +54,7 @@ private:
 void register_builtin_kinds(KindRegistry& registry);
 void register_tensile_kind(KindRegistry& registry);
 void register_puncture_kind(KindRegistry& registry);
-void register_sweep_kind(KindRegistry& registry);        // children as ordinary jobs, in parallel on the workers
+void register_sweep_kind(KindRegistry& registry);  // children as ordinary jobs, in parallel on the workers
 void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children as ordinary jobs
 void register_discrepancy_kind(KindRegistry& registry);  // measured data vs the model, DEM runs in-process
 

@@ -11,10 +11,13 @@ namespace gmdem::server {
 
 using nlohmann::json;
 
-JobLifecycle::JobLifecycle(Store& store, const KindRegistry& kinds, Metrics* metrics, LifecycleOptions options)
+JobLifecycle::JobLifecycle(Store& store, const KindRegistry& kinds, Metrics* metrics,
+                           LifecycleOptions options)
     : store_(store), kinds_(kinds), metrics_(metrics), options_(std::move(options)) {}
 
-std::optional<JobRecord> JobLifecycle::claim() { return store_.claim_next(gmdem::engine_version()); }
+std::optional<JobRecord> JobLifecycle::claim() {
+    return store_.claim_next(gmdem::engine_version());
+}
 
 json JobLifecycle::engine_job(const JobRecord& job) {
     json j = job.job;
@@ -24,7 +27,8 @@ json JobLifecycle::engine_job(const JobRecord& job) {
     if (!job.parameter_set.empty()) {
         resolved["resolved_from"] = {{"set", job.parameter_set}, {"revision", job.parameter_set_revision}};
         const json& given = job.job.contains("parameters") ? job.job["parameters"] : json();
-        if (given.is_object() && given.contains("overrides")) resolved["resolved_from"]["overrides"] = given["overrides"];
+        if (given.is_object() && given.contains("overrides"))
+            resolved["resolved_from"]["overrides"] = given["overrides"];
         // A child job is stored already resolved: keep the overrides its parent applied.
         if (given.is_object() && given.contains("resolved_from") && given["resolved_from"].is_object() &&
             given["resolved_from"].contains("overrides"))
@@ -38,15 +42,16 @@ void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, 
                                  const std::string& detail) {
     JobFinish f;
     f.status = kFailed;
-    f.problem = {{"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
+    f.problem = {
+        {"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
     store_.finish_job(job.id, f);
     if (children_) children_->cancel_children(job.id);  // nothing of a failed parent keeps running
     std::cerr << "gmdemd: job " << job.id << " failed: " << detail << "\n";
     if (metrics_ && !job.started_at.empty()) {
         std::chrono::system_clock::time_point started;
         if (parse_rfc3339(job.started_at, started))
-            metrics_->observe_job_duration(job.kind,
-                                           std::chrono::duration<double>(std::chrono::system_clock::now() - started).count());
+            metrics_->observe_job_duration(
+                job.kind, std::chrono::duration<double>(std::chrono::system_clock::now() - started).count());
     }
 }
 
@@ -55,7 +60,8 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
     const auto started = std::chrono::steady_clock::now();
     const JobKind* kind = kinds_.find(job.kind);
     if (!kind || !kind->run) {
-        finish_failed(job, "unknown-kind", "Unknown job kind", "this gmdemd has no job kind '" + job.kind + "'");
+        finish_failed(job, "unknown-kind", "Unknown job kind",
+                      "this gmdemd has no job kind '" + job.kind + "'");
         return;
     }
     const std::filesystem::path artifact_dir = options_.artifacts_root / job.id;
@@ -94,7 +100,8 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         // The job's last word on its progress (a sweep's "4/4 children done") is not lost to the throttle.
         if (dropped) {
             try {
-                store_.update_progress(job.id, dropped->fraction, static_cast<std::int64_t>(dropped->step), dropped->message);
+                store_.update_progress(job.id, dropped->fraction, static_cast<std::int64_t>(dropped->step),
+                                       dropped->message);
             } catch (const std::exception& e) {
                 std::cerr << "gmdemd: job " << job.id << ": progress not recorded: " << e.what() << "\n";
             }
@@ -105,9 +112,10 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         // A kind that produces a parameter set (calibration) gets it stored as the next revision of its name.
         if (f.summary.contains("parameter_set") && f.summary["parameter_set"].is_object()) {
             const json& ps = f.summary["parameter_set"];
-            if (ps.contains("name") && ps["name"].is_string() && ps.contains("parameters") && ps["parameters"].is_object()) {
-                const auto rec = store_.put_parameter_set(ps["name"].get<std::string>(), ps.value("description", ""),
-                                                          ps["parameters"]);
+            if (ps.contains("name") && ps["name"].is_string() && ps.contains("parameters") &&
+                ps["parameters"].is_object()) {
+                const auto rec = store_.put_parameter_set(ps["name"].get<std::string>(),
+                                                          ps.value("description", ""), ps["parameters"]);
                 f.summary["stored_parameter_set"] = {{"name", rec.name}, {"revision", rec.revision}};
             }
         }
@@ -122,8 +130,9 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         finish_failed(job, "job-error", "The job failed", e.what());
         return;
     } catch (const std::bad_alloc&) {
-        finish_failed(job, "out-of-memory", "Out of memory",
-                      "the job ran out of memory; reduce the specimen (scale, layers) or raise the sphere size");
+        finish_failed(
+            job, "out-of-memory", "Out of memory",
+            "the job ran out of memory; reduce the specimen (scale, layers) or raise the sphere size");
         return;
     } catch (const std::exception& e) {
         finish_failed(job, "internal-error", "The job failed", std::string("unexpected error: ") + e.what());

@@ -20,7 +20,7 @@ struct LifecycleOptions {
 };
 
 class JobLifecycle {
-public:
+  public:
     JobLifecycle(Store& store, const KindRegistry& kinds, Metrics* metrics, LifecycleOptions options);
     std::optional<JobRecord> claim();
     // Runs the claimed job to its end and records it. `cancel` is the job's flag; `stopping` tells a
@@ -33,7 +33,7 @@ public:
     // they run their children in-process).
     void set_child_jobs(ChildJobs* children) { children_ = children; }
 
-private:
+  private:
     void finish_failed(const JobRecord& job, const std::string& type, const std::string& title,
                        const std::string& detail);
     Store& store_;

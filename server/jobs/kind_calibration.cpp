@@ -36,8 +36,9 @@ nlohmann::json run_history(const nlohmann::json& result) {
                         s.value("secant_modulus_MPa", 0.0), s.value("initial_modulus_MPa", 0.0),
                         s.value("yield_strength_kN_per_m", 0.0), s.value("elongation_at_yield", 0.0)});
     }
-    return {{"columns", {"run", "particle_modulus_Pa", "cohesion_Pa", "secant_modulus_MPa", "initial_modulus_MPa",
-                         "yield_strength_kN_per_m", "elongation_at_yield"}},
+    return {{"columns",
+             {"run", "particle_modulus_Pa", "cohesion_Pa", "secant_modulus_MPa", "initial_modulus_MPa",
+              "yield_strength_kN_per_m", "elongation_at_yield"}},
             {"rows", std::move(rows)}};
 }
 
@@ -63,9 +64,11 @@ RunOutcome calibration_outcome(nlohmann::json summary) {
 }
 
 // Each child of provenance.children gets the job_id of the child job that ran it.
-RunOutcome run_calibration_as_parent(const nlohmann::json& job, const RunContext& ctx, const ParentRun& parent) {
+RunOutcome run_calibration_as_parent(const nlohmann::json& job, const RunContext& ctx,
+                                     const ParentRun& parent) {
     ChildJobRun children(parent.children, parent.job, ctx.cancel);
-    auto summary = analysis::run_calibration(job, parent.children.preparer(), children.runner(), progress_hooks(ctx));
+    auto summary =
+        analysis::run_calibration(job, parent.children.preparer(), children.runner(), progress_hooks(ctx));
     if (summary.contains("provenance") && summary["provenance"].contains("children"))
         for (auto& c : summary["provenance"]["children"])
             if (c.is_object() && c.contains("label")) {
@@ -80,16 +83,19 @@ RunOutcome run_calibration_as_parent(const nlohmann::json& job, const RunContext
 
 JobKind make_calibration_kind(analysis::ChildPreparer prepare, CalibrationRunnerFactory runner_for) {
     auto run = [prepare = std::move(prepare), runner_for = std::move(runner_for)](const nlohmann::json& job,
-                                                                                 const RunContext& ctx) {
-        return calibration_outcome(analysis::run_calibration(job, prepare, runner_for(ctx), progress_hooks(ctx)));
+                                                                                  const RunContext& ctx) {
+        return calibration_outcome(
+            analysis::run_calibration(job, prepare, runner_for(ctx), progress_hooks(ctx)));
     };
     return {"calibration", "job-calibration",
-            "the paper's calibration: alpha fixed, E_i to the modulus, Cn = Cs to the yield strength, puncture predicted",
+            "the paper's calibration: alpha fixed, E_i to the modulus, Cn = Cs to the yield strength, "
+            "puncture predicted",
             run};
 }
 
 void register_calibration_kind(KindRegistry& registry) {
-    static const auto schemas = std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
+    static const auto schemas =
+        std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
     auto prepare = analysis::make_child_preparer(
         schemas.get(), io::directory_parameter_sets(schemas->dir() / "parameter-sets", schemas.get()));
     JobKind kind = make_calibration_kind(std::move(prepare), [](const RunContext& ctx) {

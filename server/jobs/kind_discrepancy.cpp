@@ -16,7 +16,8 @@ namespace gmdem::server {
 
 namespace {
 
-RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx, const analysis::ChildPreparer& prepare) {
+RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
+                               const analysis::ChildPreparer& prepare) {
     analysis::InProcessRunnerOptions o;
     o.threads = ctx.threads;
     o.cancel = ctx.cancel;
@@ -30,7 +31,8 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
             p.message = phase + ": " + label;
             ctx.on_progress(p);
         };
-    const analysis::DiscrepancyOutcome d = analysis::run_discrepancy(job, prepare, analysis::in_process_curve_runner(o), hooks);
+    const analysis::DiscrepancyOutcome d =
+        analysis::run_discrepancy(job, prepare, analysis::in_process_curve_runner(o), hooks);
     RunOutcome outcome;
     outcome.summary = d.result;
     outcome.curve = d.table;
@@ -48,14 +50,16 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
 }  // namespace
 
 void register_discrepancy_kind(KindRegistry& registry) {
-    static const auto schemas = std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
+    static const auto schemas =
+        std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
     auto prepare = analysis::make_child_preparer(
         schemas.get(), io::directory_parameter_sets(schemas->dir() / "parameter-sets", schemas.get()));
-    registry.add({"discrepancy", "job-discrepancy",
-                  "measured data against the calibrated model: findings named, extensions fitted, held-out gain",
-                  [prepare](const nlohmann::json& job, const RunContext& ctx) {
-                      return run_discrepancy_job(job, ctx, prepare);
-                  }});
+    registry.add(
+        {"discrepancy", "job-discrepancy",
+         "measured data against the calibrated model: findings named, extensions fitted, held-out gain",
+         [prepare](const nlohmann::json& job, const RunContext& ctx) {
+             return run_discrepancy_job(job, ctx, prepare);
+         }});
 }
 
 }  // namespace gmdem::server

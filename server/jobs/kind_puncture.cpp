@@ -4,7 +4,8 @@
 namespace gmdem::server {
 
 void register_puncture_kind(KindRegistry& registry) {
-    registry.add({"puncture", "job-puncture", "ASTM D4833 index puncture of a bonded-sphere disc", run_engine_job});
+    registry.add(
+        {"puncture", "job-puncture", "ASTM D4833 index puncture of a bonded-sphere disc", run_engine_job});
 }
 
 }  // namespace gmdem::server

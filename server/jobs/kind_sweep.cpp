@@ -1,8 +1,8 @@
 // The "sweep" job kind: a base job over a list or grid of overrides (engine/analysis/sweep.hpp). The
 // summary is the sweep result (table, children, counts); the curve is the table, so /curve serves it.
 //
-// make_sweep_kind takes how children are prepared (validated, parameters resolved) and how they run; it is the
-// in-process form (children in this worker, one after another), which tests and a daemon without the
+// make_sweep_kind takes how children are prepared (validated, parameters resolved) and how they run; it is
+// the in-process form (children in this worker, one after another), which tests and a daemon without the
 // ChildJobs service use. register_sweep_kind registers that form plus run_with_children, what gmdemd runs:
 // every child an ordinary job with this job as its parent (server/jobs/child_jobs.hpp), prepared against the
 // store's parameter sets, up to the worker count at once; the parent's progress aggregates its children's,
@@ -26,7 +26,8 @@ void add_child_job_ids(nlohmann::json& summary, const ChildJobRun& run) {
     table["columns"].push_back("job_id");
     for (std::size_t i = 0; i < children.size(); ++i) {
         const std::string id = run.child_id(children[i].value("label", ""));
-        const nlohmann::json value = id.empty() ? nlohmann::json() : nlohmann::json(id);  // never submitted: invalid
+        const nlohmann::json value =
+            id.empty() ? nlohmann::json() : nlohmann::json(id);  // never submitted: invalid
         children[i]["job_id"] = value;
         if (i < table["rows"].size()) table["rows"][i].push_back(value);
     }
@@ -46,7 +47,9 @@ RunOutcome run_sweep_as_parent(const nlohmann::json& job, const RunContext& ctx,
     analysis::SweepHooks hooks;
     hooks.parallelism = static_cast<std::size_t>(parent.children.parallelism());
     hooks.on_child_done = [&progress](std::size_t, std::size_t, const analysis::SweepChild& child,
-                                      const analysis::SweepChildOutcome& out) { progress.done(child.label, out.succeeded); };
+                                      const analysis::SweepChildOutcome& out) {
+        progress.done(child.label, out.succeeded);
+    };
     RunOutcome outcome;
     try {
         outcome.summary = analysis::run_sweep(job, parent.children.preparer(), children.runner(), hooks);
@@ -67,7 +70,7 @@ void register_sweep_kind(KindRegistry& registry);
 
 JobKind make_sweep_kind(analysis::ChildPreparer prepare, ChildRunnerFactory runner_for) {
     auto run = [prepare = std::move(prepare), runner_for = std::move(runner_for)](const nlohmann::json& job,
-                                                                                 const RunContext& ctx) {
+                                                                                  const RunContext& ctx) {
         analysis::SweepHooks hooks;
         if (ctx.on_progress)
             hooks.on_child_done = [&ctx](std::size_t done, std::size_t all, const analysis::SweepChild& child,
@@ -93,7 +96,8 @@ JobKind make_sweep_kind(analysis::ChildPreparer prepare, ChildRunnerFactory runn
 }
 
 void register_sweep_kind(KindRegistry& registry) {
-    static const auto schemas = std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
+    static const auto schemas =
+        std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
     auto prepare = analysis::make_child_preparer(
         schemas.get(), io::directory_parameter_sets(schemas->dir() / "parameter-sets", schemas.get()));
     JobKind kind = make_sweep_kind(std::move(prepare), [](const RunContext& ctx) {

@@ -4,7 +4,8 @@
 namespace gmdem::server {
 
 void register_tensile_kind(KindRegistry& registry) {
-    registry.add({"tensile", "job-tensile", "ASTM D6693 tensile test of a bonded-sphere sheet", run_engine_job});
+    registry.add(
+        {"tensile", "job-tensile", "ASTM D6693 tensile test of a bonded-sphere sheet", run_engine_job});
 }
 
 }  // namespace gmdem::server

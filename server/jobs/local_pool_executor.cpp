@@ -4,7 +4,8 @@
 
 namespace gmdem::server {
 
-LocalPoolExecutor::LocalPoolExecutor(JobLifecycle& lifecycle, int workers, std::chrono::milliseconds poll_interval)
+LocalPoolExecutor::LocalPoolExecutor(JobLifecycle& lifecycle, int workers,
+                                     std::chrono::milliseconds poll_interval)
     : lifecycle_(lifecycle), workers_(workers), poll_interval_(poll_interval) {}
 
 LocalPoolExecutor::~LocalPoolExecutor() {

@@ -1,7 +1,8 @@
 #pragma once
 // Executor on this machine: N worker slots, each running one job at a time with T engine threads. A job that
-// only waits for its children (a sweep, a calibration) lends its slot (lend_slot): another thread, started when
-// none is idle, takes the slot, so at most N jobs compute at once and a parent never blocks its own children.
+// only waits for its children (a sweep, a calibration) lends its slot (lend_slot): another thread, started
+// when none is idle, takes the slot, so at most N jobs compute at once and a parent never blocks its own
+// children.
 #include <atomic>
 #include <condition_variable>
 #include <map>
@@ -16,8 +17,9 @@
 namespace gmdem::server {
 
 class LocalPoolExecutor final : public Executor {
-public:
-    LocalPoolExecutor(JobLifecycle& lifecycle, int workers, std::chrono::milliseconds poll_interval = std::chrono::milliseconds(500));
+  public:
+    LocalPoolExecutor(JobLifecycle& lifecycle, int workers,
+                      std::chrono::milliseconds poll_interval = std::chrono::milliseconds(500));
     ~LocalPoolExecutor() override;
     void start() override;
     void wake() override;
@@ -27,9 +29,10 @@ public:
     bool lend_slot(const std::string& job_id) override;
     // Ids of the jobs the workers run now (shutdown requeues these if they do not stop in time).
     std::vector<std::string> running_ids() const;
-    std::size_t threads() const;  // worker threads started so far (workers + one per slot lent while all were busy)
+    std::size_t threads()
+        const;  // worker threads started so far (workers + one per slot lent while all were busy)
 
-private:
+  private:
     struct Running {
         std::shared_ptr<std::atomic<bool>> cancel;
         bool lent = false;  // the job gave its slot to its children

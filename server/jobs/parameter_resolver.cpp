@@ -7,14 +7,16 @@ namespace gmdem::server {
 using nlohmann::json;
 
 gmdem::io::ParameterSetLookup store_parameter_set_lookup(Store& store) {
-    return [&store](const std::string& name, std::optional<int> revision) -> std::optional<gmdem::io::ParameterSetRevision> {
+    return [&store](const std::string& name,
+                    std::optional<int> revision) -> std::optional<gmdem::io::ParameterSetRevision> {
         auto set = store.get_parameter_set(name, revision.value_or(0));
         if (!set) return std::nullopt;
         return gmdem::io::ParameterSetRevision{set->parameters, set->revision};
     };
 }
 
-ResolvedParameters resolve_parameters(const json& spec, Store& store, const gmdem::io::SchemaRegistry* registry) {
+ResolvedParameters resolve_parameters(const json& spec, Store& store,
+                                      const gmdem::io::SchemaRegistry* registry) {
     auto lookup = store_parameter_set_lookup(store);
     ResolvedParameters r;
     auto resolution = gmdem::io::resolve_parameters(spec, lookup, registry);

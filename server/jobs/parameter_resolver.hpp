@@ -14,9 +14,9 @@
 namespace gmdem::server {
 
 struct ResolvedParameters {
-    nlohmann::json parameters;  // complete (defaults filled)
-    std::string set;            // "" for inline parameters
-    int revision = 0;           // 0 for inline parameters
+    nlohmann::json parameters;                       // complete (defaults filled)
+    std::string set;                                 // "" for inline parameters
+    int revision = 0;                                // 0 for inline parameters
     std::vector<gmdem::io::ValidationError> errors;  // non-empty: unresolved (pointer into the job body)
 };
 

@@ -25,12 +25,14 @@ int seed_datasets(Store& store, const JobValidator& validator, const std::filesy
         }
         const auto errors = gmdem::io::check_dataset(doc, validator.registry());
         if (!errors.empty()) {
-            std::cerr << "gmdemd: " << file << ": " << gmdem::io::format_error(errors.front()) << "; not seeded\n";
+            std::cerr << "gmdemd: " << file << ": " << gmdem::io::format_error(errors.front())
+                      << "; not seeded\n";
             continue;
         }
         const std::string name = doc["name"].get<std::string>();
         if (name != file.stem().string()) {
-            std::cerr << "gmdemd: " << file << ": \"name\" is '" << name << "', not the file's name; not seeded\n";
+            std::cerr << "gmdemd: " << file << ": \"name\" is '" << name
+                      << "', not the file's name; not seeded\n";
             continue;
         }
         if (store.seed_dataset(name, doc)) ++written;

@@ -9,4 +9,4 @@ namespace gmdem::server {
 // Returns how many datasets it wrote; a file that is not a valid dataset (schema and semantic checks) or
 // whose "name" is not its file name is skipped with a message on stderr.
 int seed_datasets(Store& store, const JobValidator& validator, const std::filesystem::path& dir);
-}
+}  // namespace gmdem::server

@@ -21,10 +21,12 @@ int seed_parameter_sets(Store& store, const JobValidator& validator, const std::
         }
         const auto errors = validator.validate("parameter-set", doc);
         if (!errors.empty()) {
-            std::cerr << "gmdemd: " << file << ": " << gmdem::io::format_error(errors.front()) << "; not seeded\n";
+            std::cerr << "gmdemd: " << file << ": " << gmdem::io::format_error(errors.front())
+                      << "; not seeded\n";
             continue;
         }
-        if (store.seed_parameter_set(doc["name"].get<std::string>(), doc.value("description", ""), doc["parameters"]))
+        if (store.seed_parameter_set(doc["name"].get<std::string>(), doc.value("description", ""),
+                                     doc["parameters"]))
             ++written;
     }
     return written;

@@ -8,4 +8,4 @@
 namespace gmdem::server {
 // Returns how many sets it wrote; a file that does not validate is skipped with a message on stderr.
 int seed_parameter_sets(Store& store, const JobValidator& validator, const std::filesystem::path& dir);
-}
+}  // namespace gmdem::server

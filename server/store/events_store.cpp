@@ -29,7 +29,8 @@ std::vector<EventRecord> Store::events_after(const std::string& job_id, std::int
     st.bind(1, job_id).bind(2, after_seq).bind(3, limit);
     std::vector<EventRecord> out;
     while (st.step())
-        out.push_back({st.text(0), st.integer(1), st.text(2), st.text(3), json::parse(st.text(4), nullptr, false)});
+        out.push_back(
+            {st.text(0), st.integer(1), st.text(2), st.text(3), json::parse(st.text(4), nullptr, false)});
     return out;
 }
 

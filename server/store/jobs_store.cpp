@@ -8,14 +8,17 @@ namespace gmdem::server {
 
 using nlohmann::json;
 
-bool is_terminal_status(const std::string& s) { return s == kSucceeded || s == kFailed || s == kCancelled; }
+bool is_terminal_status(const std::string& s) {
+    return s == kSucceeded || s == kFailed || s == kCancelled;
+}
 
 namespace {
 
 constexpr const char* kJobColumns =
     "created_seq, id, kind, label, priority, status, job_json, resolved_parameters_json, parameter_set, "
     "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
-    "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, artifact_dir, "
+    "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, "
+    "artifact_dir, "
     "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key";
 
 json parse_or_null(const sql::Statement& st, int col) {
@@ -63,15 +66,18 @@ std::optional<JobRecord> select_job(sql::Connection& db, const std::string& id) 
 }
 
 json interrupted_problem(int attempts) {
-    return {{"type", "urn:gmdem:problem:interrupted"},
-            {"title", "Job interrupted"},
-            {"status", 500},
-            {"detail", "the daemon stopped while the job ran, " + std::to_string(attempts) + " attempts used"}};
+    return {
+        {"type", "urn:gmdem:problem:interrupted"},
+        {"title", "Job interrupted"},
+        {"status", 500},
+        {"detail", "the daemon stopped while the job ran, " + std::to_string(attempts) + " attempts used"}};
 }
 
 }  // namespace
 
-Store::Store(const std::filesystem::path& file) : db_(std::make_unique<sql::Connection>(file)) { migrate(*db_); }
+Store::Store(const std::filesystem::path& file) : db_(std::make_unique<sql::Connection>(file)) {
+    migrate(*db_);
+}
 Store::~Store() = default;
 
 InsertResult Store::insert_job(const NewJob& j) {
@@ -84,7 +90,8 @@ InsertResult Store::insert_job(const NewJob& j) {
             const std::string id = st.text(0);
             const bool same = st.text(1) == j.request_hash;
             auto existing = select_job(*db_, id);
-            return {same ? InsertOutcome::Replayed : InsertOutcome::KeyConflict, existing.value_or(JobRecord{})};
+            return {same ? InsertOutcome::Replayed : InsertOutcome::KeyConflict,
+                    existing.value_or(JobRecord{})};
         }
     }
     if (!j.child_key.empty() && !j.parent_id.empty()) {
@@ -96,11 +103,13 @@ InsertResult Store::insert_job(const NewJob& j) {
         }
     }
     const std::string id = new_job_id();
-    sql::Statement st(*db_,
-                      "INSERT INTO jobs (id, kind, label, priority, status, job_json, resolved_parameters_json, "
-                      "parameter_set, parameter_set_revision, max_attempts, created_at, idempotency_key, "
-                      "request_hash, parent_id, resolved_dataset_json, child_key) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, ?6, "
-                      "?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
+    sql::Statement st(
+        *db_,
+        "INSERT INTO jobs (id, kind, label, priority, status, job_json, resolved_parameters_json, "
+        "parameter_set, parameter_set_revision, max_attempts, created_at, idempotency_key, "
+        "request_hash, parent_id, resolved_dataset_json, child_key) VALUES (?1, ?2, ?3, ?4, 'queued', ?5, "
+        "?6, "
+        "?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
     st.bind(1, id).bind(2, j.kind).bind(3, j.label).bind(4, j.priority).bind(5, j.job.dump());
     st.bind(6, j.resolved_parameters.dump());
     if (j.parameter_set.empty()) {
@@ -108,7 +117,10 @@ InsertResult Store::insert_job(const NewJob& j) {
     } else {
         st.bind(7, j.parameter_set).bind(8, j.parameter_set_revision);
     }
-    st.bind(9, j.max_attempts).bind(10, now_rfc3339()).bind_optional(11, j.idempotency_key).bind(12, j.request_hash);
+    st.bind(9, j.max_attempts)
+        .bind(10, now_rfc3339())
+        .bind_optional(11, j.idempotency_key)
+        .bind(12, j.request_hash);
     if (j.parent_id.empty())
         st.bind_null(13);
     else
@@ -139,7 +151,12 @@ std::vector<JobRecord> Store::list_jobs(const JobFilter& f) {
                                 " FROM jobs WHERE (?1 = '' OR status = ?1) AND (?2 = '' OR kind = ?2) AND "
                                 "(?3 = '' OR label = ?3) AND (?4 = 0 OR created_seq < ?4) AND "
                                 "(?6 = '' OR parent_id = ?6) ORDER BY created_seq DESC LIMIT ?5");
-    st.bind(1, f.status).bind(2, f.kind).bind(3, f.label).bind(4, f.before_seq).bind(5, f.limit).bind(6, f.parent_id);
+    st.bind(1, f.status)
+        .bind(2, f.kind)
+        .bind(3, f.label)
+        .bind(4, f.before_seq)
+        .bind(5, f.limit)
+        .bind(6, f.parent_id);
     std::vector<JobRecord> out;
     while (st.step()) out.push_back(read_job(st));
     return out;
@@ -163,7 +180,8 @@ std::optional<JobRecord> Store::claim_next(const std::string& engine_version) {
     return job;
 }
 
-void Store::update_progress(const std::string& id, double fraction, std::int64_t step, const std::string& message) {
+void Store::update_progress(const std::string& id, double fraction, std::int64_t step,
+                            const std::string& message) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
     sql::Statement st(*db_,
@@ -205,12 +223,14 @@ void Store::finish_job(const std::string& id, const JobFinish& f) {
 void Store::requeue_interrupted(const std::string& id) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
-    sql::Statement st(*db_,
-                      "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), started_at = NULL, "
-                      "progress_fraction = 0, progress_step = 0, progress_message = '' "
-                      "WHERE id = ?1 AND status = 'running'");
+    sql::Statement st(
+        *db_,
+        "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), started_at = NULL, "
+        "progress_fraction = 0, progress_step = 0, progress_message = '' "
+        "WHERE id = ?1 AND status = 'running'");
     st.bind(1, id).run();
-    if (db_->changes() > 0) append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon stopping"}});
+    if (db_->changes() > 0)
+        append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon stopping"}});
     tx.commit();
 }
 
@@ -233,7 +253,8 @@ std::vector<std::string> Store::cancel_descendants_locked(const std::string& id)
                               "UPDATE jobs SET status = 'cancelled', cancel_requested = 1, finished_at = ?2 "
                               "WHERE id = ?1");
             st.bind(1, child).bind(2, now).run();
-            append_event_locked(child, "status", {{"status", kCancelled}, {"reason", "parent " + id + " cancelled"}});
+            append_event_locked(child, "status",
+                                {{"status", kCancelled}, {"reason", "parent " + id + " cancelled"}});
         } else {
             sql::Statement st(*db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1");
             st.bind(1, child).run();
@@ -250,7 +271,8 @@ CancelOutcome Store::request_cancel(const std::string& id, std::vector<std::stri
     if (!job) return CancelOutcome::NotFound;
     if (is_terminal_status(job->status)) return CancelOutcome::AlreadyFinished;
     auto running = cancel_descendants_locked(id);
-    if (running_descendants) running_descendants->insert(running_descendants->end(), running.begin(), running.end());
+    if (running_descendants)
+        running_descendants->insert(running_descendants->end(), running.begin(), running.end());
     if (job->status == kQueued) {
         sql::Statement st(*db_,
                           "UPDATE jobs SET status = 'cancelled', cancel_requested = 1, finished_at = ?2 "
@@ -295,9 +317,10 @@ int Store::recover_interrupted_jobs() {
     std::vector<std::pair<std::string, int>> running;
     {
         // A cancel asked for before the crash is honoured now rather than run again.
-        sql::Statement cancelled(*db_,
-                                 "UPDATE jobs SET status = 'cancelled', finished_at = ?1 WHERE status = 'running' "
-                                 "AND cancel_requested RETURNING id");
+        sql::Statement cancelled(
+            *db_,
+            "UPDATE jobs SET status = 'cancelled', finished_at = ?1 WHERE status = 'running' "
+            "AND cancel_requested RETURNING id");
         cancelled.bind(1, now_rfc3339());
         std::vector<std::string> ids;
         while (cancelled.step()) ids.push_back(cancelled.text(0));
@@ -317,8 +340,8 @@ int Store::recover_interrupted_jobs() {
             append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon restarted"}});
         } else {
             const json problem = interrupted_problem(exhausted_attempts);
-            sql::Statement st(*db_,
-                              "UPDATE jobs SET status = 'failed', finished_at = ?2, problem_json = ?3 WHERE id = ?1");
+            sql::Statement st(
+                *db_, "UPDATE jobs SET status = 'failed', finished_at = ?2, problem_json = ?3 WHERE id = ?1");
             st.bind(1, id).bind(2, now_rfc3339()).bind(3, problem.dump()).run();
             append_event_locked(id, "status", {{"status", kFailed}, {"problem", problem}});
         }
@@ -329,7 +352,8 @@ int Store::recover_interrupted_jobs() {
 
 std::vector<StatusCount> Store::count_jobs() {
     std::lock_guard lock(mutex_);
-    sql::Statement st(*db_, "SELECT status, kind, COUNT(*) FROM jobs GROUP BY status, kind ORDER BY status, kind");
+    sql::Statement st(*db_,
+                      "SELECT status, kind, COUNT(*) FROM jobs GROUP BY status, kind ORDER BY status, kind");
     std::vector<StatusCount> out;
     while (st.step()) out.push_back({st.text(0), st.text(1), st.integer(2)});
     return out;

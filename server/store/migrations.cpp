@@ -69,7 +69,8 @@ CREATE TABLE datasets (
 );
 ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
 )sql",
-    // 3: child jobs (sweep, calibration) are found again by their parent and a key derived from the child job,
+    // 3: child jobs (sweep, calibration) are found again by their parent and a key derived from the child
+    // job,
     // so a parent that runs again after a crash reuses the children that already ran
     R"sql(
 ALTER TABLE jobs ADD COLUMN child_key TEXT;
@@ -84,7 +85,9 @@ int user_version(sql::Connection& db) {
 }
 }  // namespace
 
-int schema_version_latest() { return static_cast<int>(kMigrations.size()); }
+int schema_version_latest() {
+    return static_cast<int>(kMigrations.size());
+}
 
 void migrate(sql::Connection& db) {
     for (;;) {
@@ -92,7 +95,8 @@ void migrate(sql::Connection& db) {
         const int v = user_version(db);  // read inside the lock: two processes never migrate twice
         if (v > schema_version_latest())
             throw sql::StoreError("gmdem.sqlite has schema version " + std::to_string(v) +
-                                  ", newer than this gmdemd knows (" + std::to_string(schema_version_latest()) + ")");
+                                  ", newer than this gmdemd knows (" +
+                                  std::to_string(schema_version_latest()) + ")");
         if (v == schema_version_latest()) return;  // the transaction rolls back: nothing written
         db.exec(kMigrations[static_cast<std::size_t>(v)]);
         db.exec("PRAGMA user_version = " + std::to_string(v + 1));

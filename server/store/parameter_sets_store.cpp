@@ -25,7 +25,12 @@ ParameterSetRecord insert_set(sql::Connection& db, const std::string& name, int 
     sql::Statement st(db,
                       "INSERT INTO parameter_sets (name, revision, description, parameters_json, created_at) "
                       "VALUES (?1, ?2, ?3, ?4, ?5)");
-    st.bind(1, name).bind(2, revision).bind(3, description).bind(4, parameters.dump()).bind(5, r.created_at).run();
+    st.bind(1, name)
+        .bind(2, revision)
+        .bind(3, description)
+        .bind(4, parameters.dump())
+        .bind(5, r.created_at)
+        .run();
     return r;
 }
 }  // namespace
@@ -39,7 +44,8 @@ ParameterSetRecord Store::put_parameter_set(const std::string& name, const std::
     return r;
 }
 
-bool Store::seed_parameter_set(const std::string& name, const std::string& description, const json& parameters) {
+bool Store::seed_parameter_set(const std::string& name, const std::string& description,
+                               const json& parameters) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
     if (latest_revision(*db_, name) > 0) return false;

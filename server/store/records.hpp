@@ -36,8 +36,9 @@ struct JobRecord {
     std::string artifact_dir;
     bool cancel_requested = false;
     std::string parent_id;
-    nlohmann::json resolved_dataset;  // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
-    std::string child_key;            // a child job's key among its parent's children ("" for top-level jobs)
+    nlohmann::json
+        resolved_dataset;   // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
+    std::string child_key;  // a child job's key among its parent's children ("" for top-level jobs)
 };
 
 // What POST /v1/jobs commits.

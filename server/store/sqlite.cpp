@@ -22,7 +22,9 @@ Connection::Connection(const std::filesystem::path& file) {
     exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
 }
 
-Connection::~Connection() { sqlite3_close(db_); }
+Connection::~Connection() {
+    sqlite3_close(db_);
+}
 
 void Connection::exec(std::string_view sql) {
     char* err = nullptr;
@@ -34,17 +36,23 @@ void Connection::exec(std::string_view sql) {
     }
 }
 
-std::int64_t Connection::changes() const { return sqlite3_changes(db_); }
+std::int64_t Connection::changes() const {
+    return sqlite3_changes(db_);
+}
 
 Statement::Statement(Connection& db, std::string_view sql) : db_(db), sql_(sql) {
-    if (sqlite3_prepare_v2(db.handle(), sql_.c_str(), static_cast<int>(sql_.size()), &stmt_, nullptr) != SQLITE_OK)
+    if (sqlite3_prepare_v2(db.handle(), sql_.c_str(), static_cast<int>(sql_.size()), &stmt_, nullptr) !=
+        SQLITE_OK)
         fail(db.handle(), "prepare " + sql_.substr(0, 80));
 }
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::~Statement() {
+    sqlite3_finalize(stmt_);
+}
 
 Statement& Statement::bind(int index, std::string_view text) {
-    if (sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT) != SQLITE_OK)
+    if (sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT) !=
+        SQLITE_OK)
         fail(db_.handle(), "bind");
     return *this;
 }
@@ -79,13 +87,22 @@ void Statement::run() {
 std::string Statement::text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
     if (!p) return {};
-    return std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)));
+    return std::string(reinterpret_cast<const char*>(p),
+                       static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)));
 }
-std::int64_t Statement::integer(int col) const { return sqlite3_column_int64(stmt_, col); }
-double Statement::real(int col) const { return sqlite3_column_double(stmt_, col); }
-bool Statement::is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+std::int64_t Statement::integer(int col) const {
+    return sqlite3_column_int64(stmt_, col);
+}
+double Statement::real(int col) const {
+    return sqlite3_column_double(stmt_, col);
+}
+bool Statement::is_null(int col) const {
+    return sqlite3_column_type(stmt_, col) == SQLITE_NULL;
+}
 
-ImmediateTransaction::ImmediateTransaction(Connection& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+ImmediateTransaction::ImmediateTransaction(Connection& db) : db_(db) {
+    db_.exec("BEGIN IMMEDIATE");
+}
 ImmediateTransaction::~ImmediateTransaction() {
     if (!done_) {
         try {

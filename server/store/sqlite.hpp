@@ -18,7 +18,7 @@ struct StoreError : std::runtime_error {
 };
 
 class Connection {
-public:
+  public:
     explicit Connection(const std::filesystem::path& file);  // WAL, busy_timeout, foreign keys
     ~Connection();
     Connection(const Connection&) = delete;
@@ -28,12 +28,12 @@ public:
     sqlite3* handle() const { return db_; }
     std::int64_t changes() const;
 
-private:
+  private:
     sqlite3* db_ = nullptr;
 };
 
 class Statement {
-public:
+  public:
     Statement(Connection& db, std::string_view sql);
     ~Statement();
     Statement(const Statement&) = delete;
@@ -54,7 +54,7 @@ public:
     double real(int col) const;
     bool is_null(int col) const;
 
-private:
+  private:
     Connection& db_;
     sqlite3_stmt* stmt_ = nullptr;
     std::string sql_;
@@ -62,14 +62,14 @@ private:
 
 // BEGIN IMMEDIATE on construction; ROLLBACK on destruction unless commit() ran.
 class ImmediateTransaction {
-public:
+  public:
     explicit ImmediateTransaction(Connection& db);
     ~ImmediateTransaction();
     ImmediateTransaction(const ImmediateTransaction&) = delete;
     ImmediateTransaction& operator=(const ImmediateTransaction&) = delete;
     void commit();
 
-private:
+  private:
     Connection& db_;
     bool done_ = false;
 };

@@ -51,7 +51,7 @@ struct StatusCount {
 };
 
 class Store {
-public:
+  public:
     explicit Store(const std::filesystem::path& file);
     ~Store();
 
@@ -61,19 +61,22 @@ public:
     std::vector<JobRecord> list_jobs(const JobFilter& filter);
     // Atomically moves the best queued job (priority, then FIFO) to running, attempts + 1.
     std::optional<JobRecord> claim_next(const std::string& engine_version);
-    void update_progress(const std::string& id, double fraction, std::int64_t step, const std::string& message);
+    void update_progress(const std::string& id, double fraction, std::int64_t step,
+                         const std::string& message);
     void finish_job(const std::string& id, const JobFinish& finish);
     // Shutdown: back to queued without consuming the attempt.
     void requeue_interrupted(const std::string& id);
     // Cancelling a job cancels its descendants (children of a sweep, ...) too: queued ones at once, running
     // ones asked to stop; their ids are added to running_descendants when given (the executor stops them).
-    CancelOutcome request_cancel(const std::string& id, std::vector<std::string>* running_descendants = nullptr);
+    CancelOutcome request_cancel(const std::string& id,
+                                 std::vector<std::string>* running_descendants = nullptr);
     // The same cascade for a parent that ended (failed, cancelled) with children unfinished; returns the ids
     // of the running ones.
     std::vector<std::string> cancel_descendants(const std::string& id);
     bool cancel_requested(const std::string& id);
     std::optional<nlohmann::json> curve(const std::string& id);
-    // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how many.
+    // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how
+    // many.
     int recover_interrupted_jobs();
     std::vector<StatusCount> count_jobs();
     std::int64_t queue_depth();
@@ -84,8 +87,9 @@ public:
     // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
     bool seed_parameter_set(const std::string& name, const std::string& description,
                             const nlohmann::json& parameters);
-    std::optional<ParameterSetRecord> get_parameter_set(const std::string& name, int revision = 0);  // 0 = latest
-    std::vector<ParameterSetRecord> list_parameter_sets();  // latest revision of each name
+    std::optional<ParameterSetRecord> get_parameter_set(const std::string& name,
+                                                        int revision = 0);  // 0 = latest
+    std::vector<ParameterSetRecord> list_parameter_sets();                  // latest revision of each name
 
     // measured datasets (immutable; put adds revision + 1 unless the document equals the latest revision)
     DatasetPut put_dataset(const std::string& name, const nlohmann::json& document);
@@ -98,7 +102,7 @@ public:
     void append_event(const std::string& job_id, const std::string& type, const nlohmann::json& data);
     std::vector<EventRecord> events_after(const std::string& job_id, std::int64_t after_seq, int limit = 100);
 
-private:
+  private:
     void append_event_locked(const std::string& job_id, const std::string& type, const nlohmann::json& data);
     std::vector<std::string> cancel_descendants_locked(const std::string& id);
     std::unique_ptr<sql::Connection> db_;

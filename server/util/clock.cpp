@@ -17,13 +17,15 @@ std::string to_rfc3339(std::chrono::system_clock::time_point t) {
     return buf;
 }
 
-std::string now_rfc3339() { return to_rfc3339(std::chrono::system_clock::now()); }
+std::string now_rfc3339() {
+    return to_rfc3339(std::chrono::system_clock::now());
+}
 
 bool parse_rfc3339(const std::string& s, std::chrono::system_clock::time_point& out) {
     std::tm tm{};
     int millis = 0;
-    if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
-                    &tm.tm_min, &tm.tm_sec, &millis) != 7)
+    if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday,
+                    &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &millis) != 7)
         return false;
     tm.tm_year -= 1900;
     tm.tm_mon -= 1;

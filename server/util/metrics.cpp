@@ -30,7 +30,8 @@ void Metrics::render(std::string& out) const {
     os << "# HELP gmdem_http_requests_total HTTP requests answered, by route pattern and status code.\n"
        << "# TYPE gmdem_http_requests_total counter\n";
     for (const auto& [key, n] : requests_)
-        os << "gmdem_http_requests_total{route=\"" << key.first << "\",code=\"" << key.second << "\"} " << n << "\n";
+        os << "gmdem_http_requests_total{route=\"" << key.first << "\",code=\"" << key.second << "\"} " << n
+           << "\n";
     os << "# HELP gmdem_job_duration_seconds Wall time of finished job runs, by kind.\n"
        << "# TYPE gmdem_job_duration_seconds histogram\n";
     for (const auto& [kind, h] : durations_) {

@@ -11,14 +11,14 @@
 namespace gmdem::server {
 
 class Metrics {
-public:
+  public:
     Metrics();
     void count_request(const std::string& route, int status_code);
     void observe_job_duration(const std::string& kind, double seconds);
     // Appends the counters and the histogram to `out` in exposition format.
     void render(std::string& out) const;
 
-private:
+  private:
     mutable std::mutex mutex_;
     std::map<std::pair<std::string, int>, std::uint64_t> requests_;
     std::vector<double> bounds_s_;

@@ -20,7 +20,10 @@ const std::vector<bench::BenchCase>& cases() {
         {"disc_6layer", "puncture", {{"shape", "astm-d4833-disc"}, {"layers", 6}}},
         {"dogbone_1layer", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}},
         {"paper_block_1layer", "tensile", {{"shape", "paper-block-d6693"}, {"layers", 1}}},
-        {"dogbone_1layer_elastoplastic", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}, "elastoplastic"},
+        {"dogbone_1layer_elastoplastic",
+         "tensile",
+         {{"shape", "astm-d6693-iv"}, {"layers", 1}},
+         "elastoplastic"},
     };
     return c;
 }
@@ -112,8 +115,9 @@ void BM_Triad(benchmark::State& state) {
         for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
         benchmark::DoNotOptimize(a.data());
     }
-    state.counters["GB_per_s"] = benchmark::Counter(3.0 * 8.0 * static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
-                                                    benchmark::Counter::kIsRate);
+    state.counters["GB_per_s"] = benchmark::Counter(
+        3.0 * 8.0 * static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
+        benchmark::Counter::kIsRate);
     state.counters["threads"] = threads;
 }
 

@@ -52,7 +52,8 @@ inline Prepared prepare(const BenchCase& c, int threads, BondKernel kernel = Bon
     o.threads = threads;
     o.kernel = kernel;
     o.probe = c.kind == "puncture";
-    p.sim = make_simulation(c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material(), p.spec, o);
+    p.sim = make_simulation(c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material(),
+                            p.spec, o);
     // A loaded state: pull the moving grip / push the probe a little so bonds carry force.
     if (o.probe) {
         double top = -1e300;

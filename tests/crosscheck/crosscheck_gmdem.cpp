@@ -1,7 +1,8 @@
 // gmdem side of the YADE cross-checks (tests/crosscheck/run-crosscheck builds and runs it).
 //
 //   crosscheck_gmdem pair CASE.json OUT.json   two bonded spheres, the same record as yade_pair.py
-//   crosscheck_gmdem specimen JOB.json OUT.csv  the job's specimen (centres, radii, grip tags) for yade_strip.py
+//   crosscheck_gmdem specimen JOB.json OUT.csv  the job's specimen (centres, radii, grip tags) for
+//   yade_strip.py
 //
 // The pair case drives the engine's compiled model (SimulationImpl, the engine's own test fixtures' model
 // type) directly: A fixed, B kinematic at a constant velocity, no damping. Per step it reads B's displacement
@@ -28,7 +29,9 @@ namespace {
 
 using PairModel = SimulationImpl<CohesiveBrittleLaw<false>, false>;
 
-json vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+json vec(const Vec3& v) {
+    return json::array({v.x, v.y, v.z});
+}
 
 // The same record as yade_pair.py: Kn, Ks and the strengths of the bond, the bond forces at step small_step
 // and their largest values while the bond holds, and B's displacement in the step the bond broke.
@@ -47,8 +50,12 @@ int run_pair(const std::string& in, const std::string& out_path) {
     const double r = cfg.at("radius_m");
     specimen::Specimen s;
     auto add = [&](double x, specimen::Tag t) {
-        s.x.push_back(x); s.y.push_back(0); s.z.push_back(0);
-        s.radius.push_back(r); s.tag.push_back(t); s.layer.push_back(0);
+        s.x.push_back(x);
+        s.y.push_back(0);
+        s.z.push_back(0);
+        s.radius.push_back(r);
+        s.tag.push_back(t);
+        s.layer.push_back(0);
     };
     add(0, specimen::Tag::GripFixed);
     add(2 * r - cfg.value("precompression_m", 0.0), specimen::Tag::GripMoving);
@@ -111,7 +118,8 @@ int write_specimen(const std::string& in, const std::string& out_path) {
     f << "# x_m,y_m,z_m,radius_m,tag (0 free, 1 fixed grip, 2 moving grip); bonds " << s.bonds()
       << "; gauge_length_m " << s.gauge_length << "\n";
     for (std::size_t i = 0; i < s.size(); ++i)
-        f << s.x[i] << "," << s.y[i] << "," << s.z[i] << "," << s.radius[i] << "," << static_cast<int>(s.tag[i]) << "\n";
+        f << s.x[i] << "," << s.y[i] << "," << s.z[i] << "," << s.radius[i] << ","
+          << static_cast<int>(s.tag[i]) << "\n";
     return f ? 0 : 1;
 }
 

@@ -15,8 +15,10 @@ struct FuzzApp {
     server::ApiContext context{store, kinds, validator, metrics};
     std::unique_ptr<server::api::RequestHandler> handler;
     FuzzApp() {
-        for (const char* k : {"tensile", "puncture"}) kinds.add({k, std::string("job-") + k, "never runs", nullptr});
-        server::seed_parameter_sets(store, validator, std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas" / "parameter-sets");
+        for (const char* k : {"tensile", "puncture"})
+            kinds.add({k, std::string("job-") + k, "never runs", nullptr});
+        server::seed_parameter_sets(store, validator,
+                                    std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas" / "parameter-sets");
         context.artifacts_root = "/nonexistent-gmdem-fuzz";
         handler = std::make_unique<server::api::RequestHandler>(context);
     }

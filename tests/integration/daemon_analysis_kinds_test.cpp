@@ -49,7 +49,8 @@ TEST(DaemonAnalysisKinds, CalibrationStoresANewParameterSetRevision) {
     auto set = c.request("GET", "/v1/parameter-sets/" + name);
     ASSERT_EQ(set.status, 200) << set.body;
     EXPECT_EQ(set.json()["revision"], result["stored_parameter_set"]["revision"]);
-    EXPECT_EQ(set.json()["parameters"]["particle_modulus_Pa"], result["parameter_set"]["parameters"]["particle_modulus_Pa"]);
+    EXPECT_EQ(set.json()["parameters"]["particle_modulus_Pa"],
+              result["parameter_set"]["parameters"]["particle_modulus_Pa"]);
     // Every run of the calibration is an ordinary child job, named in the provenance.
     const std::string id = job["id"];
     const json kids = c.request("GET", "/v1/jobs?parent_id=" + id + "&page_size=100").json()["jobs"];

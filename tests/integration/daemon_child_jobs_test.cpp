@@ -1,7 +1,7 @@
 // Sweep children as ordinary jobs through the real gmdemd: rows of the jobs table with parent_id, listed by
-// GET /v1/jobs?parent_id=, running in parallel up to the worker count; one worker does not deadlock; cancelling
-// the parent cancels its children; a child that fails at run time fails alone; after kill -9 and a restart the
-// children that had finished are reused, not run again.
+// GET /v1/jobs?parent_id=, running in parallel up to the worker count; one worker does not deadlock;
+// cancelling the parent cancels its children; a child that fails at run time fails alone; after kill -9 and a
+// restart the children that had finished are reused, not run again.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,8 @@ json children_of(const HttpClient& c, const std::string& parent) {
     auto r = c.request("GET", "/v1/jobs?parent_id=" + parent + "&page_size=100");
     EXPECT_EQ(r.status, 200) << r.body;
     json jobs = r.json()["jobs"];
-    std::sort(jobs.begin(), jobs.end(), [](const json& a, const json& b) { return a["created_at"] < b["created_at"]; });
+    std::sort(jobs.begin(), jobs.end(),
+              [](const json& a, const json& b) { return a["created_at"] < b["created_at"]; });
     return jobs;
 }
 
@@ -76,8 +77,9 @@ TEST(DaemonChildJobs, SweepOnTwoWorkersRunsFourChildJobsInParallel) {
     DaemonFixture f({"--workers", "2"}, "gmdem-children-parallel");
     auto c = f.daemon.client();
     // 200 mm/s: each child takes about half a second, long enough for two to overlap.
-    const std::string id = submit(c, sweep_of(tiny_base(200), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}, {{kE, 6e9}}},
-                                              "four children"));
+    const std::string id = submit(
+        c,
+        sweep_of(tiny_base(200), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}, {{kE, 6e9}}}, "four children"));
     const json parent = wait_status(c, id, "succeeded,failed", std::chrono::seconds(120));
     ASSERT_EQ(parent["status"], "succeeded") << parent.dump();
     EXPECT_DOUBLE_EQ(parent["progress"]["fraction"].get<double>(), 1.0);
@@ -96,7 +98,8 @@ TEST(DaemonChildJobs, SweepOnTwoWorkersRunsFourChildJobsInParallel) {
         const std::string kid = k["id"];
         EXPECT_EQ(c.request("GET", "/v1/jobs/" + kid + "/result").status, 200);
         EXPECT_EQ(c.request("GET", "/v1/jobs/" + kid + "/curve").status, 200);
-        EXPECT_NE(c.request("GET", "/v1/jobs/" + kid + "/artifacts").body.find("result.h5"), std::string::npos);
+        EXPECT_NE(c.request("GET", "/v1/jobs/" + kid + "/artifacts").body.find("result.h5"),
+                  std::string::npos);
         EXPECT_EQ(c.request("GET", "/v1/jobs/" + kid).json()["parent_id"], id);
     }
     // The table links every row to its child job, in the sweep's order.
@@ -114,7 +117,8 @@ TEST(DaemonChildJobs, SweepOnTwoWorkersRunsFourChildJobsInParallel) {
     bool overlap = false;
     for (std::size_t i = 0; i < kids.size(); ++i)
         for (std::size_t j = 0; j < kids.size(); ++j)
-            if (i != j && kids[i]["started_at"] < kids[j]["finished_at"] && kids[j]["started_at"] < kids[i]["finished_at"])
+            if (i != j && kids[i]["started_at"] < kids[j]["finished_at"] &&
+                kids[j]["started_at"] < kids[i]["finished_at"])
                 overlap = true;
     EXPECT_TRUE(overlap) << kids.dump();
     // The parent is no child of anything, and the top-level list still has it.
@@ -125,7 +129,8 @@ TEST(DaemonChildJobs, SweepOnTwoWorkersRunsFourChildJobsInParallel) {
 TEST(DaemonChildJobs, OneWorkerDoesNotDeadlock) {
     DaemonFixture f({"--workers", "1"}, "gmdem-children-one-worker");
     auto c = f.daemon.client();
-    const std::string id = submit(c, sweep_of(tiny_base(), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}}, "one worker"));
+    const std::string id =
+        submit(c, sweep_of(tiny_base(), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}}, "one worker"));
     const json parent = wait_status(c, id, "succeeded,failed", std::chrono::seconds(60));
     ASSERT_EQ(parent["status"], "succeeded") << parent.dump();
     const json kids = children_of(c, id);
@@ -143,11 +148,13 @@ TEST(DaemonChildJobs, CancellingTheParentCancelsItsChildren) {
     DaemonFixture f({"--workers", "2"}, "gmdem-children-cancel");
     auto c = f.daemon.client();
     // 5 mm/s: each child would run for many seconds.
-    const std::string id = submit(c, sweep_of(tiny_base(5), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}, {{kE, 6e9}}},
-                                              "cancelled sweep"));
+    const std::string id = submit(
+        c,
+        sweep_of(tiny_base(5), {{{kE, 1.5e9}}, {{kE, 3e9}}, {{kE, 4.5e9}}, {{kE, 6e9}}}, "cancelled sweep"));
     json kids = wait_children(c, id, 2, "running", std::chrono::seconds(30));
     // Two at once: the parent lent its slot (a thread still claiming a job is not an idle one).
-    ASSERT_GE(std::count_if(kids.begin(), kids.end(), [](const json& k) { return k["status"] == "running"; }), 2)
+    ASSERT_GE(std::count_if(kids.begin(), kids.end(), [](const json& k) { return k["status"] == "running"; }),
+              2)
         << kids.dump();
     auto r = c.request("POST", "/v1/jobs/" + id + ":cancel");
     EXPECT_EQ(r.status, 202) << r.body;
@@ -168,23 +175,24 @@ TEST(DaemonChildJobs, AChildThatFailsAtRunTimeFailsAlone) {
     auto c = f.daemon.client();
     // moment_transfer without rotations passes validation and fails when the simulation is built; a negative
     // modulus fails validation, so that child never becomes a job.
-    const json overrides = {{{kE, 3e9}},
-                            {{"parameters.overrides.moment_transfer", true}},
-                            {{kE, -1.0}},
-                            {{kE, 1.5e9}}};
+    const json overrides = {
+        {{kE, 3e9}}, {{"parameters.overrides.moment_transfer", true}}, {{kE, -1.0}}, {{kE, 1.5e9}}};
     const std::string id = submit(c, sweep_of(tiny_base(), overrides, "one bad child"));
     const json parent = wait_status(c, id, "succeeded,failed", std::chrono::seconds(60));
     ASSERT_EQ(parent["status"], "succeeded") << parent.dump();
     EXPECT_EQ(parent["summary"]["succeeded"], 2);
     EXPECT_EQ(parent["summary"]["failed"], 2);
     const json table = c.request("GET", "/v1/jobs/" + id + "/curve").json();
-    const std::size_t status = column(table, "status"), error = column(table, "error"), jid = column(table, "job_id");
+    const std::size_t status = column(table, "status"), error = column(table, "error"),
+                      jid = column(table, "job_id");
     EXPECT_EQ(table["rows"][0][status], "succeeded");
     EXPECT_EQ(table["rows"][3][status], "succeeded");
     EXPECT_EQ(table["rows"][1][status], "failed");
-    EXPECT_NE(table["rows"][1][error].get<std::string>().find("moment_transfer"), std::string::npos) << table.dump();
+    EXPECT_NE(table["rows"][1][error].get<std::string>().find("moment_transfer"), std::string::npos)
+        << table.dump();
     EXPECT_EQ(table["rows"][2][status], "failed");
-    EXPECT_NE(table["rows"][2][error].get<std::string>().find("particle_modulus_Pa"), std::string::npos) << table.dump();
+    EXPECT_NE(table["rows"][2][error].get<std::string>().find("particle_modulus_Pa"), std::string::npos)
+        << table.dump();
     EXPECT_TRUE(table["rows"][2][jid].is_null());  // invalid: never submitted
 
     const json kids = children_of(c, id);
@@ -192,7 +200,8 @@ TEST(DaemonChildJobs, AChildThatFailsAtRunTimeFailsAlone) {
     const json failed = c.request("GET", "/v1/jobs/" + table["rows"][1][jid].get<std::string>()).json();
     EXPECT_EQ(failed["status"], "failed");
     EXPECT_EQ(failed["parent_id"], id);
-    EXPECT_NE(failed["problem"]["detail"].get<std::string>().find("moment_transfer"), std::string::npos) << failed.dump();
+    EXPECT_NE(failed["problem"]["detail"].get<std::string>().find("moment_transfer"), std::string::npos)
+        << failed.dump();
 }
 
 TEST(DaemonChildJobs, AfterKillAndRestartFinishedChildrenAreReused) {
@@ -230,7 +239,7 @@ TEST(DaemonChildJobs, AfterKillAndRestartFinishedChildrenAreReused) {
     ASSERT_EQ(after.size(), 3u) << after.dump();  // nothing submitted twice
     for (std::size_t i = 0; i < 2; ++i) {
         EXPECT_EQ(after[i]["id"], before[i]["id"]);
-        EXPECT_EQ(after[i]["attempts"], 1);                       // not run again
+        EXPECT_EQ(after[i]["attempts"], 1);  // not run again
         EXPECT_EQ(after[i]["finished_at"], before[i]["finished_at"]);
     }
     EXPECT_EQ(after[2]["id"], before[2]["id"]);

@@ -12,7 +12,9 @@ using nlohmann::json;
 namespace {
 const char* kShipped = "meidani2017-layfield-hdpe";
 
-json shipped() { return read_json(schema_dir() / "datasets" / (std::string(kShipped) + ".json")); }
+json shipped() {
+    return read_json(schema_dir() / "datasets" / (std::string(kShipped) + ".json"));
+}
 
 json tensile_curve_test(const std::string& id) {
     return {{"id", id},
@@ -21,12 +23,15 @@ json tensile_curve_test(const std::string& id) {
             {"speed_mm_min", 50},
             {"temperature_C", 23},
             {"direction", "MD"},
-            {"curve", {{"columns", {"strain", "force_per_width_kN_per_m"}}, {"rows", {{0.0, 0.0}, {0.05, 15.0}, {0.12, 22.0}}}}}};
+            {"curve",
+             {{"columns", {"strain", "force_per_width_kN_per_m"}},
+              {"rows", {{0.0, 0.0}, {0.05, 15.0}, {0.12, 22.0}}}}}};
 }
 
 std::map<std::string, std::string> errors_by_pointer(const json& problem) {
     std::map<std::string, std::string> out;
-    for (const auto& e : problem.value("errors", json::array())) out[e.value("pointer", "")] = e.value("message", "");
+    for (const auto& e : problem.value("errors", json::array()))
+        out[e.value("pointer", "")] = e.value("message", "");
     return out;
 }
 
@@ -51,7 +56,8 @@ TEST(DaemonDatasets, ShippedDatasetIsSeededAndListed) {
     ASSERT_EQ(got.status, 200) << got.body;
     EXPECT_EQ(got.json()["dataset"], shipped());
     EXPECT_EQ(got.json()["revision"], 1);
-    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=1").json()["dataset"], shipped());
+    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=1").json()["dataset"],
+              shipped());
 }
 
 TEST(DaemonDatasets, NewRevisionAndIdempotentRepost) {
@@ -75,8 +81,10 @@ TEST(DaemonDatasets, NewRevisionAndIdempotentRepost) {
     EXPECT_EQ(again.json()["revision"], 2);
 
     EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped).json()["revision"], 2);
-    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=1").json()["dataset"], shipped());
-    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=2").json()["dataset"], doc);
+    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=1").json()["dataset"],
+              shipped());
+    EXPECT_EQ(c.request("GET", std::string("/v1/datasets/") + kShipped + "?revision=2").json()["dataset"],
+              doc);
     auto list = c.request("GET", "/v1/datasets").json()["datasets"];
     ASSERT_EQ(list.size(), 1u);
     EXPECT_EQ(list[0]["revision"], 2);
@@ -87,18 +95,21 @@ TEST(DaemonDatasets, BadDatasetsAnswer422WithOnePointerPerError) {
     auto c = f.daemon.client();
     json doc = shipped();
     doc["name"] = "bad-one";
-    doc["material"].erase("thickness_mm");                                     // schema: required
-    doc["tests"][0]["speed_mm_min"] = 0;                                        // schema: > 0
-    doc["tests"][2]["id"] = "puncture-1.5mm";                                   // semantic: duplicate id
-    doc["tests"][1]["summary"]["yield_strength_kN_per_m"] = 22;                 // semantic: not a puncture result
+    doc["material"].erase("thickness_mm");                       // schema: required
+    doc["tests"][0]["speed_mm_min"] = 0;                         // schema: > 0
+    doc["tests"][2]["id"] = "puncture-1.5mm";                    // semantic: duplicate id
+    doc["tests"][1]["summary"]["yield_strength_kN_per_m"] = 22;  // semantic: not a puncture result
     json t = tensile_curve_test("curve-with-puncture-columns");
-    t["curve"]["columns"] = {"displacement_mm", "force_N"};                     // semantic: wrong columns
+    t["curve"]["columns"] = {"displacement_mm", "force_N"};  // semantic: wrong columns
     doc["tests"].push_back(t);
     json w = tensile_curve_test("short-row");
-    w["curve"]["rows"][1] = {0.05};                                             // schema: a row has 2 numbers
+    w["curve"]["rows"][1] = {0.05};  // schema: a row has 2 numbers
     doc["tests"].push_back(w);
-    doc["tests"].push_back({{"id", "nothing"}, {"kind", "tensile"}, {"standard", "x"}, {"speed_mm_min", 50},
-                            {"temperature_C", 23}});                            // semantic: no curve, no summary
+    doc["tests"].push_back({{"id", "nothing"},
+                            {"kind", "tensile"},
+                            {"standard", "x"},
+                            {"speed_mm_min", 50},
+                            {"temperature_C", 23}});  // semantic: no curve, no summary
     auto r = c.request("POST", "/v1/datasets", doc.dump());
     ASSERT_EQ(r.status, 422) << r.body;
     EXPECT_EQ(r.header("content-type"), "application/problem+json");
@@ -158,7 +169,8 @@ TEST(DaemonDatasets, AJobNamingADatasetIsResolvedAtSubmission) {
     ASSERT_EQ(r.status, 201) << r.body;
     EXPECT_EQ(r.json()["dataset"]["revision"], 1);
     // The stored job keeps what was submitted; the revision it was resolved to is recorded beside it.
-    EXPECT_EQ(c.request("GET", "/v1/jobs/" + r.json()["id"].get<std::string>()).json()["job"]["dataset"], job["dataset"]);
+    EXPECT_EQ(c.request("GET", "/v1/jobs/" + r.json()["id"].get<std::string>()).json()["job"]["dataset"],
+              job["dataset"]);
 
     job["dataset"] = "no-such-dataset";
     r = c.request("POST", "/v1/jobs", job.dump());

@@ -32,7 +32,8 @@ TEST(DaemonLifecycle, TwoHundredJobsFromEightClientsPersistExactlyOnce) {
             auto c = d.client();
             for (int i = 0; i < 25; ++i) {
                 const std::string label = "c" + std::to_string(t) + "-" + std::to_string(i);
-                auto r = c.request("POST", "/v1/jobs", tensile_at(500, label).dump(), {{"Idempotency-Key", label}});
+                auto r = c.request("POST", "/v1/jobs", tensile_at(500, label).dump(),
+                                   {{"Idempotency-Key", label}});
                 if (r.status == 201) ++created;
                 std::lock_guard lock(mutex);
                 ids.insert(r.json().value("id", ""));
@@ -51,7 +52,10 @@ TEST(DaemonLifecycle, TwoHundredJobsFromEightClientsPersistExactlyOnce) {
     std::string token;
     int pages = 0;
     do {
-        auto page = again.client().request("GET", "/v1/jobs?page_size=64" + (token.empty() ? "" : "&page_token=" + token)).json();
+        auto page =
+            again.client()
+                .request("GET", "/v1/jobs?page_size=64" + (token.empty() ? "" : "&page_token=" + token))
+                .json();
         for (const auto& j : page["jobs"]) {
             listed.insert(j["id"].get<std::string>());
             labels.insert(j["label"].get<std::string>());

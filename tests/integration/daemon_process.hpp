@@ -36,7 +36,7 @@ inline unsigned short free_port() {
 }
 
 class Daemon {
-public:
+  public:
     Daemon(std::filesystem::path data_dir, std::vector<std::string> extra_args = {})
         : data_dir_(std::move(data_dir)), extra_(std::move(extra_args)), port_(free_port()) {}
     ~Daemon() {
@@ -101,7 +101,7 @@ public:
     unsigned short port() const { return port_; }
     const std::filesystem::path& data_dir() const { return data_dir_; }
 
-private:
+  private:
     std::filesystem::path data_dir_;
     std::vector<std::string> extra_;
     unsigned short port_;
@@ -120,8 +120,9 @@ inline double test_time_scale() {
 // test_time_scale()) passes.
 inline nlohmann::json wait_status(const HttpClient& c, const std::string& id, const std::string& want,
                                   std::chrono::seconds limit = std::chrono::seconds(120)) {
-    const auto end = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(limit * test_time_scale());
+    const auto end =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(limit * test_time_scale());
     nlohmann::json job;
     while (std::chrono::steady_clock::now() < end) {
         job = c.request("GET", "/v1/jobs/" + id).json();
@@ -137,7 +138,8 @@ inline nlohmann::json wait_status(const HttpClient& c, const std::string& id, co
 struct DaemonFixture {
     std::filesystem::path dir;
     Daemon daemon;
-    explicit DaemonFixture(std::vector<std::string> args = {"--workers", "1"}, const std::string& prefix = "gmdem-daemon")
+    explicit DaemonFixture(std::vector<std::string> args = {"--workers", "1"},
+                           const std::string& prefix = "gmdem-daemon")
         : dir(temp_dir(prefix)), daemon(dir, std::move(args)) {
         daemon.start();
         EXPECT_TRUE(daemon.wait_healthy());

@@ -12,7 +12,9 @@ using namespace gmdem::test;
 using nlohmann::json;
 
 namespace {
-json small_tensile() { return example_job("tensile-small"); }
+json small_tensile() {
+    return example_job("tensile-small");
+}
 // The same strip pulled 100x slower: runs for a minute or more, long enough to cancel.
 json slow_tensile() {
     json j = small_tensile();
@@ -60,7 +62,8 @@ TEST(Daemon, SubmitWatchResultCurveHdf5) {
     EXPECT_GT(curve["rows"].size(), 10u);
     auto csv = c.request("GET", "/v1/jobs/" + id + "/curve?format=csv");
     EXPECT_EQ(csv.header("content-type").rfind("text/csv", 0), 0u);
-    EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), static_cast<long>(curve["rows"].size()) + 1);
+    EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'),
+              static_cast<long>(curve["rows"].size()) + 1);
     auto csv2 = c.request("GET", "/v1/jobs/" + id + "/curve", "", {{"Accept", "text/csv"}});
     EXPECT_EQ(csv2.body, csv.body);
 
@@ -104,8 +107,9 @@ TEST(Daemon, BadInputAnswers) {
     r = c.request("PUT", "/v1/jobs");
     EXPECT_EQ(r.status, 405);
     EXPECT_FALSE(r.header("allow").empty());
-    const std::string big = c.raw("POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                                  "Content-Length: 2000000\r\n\r\n{}");
+    const std::string big = c.raw(
+        "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+        "Content-Length: 2000000\r\n\r\n{}");
     EXPECT_EQ(big.rfind("HTTP/1.1 413", 0), 0u) << big.substr(0, 200);
     EXPECT_EQ(c.request("GET", "/v1/openapi.json").json()["openapi"], "3.1.0");
     EXPECT_NE(c.request("GET", "/metrics").body.find("gmdem_http_requests_total"), std::string::npos);
@@ -129,7 +133,8 @@ TEST(Daemon, CancelQueuedAndRunning) {
     auto job = wait_status(c, running, "cancelled,succeeded,failed", std::chrono::seconds(10));
     EXPECT_EQ(job["status"], "cancelled");
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(2000));
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the worker is free: the queued one must not start
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(700));  // the worker is free: the queued one must not start
     auto q = c.request("GET", "/v1/jobs/" + queued).json();
     EXPECT_EQ(q["status"], "cancelled");
     EXPECT_TRUE(q["started_at"].is_null());
@@ -153,12 +158,14 @@ TEST(Daemon, IdempotencyAndPagination) {
     std::string token;
     int pages = 0;
     do {
-        auto page = c.request("GET", "/v1/jobs?page_size=3" + (token.empty() ? "" : "&page_token=" + token)).json();
+        auto page =
+            c.request("GET", "/v1/jobs?page_size=3" + (token.empty() ? "" : "&page_token=" + token)).json();
         for (const auto& j : page["jobs"]) ids.insert(j["id"].get<std::string>());
         token = page["next_page_token"].is_null() ? "" : page["next_page_token"].get<std::string>();
     } while (!token.empty() && ++pages < 10);
     EXPECT_EQ(ids.size(), 7u);
-    EXPECT_EQ(c.request("GET", "/v1/jobs?status=queued&kind=tensile&page_size=100").json()["jobs"].size(), 7u);
+    EXPECT_EQ(c.request("GET", "/v1/jobs?status=queued&kind=tensile&page_size=100").json()["jobs"].size(),
+              7u);
 }
 
 TEST(Daemon, TokenProtected) {

@@ -15,7 +15,9 @@ namespace {
 struct Resolver : ::testing::Test {
     TestApp app;
     json shipped = read_json(schema_dir() / "datasets" / "meidani2017-layfield-hdpe.json");
-    void SetUp() override { ASSERT_EQ(gmdem::server::seed_datasets(app.store, app.validator, schema_dir() / "datasets"), 1); }
+    void SetUp() override {
+        ASSERT_EQ(gmdem::server::seed_datasets(app.store, app.validator, schema_dir() / "datasets"), 1);
+    }
     gmdem::io::DatasetResolution resolve(const json& member) {
         return gmdem::server::resolve_dataset(member, app.store, &app.validator.registry());
     }
@@ -29,7 +31,8 @@ TEST_F(Resolver, NameAndRevision) {
 
     auto latest = resolve("meidani2017-layfield-hdpe");
     ASSERT_TRUE(latest.errors.empty()) << latest.errors.front().message;
-    EXPECT_EQ(latest.dataset["resolved_from"], json({{"name", "meidani2017-layfield-hdpe"}, {"revision", 2}}));
+    EXPECT_EQ(latest.dataset["resolved_from"],
+              json({{"name", "meidani2017-layfield-hdpe"}, {"revision", 2}}));
     EXPECT_EQ(latest.dataset["inline"], second);
 
     auto first = resolve({{"name", "meidani2017-layfield-hdpe"}, {"revision", 1}});
@@ -79,7 +82,8 @@ TEST_F(Resolver, StoredJobRunsWithTheResolvedDataset) {
     auto resolved = gmdem::server::resolve_job_dataset(job, app.store, &app.validator.registry());
     ASSERT_TRUE(resolved.errors.empty());
     EXPECT_EQ(resolved.job["dataset"]["resolved_from"]["revision"], 1);
-    EXPECT_EQ(gmdem::server::resolve_job_dataset({{"kind", "tensile"}}, app.store, nullptr).job, json({{"kind", "tensile"}}));
+    EXPECT_EQ(gmdem::server::resolve_job_dataset({{"kind", "tensile"}}, app.store, nullptr).job,
+              json({{"kind", "tensile"}}));
 
     gmdem::server::NewJob nj;
     nj.kind = "tensile";

@@ -60,7 +60,8 @@ TEST(Executor, CancelRunningStopsWithinASecond) {
     const auto t0 = std::chrono::steady_clock::now();
     auto r = app.call("POST", "/v1/jobs/" + id + ":cancel");
     EXPECT_EQ(r.status, 202) << r.body;
-    EXPECT_TRUE(wait_for([&] { return app.store.get_job(id)->status == "cancelled"; }, std::chrono::milliseconds(1000)));
+    EXPECT_TRUE(wait_for([&] { return app.store.get_job(id)->status == "cancelled"; },
+                         std::chrono::milliseconds(1000)));
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
     pool.shutdown(std::chrono::steady_clock::now() + std::chrono::seconds(5));
 }

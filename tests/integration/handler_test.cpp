@@ -7,7 +7,9 @@ using gmdem::test::TestApp;
 using nlohmann::json;
 
 namespace {
-json small_tensile() { return gmdem::test::example_job("tensile-small"); }
+json small_tensile() {
+    return gmdem::test::example_job("tensile-small");
+}
 
 std::string submit(TestApp& app, json job = small_tensile()) {
     auto r = app.call("POST", "/v1/jobs", job.dump());
@@ -63,11 +65,13 @@ TEST(Handler, SubmitGetList) {
 TEST(Handler, OverridesAndInlineParameters) {
     TestApp app;
     json job = small_tensile();
-    job["parameters"] = {{"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
+    job["parameters"] = {
+        {"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
     auto r = app.call("POST", "/v1/jobs", job.dump());
     ASSERT_EQ(r.status, 201) << r.body;
     EXPECT_DOUBLE_EQ(json::parse(r.body)["parameters"]["resolved"]["normal_cohesion_Pa"].get<double>(), 2e9);
-    job["parameters"] = {{"inline", app.call_json("GET", "/v1/parameter-sets/meidani2017-hdpe")["parameters"]}};
+    job["parameters"] = {
+        {"inline", app.call_json("GET", "/v1/parameter-sets/meidani2017-hdpe")["parameters"]}};
     r = app.call("POST", "/v1/jobs", job.dump());
     ASSERT_EQ(r.status, 201) << r.body;
     EXPECT_TRUE(json::parse(r.body)["parameters"]["set"].is_null());
@@ -133,7 +137,8 @@ TEST(Handler, Pagination) {
     std::string token;
     int pages = 0;
     do {
-        auto page = app.call_json("GET", "/v1/jobs?page_size=2" + (token.empty() ? "" : "&page_token=" + token));
+        auto page =
+            app.call_json("GET", "/v1/jobs?page_size=2" + (token.empty() ? "" : "&page_token=" + token));
         for (const auto& j : page["jobs"]) seen.insert(j["id"].get<std::string>());
         token = page["next_page_token"].is_null() ? "" : page["next_page_token"].get<std::string>();
         ++pages;
@@ -175,7 +180,9 @@ TEST(Handler, RunResultCurveArtifactsEvents) {
     auto csv = app.call("GET", "/v1/jobs/" + id + "/curve?format=csv");
     EXPECT_EQ(csv.content_type.rfind("text/csv", 0), 0u);
     EXPECT_EQ(csv.body.substr(0, 16), "\"strain\",\"force_");
-    EXPECT_EQ(app.call("GET", "/v1/jobs/" + id + "/curve", "", {{"accept", "text/csv"}}).content_type.rfind("text/csv", 0), 0u);
+    EXPECT_EQ(app.call("GET", "/v1/jobs/" + id + "/curve", "", {{"accept", "text/csv"}})
+                  .content_type.rfind("text/csv", 0),
+              0u);
 
     auto arts = app.call_json("GET", "/v1/jobs/" + id + "/artifacts");
     ASSERT_EQ(arts["artifacts"].size(), 1u);
@@ -197,18 +204,22 @@ TEST(Handler, RunResultCurveArtifactsEvents) {
     EXPECT_NE(chunk.text.find("\"status\":\"succeeded\""), std::string::npos) << chunk.text;
 
     auto metrics = app.call("GET", "/metrics");
-    EXPECT_NE(metrics.body.find("gmdem_jobs{status=\"succeeded\",kind=\"tensile\"} 1"), std::string::npos) << metrics.body;
-    EXPECT_NE(metrics.body.find("gmdem_http_requests_total{route=\"/v1/jobs/{id}\",code=\"200\"}"), std::string::npos);
+    EXPECT_NE(metrics.body.find("gmdem_jobs{status=\"succeeded\",kind=\"tensile\"} 1"), std::string::npos)
+        << metrics.body;
+    EXPECT_NE(metrics.body.find("gmdem_http_requests_total{route=\"/v1/jobs/{id}\",code=\"200\"}"),
+              std::string::npos);
     EXPECT_NE(metrics.body.find("gmdem_job_duration_seconds_count{kind=\"tensile\"} 1"), std::string::npos);
     EXPECT_NE(metrics.body.find("gmdem_queue_depth 0"), std::string::npos);
 }
 
 TEST(Handler, FailingJobsFailAlone) {
     TestApp app;
-    app.kinds.add({"tensile", "job-tensile", "throws", [](const json&, const gmdem::server::RunContext&) -> gmdem::server::RunOutcome {
+    app.kinds.add({"tensile", "job-tensile", "throws",
+                   [](const json&, const gmdem::server::RunContext&) -> gmdem::server::RunOutcome {
                        throw gmdem::io::JobError("step 12: the time step is unstable");
                    }});
-    app.kinds.add({"puncture", "job-puncture", "oom", [](const json&, const gmdem::server::RunContext&) -> gmdem::server::RunOutcome {
+    app.kinds.add({"puncture", "job-puncture", "oom",
+                   [](const json&, const gmdem::server::RunContext&) -> gmdem::server::RunOutcome {
                        throw std::bad_alloc();
                    }});
     const auto a = submit(app);
@@ -229,7 +240,9 @@ TEST(Handler, ParameterSets) {
     TestApp app;
     auto list = app.call_json("GET", "/v1/parameter-sets");
     ASSERT_EQ(list["parameter_sets"].size(), 1u);
-    json set = {{"name", "stiffer"}, {"description", "test"}, {"parameters", list["parameter_sets"][0]["parameters"]}};
+    json set = {{"name", "stiffer"},
+                {"description", "test"},
+                {"parameters", list["parameter_sets"][0]["parameters"]}};
     auto r = app.call("POST", "/v1/parameter-sets", set.dump());
     ASSERT_EQ(r.status, 201) << r.body;
     EXPECT_EQ(json::parse(r.body)["revision"], 1);
@@ -237,8 +250,13 @@ TEST(Handler, ParameterSets) {
     r = app.call("POST", "/v1/parameter-sets", set.dump());
     EXPECT_EQ(json::parse(r.body)["revision"], 2);
     EXPECT_EQ(r.header("Location"), "/v1/parameter-sets/stiffer?revision=2");
-    EXPECT_DOUBLE_EQ(app.call_json("GET", "/v1/parameter-sets/stiffer")["parameters"]["particle_modulus_Pa"].get<double>(), 4e9);
-    EXPECT_DOUBLE_EQ(app.call_json("GET", "/v1/parameter-sets/stiffer?revision=1")["parameters"]["particle_modulus_Pa"].get<double>(), 3e9);
+    EXPECT_DOUBLE_EQ(
+        app.call_json("GET", "/v1/parameter-sets/stiffer")["parameters"]["particle_modulus_Pa"].get<double>(),
+        4e9);
+    EXPECT_DOUBLE_EQ(
+        app.call_json("GET", "/v1/parameter-sets/stiffer?revision=1")["parameters"]["particle_modulus_Pa"]
+            .get<double>(),
+        3e9);
     EXPECT_EQ(app.call("GET", "/v1/parameter-sets/stiffer?revision=3").status, 404);
     EXPECT_EQ(app.call("GET", "/v1/parameter-sets/nope").status, 404);
     set["name"] = "Bad Name";

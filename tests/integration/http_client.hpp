@@ -26,8 +26,9 @@ struct HttpResult {
 };
 
 class HttpClient {
-public:
-    explicit HttpClient(unsigned short port, std::string token = "") : port_(port), token_(std::move(token)) {}
+  public:
+    explicit HttpClient(unsigned short port, std::string token = "")
+        : port_(port), token_(std::move(token)) {}
 
     HttpResult request(const std::string& method, const std::string& target, const std::string& body = "",
                        const std::map<std::string, std::string>& headers = {}) const {
@@ -83,10 +84,11 @@ public:
 
     std::string get_stream(const std::string& target) const {
         std::string auth = token_.empty() ? "" : "Authorization: Bearer " + token_ + "\r\n";
-        return raw("GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + auth + "Accept: text/event-stream\r\n\r\n");
+        return raw("GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + auth +
+                   "Accept: text/event-stream\r\n\r\n");
     }
 
-private:
+  private:
     unsigned short port_;
     std::string token_;
 };

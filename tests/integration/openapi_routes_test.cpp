@@ -29,7 +29,9 @@ std::string sample_path(std::string pattern) {
     for (; it != end; ++it) {
         out += pattern.substr(last, static_cast<std::size_t>(it->position()) - last);
         const std::string name = it->str();
-        out += name == "{id}" ? "00000000-0000-4000-8000-000000000000" : name == "{schema}" ? "job" : "sample";
+        out += name == "{id}"       ? "00000000-0000-4000-8000-000000000000"
+               : name == "{schema}" ? "job"
+                                    : "sample";
         last = static_cast<std::size_t>(it->position() + it->length());
     }
     return out + pattern.substr(last);
@@ -38,7 +40,8 @@ std::set<std::pair<std::string, std::string>> registered_routes() {
     const std::string src = slurp(std::filesystem::path(GMDEM_SOURCE_DIR) / "server" / "api" / "routes.cpp");
     static const std::regex add(R"re(router\.add\("([A-Z]+)",\s*"([^"]+)")re");
     std::set<std::pair<std::string, std::string>> out;
-    for (std::sregex_iterator it(src.begin(), src.end(), add), end; it != end; ++it) out.insert({(*it)[1], (*it)[2]});
+    for (std::sregex_iterator it(src.begin(), src.end(), add), end; it != end; ++it)
+        out.insert({(*it)[1], (*it)[2]});
     return out;
 }
 std::string lower(std::string s) {
@@ -53,7 +56,8 @@ TEST(OpenApiRoutes, EveryRouteIsDocumented) {
     ASSERT_GT(routes.size(), 10u);  // the regex found the routes
     for (const auto& [method, pattern] : routes) {
         ASSERT_TRUE(doc["paths"].contains(pattern)) << pattern << " is routed but not in openapi.json";
-        EXPECT_TRUE(doc["paths"][pattern].contains(lower(method))) << method << " " << pattern << " is not in openapi.json";
+        EXPECT_TRUE(doc["paths"][pattern].contains(lower(method)))
+            << method << " " << pattern << " is not in openapi.json";
     }
 }
 
@@ -68,10 +72,12 @@ TEST(OpenApiRoutes, EveryDocumentedOperationIsRouted) {
             ++operations;
             std::string upper = method;
             for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-            EXPECT_TRUE(routes.count({upper, pattern})) << upper << " " << pattern << " is documented but not routed";
+            EXPECT_TRUE(routes.count({upper, pattern}))
+                << upper << " " << pattern << " is documented but not routed";
             auto r = app.call(upper, sample_path(pattern), upper == "POST" ? "{}" : "");
             EXPECT_NE(r.status, 405) << upper << " " << pattern;
-            EXPECT_EQ(r.body.find("no route for"), std::string::npos) << upper << " " << pattern << ": " << r.body;
+            EXPECT_EQ(r.body.find("no route for"), std::string::npos)
+                << upper << " " << pattern << ": " << r.body;
         }
     }
     EXPECT_EQ(static_cast<std::size_t>(operations), routes.size());

@@ -18,7 +18,8 @@ namespace gmdem::test {
 
 inline std::filesystem::path temp_dir(const std::string& prefix) {
     std::random_device rd;
-    auto dir = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(rd()) + std::to_string(rd()));
+    auto dir =
+        std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(dir);
     return dir;
 }
@@ -28,8 +29,12 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
     return nlohmann::json::parse(in);
 }
 
-inline std::filesystem::path schema_dir() { return std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas"; }
-inline nlohmann::json example_job(const std::string& name) { return read_json(schema_dir() / "examples" / (name + ".json")); }
+inline std::filesystem::path schema_dir() {
+    return std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas";
+}
+inline nlohmann::json example_job(const std::string& name) {
+    return read_json(schema_dir() / "examples" / (name + ".json"));
+}
 
 // A fake run function: writes a curve, a summary and one artifact file, reports progress.
 inline server::RunOutcome fake_run(const nlohmann::json& job, const server::RunContext& ctx) {
@@ -64,7 +69,8 @@ struct TestApp {
         std::error_code ec;
         std::filesystem::remove_all(dir, ec);
     }
-    server::http::Response call(const std::string& method, const std::string& target, const std::string& body = "",
+    server::http::Response call(const std::string& method, const std::string& target,
+                                const std::string& body = "",
                                 std::map<std::string, std::string> headers = {}) {
         server::http::Request r;
         r.method = method;
@@ -73,10 +79,14 @@ struct TestApp {
         r.headers = std::move(headers);
         return handler->handle(r);
     }
-    nlohmann::json call_json(const std::string& method, const std::string& target, const std::string& body = "") {
+    nlohmann::json call_json(const std::string& method, const std::string& target,
+                             const std::string& body = "") {
         return nlohmann::json::parse(call(method, target, body).body);
     }
-    server::JobLifecycle lifecycle() { return server::JobLifecycle(store, kinds, &metrics, {dir / "artifacts", 1, std::chrono::milliseconds(0)}); }
+    server::JobLifecycle lifecycle() {
+        return server::JobLifecycle(store, kinds, &metrics,
+                                    {dir / "artifacts", 1, std::chrono::milliseconds(0)});
+    }
 };
 
 }  // namespace gmdem::test

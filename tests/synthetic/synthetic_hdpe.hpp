@@ -27,20 +27,20 @@ namespace gmdem::testing {
 struct SyntheticHdpe {
     double yield_strength_kN_per_m = 22.0;  // at the reference condition (GRI-GM13 1.5 mm minimum)
     double yield_strain = 0.12;
-    double pre_yield_exponent = 1.0;        // n; HDPE-NOTES: initial tangent ~ 3-5 x the secant to yield
-    bool drawing = false;                   // false: brittle at yield; true: draws on after yield
-    double yield_drop = 0.0;                // fraction of the yield force lost as the neck forms (HDPE ~0.2-0.4)
-    double drop_width = 0.15;               // of the yield strain
-    double curve_end_strain = 0.0;          // 0: 1.15 x yield strain when brittle, 3 x when drawing
-    double rate_exponent = 0.0;             // m
+    double pre_yield_exponent = 1.0;  // n; HDPE-NOTES: initial tangent ~ 3-5 x the secant to yield
+    bool drawing = false;             // false: brittle at yield; true: draws on after yield
+    double yield_drop = 0.0;          // fraction of the yield force lost as the neck forms (HDPE ~0.2-0.4)
+    double drop_width = 0.15;         // of the yield strain
+    double curve_end_strain = 0.0;    // 0: 1.15 x yield strain when brittle, 3 x when drawing
+    double rate_exponent = 0.0;       // m
     double reference_speed_mm_min = 50.0;
     double temperature_coefficient_per_C = 0.0;  // c
     double reference_temperature_C = 23.0;
-    double xmd_ratio = 1.0;                 // XMD / MD strength and stiffness
-    double toe_strain = 0.0;                // grip slack (not in the vocabulary)
-    double noise_fraction = 0.01;           // of Fy, per point
-    double replicate_cv = 0.02;             // per test, on the force scale
-    double replicate_strain_cv = 0.01;      // per test, on the yield strain
+    double xmd_ratio = 1.0;             // XMD / MD strength and stiffness
+    double toe_strain = 0.0;            // grip slack (not in the vocabulary)
+    double noise_fraction = 0.01;       // of Fy, per point
+    double replicate_cv = 0.02;         // per test, on the force scale
+    double replicate_strain_cv = 0.01;  // per test, on the yield strain
     int points = 60;
     unsigned seed = 1;
 };
@@ -63,7 +63,8 @@ inline double shape(const SyntheticHdpe& h, double x) {
 }  // namespace detail
 
 // A dataset (schemas/dataset.schema.json) with one tensile test per replicate of each condition.
-inline nlohmann::json synthetic_dataset(const SyntheticHdpe& h, const std::vector<SyntheticCondition>& conditions,
+inline nlohmann::json synthetic_dataset(const SyntheticHdpe& h,
+                                        const std::vector<SyntheticCondition>& conditions,
                                         const std::string& name = "synthetic-hdpe") {
     std::mt19937 rng(h.seed);
     std::normal_distribution<double> normal(0.0, 1.0);
@@ -75,8 +76,8 @@ inline nlohmann::json synthetic_dataset(const SyntheticHdpe& h, const std::vecto
         for (int r = 0; r < c.replicates; ++r) {
             const double fy = h.yield_strength_kN_per_m * f * (1.0 + h.replicate_cv * normal(rng));
             const double ey = h.yield_strain * (1.0 + h.replicate_strain_cv * normal(rng));
-            const double end = h.curve_end_strain > 0 ? h.curve_end_strain
-                                                      : (h.drawing ? 3.0 : 1.15) * h.yield_strain;
+            const double end =
+                h.curve_end_strain > 0 ? h.curve_end_strain : (h.drawing ? 3.0 : 1.15) * h.yield_strain;
             nlohmann::json rows = nlohmann::json::array();
             for (int k = 0; k <= h.points; ++k) {
                 const double e_meas = end * k / h.points;
@@ -96,19 +97,21 @@ inline nlohmann::json synthetic_dataset(const SyntheticHdpe& h, const std::vecto
             const double e_peak = ey + h.toe_strain;
             rows.push_back({e_peak, fy});
             std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
-            nlohmann::json t = {{"id", c.direction + "-" + std::to_string(static_cast<int>(c.speed_mm_min)) + "mm-" +
-                                           std::to_string(static_cast<int>(c.temperature_C)) + "C-" + std::to_string(r + 1)},
-                                {"kind", "tensile"},
-                                {"standard", "ASTM-D6693-IV"},
-                                {"speed_mm_min", c.speed_mm_min},
-                                {"temperature_C", c.temperature_C},
-                                {"curve", {{"columns", {"strain", "force_per_width_kN_per_m"}}, {"rows", rows}}}};
+            nlohmann::json t = {
+                {"id", c.direction + "-" + std::to_string(static_cast<int>(c.speed_mm_min)) + "mm-" +
+                           std::to_string(static_cast<int>(c.temperature_C)) + "C-" + std::to_string(r + 1)},
+                {"kind", "tensile"},
+                {"standard", "ASTM-D6693-IV"},
+                {"speed_mm_min", c.speed_mm_min},
+                {"temperature_C", c.temperature_C},
+                {"curve", {{"columns", {"strain", "force_per_width_kN_per_m"}}, {"rows", rows}}}};
             if (!c.direction.empty()) t["direction"] = c.direction;
             tests.push_back(t);
         }
     }
     return {{"name", name},
-            {"material", {{"polymer", "HDPE"}, {"thickness_mm", 1.5}, {"description", "synthetic (tests/synthetic)"}}},
+            {"material",
+             {{"polymer", "HDPE"}, {"thickness_mm", 1.5}, {"description", "synthetic (tests/synthetic)"}}},
             {"tests", tests}};
 }
 

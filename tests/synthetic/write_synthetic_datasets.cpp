@@ -1,5 +1,5 @@
-// gmdem_synthetic_datasets DIR: writes the synthetic datasets the discrepancy tests use (one per hidden effect,
-// the null case, two effects together, and grip slack outside the vocabulary) as DIR/NAME.json, and a
+// gmdem_synthetic_datasets DIR: writes the synthetic datasets the discrepancy tests use (one per hidden
+// effect, the null case, two effects together, and grip slack outside the vocabulary) as DIR/NAME.json, and a
 // discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem discrepancy` can be run on
 // them by hand (tests/validate/discrepancy_table.py prints the table the README quotes).
 #include <filesystem>
@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
     std::vector<SyntheticCondition> directions;
     for (const char* d : {"MD", "XMD"})
         for (double v : {5.0, 50.0, 500.0}) directions.push_back({v, 23, d, 3});
-    const std::vector<SyntheticCondition> temperatures = {{50, 0, "MD", 3}, {50, 23, "MD", 3}, {50, 40, "MD", 3}, {50, 60, "MD", 3}};
+    const std::vector<SyntheticCondition> temperatures = {
+        {50, 0, "MD", 3}, {50, 23, "MD", 3}, {50, 40, "MD", 3}, {50, 60, "MD", 3}};
     struct Case {
         const char* name;
         SyntheticHdpe h;

@@ -39,7 +39,10 @@ PullResult pull_along(const Material& m, Vec3 dir, double v) {
     for (int i = 0; i < 5'000'000; ++i) {
         const double e = norm(sim.particles().position(1)) - 2 * kR;
         sim.step();
-        if (sim.broken_bonds() > 0) { r.broke = true; break; }
+        if (sim.broken_bonds() > 0) {
+            r.broke = true;
+            break;
+        }
         const double f = -dot(sim.group_force(kMoving), dir);
         if (i == 20) r.stiffness_N_m = f / e;
         r.peak_N = std::max(r.peak_N, f);
@@ -58,8 +61,8 @@ Material anisotropic_material(double a_stiffness, double a_strength, double md_r
     return m;
 }
 
-const double kKn = 3.0e9 * kR;            // eq. 6, equal spheres
-const double kFnMax = 1.0e9 * kR * kR;    // Cn min(R)^2
+const double kKn = 3.0e9 * kR;          // eq. 6, equal spheres
+const double kFnMax = 1.0e9 * kR * kR;  // Cn min(R)^2
 
 }  // namespace
 

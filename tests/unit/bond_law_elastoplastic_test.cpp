@@ -1,7 +1,7 @@
 // Two bonded spheres under the elastoplastic bond (engine/core/bond_law_elastoplastic.hpp) against the
-// law's closed forms: yield at Fy = yield_fraction Cn A, post-yield slope hardening_ratio Kn, elastic unloading
-// with Kn leaving u_p = (e - u_y)(1 - r), breakage at the ultimate plastic elongation or at Cn A, Jeon & Yoo's
-// pre-yield curve with initial tangent n x secant, and the paper's law at the defaults.
+// law's closed forms: yield at Fy = yield_fraction Cn A, post-yield slope hardening_ratio Kn, elastic
+// unloading with Kn leaving u_p = (e - u_y)(1 - r), breakage at the ultimate plastic elongation or at Cn A,
+// Jeon & Yoo's pre-yield curve with initial tangent n x secant, and the paper's law at the defaults.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -101,25 +101,33 @@ TEST(ElastoplasticBond, UnloadsWithKnAndKeepsThePlasticElongation) {
     TwoSpheresPull t(plastic_material(0.5, r, 10.0));
     const double kn = t.kn(), fy = 0.5 * t.fn_max(), uy = fy / kn;
     Sample top;
-    t.run(0.01, [&](const Sample& s) { top = s; return s.e > 2 * uy; });
+    t.run(0.01, [&](const Sample& s) {
+        top = s;
+        return s.e > 2 * uy;
+    });
     double up = 0, max_err = 0;
     Sample last;
     // Back past zero force into compression: F = Kn (e - u_p) all the way (YADE: Fn = Kn (un - unp)). The
     // first step of the reversal still computes its force at the turning point, on the backbone.
     t.run(-0.01, [&](const Sample& s) {
-        if (up == 0) { up = t.up(); top = s; return false; }
+        if (up == 0) {
+            up = t.up();
+            top = s;
+            return false;
+        }
         max_err = std::max(max_err, std::abs(s.f - kn * (s.e - up)));
         last = s;
         return s.e < up - 0.5 * uy;
     });
     EXPECT_LT(max_err, 1e-9 * fy);
-    EXPECT_LT(last.f, 0);                   // the bond now pushes: residual elongation u_p
-    EXPECT_DOUBLE_EQ(t.up(), up);           // unloading leaves u_p unchanged
+    EXPECT_LT(last.f, 0);          // the bond now pushes: residual elongation u_p
+    EXPECT_DOUBLE_EQ(t.up(), up);  // unloading leaves u_p unchanged
     EXPECT_NEAR(up, (top.e - uy) * (1 - r), 1e-12 * uy);
     // Reloading rejoins the backbone where it left it, at F = f_top.
     double rejoin_err = 0;
     t.run(0.01, [&](const Sample& s) {
-        if (s.e > top.e + 0.1 * uy) rejoin_err = std::max(rejoin_err, std::abs(s.f - (fy + r * kn * (s.e - uy))));
+        if (s.e > top.e + 0.1 * uy)
+            rejoin_err = std::max(rejoin_err, std::abs(s.f - (fy + r * kn * (s.e - uy))));
         return s.e > top.e + 0.5 * uy;
     });
     EXPECT_LT(rejoin_err, 1e-9 * fy);
@@ -131,7 +139,7 @@ TEST(ElastoplasticBond, BreaksAtTheUltimatePlasticElongation) {
     TwoSpheresPull t(plastic_material(0.5, r, ult));
     const double kn = t.kn(), fy = 0.5 * t.fn_max(), uy = fy / kn;
     const double up_break = ult * 2 * kR;
-    const double e_break = uy + up_break / (1 - r);  // u_p = (e - u_y)(1 - r) reaches its limit
+    const double e_break = uy + up_break / (1 - r);       // u_p = (e - u_y)(1 - r) reaches its limit
     ASSERT_LT(fy + r * kn * (e_break - uy), t.fn_max());  // the ductile limit governs, not Cn A
     const double v = 0.01;
     const bool intact = t.run(v, [](const Sample&) { return false; });
@@ -146,7 +154,10 @@ TEST(ElastoplasticBond, BreaksWhenHardeningReachesCnA) {
     const double e_break = uy + (t.fn_max() - fy) / (r * kn);  // eq. 10 on the hardening branch
     const double v = 0.01;
     double peak = 0;
-    const bool intact = t.run(v, [&](const Sample& s) { peak = std::max(peak, s.f); return false; });
+    const bool intact = t.run(v, [&](const Sample& s) {
+        peak = std::max(peak, s.f);
+        return false;
+    });
     EXPECT_FALSE(intact);
     EXPECT_LE(peak, t.fn_max() * (1 + 1e-12));
     EXPECT_GT(peak, t.fn_max() - r * kn * v * t.sim->dt() * 1.01);
@@ -160,18 +171,23 @@ TEST(ElastoplasticBond, PreYieldExponentGivesInitialTangentNTimesSecant) {
     double initial_tangent = 0, max_err = 0, at_yield = 0;
     t.run(0.005, [&](const Sample& s) {
         if (initial_tangent == 0 && s.e > 1e-3 * uy) initial_tangent = s.f / s.e;
-        if (s.e <= uy) max_err = std::max(max_err, std::abs(s.f - fy * (1 - std::pow((uy - s.e) / uy, n))));
-        else if (at_yield == 0) at_yield = s.f;
+        if (s.e <= uy)
+            max_err = std::max(max_err, std::abs(s.f - fy * (1 - std::pow((uy - s.e) / uy, n))));
+        else if (at_yield == 0)
+            at_yield = s.f;
         return s.e > 1.5 * uy;
     });
     const double secant = fy / uy;
     EXPECT_NEAR(initial_tangent / secant, n, 0.01 * n);  // slope of the first 0.1 % of u_y
-    EXPECT_LT(max_err, 1e-9 * fy);                      // Jeon & Yoo's curve throughout
-    EXPECT_NEAR(at_yield, fy, 1e-6 * fy);               // secant to yield is still Kn: yield point unmoved
+    EXPECT_LT(max_err, 1e-9 * fy);                       // Jeon & Yoo's curve throughout
+    EXPECT_NEAR(at_yield, fy, 1e-6 * fy);                // secant to yield is still Kn: yield point unmoved
     // Unloading from the curved branch is linear with the initial tangent n Kn.
     double up = 0, unload_err = 0;
     t.run(-0.005, [&](const Sample& s) {
-        if (up == 0) { up = t.up(); return false; }  // the turning point is still on the curve
+        if (up == 0) {
+            up = t.up();
+            return false;
+        }  // the turning point is still on the curve
         unload_err = std::max(unload_err, std::abs(s.f - n * kn * (s.e - up)));
         return s.e < uy;
     });
@@ -184,7 +200,10 @@ TEST(ElastoplasticBond, DefaultsAreThePapersLaw) {
     TwoSpheresPull t(m);
     const double v = 0.1;
     double peak_plastic = 0;
-    EXPECT_FALSE(t.run(v, [&](const Sample& s) { peak_plastic = std::max(peak_plastic, s.f); return false; }));
+    EXPECT_FALSE(t.run(v, [&](const Sample& s) {
+        peak_plastic = std::max(peak_plastic, s.f);
+        return false;
+    }));
     PaperModel paper(paper_material(), two_spheres(kR), t.o);
     paper.set_group_velocity(kMoving, {v, 0, 0});
     double peak_paper = 0;
@@ -197,8 +216,8 @@ TEST(ElastoplasticBond, DefaultsAreThePapersLaw) {
 }
 
 TEST(ElastoplasticBond, StripThroughRunJobAtDefaultsIsThePapersLaw) {
-    // Whole pipeline (parameters JSON -> registry -> run_job): the elastoplastic law at its defaults reproduces the
-    // paper's law on a lattice strip step for step.
+    // Whole pipeline (parameters JSON -> registry -> run_job): the elastoplastic law at its defaults
+    // reproduces the paper's law on a lattice strip step for step.
     nlohmann::json paper = small_tensile_job();
     nlohmann::json plastic = paper;
     plastic["parameters"]["inline"]["bond_law"] = "elastoplastic";

@@ -1,7 +1,7 @@
-// The rate- and temperature-dependent bond (engine/core/bond_law_rate_dependent.hpp) and the test conditions it
-// reads (engine/io/test_conditions.hpp), on two bonded spheres: strength and stiffness at strain rate r are the
-// base law's times (r / r_ref)^m, the NUMERICAL loading speed changes neither, and a temperature T shifts them by
-// 1 + c (T - T_ref).
+// The rate- and temperature-dependent bond (engine/core/bond_law_rate_dependent.hpp) and the test conditions
+// it reads (engine/io/test_conditions.hpp), on two bonded spheres: strength and stiffness at strain rate r
+// are the base law's times (r / r_ref)^m, the NUMERICAL loading speed changes neither, and a temperature T
+// shifts them by 1 + c (T - T_ref).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,7 +38,10 @@ PullResult pull(const Material& m, double v) {
     for (int i = 0; i < 5'000'000; ++i) {
         const double e = sim.particles().x[1] - 2 * kR;
         sim.step();
-        if (sim.broken_bonds() > 0) { r.broke = true; break; }
+        if (sim.broken_bonds() > 0) {
+            r.broke = true;
+            break;
+        }
         const double f = -sim.group_force(kMoving).x;
         if (i == 20) r.stiffness_N_m = f / e;
         r.peak_N = std::max(r.peak_N, f);
@@ -57,9 +60,10 @@ Material rate_material(double m_strength, double m_stiffness, double rate_over_r
 }
 
 nlohmann::json tensile_job(double physical_mm_min, double numerical_mm_s) {
-    return {{"kind", "tensile"},
-            {"specimen", {{"shape", "astm-d6693-iv"}}},
-            {"loading", {{"physical_speed_mm_min", physical_mm_min}, {"numerical_speed_mm_s", numerical_mm_s}}}};
+    return {
+        {"kind", "tensile"},
+        {"specimen", {{"shape", "astm-d6693-iv"}}},
+        {"loading", {{"physical_speed_mm_min", physical_mm_min}, {"numerical_speed_mm_s", numerical_mm_s}}}};
 }
 
 }  // namespace
@@ -77,14 +81,15 @@ TEST(RateDependentBond, StrengthAndStiffnessFollowThePowerLaw) {
 }
 
 TEST(RateDependentBond, NumericalSpeedDoesNotChangeIt) {
-    // The same lab test simulated at two numerical speeds: the conditions, the bond constants and the break force
-    // are the same (the break force to within one step's force increment, the only trace of the speed).
+    // The same lab test simulated at two numerical speeds: the conditions, the bond constants and the break
+    // force are the same (the break force to within one step's force increment, the only trace of the speed).
     Material m = rate_material(0.1, 0.05, 1);
     Material slow = m, fast = m;
     io::apply_test_conditions(slow, tensile_job(500, 50), 33e-3);
     io::apply_test_conditions(fast, tensile_job(500, 2000), 33e-3);
     EXPECT_EQ(slow.conditions.physical_strain_rate_per_s, fast.conditions.physical_strain_rate_per_s);
-    EXPECT_DOUBLE_EQ(slow.conditions.physical_strain_rate_per_s, 500e-3 / 60 / 33e-3);  // 10 x D6693's 50 mm/min
+    EXPECT_DOUBLE_EQ(slow.conditions.physical_strain_rate_per_s,
+                     500e-3 / 60 / 33e-3);  // 10 x D6693's 50 mm/min
     const auto cs = RateDependentBrittleLaw::constants(slow, kR, kR, {1, 0, 0});
     const auto cf = RateDependentBrittleLaw::constants(fast, kR, kR, {1, 0, 0});
     EXPECT_TRUE(cs == cf);
@@ -153,7 +158,8 @@ TEST(TestConditions, PunctureRateIsSpeedOverTheFreeSpan) {
     nlohmann::json job = {{"kind", "puncture"}, {"specimen", {{"shape", "astm-d4833-disc"}}}};
     Material m = paper_material();
     io::apply_test_conditions(m, job, 0);
-    EXPECT_DOUBLE_EQ(m.conditions.physical_strain_rate_per_s, 300e-3 / 60 / 18.5e-3);  // 300 mm/min, (45 - 8) / 2
+    EXPECT_DOUBLE_EQ(m.conditions.physical_strain_rate_per_s,
+                     300e-3 / 60 / 18.5e-3);  // 300 mm/min, (45 - 8) / 2
     job["loading"]["physical_speed_mm_min"] = 30;
     job["probe"]["diameter_mm"] = 5;
     io::apply_test_conditions(m, job, 0);
@@ -175,12 +181,20 @@ TEST(TestConditions, TemperatureAndDirection) {
 }
 
 TEST(TestConditions, MaterialFromJsonReadsTheExtensionParameters) {
-    const nlohmann::json p = {{"bond_law", "elastoplastic+rate-dependent"}, {"particle_modulus_Pa", 3e9},
-                              {"density_kg_m3", 940}, {"normal_cohesion_Pa", 1e9}, {"shear_cohesion_Pa", 1e9},
-                              {"yield_fraction", 0.6}, {"hardening_ratio", -0.1}, {"ultimate_plastic_strain", 2.0},
-                              {"nonlinearity_exponent", 4}, {"rate_exponent_strength", 0.05},
-                              {"rate_exponent_stiffness", 0.03}, {"reference_strain_rate_per_s", 0.01},
-                              {"temperature_coefficient_strength_per_C", -0.007}, {"reference_temperature_C", 20}};
+    const nlohmann::json p = {{"bond_law", "elastoplastic+rate-dependent"},
+                              {"particle_modulus_Pa", 3e9},
+                              {"density_kg_m3", 940},
+                              {"normal_cohesion_Pa", 1e9},
+                              {"shear_cohesion_Pa", 1e9},
+                              {"yield_fraction", 0.6},
+                              {"hardening_ratio", -0.1},
+                              {"ultimate_plastic_strain", 2.0},
+                              {"nonlinearity_exponent", 4},
+                              {"rate_exponent_strength", 0.05},
+                              {"rate_exponent_stiffness", 0.03},
+                              {"reference_strain_rate_per_s", 0.01},
+                              {"temperature_coefficient_strength_per_C", -0.007},
+                              {"reference_temperature_C", 20}};
     const Material m = io::material_from_json(p);
     EXPECT_EQ(m.bond_law, "elastoplastic+rate-dependent");
     EXPECT_EQ(m.yield_fraction, 0.6);
@@ -197,9 +211,10 @@ TEST(TestConditions, MaterialFromJsonReadsTheExtensionParameters) {
     bad["hardening_ratio"] = 1.0;
     EXPECT_THROW(io::material_from_json(bad), io::JobError);
     // Every registered law builds a simulation under its own name.
-    for (const std::string name : {"elastoplastic", "rate-dependent", "anisotropic", "elastoplastic+rate-dependent",
-                                   "elastoplastic+anisotropic", "rate-dependent+anisotropic",
-                                   "elastoplastic+rate-dependent+anisotropic"}) {
+    for (const std::string name :
+         {"elastoplastic", "rate-dependent", "anisotropic", "elastoplastic+rate-dependent",
+          "elastoplastic+anisotropic", "rate-dependent+anisotropic",
+          "elastoplastic+rate-dependent+anisotropic"}) {
         Material mm = m;
         mm.bond_law = name;
         EXPECT_EQ(make_simulation(mm, two_spheres(kR), {})->law_name(), name);

@@ -12,9 +12,9 @@ namespace {
 constexpr double kR = 0.15e-3;  // 0.3 mm spheres
 
 struct PullResult {
-    double peak_force = 0;       // largest bond force seen while intact [N]
-    double stretch_at_break = 0; // B's displacement when the bond broke [m]
-    double force_at_small = 0;   // force at a small displacement u_small
+    double peak_force = 0;        // largest bond force seen while intact [N]
+    double stretch_at_break = 0;  // B's displacement when the bond broke [m]
+    double force_at_small = 0;    // force at a small displacement u_small
     double u_small = 0;
     bool broke = false;
 };
@@ -40,7 +40,10 @@ PullResult pull(const Material& m, Vec3 v, int max_steps) {
             break;
         }
         r.peak_force = std::max(r.peak_force, mag);
-        if (i == 20) { r.force_at_small = mag; r.u_small = norm(u); }
+        if (i == 20) {
+            r.force_at_small = mag;
+            r.u_small = norm(u);
+        }
     }
     return r;
 }
@@ -78,7 +81,8 @@ TEST(TwoSpheres, PaperAreaConventionIsPiTimesStronger) {
     Material m = paper_material();
     m.normal_cohesion_Pa = 1e8;
     m.adhesion_area = AdhesionArea::Paper;
-    const double fn_max = m.normal_cohesion_Pa * std::numbers::pi * kR * kR;  // A = pi Rc^2 (text under eq. 11)
+    const double fn_max =
+        m.normal_cohesion_Pa * std::numbers::pi * kR * kR;  // A = pi Rc^2 (text under eq. 11)
     const double kn = m.particle_modulus_Pa * kR;
     const double v = 0.1;
     const PullResult r = pull(m, {v, 0, 0}, 2'000'000);
@@ -90,8 +94,8 @@ TEST(TwoSpheres, PaperAreaConventionIsPiTimesStronger) {
 
 TEST(TwoSpheres, ShearStiffnessIsAlphaKnAndBreaksAtCsA) {
     Material m = paper_material();
-    m.shear_cohesion_Pa = 1e6;   // small strength: the pair rotates little before breaking
-    m.normal_cohesion_Pa = 1e12; // tension never governs
+    m.shear_cohesion_Pa = 1e6;    // small strength: the pair rotates little before breaking
+    m.normal_cohesion_Pa = 1e12;  // tension never governs
     const double kn = m.particle_modulus_Pa * kR, ks = m.stiffness_ratio * kn;
     const double fs_max = m.shear_cohesion_Pa * kR * kR;
     const double v = 1e-3;
@@ -104,7 +108,8 @@ TEST(TwoSpheres, ShearStiffnessIsAlphaKnAndBreaksAtCsA) {
 }
 
 TEST(TwoSpheres, FrictionRaisesShearStrengthUnderCompression) {
-    // eq. 11: Fs <= Fn tan(phi) + Cs A. Compress first, then shear: the break happens later by Fn tan(phi) / Ks.
+    // eq. 11: Fs <= Fn tan(phi) + Cs A. Compress first, then shear: the break happens later by Fn tan(phi) /
+    // Ks.
     Material m = paper_material();
     m.shear_cohesion_Pa = 1e6;
     m.normal_cohesion_Pa = 1e12;

@@ -12,7 +12,8 @@ using nlohmann::json;
 TEST(CalibrateCli, SmallExampleConverges) {
     ScratchDir dir("calibrate-ok");
     const auto out = dir.path / "out";
-    const auto r = run_cli({"calibrate", (kExamples / "calibration-small.json").string(), "--out", out.string(), "-j", "2", "-q"},
+    const auto r = run_cli({"calibrate", (kExamples / "calibration-small.json").string(), "--out",
+                            out.string(), "-j", "2", "-q"},
                            dir.path);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json result = json::parse(slurp(out / "result.json"));
@@ -34,7 +35,9 @@ TEST(CalibrateCli, BadInputIsExitTwo) {
     auto r = run_cli({"calibrate", f.string(), "--out", (dir.path / "out").string()}, dir.path);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("/targets"), std::string::npos) << r.err;
-    r = run_cli({"calibrate", (kExamples / "sweep-small.json").string(), "--out", (dir.path / "out").string()}, dir.path);
+    r = run_cli(
+        {"calibrate", (kExamples / "sweep-small.json").string(), "--out", (dir.path / "out").string()},
+        dir.path);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.path / "out"));
 }

@@ -37,7 +37,9 @@ json targets_at(const AnalyticSheet& sheet, double E, double C, bool with_modulu
 
 TEST(CalibrationFake, RecoversTheAnalyticAnswerWithModulus) {
     AnalyticSheet sheet;
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"targets", targets_at(sheet, 2e9, 0.7e9, true)},
+    json spec = {{"kind", "calibration"},
+                 {"base", small_base()},
+                 {"targets", targets_at(sheet, 2e9, 0.7e9, true)},
                  {"initial", {{"particle_modulus_Pa", 3e9}, {"cohesion_Pa", 1e9}}},
                  {"tolerances", {{"modulus_relative", 1e-3}, {"yield_strength_relative", 1e-3}}}};
     const json r = run_calibration(spec, gmdem::testing::offline_preparer(), sheet.runner());
@@ -68,13 +70,16 @@ TEST(CalibrationFake, RecoversTheAnalyticAnswerWithModulus) {
 
 TEST(CalibrationFake, NoModulusCalibratesToTheSecantAndSaysSo) {
     AnalyticSheet sheet;
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"targets", targets_at(sheet, 2e9, 0.7e9, false)},
+    json spec = {{"kind", "calibration"},
+                 {"base", small_base()},
+                 {"targets", targets_at(sheet, 2e9, 0.7e9, false)},
                  {"tolerances", {{"modulus_relative", 1e-3}, {"yield_strength_relative", 1e-3}}}};
     const json r = run_calibration(spec, gmdem::testing::offline_preparer(), sheet.runner());
     ASSERT_EQ(r["status"], "converged");
     EXPECT_TRUE(r["specimen_targets"]["modulus_from_secant"].get<bool>());
     EXPECT_EQ(r["specimen_targets"]["modulus_metric"], "secant");
-    EXPECT_NE(r["specimen_targets"]["note"].get<std::string>().find("secant that joins the origin to the yield point"),
+    EXPECT_NE(r["specimen_targets"]["note"].get<std::string>().find(
+                  "secant that joins the origin to the yield point"),
               std::string::npos);
     EXPECT_NEAR(r["parameters"]["particle_modulus_Pa"].get<double>() / 2e9, 1.0, 5e-3);
     EXPECT_NEAR(r["parameters"]["normal_cohesion_Pa"].get<double>() / 0.7e9, 1.0, 5e-3);
@@ -89,7 +94,10 @@ TEST(CalibrationFake, ThicknessScalingAndPuncturePrediction) {
                     {"elongation_at_yield", s["elongation_at_yield"]},
                     {"puncture_resistance_N", 5 * 30 * 0.7 * 1.1},  // the fake predicts 10 % below
                     {"thickness_mm", 1.5}};
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"puncture", small_puncture()}, {"targets", targets}};
+    json spec = {{"kind", "calibration"},
+                 {"base", small_base()},
+                 {"puncture", small_puncture()},
+                 {"targets", targets}};
     const json r = run_calibration(spec, gmdem::testing::offline_preparer(), sheet.runner());
     ASSERT_EQ(r["status"], "converged");
     EXPECT_NEAR(r["specimen_targets"]["thickness_factor"].get<double>(), 0.2, 1e-12);
@@ -104,7 +112,9 @@ TEST(CalibrationFake, ThicknessScalingAndPuncturePrediction) {
 
 TEST(CalibrationFake, NonConvergenceFailsWithBestPointAndReason) {
     AnalyticSheet sheet;
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"targets", targets_at(sheet, 2e9, 0.7e9, true)},
+    json spec = {{"kind", "calibration"},
+                 {"base", small_base()},
+                 {"targets", targets_at(sheet, 2e9, 0.7e9, true)},
                  {"initial", {{"particle_modulus_Pa", 30e9}, {"cohesion_Pa", 1e9}}},
                  {"tolerances", {{"modulus_relative", 1e-9}, {"yield_strength_relative", 1e-9}}},
                  {"max_iterations_per_parameter", 1}};
@@ -131,7 +141,8 @@ TEST(CalibrationFake, FailedChildFailsTheCalibration) {
             throw gmdem::io::JobError("unstable at step 12");
         return inner(job, label);
     };
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"targets", targets_at(sheet, 2e9, 0.7e9, true)}};
+    json spec = {
+        {"kind", "calibration"}, {"base", small_base()}, {"targets", targets_at(sheet, 2e9, 0.7e9, true)}};
     try {
         run_calibration(spec, gmdem::testing::offline_preparer(), runner);
         FAIL() << "expected CalibrationFailed";
@@ -143,12 +154,19 @@ TEST(CalibrationFake, FailedChildFailsTheCalibration) {
 
 TEST(CalibrationFake, BadSpecFailsBeforeAnyRun) {
     AnalyticSheet sheet;
-    json spec = {{"kind", "calibration"}, {"base", small_base()}, {"targets", {{"yield_strength_kN_per_m", 1}}}};
-    EXPECT_THROW(run_calibration(spec, gmdem::testing::offline_preparer(), sheet.runner()), CalibrationFailed);
-    json punct = {{"kind", "calibration"}, {"base", small_base()},
-                  {"targets", {{"yield_strength_kN_per_m", 1}, {"elongation_at_yield", 0.1}, {"thickness_mm", 1},
-                               {"puncture_resistance_N", 5}}}};
-    EXPECT_THROW(run_calibration(punct, gmdem::testing::offline_preparer(), sheet.runner()), CalibrationFailed);
+    json spec = {
+        {"kind", "calibration"}, {"base", small_base()}, {"targets", {{"yield_strength_kN_per_m", 1}}}};
+    EXPECT_THROW(run_calibration(spec, gmdem::testing::offline_preparer(), sheet.runner()),
+                 CalibrationFailed);
+    json punct = {{"kind", "calibration"},
+                  {"base", small_base()},
+                  {"targets",
+                   {{"yield_strength_kN_per_m", 1},
+                    {"elongation_at_yield", 0.1},
+                    {"thickness_mm", 1},
+                    {"puncture_resistance_N", 5}}}};
+    EXPECT_THROW(run_calibration(punct, gmdem::testing::offline_preparer(), sheet.runner()),
+                 CalibrationFailed);
     EXPECT_EQ(sheet.runs, 0);
 }
 

@@ -24,21 +24,24 @@ TEST(CalibrationRealStrip, RecoversKnownParametersFromTheirOwnTargets) {
     json spec = {{"kind", "calibration"},
                  {"label", "strip recovers 2e9 / 0.7e9"},
                  {"base", gmdem::testing::small_tensile_job(3e9, 1e9)},
-                 {"targets", {{"yield_strength_kN_per_m", truth["yield_strength_kN_per_m"]},
-                              {"elongation_at_yield", truth["elongation_at_yield"]},
-                              {"thickness_mm", t_mm}}},
+                 {"targets",
+                  {{"yield_strength_kN_per_m", truth["yield_strength_kN_per_m"]},
+                   {"elongation_at_yield", truth["elongation_at_yield"]},
+                   {"thickness_mm", t_mm}}},
                  {"tolerances", {{"modulus_relative", 0.005}, {"yield_strength_relative", 0.005}}}};
     const json r = gmdem::analysis::run_calibration(spec, gmdem::testing::offline_preparer(), runner);
     ASSERT_EQ(r["status"], "converged");
     const double E = r["parameters"]["particle_modulus_Pa"].get<double>();
     const double C = r["parameters"]["normal_cohesion_Pa"].get<double>();
     std::printf("recovered E_i = %.5g Pa (%.2f %%), Cn = Cs = %.5g Pa (%.2f %%), %d runs, %.1f s\n", E,
-                100 * (E / 2e9 - 1), C, 100 * (C / 0.7e9 - 1), r["provenance"]["iterations"]["runs"].get<int>(),
+                100 * (E / 2e9 - 1), C, 100 * (C / 0.7e9 - 1),
+                r["provenance"]["iterations"]["runs"].get<int>(),
                 r["provenance"]["wall_seconds"].get<double>());
     for (const auto& s : r["searches"])
         for (const auto& p : s["points"])
-            std::printf("  %s round %d: %.5g -> %.5g (%+.3f %%) %s\n", s["parameter"].get<std::string>().c_str(),
-                        s["round"].get<int>(), p["parameter"].get<double>(), p["response"].get<double>(),
+            std::printf("  %s round %d: %.5g -> %.5g (%+.3f %%) %s\n",
+                        s["parameter"].get<std::string>().c_str(), s["round"].get<int>(),
+                        p["parameter"].get<double>(), p["response"].get<double>(),
                         100 * p["relative_error"].get<double>(), p["step"].get<std::string>().c_str());
     EXPECT_NEAR(E / 2e9, 1.0, 0.02);
     EXPECT_NEAR(C / 0.7e9, 1.0, 0.02);
@@ -56,10 +59,11 @@ TEST(CalibrationRealStrip, GivenModulusAndProportionalThicknessScaling) {
     const double t_mm = truth["specimen"]["nominal_thickness_mm"].get<double>();
     json spec = {{"kind", "calibration"},
                  {"base", gmdem::testing::small_tensile_job(3e9, 1e9)},
-                 {"targets", {{"yield_strength_kN_per_m", 5 * truth["yield_strength_kN_per_m"].get<double>()},
-                              {"elongation_at_yield", truth["elongation_at_yield"]},
-                              {"modulus_MPa", truth["initial_modulus_MPa"]},
-                              {"thickness_mm", 5 * t_mm}}},
+                 {"targets",
+                  {{"yield_strength_kN_per_m", 5 * truth["yield_strength_kN_per_m"].get<double>()},
+                   {"elongation_at_yield", truth["elongation_at_yield"]},
+                   {"modulus_MPa", truth["initial_modulus_MPa"]},
+                   {"thickness_mm", 5 * t_mm}}},
                  {"tolerances", {{"modulus_relative", 0.005}, {"yield_strength_relative", 0.005}}}};
     const json r = gmdem::analysis::run_calibration(spec, gmdem::testing::offline_preparer(), runner);
     ASSERT_EQ(r["status"], "converged");
@@ -67,8 +71,9 @@ TEST(CalibrationRealStrip, GivenModulusAndProportionalThicknessScaling) {
     EXPECT_EQ(r["specimen_targets"]["modulus_metric"], "initial");
     const double E = r["parameters"]["particle_modulus_Pa"].get<double>();
     const double C = r["parameters"]["normal_cohesion_Pa"].get<double>();
-    std::printf("recovered (given modulus) E_i = %.5g Pa (%.2f %%), Cn = Cs = %.5g Pa (%.2f %%), %d runs\n", E,
-                100 * (E / 2e9 - 1), C, 100 * (C / 0.7e9 - 1), r["provenance"]["iterations"]["runs"].get<int>());
+    std::printf("recovered (given modulus) E_i = %.5g Pa (%.2f %%), Cn = Cs = %.5g Pa (%.2f %%), %d runs\n",
+                E, 100 * (E / 2e9 - 1), C, 100 * (C / 0.7e9 - 1),
+                r["provenance"]["iterations"]["runs"].get<int>());
     EXPECT_NEAR(E / 2e9, 1.0, 0.02);
     EXPECT_NEAR(C / 0.7e9, 1.0, 0.02);
 }

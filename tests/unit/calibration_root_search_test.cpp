@@ -21,7 +21,10 @@ RootSearchOptions opts(double target, double tol = 0.01, int max_evaluations = 8
 
 TEST(RootSearch, ProportionalResponseConvergesInOneStep) {
     int n = 0;
-    auto f = [&](double p) { ++n; return 40.0 * p; };
+    auto f = [&](double p) {
+        ++n;
+        return 40.0 * p;
+    };
     const auto r = root_search(f, 3.0, 120.0, opts(80.0));
     ASSERT_TRUE(r.converged) << r.reason;
     EXPECT_NEAR(r.best.parameter, 2.0, 2.0 * 1e-12);
@@ -43,7 +46,10 @@ TEST(RootSearch, MildlyNonlinearResponseConvergesInFewRuns) {
 
 TEST(RootSearch, StartWithinToleranceNeedsNoRun) {
     int n = 0;
-    auto f = [&](double p) { ++n; return p; };
+    auto f = [&](double p) {
+        ++n;
+        return p;
+    };
     const auto r = root_search(f, 1.0, 1.005, opts(1.0));
     EXPECT_TRUE(r.converged);
     EXPECT_EQ(r.evaluations, 0);

@@ -16,7 +16,8 @@ json example(const char* name) {
 
 std::string errors_of(const json& doc) {
     std::string s;
-    for (const auto& e : gmdem::testing::schema_registry().validate("job", doc)) s += gmdem::io::format_error(e) + "\n";
+    for (const auto& e : gmdem::testing::schema_registry().validate("job", doc))
+        s += gmdem::io::format_error(e) + "\n";
     return s;
 }
 

@@ -21,8 +21,8 @@ inline const io::SchemaRegistry& schema_registry() {
 }
 
 inline analysis::ChildPreparer offline_preparer() {
-    return analysis::make_child_preparer(&schema_registry(),
-                                         io::directory_parameter_sets(kSchemaDir / "parameter-sets", &schema_registry()));
+    return analysis::make_child_preparer(
+        &schema_registry(), io::directory_parameter_sets(kSchemaDir / "parameter-sets", &schema_registry()));
 }
 
 // An analytic sheet: modulus = k E^0.93 (1 + 0.03 Cn), peak = c Cn^0.96 (1 + 0.02 E) (E, Cn in GPa), linear
@@ -38,8 +38,11 @@ struct AnalyticSheet {
         const double modulus = k_MPa * std::pow(e, modulus_exponent) * (1 + 0.03 * c);
         const double yield = c_kN_per_m * std::pow(c, peak_exponent) * (1 + 0.02 * e);
         const double elongation = yield / thickness_mm / modulus;
-        nlohmann::json s = {{"kind", kind}, {"specimen", {{"nominal_thickness_mm", thickness_mm}}}, {"steps", 1000},
-                            {"wall_seconds", 0.01}, {"broken_bonds", 10}};
+        nlohmann::json s = {{"kind", kind},
+                            {"specimen", {{"nominal_thickness_mm", thickness_mm}}},
+                            {"steps", 1000},
+                            {"wall_seconds", 0.01},
+                            {"broken_bonds", 10}};
         if (kind == "tensile") {
             s["peak_force_N"] = yield * width_mm;
             s["yield_strength_kN_per_m"] = yield;
@@ -58,8 +61,8 @@ struct AnalyticSheet {
         return [this](const nlohmann::json& job, const std::string&) {
             ++runs;
             const auto& p = job.at("parameters").at("inline");
-            return summary(p.at("particle_modulus_Pa").get<double>(), p.at("normal_cohesion_Pa").get<double>(),
-                           job.at("kind").get<std::string>());
+            return summary(p.at("particle_modulus_Pa").get<double>(),
+                           p.at("normal_cohesion_Pa").get<double>(), job.at("kind").get<std::string>());
         };
     }
 };

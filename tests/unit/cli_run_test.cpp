@@ -19,8 +19,9 @@ bool no_staging_left(const std::filesystem::path& dir) {
 TEST(CliRun, SmallTensileWritesTheResultFolder) {
     ScratchDir scratch("run-tensile");
     const auto out = scratch.path / "result";
-    const auto r = run_cli({"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "--threads", "2"},
-                           scratch.path);
+    const auto r =
+        run_cli({"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "--threads", "2"},
+                scratch.path);
     if (r.exit_code != 0 && r.err.find("not implemented") != std::string::npos) GTEST_SKIP() << r.err;
     ASSERT_EQ(r.exit_code, 0) << r.err;
 
@@ -40,12 +41,14 @@ TEST(CliRun, SmallTensileWritesTheResultFolder) {
     EXPECT_TRUE(no_staging_left(scratch.path));
 
     // An existing folder is refused without --force (exit 2, untouched) and replaced with it.
-    const auto again = run_cli({"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "-q"}, scratch.path);
+    const auto again = run_cli(
+        {"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "-q"}, scratch.path);
     EXPECT_EQ(again.exit_code, 2);
     EXPECT_NE(again.err.find("already exists"), std::string::npos) << again.err;
     EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
     const auto forced =
-        run_cli({"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "--force", "-q"}, scratch.path);
+        run_cli({"run", (kExamples / "tensile-small.json").string(), "--out", out.string(), "--force", "-q"},
+                scratch.path);
     EXPECT_EQ(forced.exit_code, 0) << forced.err;
     EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
     EXPECT_TRUE(no_staging_left(scratch.path));

@@ -40,7 +40,8 @@ TEST(CliSpecimen, SmallPunctureDisc) {
 
 TEST(CliSpecimen, PaperBlockMatchesThePapersCount) {
     ScratchDir scratch("specimen-paper");
-    const auto r = run_cli({"specimen", (kExamples / "paper-block-tensile-1layer.json").string()}, scratch.path);
+    const auto r =
+        run_cli({"specimen", (kExamples / "paper-block-tensile-1layer.json").string()}, scratch.path);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NEAR(json::parse(r.out)["particles"].get<double>() / 28564.0, 1.0, 0.02);
 }

@@ -79,6 +79,8 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::filesy
     return r;
 }
 
-inline nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(slurp(p)); }
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+    return nlohmann::json::parse(slurp(p));
+}
 
 }  // namespace gmdem_test

@@ -10,7 +10,9 @@ namespace {
 using namespace gmdem_test;
 using nlohmann::json;
 
-json small_tensile() { return read_json(kExamples / "tensile-small.json"); }
+json small_tensile() {
+    return read_json(kExamples / "tensile-small.json");
+}
 
 TEST(CliValidate, EveryExamplePrintsOk) {
     ScratchDir scratch("validate-ok");
@@ -46,17 +48,26 @@ TEST(CliValidate, BadInputCases) {
     const Case cases[] = {
         {"unknown key", [](json& j) { j["loading"]["sped"] = 1; }, "/loading/sped"},
         {"negative size", [](json& j) { j["specimen"]["length_mm"] = -1; }, "/specimen/length_mm"},
-        {"zero speed", [](json& j) { j["loading"]["numerical_speed_mm_s"] = 0; }, "/loading/numerical_speed_mm_s"},
-        {"wrong type", [](json& j) { j["specimen"]["sphere_diameter_mm"] = "0.3"; }, "/specimen/sphere_diameter_mm"},
+        {"zero speed", [](json& j) { j["loading"]["numerical_speed_mm_s"] = 0; },
+         "/loading/numerical_speed_mm_s"},
+        {"wrong type", [](json& j) { j["specimen"]["sphere_diameter_mm"] = "0.3"; },
+         "/specimen/sphere_diameter_mm"},
         {"missing kind", [](json& j) { j.erase("kind"); }, "/kind"},
         {"unknown kind", [](json& j) { j["kind"] = "shear"; }, "/kind"},
         {"unknown parameter set", [](json& j) { j["parameters"] = "no-such-set"; }, "/parameters"},
-        {"over the sphere limit", [](json& j) { j["specimen"]["layers"] = 64; j["specimen"]["width_mm"] = 900; j["specimen"]["length_mm"] = 900; },
+        {"over the sphere limit",
+         [](json& j) {
+             j["specimen"]["layers"] = 64;
+             j["specimen"]["width_mm"] = 900;
+             j["specimen"]["length_mm"] = 900;
+         },
          "/specimen"},
-        {"probe wider than the opening", [](json& j) {
+        {"probe wider than the opening",
+         [](json& j) {
              j = read_json(kExamples / "puncture-small.json");
              j["probe"]["diameter_mm"] = 12;
-         }, "/probe/diameter_mm"},
+         },
+         "/probe/diameter_mm"},
     };
     for (const auto& c : cases) {
         json j = small_tensile();
@@ -72,7 +83,8 @@ TEST(CliValidate, BadInputCases) {
 
 TEST(CliValidate, MaxParticlesOption) {
     ScratchDir scratch("validate-limit");
-    const auto r = run_cli({"validate", (kExamples / "tensile-small.json").string(), "--max-particles", "50"}, scratch.path);
+    const auto r = run_cli({"validate", (kExamples / "tensile-small.json").string(), "--max-particles", "50"},
+                           scratch.path);
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.out.find("/specimen: about"), std::string::npos) << r.out;
 }
@@ -122,7 +134,8 @@ TEST(CliValidate, UsageErrorsExit2) {
     ScratchDir scratch("usage");
     EXPECT_EQ(run_cli({}, scratch.path).exit_code, 2);
     EXPECT_EQ(run_cli({"frobnicate"}, scratch.path).exit_code, 2);
-    EXPECT_EQ(run_cli({"run", (kExamples / "tensile-small.json").string()}, scratch.path).exit_code, 2);  // no --out
+    EXPECT_EQ(run_cli({"run", (kExamples / "tensile-small.json").string()}, scratch.path).exit_code,
+              2);  // no --out
     EXPECT_EQ(run_cli({"--help"}, scratch.path).exit_code, 0);
 }
 

@@ -16,7 +16,8 @@ TEST(DiscrepancyCli, WritesReportOverlaysErrorsAndTheSelectedSet) {
     ScratchDir dir("discrepancy-ok");
     gmdem::testing::SyntheticHdpe h;
     h.rate_exponent = 0.06;
-    const json dataset = gmdem::testing::synthetic_dataset(h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}});
+    const json dataset =
+        gmdem::testing::synthetic_dataset(h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}});
     const auto f = dir.write_json("job.json", gmdem::testing::discrepancy_job(dataset));
     const auto out = dir.path / "out";
     const auto r = run_cli({"discrepancy", f.string(), "--out", out.string(), "-j", "1"}, dir.path);
@@ -35,13 +36,16 @@ TEST(DiscrepancyCli, WritesReportOverlaysErrorsAndTheSelectedSet) {
 TEST(DiscrepancyCli, BadInputIsExitTwoBeforeAnyRun) {
     ScratchDir dir("discrepancy-bad");
     const auto run = [&](const json& job) {
-        return run_cli({"discrepancy", dir.write_json("job.json", job).string(), "--out", (dir.path / "out").string()},
-                       dir.path);
+        return run_cli(
+            {"discrepancy", dir.write_json("job.json", job).string(), "--out", (dir.path / "out").string()},
+            dir.path);
     };
     auto r = run({{"kind", "discrepancy"}, {"dataset", "no-such-dataset"}});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("/dataset"), std::string::npos) << r.err;
-    r = run({{"kind", "discrepancy"}, {"dataset", "meidani2017-layfield-hdpe"}, {"options", {{"effects", {"magic"}}}}});
+    r = run({{"kind", "discrepancy"},
+             {"dataset", "meidani2017-layfield-hdpe"},
+             {"options", {{"effects", {"magic"}}}}});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("/options/effects/0"), std::string::npos) << r.err;
     r = run({{"kind", "discrepancy"}, {"dataset", "meidani2017-layfield-hdpe"}, {"start", "no-such-set"}});

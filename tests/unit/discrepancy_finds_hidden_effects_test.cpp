@@ -21,10 +21,12 @@ using gmdem::testing::SyntheticCondition;
 using gmdem::testing::SyntheticHdpe;
 using nlohmann::json;
 
-const std::vector<SyntheticCondition> kThreeSpeeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
+const std::vector<SyntheticCondition> kThreeSpeeds = {
+    {5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
 
 json analyse(const SyntheticHdpe& h, const std::vector<SyntheticCondition>& conditions) {
-    return run_discrepancy_in_process(gmdem::testing::discrepancy_job(gmdem::testing::synthetic_dataset(h, conditions)))
+    return run_discrepancy_in_process(
+               gmdem::testing::discrepancy_job(gmdem::testing::synthetic_dataset(h, conditions)))
         .result;
 }
 
@@ -85,7 +87,8 @@ TEST(Discrepancy, TemperatureDependenceIsNamedAloneAndItsCoefficientRecovered) {
     SyntheticHdpe h;
     h.temperature_coefficient_per_C = -0.008;  // -0.8 % per C (Amjadi & Fatemi 2020: 0.5 to 1 %)
     const json r = analyse(h, {{50, 0, "MD", 3}, {50, 23, "MD", 3}, {50, 40, "MD", 3}, {50, 60, "MD", 3}});
-    EXPECT_EQ(named_effects(r), std::vector<std::string>{"temperature_dependence"}) << r["candidates"].dump(1);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"temperature_dependence"})
+        << r["candidates"].dump(1);
     EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
     const json& f = finding(r, "temperature_dependence");
     EXPECT_NEAR(parameter(f, "temperature_coefficient_per_C"), -0.008, 0.1 * 0.008);
@@ -103,8 +106,8 @@ TEST(Discrepancy, AnisotropyIsNamedAloneAndTheMachineToCrossRatioRecovered) {
     EXPECT_EQ(named_effects(r), std::vector<std::string>{"anisotropy"}) << r["candidates"].dump(1);
     EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
     expect_halves_heldout_error(finding(r, "anisotropy"));
-    // The bond-level a is not the macroscopic ratio (the lattice redistributes): check the model's XMD/MD peak
-    // ratio against the generator's 0.85.
+    // The bond-level a is not the macroscopic ratio (the lattice redistributes): check the model's XMD/MD
+    // peak ratio against the generator's 0.85.
     const std::vector<double> peaks = measured_peaks(dataset);
     double md = 0, xmd = 0;
     for (std::size_t i = 0; i < peaks.size(); ++i) {
@@ -118,14 +121,17 @@ TEST(Discrepancy, PreYieldNonlinearityIsNamedAloneAndTheCurvatureRecovered) {
     SyntheticHdpe h;
     h.pre_yield_exponent = 3;  // initial tangent 3 x the secant to yield (Jeon & Yoo: n = 4 for HDPE)
     const json r = analyse(h, kThreeSpeeds);
-    EXPECT_EQ(named_effects(r), std::vector<std::string>{"pre_yield_nonlinearity"}) << r["candidates"].dump(1);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"pre_yield_nonlinearity"})
+        << r["candidates"].dump(1);
     EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
     const json& f = finding(r, "pre_yield_nonlinearity");
     EXPECT_NEAR(parameter(f, "nonlinearity_exponent"), 3.0, 0.2 * 3.0);
     expect_halves_heldout_error(f);
-    for (const auto& t : r["tests"]) {  // the linear baseline runs below the curved branch; the extension follows it
+    for (const auto& t :
+         r["tests"]) {  // the linear baseline runs below the curved branch; the extension follows it
         EXPECT_LT(t["baseline"]["mean_residual_by_region"]["initial"].get<double>(), -0.1) << t.dump();
-        EXPECT_LT(std::abs(t["selected"]["mean_residual_by_region"]["initial"].get<double>()), 0.04) << t.dump();
+        EXPECT_LT(std::abs(t["selected"]["mean_residual_by_region"]["initial"].get<double>()), 0.04)
+            << t.dump();
     }
 }
 
@@ -162,8 +168,9 @@ TEST(Discrepancy, AnEffectOutsideTheVocabularyComesBackUnexplainedWithWhereItIs)
     ASSERT_FALSE(r["unexplained"].empty());
     const json& u = r["unexplained"][0];
     EXPECT_EQ(u["where"]["region"], "initial");
-    EXPECT_GT(u["evidence"]["mean_residual_fraction_of_peak"].get<double>(), 0.0);  // the model is above the data
-    EXPECT_LT(u["where"]["to"].get<double>(), 0.12);                                 // before the yield point
+    EXPECT_GT(u["evidence"]["mean_residual_fraction_of_peak"].get<double>(),
+              0.0);                                   // the model is above the data
+    EXPECT_LT(u["where"]["to"].get<double>(), 0.12);  // before the yield point
 }
 
 TEST(Discrepancy, AReducedSpecimenRunsTheFitsOnlyWhenItReproducesTheFullOne) {
@@ -199,7 +206,8 @@ TEST(Discrepancy, ThePapersThreeSummaryValuesCannotNameACause) {
     EXPECT_TRUE(r["findings"].empty()) << r["findings"].dump(1);
     EXPECT_TRUE(r["noise_floor"]["source"].get<std::string>().starts_with("assumed"));
     const std::string support = r["data_support"].dump();
-    for (const char* why : {"No replicates", "Summary values only", "rate_dependence cannot", "anisotropy cannot"})
+    for (const char* why :
+         {"No replicates", "Summary values only", "rate_dependence cannot", "anisotropy cannot"})
         EXPECT_NE(support.find(why), std::string::npos) << why << " missing from " << support;
 }
 

@@ -51,17 +51,27 @@ TEST(FireLoading, SmallStripReachesTheDynamicPeakInFewerSteps) {
 // The case: the 1-layer Type IV with the parameters a discrepancy fit of the synthetic pre-yield data reached
 // (tests/synthetic: E_i 0.26 GPa, Cn = Cs 51 MPa, n 3.15), about 1.5 s.
 TEST(FireLoading, CurvedPreYieldBondsBreakCloseToTheLastEquilibrium) {
-    nlohmann::json job = {
-        {"kind", "tensile"},
-        {"parameters",
-         {{"inline",
-           {{"bond_law", "elastoplastic"}, {"nonlinearity_exponent", 3.15}, {"particle_modulus_Pa", 2.614e8},
-            {"normal_cohesion_Pa", 5.096e7}, {"shear_cohesion_Pa", 5.096e7}, {"density_kg_m3", 940},
-            {"stiffness_ratio", 0.3}}}}},
-        {"specimen",
-         {{"shape", "astm-d6693-iv"}, {"sphere_diameter_mm", 0.3}, {"layers", 1}, {"nominal_thickness_mm", 0.3},
-          {"grip_length_modeled_mm", 2.5}}},
-        {"loading", {{"method", "fire"}, {"numerical_speed_mm_s", 4000}, {"stop_force_fraction", 0.3}, {"max_strain", 0.6}}}};
+    nlohmann::json job = {{"kind", "tensile"},
+                          {"parameters",
+                           {{"inline",
+                             {{"bond_law", "elastoplastic"},
+                              {"nonlinearity_exponent", 3.15},
+                              {"particle_modulus_Pa", 2.614e8},
+                              {"normal_cohesion_Pa", 5.096e7},
+                              {"shear_cohesion_Pa", 5.096e7},
+                              {"density_kg_m3", 940},
+                              {"stiffness_ratio", 0.3}}}}},
+                          {"specimen",
+                           {{"shape", "astm-d6693-iv"},
+                            {"sphere_diameter_mm", 0.3},
+                            {"layers", 1},
+                            {"nominal_thickness_mm", 0.3},
+                            {"grip_length_modeled_mm", 2.5}}},
+                          {"loading",
+                           {{"method", "fire"},
+                            {"numerical_speed_mm_s", 4000},
+                            {"stop_force_fraction", 0.3},
+                            {"max_strain", 0.6}}}};
     const auto out = gmdem::io::run_job(job, gmdem::io::RunContext{});
     const auto& cols = out.curve["columns"];
     const auto col = [&](const std::string& name) {
@@ -72,13 +82,16 @@ TEST(FireLoading, CurvedPreYieldBondsBreakCloseToTheLastEquilibrium) {
     const std::size_t jd = col("displacement_mm"), jb = col("broken_bonds");
     double last_intact_mm = -1, first_broken_mm = -1;
     for (const auto& row : out.curve["rows"]) {
-        if (row[jb].get<double>() == 0) last_intact_mm = row[jd].get<double>();
-        else if (first_broken_mm < 0) first_broken_mm = row[jd].get<double>();
+        if (row[jb].get<double>() == 0)
+            last_intact_mm = row[jd].get<double>();
+        else if (first_broken_mm < 0)
+            first_broken_mm = row[jd].get<double>();
     }
     ASSERT_GT(last_intact_mm, 0);
     ASSERT_GT(first_broken_mm, last_intact_mm) << "the strip must break";
     EXPECT_LE(first_broken_mm - last_intact_mm, 0.005 * last_intact_mm)
-        << "last intact equilibrium at " << last_intact_mm << " mm, first breakage at " << first_broken_mm << " mm";
+        << "last intact equilibrium at " << last_intact_mm << " mm, first breakage at " << first_broken_mm
+        << " mm";
 }
 
 TEST(FireLoading, BadOptionsAreNamed) {

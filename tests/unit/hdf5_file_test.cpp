@@ -39,7 +39,8 @@ struct Raw {
     Raw& operator=(const Raw&) = delete;
 
     template <class T>
-    std::vector<T> read(const char* path, hid_t mem_type, hid_t expected_file_type, std::vector<hsize_t> shape) const {
+    std::vector<T> read(const char* path, hid_t mem_type, hid_t expected_file_type,
+                        std::vector<hsize_t> shape) const {
         const hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
         EXPECT_GE(d, 0) << path;
         const hid_t t = H5Dget_type(d);
@@ -103,9 +104,10 @@ struct Raw {
     }
 };
 
-// Redirects the process's stderr (fd 2) into a file while alive: HDF5's automatic error printing would go there.
+// Redirects the process's stderr (fd 2) into a file while alive: HDF5's automatic error printing would go
+// there.
 class StderrCapture {
-public:
+  public:
     explicit StderrCapture(fs::path file) : file_(std::move(file)) {
         std::fflush(stderr);
         saved_ = ::dup(2);
@@ -126,7 +128,7 @@ public:
         return fs::file_size(file_);
     }
 
-private:
+  private:
     fs::path file_;
     int saved_ = -1;
 };

@@ -126,7 +126,9 @@ struct LawCase {
 void PrintTo(const LawCase& c, std::ostream* os) {
     *os << c.law << (c.rotations ? ", rotations" : ", no rotations") << ", friction " << c.friction_rad
         << (c.avoid_granular_ratcheting ? "" : ", contact-point kinematics")
-        << (c.law.find("elastoplastic") != std::string::npos ? ", n " + std::to_string(c.nonlinearity_exponent) : "");
+        << (c.law.find("elastoplastic") != std::string::npos
+                ? ", n " + std::to_string(c.nonlinearity_exponent)
+                : "");
 }
 
 class KernelEquivalence : public ::testing::TestWithParam<LawCase> {};

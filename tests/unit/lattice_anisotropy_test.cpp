@@ -16,10 +16,11 @@ TEST(LatticeOrientation, StrengthAcrossRowsExceedsAlongRowsAsLatticeTheory) {
     const double nu = 0.7 / 3.3;
     const double predicted = 1.0 / (0.75 - 0.25 * nu);
     const double ratio = across["peak_force_N"].get<double>() / along["peak_force_N"].get<double>();
-    EXPECT_NEAR(ratio, predicted, 0.10 * predicted) << "0 deg " << along["peak_force_N"] << " N, 90 deg "
-                                                     << across["peak_force_N"] << " N";
+    EXPECT_NEAR(ratio, predicted, 0.10 * predicted)
+        << "0 deg " << along["peak_force_N"] << " N, 90 deg " << across["peak_force_N"] << " N";
     // Stiffness stays isotropic (see sheet_modulus_test); here only loosely, the strip is narrow.
-    EXPECT_NEAR(across["initial_modulus_MPa"].get<double>() / along["initial_modulus_MPa"].get<double>(), 1.0, 0.08);
+    EXPECT_NEAR(across["initial_modulus_MPa"].get<double>() / along["initial_modulus_MPa"].get<double>(), 1.0,
+                0.08);
 }
 
 TEST(LatticeOrientation, SixtyDegreeSymmetry) {

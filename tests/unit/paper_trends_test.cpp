@@ -1,6 +1,7 @@
 // The paper's figures 6 and 7 as trends on a small strip: the macroscopic modulus is proportional to the
 // particle modulus E_i (all stiffnesses scale with it, eq. 6); the peak force is proportional to Cn = Cs
-// (strengths scale with it, eqs. 10-11, and the response up to failure is elastic); Cn leaves the modulus alone.
+// (strengths scale with it, eqs. 10-11, and the response up to failure is elastic); Cn leaves the modulus
+// alone.
 #include <gtest/gtest.h>
 
 #include "run_job_fixtures.hpp"

@@ -22,7 +22,9 @@ inline Material paper_material() {
 }
 
 inline void add_sphere(specimen::Specimen& s, double x, double y, double z, double r, specimen::Tag tag) {
-    s.x.push_back(x); s.y.push_back(y); s.z.push_back(z);
+    s.x.push_back(x);
+    s.y.push_back(y);
+    s.z.push_back(z);
     s.radius.push_back(r);
     s.tag.push_back(tag);
     s.layer.push_back(0);

@@ -117,7 +117,8 @@ TEST(ResultFile, HasTheDocumentedLayout) {
     EXPECT_EQ(f.read_integer_attribute("/", "job_id"), 17);
     EXPECT_EQ(f.read_integer_attribute("/", "converged"), 1);
     EXPECT_DOUBLE_EQ(f.read_numeric_attribute("/", "metrics.peak_force_N"), 21.5);
-    EXPECT_EQ(nlohmann::json::parse(f.read_string_attribute("/", "snapshot_strains")), meta["snapshot_strains"]);
+    EXPECT_EQ(nlohmann::json::parse(f.read_string_attribute("/", "snapshot_strains")),
+              meta["snapshot_strains"]);
     EXPECT_FALSE(f.has_attribute("/", "nothing"));
     EXPECT_EQ(f.list("/"), (std::vector<std::string>{"curve", "snapshots", "xdmf"}));
 
@@ -138,8 +139,8 @@ TEST(ResultFile, HasTheDocumentedLayout) {
     EXPECT_EQ(f.list("/snapshots"), (std::vector<std::string>{"0000", "0001"}));
     EXPECT_EQ(f.read_integer_attribute("/snapshots", "count"), 2);
     const std::string g = "/snapshots/0001";
-    EXPECT_EQ(f.list(g), (std::vector<std::string>{"bond_broken", "bond_normal_force_N", "bond_shear_force_N", "bonds",
-                                                   "displacement", "positions", "radius", "tag"}));
+    EXPECT_EQ(f.list(g), (std::vector<std::string>{"bond_broken", "bond_normal_force_N", "bond_shear_force_N",
+                                                   "bonds", "displacement", "positions", "radius", "tag"}));
     EXPECT_DOUBLE_EQ(f.read_numeric_attribute(g, "time_s"), 0.02);
     EXPECT_DOUBLE_EQ(f.read_numeric_attribute(g, "strain"), 0.06);
     EXPECT_DOUBLE_EQ(f.read_numeric_attribute(g, "displacement_m"), 0.0024);
@@ -172,7 +173,8 @@ TEST(ResultFile, HasTheDocumentedLayout) {
     EXPECT_EQ(disp[3 * 3 + 2], s.uz[3]);
     EXPECT_EQ(f.read_dataset<double>(g + "/radius"), s.radius);
     EXPECT_EQ(f.read_dataset<std::uint8_t>(g + "/tag"), s.tag);
-    EXPECT_EQ(f.read_dataset<std::uint32_t>(g + "/bonds"), (std::vector<std::uint32_t>{0, 1, 0, 2, 1, 3, 2, 3, 0, 3}));
+    EXPECT_EQ(f.read_dataset<std::uint32_t>(g + "/bonds"),
+              (std::vector<std::uint32_t>{0, 1, 0, 2, 1, 3, 2, 3, 0, 3}));
     EXPECT_EQ(f.read_dataset<float>(g + "/bond_normal_force_N"), s.bond_normal_force_N);
     EXPECT_EQ(f.read_dataset<float>(g + "/bond_shear_force_N"), s.bond_shear_force_N);
     EXPECT_EQ(f.read_dataset<std::uint8_t>(g + "/bond_broken"), s.bond_broken);

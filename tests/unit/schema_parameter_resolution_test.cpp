@@ -21,7 +21,9 @@ const SchemaRegistry& registry() {
     return r;
 }
 
-ParameterSetLookup shipped() { return directory_parameter_sets(kSchemas / "parameter-sets", &registry()); }
+ParameterSetLookup shipped() {
+    return directory_parameter_sets(kSchemas / "parameter-sets", &registry());
+}
 
 json table3() {
     std::ifstream in(kSchemas / "parameter-sets" / "meidani2017-hdpe.json");
@@ -42,7 +44,8 @@ TEST(ParameterResolution, ByName) {
 }
 
 TEST(ParameterResolution, SetRevisionOverrides) {
-    const json member = {{"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
+    const json member = {
+        {"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
     const auto r = resolve_parameters(member, shipped(), &registry());
     ASSERT_TRUE(r.errors.empty()) << dump(r.errors);
     EXPECT_DOUBLE_EQ(r.parameters["inline"]["normal_cohesion_Pa"].get<double>(), 2e9);
@@ -52,8 +55,11 @@ TEST(ParameterResolution, SetRevisionOverrides) {
 }
 
 TEST(ParameterResolution, InlineGetsDefaults) {
-    const json member = {{"inline", {{"particle_modulus_Pa", 3e9}, {"density_kg_m3", 940}, {"normal_cohesion_Pa", 1e9},
-                                     {"shear_cohesion_Pa", 1e9}}}};
+    const json member = {{"inline",
+                          {{"particle_modulus_Pa", 3e9},
+                           {"density_kg_m3", 940},
+                           {"normal_cohesion_Pa", 1e9},
+                           {"shear_cohesion_Pa", 1e9}}}};
     const auto r = resolve_parameters(member, shipped(), &registry());
     ASSERT_TRUE(r.errors.empty()) << dump(r.errors);
     EXPECT_FALSE(r.parameters.contains("resolved_from"));
@@ -84,10 +90,12 @@ TEST(ParameterResolution, UnknownSet) {
 }
 
 TEST(ParameterResolution, UnknownRevision) {
-    const auto r = resolve_parameters(json{{"set", "meidani2017-hdpe"}, {"revision", 4}}, shipped(), &registry());
+    const auto r =
+        resolve_parameters(json{{"set", "meidani2017-hdpe"}, {"revision", 4}}, shipped(), &registry());
     ASSERT_EQ(r.errors.size(), 1u);
     EXPECT_EQ(r.errors[0].pointer, "/parameters/revision");
-    EXPECT_NE(r.errors[0].message.find("no revision 4 (latest: 1)"), std::string::npos) << r.errors[0].message;
+    EXPECT_NE(r.errors[0].message.find("no revision 4 (latest: 1)"), std::string::npos)
+        << r.errors[0].message;
 }
 
 TEST(ParameterResolution, BadOverridePointsAtTheOverride) {
@@ -98,7 +106,8 @@ TEST(ParameterResolution, BadOverridePointsAtTheOverride) {
 }
 
 TEST(ParameterResolution, CustomLookupAndJob) {
-    ParameterSetLookup lookup = [](const std::string& name, std::optional<int> rev) -> std::optional<ParameterSetRevision> {
+    ParameterSetLookup lookup = [](const std::string& name,
+                                   std::optional<int> rev) -> std::optional<ParameterSetRevision> {
         if (name != "mine") return std::nullopt;
         if (rev && *rev != 1 && *rev != 2) return std::nullopt;
         json p = table3();

@@ -25,14 +25,19 @@ std::string dump(const std::vector<ValidationError>& errors) {
     return s;
 }
 
-bool has_error(const std::vector<ValidationError>& errors, const std::string& pointer, const std::string& fragment) {
+bool has_error(const std::vector<ValidationError>& errors, const std::string& pointer,
+               const std::string& fragment) {
     for (const auto& e : errors)
         if (e.pointer == pointer && e.message.find(fragment) != std::string::npos) return true;
     return false;
 }
 
-json small_tensile() { return read_json(kSchemas / "examples" / "tensile-small.json"); }
-json small_puncture() { return read_json(kSchemas / "examples" / "puncture-small.json"); }
+json small_tensile() {
+    return read_json(kSchemas / "examples" / "tensile-small.json");
+}
+json small_puncture() {
+    return read_json(kSchemas / "examples" / "puncture-small.json");
+}
 
 TEST(SemanticChecks, EveryExamplePasses) {
     for (const auto& entry : std::filesystem::directory_iterator(kSchemas / "examples")) {
@@ -47,10 +52,13 @@ TEST(SemanticChecks, PaperCountsAreEstimatedClosely) {
     const struct {
         const char* file;
         double paper;
-    } cases[] = {{"paper-block-tensile-1layer.json", 28564}, {"paper-block-tensile-6layer.json", 171384},
-                 {"paper-puncture-1layer.json", 25198}, {"paper-puncture-6layer.json", 151188}};
+    } cases[] = {{"paper-block-tensile-1layer.json", 28564},
+                 {"paper-block-tensile-6layer.json", 171384},
+                 {"paper-puncture-1layer.json", 25198},
+                 {"paper-puncture-6layer.json", 151188}};
     for (const auto& c : cases) {
-        const double n = static_cast<double>(gmdem::io::estimate_job_particles(read_json(kSchemas / "examples" / c.file)));
+        const double n =
+            static_cast<double>(gmdem::io::estimate_job_particles(read_json(kSchemas / "examples" / c.file)));
         EXPECT_NEAR(n / c.paper, 1.0, 0.05) << c.file << ": " << n;
     }
 }
@@ -65,7 +73,8 @@ TEST(SemanticChecks, OverTheSphereLimit) {
     j = read_json(kSchemas / "examples" / "paper-tensile-6layer.json");
     j["specimen"]["layers"] = 64;
     j["specimen"]["scale"] = 3;
-    EXPECT_TRUE(has_error(semantic_check_job(j, JobLimits{}), "/specimen", "spheres, over the limit of 2000000"));
+    EXPECT_TRUE(
+        has_error(semantic_check_job(j, JobLimits{}), "/specimen", "spheres, over the limit of 2000000"));
 }
 
 TEST(SemanticChecks, ProbeWiderThanTheOpening) {
@@ -79,7 +88,8 @@ TEST(SemanticChecks, OpeningNotSmallerThanTheDisc) {
     json j = small_puncture();
     j["specimen"]["opening_diameter_mm"] = 60;
     // Reported by the specimen builder's input checks or by the semantic check: either names the field.
-    EXPECT_TRUE(has_error(semantic_check_job(j, JobLimits{}), "/specimen/opening_diameter_mm", "smaller than"))
+    EXPECT_TRUE(
+        has_error(semantic_check_job(j, JobLimits{}), "/specimen/opening_diameter_mm", "smaller than"))
         << dump(semantic_check_job(j, JobLimits{}));
 }
 
@@ -99,7 +109,8 @@ TEST(SemanticChecks, SnapshotsBeyondTheStop) {
     j = small_puncture();  // max_displacement_mm 8
     j["numerics"]["snapshot_displacements_mm"] = {9.0};
     errors = semantic_check_job(j, JobLimits{});
-    EXPECT_TRUE(has_error(errors, "/numerics/snapshot_displacements_mm/0", "beyond loading.max_displacement_mm"));
+    EXPECT_TRUE(
+        has_error(errors, "/numerics/snapshot_displacements_mm/0", "beyond loading.max_displacement_mm"));
 }
 
 TEST(SemanticChecks, StopFractionOutOfRange) {
@@ -120,7 +131,8 @@ TEST(SemanticChecks, ShapeKindMismatch) {
 TEST(SemanticChecks, RectangleOnlyKeys) {
     json j = read_json(kSchemas / "examples" / "paper-tensile-1layer.json");
     j["specimen"]["width_mm"] = 5;
-    EXPECT_TRUE(has_error(semantic_check_job(j, JobLimits{}), "/specimen/width_mm", "only the rectangle shape"));
+    EXPECT_TRUE(
+        has_error(semantic_check_job(j, JobLimits{}), "/specimen/width_mm", "only the rectangle shape"));
 }
 
 TEST(SemanticChecks, GripZonesLongerThanTheStrip) {

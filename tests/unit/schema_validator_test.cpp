@@ -35,8 +35,12 @@ std::string dump(const std::vector<ValidationError>& errors) {
     return s;
 }
 
-json small_tensile() { return read_json(kSchemas / "examples" / "tensile-small.json"); }
-json small_puncture() { return read_json(kSchemas / "examples" / "puncture-small.json"); }
+json small_tensile() {
+    return read_json(kSchemas / "examples" / "tensile-small.json");
+}
+json small_puncture() {
+    return read_json(kSchemas / "examples" / "puncture-small.json");
+}
 
 // Exactly one error, at `pointer`, whose message contains `fragment`.
 void expect_single_error(const json& doc, const std::string& pointer, const std::string& fragment,
@@ -48,7 +52,8 @@ void expect_single_error(const json& doc, const std::string& pointer, const std:
 }
 
 TEST(SchemaRegistry, LoadsEverySchemaFile) {
-    for (const char* name : {"job", "job-tensile", "job-puncture", "job-common", "parameters", "parameter-set"})
+    for (const char* name :
+         {"job", "job-tensile", "job-puncture", "job-common", "parameters", "parameter-set"})
         EXPECT_TRUE(registry().has(name)) << name;
     EXPECT_FALSE(registry().has("nope"));
     EXPECT_EQ(registry().dir(), kSchemas);
@@ -196,9 +201,11 @@ TEST(SchemaRegistry, StopFractionRange) {
 
 TEST(SchemaRegistry, ParametersForms) {
     json j = small_tensile();
-    j["parameters"] = {{"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
+    j["parameters"] = {
+        {"set", "meidani2017-hdpe"}, {"revision", 1}, {"overrides", {{"normal_cohesion_Pa", 2e9}}}};
     EXPECT_TRUE(registry().validate("job", j).empty());
-    j["parameters"] = {{"inline", read_json(kSchemas / "parameter-sets" / "meidani2017-hdpe.json")["parameters"]}};
+    j["parameters"] = {
+        {"inline", read_json(kSchemas / "parameter-sets" / "meidani2017-hdpe.json")["parameters"]}};
     EXPECT_TRUE(registry().validate("job", j).empty());
     j["parameters"]["resolved_from"] = {{"set", "meidani2017-hdpe"}, {"revision", 1}};
     EXPECT_TRUE(registry().validate("job", j).empty());
@@ -211,7 +218,8 @@ TEST(SchemaRegistry, ParametersForms) {
     expect_single_error(j, "/parameters/revison", "unknown key");
     j["parameters"] = {{"set", "meidani2017-hdpe"}, {"overrides", {{"normal_cohesion_Pa", -1}}}};
     expect_single_error(j, "/parameters/overrides/normal_cohesion_Pa", "must be >= 0");
-    j["parameters"] = {{"inline", {{"particle_modulus_Pa", 3e9}, {"density_kg_m3", 940}, {"normal_cohesion_Pa", 1e9}}}};
+    j["parameters"] = {
+        {"inline", {{"particle_modulus_Pa", 3e9}, {"density_kg_m3", 940}, {"normal_cohesion_Pa", 1e9}}}};
     expect_single_error(j, "/parameters/inline/shear_cohesion_Pa", "required key is missing");
 }
 
@@ -236,7 +244,8 @@ TEST(SchemaRegistry, ConcurrentValidation) {
     for (int t = 0; t < 4; ++t)
         threads.emplace_back([&] {
             for (int i = 0; i < 50; ++i)
-                if (registry().validate("job", bad).size() != 1 || !registry().validate("job", small_tensile()).empty())
+                if (registry().validate("job", bad).size() != 1 ||
+                    !registry().validate("job", small_tensile()).empty())
                     ++failures;
         });
     for (auto& t : threads) t.join();
@@ -244,7 +253,8 @@ TEST(SchemaRegistry, ConcurrentValidation) {
 }
 
 TEST(SchemaRegistry, BadSchemaFileIsNamed) {
-    const auto dir = std::filesystem::temp_directory_path() / ("gmdem-bad-schema-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("gmdem-bad-schema-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "broken.schema.json") << "{ \"type\": ";
     try {

@@ -24,8 +24,13 @@ struct SheetResponse {
 };
 
 SheetResponse pull_sheet(double angle_deg, double alpha, double strain) {
-    nlohmann::json sj = {{"shape", "rectangle"}, {"sphere_diameter_mm", 0.3}, {"layers", 1},
-                         {"width_mm", 4.5}, {"length_mm", 27}, {"grip_length_mm", 3}, {"lattice_angle_deg", angle_deg}};
+    nlohmann::json sj = {{"shape", "rectangle"},
+                         {"sphere_diameter_mm", 0.3},
+                         {"layers", 1},
+                         {"width_mm", 4.5},
+                         {"length_mm", 27},
+                         {"grip_length_mm", 3},
+                         {"lattice_angle_deg", angle_deg}};
     specimen::Specimen s = specimen::build_specimen("tensile", sj);
     Material m = paper_material();
     m.stiffness_ratio = alpha;
@@ -47,8 +52,14 @@ SheetResponse pull_sheet(double angle_deg, double alpha, double strain) {
     const auto& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (s.x[i] >= xa && s.x[i] < xb) ++n_mid;
-        if (std::abs(s.x[i]) < 0.3e-3) { ymin_a = std::min(ymin_a, s.y[i]); ymax_a = std::max(ymax_a, s.y[i]); }
-        if (std::abs(p.x0[i]) < 0.3e-3) { ymin_b = std::min(ymin_b, p.y[i]); ymax_b = std::max(ymax_b, p.y[i]); }
+        if (std::abs(s.x[i]) < 0.3e-3) {
+            ymin_a = std::min(ymin_a, s.y[i]);
+            ymax_a = std::max(ymax_a, s.y[i]);
+        }
+        if (std::abs(p.x0[i]) < 0.3e-3) {
+            ymin_b = std::min(ymin_b, p.y[i]);
+            ymax_b = std::max(ymax_b, p.y[i]);
+        }
     }
     const double cell = std::sqrt(3.0) / 2 * 0.3e-3 * 0.3e-3;
     const double width_eff = static_cast<double>(n_mid) * cell / (xb - xa);
@@ -75,7 +86,8 @@ TEST(HexSheet, InPlaneModulusMatchesLatticeTheoryAlongRows) {
 TEST(HexSheet, InPlaneModulusIsIsotropic) {
     const SheetResponse r0 = pull_sheet(0, 0.3, 0.002);
     const SheetResponse r90 = pull_sheet(90, 0.3, 0.002);
-    const double e0 = r0.force_per_width_N_m / r0.gauge_strain, e90 = r90.force_per_width_N_m / r90.gauge_strain;
+    const double e0 = r0.force_per_width_N_m / r0.gauge_strain,
+                 e90 = r90.force_per_width_N_m / r90.gauge_strain;
     EXPECT_NEAR(e90 / e0, 1.0, 0.03);
     EXPECT_NEAR(e90 / e2d_theory(0.3), 1.0, 0.03);
 }

@@ -38,7 +38,8 @@ TEST(SpecimenExamples, EveryExampleJobBuilds) {
         } else {
             EXPECT_GT(s.opening_radius, 0);
         }
-        std::printf("%-36s %-18s %7zu spheres\n", entry.path().filename().string().c_str(), s.shape.c_str(), s.size());
+        std::printf("%-36s %-18s %7zu spheres\n", entry.path().filename().string().c_str(), s.shape.c_str(),
+                    s.size());
         ++built;
     }
     EXPECT_GE(built, 4);

@@ -45,7 +45,8 @@ TEST(SpecimenInput, DefaultsAreThoseOfTheJobFormat) {
 TEST(SpecimenInput, ShapeOfTheOtherKindIsRejected) {
     EXPECT_EQ(error_of("tensile", {{"shape", "astm-d4833-disc"}}),
               "specimen.shape: 'astm-d4833-disc' is a puncture specimen");
-    EXPECT_EQ(error_of("puncture", {{"shape", "astm-d6693-iv"}}), "specimen.shape: 'astm-d6693-iv' is a tensile specimen");
+    EXPECT_EQ(error_of("puncture", {{"shape", "astm-d6693-iv"}}),
+              "specimen.shape: 'astm-d6693-iv' is a tensile specimen");
     EXPECT_NE(error_of("tensile", {{"shape", "dogbone"}}).find("specimen.shape: 'dogbone' is not a shape"),
               std::string::npos);
     EXPECT_NE(error_of("tensile", json::object()).find("specimen.shape"), std::string::npos);
@@ -90,7 +91,8 @@ TEST(SpecimenInput, EstimateIsCheapAreaOverCellAndValidates) {
     const json disc{{"shape", "astm-d4833-disc"}, {"layers", 6}};
     EXPECT_NEAR(static_cast<double>(gs::estimate_particle_count("puncture", disc)), 151188.0, 0.005 * 151188);
     EXPECT_EQ(gs::estimate_particle_count("tensile", {{"shape", "paper-block-d6693"}}), 28564u);
-    EXPECT_THROW((void)gs::estimate_particle_count("tensile", {{"shape", "astm-d4833-disc"}}), std::invalid_argument);
+    EXPECT_THROW((void)gs::estimate_particle_count("tensile", {{"shape", "astm-d4833-disc"}}),
+                 std::invalid_argument);
     // A huge request is estimated without building it.
     const json big{{"shape", "astm-d4833-disc"}, {"scale", 10}, {"layers", 64}};
     EXPECT_GT(gs::estimate_particle_count("puncture", big), 100'000'000u);

@@ -52,7 +52,8 @@ std::set<Pair> touching_pairs(const gs::Specimen& s, double d) {
                     for (std::uint32_t o : it->second) {
                         if (o <= k) continue;
                         const double ex = s.x[o] - s.x[k], ey = s.y[o] - s.y[k], ez = s.z[o] - s.z[k];
-                        if (ex * ex + ey * ey + ez * ez <= lim2) out.insert({static_cast<std::uint32_t>(k), o});
+                        if (ex * ex + ey * ey + ez * ez <= lim2)
+                            out.insert({static_cast<std::uint32_t>(k), o});
                     }
                 }
     }
@@ -101,11 +102,15 @@ TEST(SpecimenLattice, BondsAreExactlyTheTouchingPairsOfABruteForceSearch) {
         EXPECT_EQ(bonds.size(), s.bonds()) << "duplicate bonds at angle " << angle;
         const auto touching = touching_pairs(s, kD);
         std::vector<Pair> missing, extra;
-        std::set_difference(touching.begin(), touching.end(), bonds.begin(), bonds.end(), std::back_inserter(missing));
-        std::set_difference(bonds.begin(), bonds.end(), touching.begin(), touching.end(), std::back_inserter(extra));
+        std::set_difference(touching.begin(), touching.end(), bonds.begin(), bonds.end(),
+                            std::back_inserter(missing));
+        std::set_difference(bonds.begin(), bonds.end(), touching.begin(), touching.end(),
+                            std::back_inserter(extra));
         EXPECT_TRUE(missing.empty()) << missing.size() << " touching pairs without a bond at angle " << angle
-                                     << ", first (" << missing.front().first << ", " << missing.front().second << ")";
-        EXPECT_TRUE(extra.empty()) << extra.size() << " bonds between non-touching spheres at angle " << angle;
+                                     << ", first (" << missing.front().first << ", " << missing.front().second
+                                     << ")";
+        EXPECT_TRUE(extra.empty()) << extra.size() << " bonds between non-touching spheres at angle "
+                                   << angle;
     }
 }
 
@@ -188,10 +193,11 @@ TEST(SpecimenLattice, LayersAreStackedAtHcpSpacingFromZZero) {
         }
         ++blocks;
         if (s.layer[k] > s.layer[k - 1] && std::abs(dy) < b_offset + 1e-12) continue;  // same row, next layer
-        ASSERT_GT(dy, 0.5 * kD) << "sphere " << k << " starts neither the next layer of its row nor a new row";
+        ASSERT_GT(dy, 0.5 * kD) << "sphere " << k
+                                << " starts neither the next layer of its row nor a new row";
         ++rows;
     }
-    EXPECT_GT(blocks, 3 * rows);  // most rows have several layers in turn
+    EXPECT_GT(blocks, 3 * rows);                // most rows have several layers in turn
     EXPECT_NEAR(5 * hz + kD, 1.5e-3, 0.05e-3);  // 6 layers of 0.3 mm ~ 1.5 mm
 }
 
@@ -256,5 +262,6 @@ TEST(SpecimenLattice, SixLayerPaperBlockIsFastAndExact) {
 #else
     EXPECT_LT(seconds, 20.0) << "took " << seconds << " s";
 #endif
-    std::printf("paper block 6 layers: %zu spheres, %zu bonds, built in %.3f s\n", s.size(), s.bonds(), seconds);
+    std::printf("paper block 6 layers: %zu spheres, %zu bonds, built in %.3f s\n", s.size(), s.bonds(),
+                seconds);
 }

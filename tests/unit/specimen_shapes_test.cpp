@@ -29,8 +29,12 @@ std::size_t count_layer(const gs::Specimen& s, int l) {
     return static_cast<std::size_t>(std::count(s.layer.begin(), s.layer.end(), static_cast<std::uint8_t>(l)));
 }
 
-gs::Specimen tensile(json j) { return gs::build_specimen("tensile", j); }
-gs::Specimen puncture(json j) { return gs::build_specimen("puncture", j); }
+gs::Specimen tensile(json j) {
+    return gs::build_specimen("tensile", j);
+}
+gs::Specimen puncture(json j) {
+    return gs::build_specimen("puncture", j);
+}
 
 }  // namespace
 
@@ -47,7 +51,8 @@ TEST(SpecimenTypeIV, OutlineMatchesTheD638Dimensions) {
     // Arc 1 leaves the narrow edge tangentially, arc 2 meets the wide edge tangentially; continuous width.
     EXPECT_NEAR(full.half_width_m(16.5e-3 + 1e-6), 3e-3, 1e-9);
     EXPECT_NEAR(full.half_width_m(full.wide_start_m() - 1e-6), 9.5e-3, 1e-9);
-    EXPECT_NEAR(full.half_width_m(full.arcs_meet_m() - 1e-9), full.half_width_m(full.arcs_meet_m() + 1e-9), 3e-9);
+    EXPECT_NEAR(full.half_width_m(full.arcs_meet_m() - 1e-9), full.half_width_m(full.arcs_meet_m() + 1e-9),
+                3e-9);
     // Where the two arcs meet the rise of arc 1 is R (1 - cos t) = 14/6 mm.
     EXPECT_NEAR(full.half_width_m(full.arcs_meet_m()), 3e-3 + 14e-3 / 6, 1e-12);
     for (double x : {-40e-3, 40e-3, -50e-3, 50e-3}) {
@@ -73,7 +78,9 @@ TEST(SpecimenTypeIV, ModelledLengthGripsAndGaugeMarks) {
     EXPECT_GT(*xmax, 34.5e-3 - kD);
     EXPECT_GE(*xmin, -34.5e-3 * (1 + 1e-9));
     for (std::size_t k = 0; k < s.size(); ++k) {
-        const auto expect = s.x[k] > 32e-3 ? gs::Tag::GripMoving : s.x[k] < -32e-3 ? gs::Tag::GripFixed : gs::Tag::Free;
+        const auto expect = s.x[k] > 32e-3    ? gs::Tag::GripMoving
+                            : s.x[k] < -32e-3 ? gs::Tag::GripFixed
+                                              : gs::Tag::Free;
         ASSERT_EQ(s.tag[k], expect) << k;
         ASSERT_LE(std::abs(s.y[k]), 9.5e-3);
     }
@@ -104,7 +111,8 @@ TEST(SpecimenTypeIV, CountIsAreaOverCellAndRotationInvariant) {
     const int n = 20000;
     for (int i = 0; i < n; ++i) area += 2 * o.half_width_m(-34.5e-3 + (i + 0.5) * 69e-3 / n) * 69e-3 / n;
     const double expected = area / kCell;  // ~ 8,098
-    for (const auto* s : {&s0, &s90, &s30}) EXPECT_NEAR(static_cast<double>(s->size()), expected, 0.01 * expected);
+    for (const auto* s : {&s0, &s90, &s30})
+        EXPECT_NEAR(static_cast<double>(s->size()), expected, 0.01 * expected);
     // Rotation changes only boundary sites: far less than the ~570 sites along the perimeter.
     EXPECT_LT(std::abs(static_cast<double>(s0.size()) - static_cast<double>(s90.size())), 100.0);
 }
@@ -112,7 +120,8 @@ TEST(SpecimenTypeIV, CountIsAreaOverCellAndRotationInvariant) {
 TEST(SpecimenTypeIV, ScaleShrinksTheOutlineNotTheSpheres) {
     const auto full = tensile({{"shape", "astm-d6693-iv"}});
     const auto quarter = tensile({{"shape", "astm-d6693-iv"}, {"scale", 0.25}});
-    EXPECT_NEAR(static_cast<double>(quarter.size()), static_cast<double>(full.size()) / 16, 0.08 * full.size() / 16);
+    EXPECT_NEAR(static_cast<double>(quarter.size()), static_cast<double>(full.size()) / 16,
+                0.08 * full.size() / 16);
     EXPECT_DOUBLE_EQ(quarter.sphere_diameter, kD);
     EXPECT_DOUBLE_EQ(quarter.gauge_length, 33e-3 / 4);
     EXPECT_DOUBLE_EQ(quarter.grip_separation, 64e-3 / 4);
@@ -127,14 +136,16 @@ TEST(SpecimenTypeIV, ScaleShrinksTheOutlineNotTheSpheres) {
 TEST(SpecimenDisc, CountsMatchThePaperWithinHalfAPercent) {
     const auto one = puncture({{"shape", "astm-d4833-disc"}});
     const auto six = puncture({{"shape", "astm-d4833-disc"}, {"layers", 6}});
-    std::printf("astm-d4833-disc: 1 layer %zu (paper 25,198), 6 layers %zu (paper 151,188)\n", one.size(), six.size());
+    std::printf("astm-d4833-disc: 1 layer %zu (paper 25,198), 6 layers %zu (paper 151,188)\n", one.size(),
+                six.size());
     EXPECT_NEAR(static_cast<double>(one.size()), 25198.0, 0.005 * 25198);
     EXPECT_NEAR(static_cast<double>(six.size()), 151188.0, 0.005 * 151188);
     // 6 layers are not exactly 6 x 1 layer: HCP B layers are shifted by (e1 + e2)/3, so their sites meet the
     // circle differently; each A layer equals the 1-layer sheet, each B layer differs by boundary sites only.
     for (int l = 0; l < 6; l += 2) EXPECT_EQ(count_layer(six, l), one.size());
     for (int l = 1; l < 6; l += 2) EXPECT_NEAR(static_cast<double>(count_layer(six, l)), one.size(), 50.0);
-    EXPECT_NEAR(static_cast<double>(one.size()), std::numbers::pi * 25e-3 * 25e-3 / kCell, 0.002 * one.size());
+    EXPECT_NEAR(static_cast<double>(one.size()), std::numbers::pi * 25e-3 * 25e-3 / kCell,
+                0.002 * one.size());
 }
 
 TEST(SpecimenDisc, ClampedRingIsTheAnnulusOutsideTheOpening) {
@@ -158,7 +169,8 @@ TEST(SpecimenDisc, ScaleQuarterGivesASixteenthAndRotationChangesLittle) {
     EXPECT_DOUBLE_EQ(quarter.opening_radius, 22.5e-3 / 4);
     const auto rotated = puncture({{"shape", "astm-d4833-disc"}, {"lattice_angle_deg", 13}});
     EXPECT_NEAR(static_cast<double>(rotated.size()), full.size(), 0.002 * full.size());
-    const auto custom = puncture({{"shape", "astm-d4833-disc"}, {"diameter_mm", 20}, {"opening_diameter_mm", 10}});
+    const auto custom =
+        puncture({{"shape", "astm-d4833-disc"}, {"diameter_mm", 20}, {"opening_diameter_mm", 10}});
     EXPECT_NEAR(static_cast<double>(custom.size()), std::numbers::pi * 1e-4 / kCell, 0.01 * custom.size());
     EXPECT_DOUBLE_EQ(custom.opening_radius, 5e-3);
 }
@@ -168,20 +180,24 @@ TEST(SpecimenDisc, ScaleQuarterGivesASixteenthAndRotationChangesLittle) {
 TEST(SpecimenPaperBlock, ReproducesThePaperCountsExactly) {
     const auto one = tensile({{"shape", "paper-block-d6693"}});
     const auto six = tensile({{"shape", "paper-block-d6693"}, {"layers", 6}});
-    std::printf("paper-block-d6693: 1 layer %zu (paper 28,564), 6 layers %zu (paper 171,384)\n", one.size(), six.size());
+    std::printf("paper-block-d6693: 1 layer %zu (paper 28,564), 6 layers %zu (paper 171,384)\n", one.size(),
+                six.size());
     EXPECT_EQ(one.size(), 28564u);
     EXPECT_EQ(six.size(), 171384u);
     EXPECT_EQ(six.size(), 6 * one.size());
     // 74 rows of 386: count the distinct row ordinates of layer 0.
     std::vector<double> ys(one.y);
     std::sort(ys.begin(), ys.end());
-    ys.erase(std::unique(ys.begin(), ys.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), ys.end());
+    ys.erase(std::unique(ys.begin(), ys.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+             ys.end());
     EXPECT_EQ(ys.size(), 74u);
     EXPECT_DOUBLE_EQ(one.narrow_width, 74 * kD * std::sqrt(3.0) / 2);
     EXPECT_DOUBLE_EQ(one.grip_separation, 64e-3);
     EXPECT_NEAR(one.gauge_mark_separation, 33e-3, 1e-9);
     for (std::size_t k = 0; k < one.size(); ++k) {
-        const auto expect = one.x[k] > 32e-3 ? gs::Tag::GripMoving : one.x[k] < -32e-3 ? gs::Tag::GripFixed : gs::Tag::Free;
+        const auto expect = one.x[k] > 32e-3    ? gs::Tag::GripMoving
+                            : one.x[k] < -32e-3 ? gs::Tag::GripFixed
+                                                : gs::Tag::Free;
         ASSERT_EQ(one.tag[k], expect);
     }
     EXPECT_EQ(count_tag(one, gs::Tag::GripFixed), count_tag(one, gs::Tag::GripMoving));
@@ -190,19 +206,27 @@ TEST(SpecimenPaperBlock, ReproducesThePaperCountsExactly) {
 // ---- rectangle ----
 
 TEST(SpecimenRectangle, StripGripsAndMarks) {
-    const auto s = tensile({{"shape", "rectangle"}, {"width_mm", 3}, {"length_mm", 12}, {"grip_length_mm", 2},
-                            {"grip_length_modeled_mm", 1}, {"layers", 2}, {"nominal_thickness_mm", 0.5}});
+    const auto s = tensile({{"shape", "rectangle"},
+                            {"width_mm", 3},
+                            {"length_mm", 12},
+                            {"grip_length_mm", 2},
+                            {"grip_length_modeled_mm", 1},
+                            {"layers", 2},
+                            {"nominal_thickness_mm", 0.5}});
     // length 12 with 2 mm grips, 1 mm of each modelled: x in [-5, 5] mm, grips beyond |x| = 4 mm.
     for (std::size_t k = 0; k < s.size(); ++k) {
         ASSERT_LE(std::abs(s.x[k]), 5e-3 * (1 + 1e-9));
         ASSERT_LE(std::abs(s.y[k]), 1.5e-3 * (1 + 1e-9));
-        const auto expect = s.x[k] > 4e-3 ? gs::Tag::GripMoving : s.x[k] < -4e-3 ? gs::Tag::GripFixed : gs::Tag::Free;
+        const auto expect = s.x[k] > 4e-3    ? gs::Tag::GripMoving
+                            : s.x[k] < -4e-3 ? gs::Tag::GripFixed
+                                             : gs::Tag::Free;
         ASSERT_EQ(s.tag[k], expect);
     }
     EXPECT_NEAR(static_cast<double>(count_layer(s, 0)), 10e-3 * 3e-3 / kCell, 0.08 * 10e-3 * 3e-3 / kCell);
     EXPECT_DOUBLE_EQ(s.grip_separation, 8e-3);
     EXPECT_DOUBLE_EQ(s.gauge_length, 8e-3);  // = grip separation: strain = grip travel / gauge length
-    EXPECT_NEAR(s.gauge_mark_separation, 4e-3, kD / 2);  // marks at +-2 mm: the middle half of the free length
+    EXPECT_NEAR(s.gauge_mark_separation, 4e-3,
+                kD / 2);  // marks at +-2 mm: the middle half of the free length
     EXPECT_DOUBLE_EQ(s.narrow_width, 3e-3);
     EXPECT_DOUBLE_EQ(s.nominal_thickness, 0.5e-3);
     EXPECT_EQ(s.layers, 2);
@@ -222,8 +246,8 @@ TEST(SpecimenCounts, PrintAll) {
         for (int layers : {1, 6}) {
             const json j{{"shape", shape}, {"layers", layers}};
             const auto s = gs::build_specimen(kind, j);
-            std::printf("%-18s layers %d: %7zu spheres %8zu bonds (estimate %zu)\n", shape, layers, s.size(), s.bonds(),
-                        gs::estimate_particle_count(kind, j));
+            std::printf("%-18s layers %d: %7zu spheres %8zu bonds (estimate %zu)\n", shape, layers, s.size(),
+                        s.bonds(), gs::estimate_particle_count(kind, j));
             EXPECT_NEAR(static_cast<double>(gs::estimate_particle_count(kind, j)), s.size(), 0.02 * s.size());
         }
     }

@@ -12,12 +12,17 @@ using nlohmann::json;
 TEST(SweepCli, SmallExampleWritesTheTable) {
     ScratchDir dir("sweep-ok");
     const auto out = dir.path / "out";
-    const auto r = run_cli({"sweep", (kExamples / "sweep-small.json").string(), "--out", out.string(), "-j", "2", "-q"}, dir.path);
+    const auto r =
+        run_cli({"sweep", (kExamples / "sweep-small.json").string(), "--out", out.string(), "-j", "2", "-q"},
+                dir.path);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto csv = lines(slurp(out / "table.csv"));
     ASSERT_EQ(csv.size(), 4u);
-    EXPECT_EQ(csv[0].rfind("parameters.overrides.particle_modulus_Pa,peak_force_N,yield_strength_kN_per_m,", 0), 0u) << csv[0];
-    for (std::size_t i = 1; i < csv.size(); ++i) EXPECT_NE(csv[i].find(",succeeded,"), std::string::npos) << csv[i];
+    EXPECT_EQ(
+        csv[0].rfind("parameters.overrides.particle_modulus_Pa,peak_force_N,yield_strength_kN_per_m,", 0), 0u)
+        << csv[0];
+    for (std::size_t i = 1; i < csv.size(); ++i)
+        EXPECT_NE(csv[i].find(",succeeded,"), std::string::npos) << csv[i];
     const json result = json::parse(slurp(out / "result.json"));
     EXPECT_EQ(result["succeeded"], 3);
     EXPECT_EQ(result["children"].size(), 3u);
@@ -37,7 +42,8 @@ TEST(SweepCli, AFailingChildFailsAloneAndBadInputIsExitTwo) {
 
     json bad = json::parse(slurp(kExamples / "sweep-small.json"));
     bad["overrides"] = {{{"loading.numerical_speed_mm_s", 100}}};  // both overrides and grid
-    r = run_cli({"sweep", dir.write_json("bad.json", bad).string(), "--out", (dir.path / "out2").string()}, dir.path);
+    r = run_cli({"sweep", dir.write_json("bad.json", bad).string(), "--out", (dir.path / "out2").string()},
+                dir.path);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.path / "out2"));
 }

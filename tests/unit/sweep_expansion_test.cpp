@@ -29,11 +29,14 @@ TEST(DottedPath, SetsNestedKeysAndTurnsASetNameIntoOverrides) {
     EXPECT_EQ(job["loading"]["numerical_speed_mm_s"], 1000);
     EXPECT_EQ(job["loading"]["max_strain"], 0.3);  // siblings kept
     EXPECT_EQ(job["numerics"]["new_block"]["value"], 3);
-    EXPECT_EQ(job["parameters"], json({{"set", "meidani2017-hdpe"}, {"overrides", {{"normal_cohesion_Pa", 5e8}}}}));
+    EXPECT_EQ(job["parameters"],
+              json({{"set", "meidani2017-hdpe"}, {"overrides", {{"normal_cohesion_Pa", 5e8}}}}));
     set_dotted_path(job, "parameters.overrides.shear_cohesion_Pa", 6e8);
     EXPECT_EQ(job["parameters"]["overrides"].size(), 2u);
 
-    json inl = {{"parameters", {{"inline", {{"particle_modulus_Pa", 1e9}}}, {"resolved_from", {{"set", "x"}, {"revision", 1}}}}}};
+    json inl = {
+        {"parameters",
+         {{"inline", {{"particle_modulus_Pa", 1e9}}}, {"resolved_from", {{"set", "x"}, {"revision", 1}}}}}};
     set_dotted_path(inl, "parameters.overrides.particle_modulus_Pa", 2e9);
     EXPECT_EQ(inl["parameters"]["inline"]["particle_modulus_Pa"], 2e9);
     EXPECT_FALSE(inl["parameters"].contains("overrides"));
@@ -45,13 +48,16 @@ TEST(DottedPath, SetsNestedKeysAndTurnsASetNameIntoOverrides) {
 }
 
 TEST(SweepExpansion, GridIsTheCartesianProductLastPathFastest) {
-    json spec = {{"kind", "sweep"}, {"base", small_base()},
-                 {"grid", {{"parameters.overrides.particle_modulus_Pa", {1e9, 2e9, 3e9}},
-                           {"specimen.lattice_angle_deg", {0, 30}}}}};
+    json spec = {{"kind", "sweep"},
+                 {"base", small_base()},
+                 {"grid",
+                  {{"parameters.overrides.particle_modulus_Pa", {1e9, 2e9, 3e9}},
+                   {"specimen.lattice_angle_deg", {0, 30}}}}};
     const auto children = expand_sweep(spec);
     ASSERT_EQ(children.size(), 6u);
-    EXPECT_EQ(sweep_override_paths(spec),
-              (std::vector<std::string>{"parameters.overrides.particle_modulus_Pa", "specimen.lattice_angle_deg"}));
+    EXPECT_EQ(
+        sweep_override_paths(spec),
+        (std::vector<std::string>{"parameters.overrides.particle_modulus_Pa", "specimen.lattice_angle_deg"}));
     EXPECT_EQ(children[0].point["specimen.lattice_angle_deg"], 0);
     EXPECT_EQ(children[1].point["specimen.lattice_angle_deg"], 30);
     EXPECT_EQ(children[1].point["parameters.overrides.particle_modulus_Pa"], 1e9);
@@ -68,10 +74,13 @@ TEST(SweepExpansion, GridIsTheCartesianProductLastPathFastest) {
 }
 
 TEST(SweepExpansion, ListGivesOneChildPerObject) {
-    json spec = {{"kind", "sweep"}, {"base", small_base()},
-                 {"overrides", {{{"parameters.overrides.normal_cohesion_Pa", 5e8}, {"parameters.overrides.shear_cohesion_Pa", 5e8}},
-                                {{"parameters.overrides.normal_cohesion_Pa", 1e9}, {"parameters.overrides.shear_cohesion_Pa", 1e9}},
-                                {{"loading.numerical_speed_mm_s", 250}}}}};
+    json spec = {
+        {"kind", "sweep"},
+        {"base", small_base()},
+        {"overrides",
+         {{{"parameters.overrides.normal_cohesion_Pa", 5e8}, {"parameters.overrides.shear_cohesion_Pa", 5e8}},
+          {{"parameters.overrides.normal_cohesion_Pa", 1e9}, {"parameters.overrides.shear_cohesion_Pa", 1e9}},
+          {{"loading.numerical_speed_mm_s", 250}}}}};
     const auto children = expand_sweep(spec);
     ASSERT_EQ(children.size(), 3u);
     EXPECT_EQ(sweep_override_paths(spec).size(), 3u);
@@ -83,25 +92,31 @@ TEST(SweepExpansion, ListGivesOneChildPerObject) {
 TEST(SweepExpansion, BadSpecsAreRefused) {
     json base = small_base();
     EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}}), std::invalid_argument);
-    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"overrides", json::array()}}), std::invalid_argument);
-    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"grid", {{"a", json::array()}}}}), std::invalid_argument);
-    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"grid", {{"a", {1}}}}, {"overrides", {{{"a", 1}}}}}),
+    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"overrides", json::array()}}),
                  std::invalid_argument);
-    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"grid", {{"loading.max_strain.x", {1}}}}}),
+    EXPECT_THROW(expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"grid", {{"a", json::array()}}}}),
                  std::invalid_argument);
+    EXPECT_THROW(expand_sweep(json{
+                     {"kind", "sweep"}, {"base", base}, {"grid", {{"a", {1}}}}, {"overrides", {{{"a", 1}}}}}),
+                 std::invalid_argument);
+    EXPECT_THROW(
+        expand_sweep(json{{"kind", "sweep"}, {"base", base}, {"grid", {{"loading.max_strain.x", {1}}}}}),
+        std::invalid_argument);
     json huge = {{"kind", "sweep"}, {"base", base}, {"grid", json::object()}};
     for (const char* p : {"a", "b", "c", "d", "e"}) huge["grid"][p] = {1, 2, 3, 4, 5, 6, 7};
     EXPECT_THROW(expand_sweep(huge), std::invalid_argument);  // 16807 > kMaxSweepChildren
 }
 
 TEST(SweepRun, AFailingChildFailsAloneAndTheTableSaysWhy) {
-    json spec = {{"kind", "sweep"}, {"base", small_base()},
+    json spec = {{"kind", "sweep"},
+                 {"base", small_base()},
                  {"grid", {{"parameters.overrides.particle_modulus_Pa", {1e9, -5.0, 3e9}}}}};
     gmdem::testing::AnalyticSheet sheet;
     auto inner = sheet.runner();
     int seen = 0;
     SweepHooks hooks;
-    hooks.on_child_done = [&](std::size_t done, std::size_t all, const SweepChild&, const SweepChildOutcome&) {
+    hooks.on_child_done = [&](std::size_t done, std::size_t all, const SweepChild&,
+                              const SweepChildOutcome&) {
         EXPECT_EQ(all, 3u);
         seen = static_cast<int>(done);
     };
@@ -120,8 +135,9 @@ TEST(SweepRun, AFailingChildFailsAloneAndTheTableSaysWhy) {
         ADD_FAILURE() << "no column " << name;
         return std::size_t{0};
     };
-    for (const char* m : {"peak_force_N", "yield_strength_kN_per_m", "elongation_at_yield", "secant_modulus_MPa",
-                          "initial_modulus_MPa", "puncture_resistance_N", "broken_bonds", "steps", "wall_seconds", "status"})
+    for (const char* m :
+         {"peak_force_N", "yield_strength_kN_per_m", "elongation_at_yield", "secant_modulus_MPa",
+          "initial_modulus_MPa", "puncture_resistance_N", "broken_bonds", "steps", "wall_seconds", "status"})
         col(m);
     EXPECT_EQ(t["rows"][0][col("status")], "succeeded");
     EXPECT_EQ(t["rows"][1][col("status")], "failed");
@@ -129,7 +145,8 @@ TEST(SweepRun, AFailingChildFailsAloneAndTheTableSaysWhy) {
         << t["rows"][1][col("error")];
     EXPECT_TRUE(t["rows"][1][col("peak_force_N")].is_null());
     EXPECT_TRUE(t["rows"][0][col("puncture_resistance_N")].is_null());  // a tensile child has none
-    EXPECT_GT(t["rows"][2][col("initial_modulus_MPa")].get<double>(), t["rows"][0][col("initial_modulus_MPa")].get<double>());
+    EXPECT_GT(t["rows"][2][col("initial_modulus_MPa")].get<double>(),
+              t["rows"][0][col("initial_modulus_MPa")].get<double>());
     // Children ran resolved.
     EXPECT_TRUE(r["children"][0]["job"]["parameters"].contains("inline"));
 
@@ -145,7 +162,8 @@ TEST(SweepRun, AFailingChildFailsAloneAndTheTableSaysWhy) {
 }
 
 TEST(SweepRun, CancelStopsTheSweep) {
-    json spec = {{"kind", "sweep"}, {"base", small_base()}, {"grid", {{"loading.numerical_speed_mm_s", {100, 200}}}}};
+    json spec = {
+        {"kind", "sweep"}, {"base", small_base()}, {"grid", {{"loading.numerical_speed_mm_s", {100, 200}}}}};
     ChildRunner cancelled = [](const json&, const std::string&) -> json { throw gmdem::io::JobCancelled(); };
     EXPECT_THROW(run_sweep(spec, gmdem::testing::offline_preparer(), cancelled), gmdem::io::JobCancelled);
 }

@@ -21,10 +21,14 @@ using nlohmann::json;
 json spec_of(int n) {
     json values = json::array();
     for (int i = 1; i <= n; ++i) values.push_back(i);
-    return {{"kind", "sweep"}, {"base", {{"kind", "tensile"}, {"label", "fake"}}}, {"grid", {{"loading.case", values}}}};
+    return {{"kind", "sweep"},
+            {"base", {{"kind", "tensile"}, {"label", "fake"}}},
+            {"grid", {{"loading.case", values}}}};
 }
 
-int case_of(const json& job) { return job["loading"]["case"].get<int>(); }
+int case_of(const json& job) {
+    return job["loading"]["case"].get<int>();
+}
 
 // A runner that sleeps (later cases shorter, so they end out of order) and counts children running at once.
 struct CountingRunner {
@@ -58,7 +62,8 @@ TEST(SweepParallel, AtMostNAtOnceAndTheTableKeepsTheSweepOrder) {
     SweepHooks hooks;
     hooks.parallelism = 3;
     std::vector<std::size_t> done_counts;
-    hooks.on_child_done = [&](std::size_t done, std::size_t all, const SweepChild&, const SweepChildOutcome&) {
+    hooks.on_child_done = [&](std::size_t done, std::size_t all, const SweepChild&,
+                              const SweepChildOutcome&) {
         EXPECT_EQ(all, 7u);
         done_counts.push_back(done);  // one call at a time: no lock needed here
     };
@@ -93,7 +98,8 @@ TEST(SweepParallel, ACancelledChildStopsTheSweep) {
     CountingRunner r;
     SweepHooks hooks;
     hooks.parallelism = 2;
-    EXPECT_THROW(run_sweep(spec_of(8), {}, r.runner(8, 0, /*cancel_case=*/2), hooks), gmdem::io::JobCancelled);
+    EXPECT_THROW(run_sweep(spec_of(8), {}, r.runner(8, 0, /*cancel_case=*/2), hooks),
+                 gmdem::io::JobCancelled);
     // Cases 1 and 2 start together; 2 is cancelled before 1 ends, so at most one more child (taken by the
     // thread that ran 1) may have started, never the rest.
     EXPECT_LE(r.started.size(), 3u);

@@ -14,7 +14,8 @@ using nlohmann::json;
 TEST(SweepRealStrip, ModulusFollowsParticleModulus) {
     json base = gmdem::testing::small_tensile_job(3e9, 1e9);
     base["parameters"] = "meidani2017-hdpe";
-    json spec = {{"kind", "sweep"}, {"base", base},
+    json spec = {{"kind", "sweep"},
+                 {"base", base},
                  {"grid", {{"parameters.overrides.particle_modulus_Pa", {1.5e9, 3e9, 0.0}}}}};
     gmdem::analysis::InProcessRunnerOptions ro;
     ro.threads = 2;

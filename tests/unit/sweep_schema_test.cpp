@@ -16,7 +16,8 @@ json example(const char* name) {
 
 std::string errors_of(const json& doc) {
     std::string s;
-    for (const auto& e : gmdem::testing::schema_registry().validate("job", doc)) s += gmdem::io::format_error(e) + "\n";
+    for (const auto& e : gmdem::testing::schema_registry().validate("job", doc))
+        s += gmdem::io::format_error(e) + "\n";
     return s;
 }
 
@@ -50,7 +51,8 @@ TEST(SweepSchema, ExampleValidatesAndBadSweepsAreRefused) {
 
     json list = good;
     list.erase("grid");
-    list["overrides"] = {{{"parameters.overrides.normal_cohesion_Pa", 5e8}}, {{"loading.numerical_speed_mm_s", 100}}};
+    list["overrides"] = {{{"parameters.overrides.normal_cohesion_Pa", 5e8}},
+                         {{"loading.numerical_speed_mm_s", 100}}};
     EXPECT_EQ(errors_of(list), "");
 }
 

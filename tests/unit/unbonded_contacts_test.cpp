@@ -147,7 +147,8 @@ TEST(UnbondedContactCandidates, PairsJustInsideAndJustOutsideTheReach) {
             const double dist = reach * (f == 0 ? 1 - 1e-9 : 1 + 1e-9);
             const double base[3] = {0.01 * k, 0.013 * f, 0.007 * k};
             pts.push_back({base[0], base[1], base[2]});
-            pts.push_back({base[0] + dist * d[0] / len, base[1] + dist * d[1] / len, base[2] + dist * d[2] / len});
+            pts.push_back(
+                {base[0] + dist * d[0] / len, base[1] + dist * d[1] / len, base[2] + dist * d[2] / len});
         }
     }
     s.p.resize(pts.size(), false);

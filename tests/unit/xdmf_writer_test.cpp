@@ -61,7 +61,7 @@ struct Element {
 };
 
 class XmlReader {
-public:
+  public:
     explicit XmlReader(std::string text) : s_(std::move(text)) {}
 
     std::unique_ptr<Element> parse() {
@@ -78,7 +78,7 @@ public:
         return root;
     }
 
-private:
+  private:
     static bool name_char(char c) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' || c == '.';
     }
@@ -120,13 +120,20 @@ private:
             const auto semi = raw.find(';', k);
             if (semi == std::string::npos) throw std::runtime_error("unterminated entity");
             const std::string ent = raw.substr(k + 1, semi - k - 1);
-            if (ent == "amp") out += '&';
-            else if (ent == "lt") out += '<';
-            else if (ent == "gt") out += '>';
-            else if (ent == "quot") out += '"';
-            else if (ent == "apos") out += '\'';
-            else if (ent.size() > 1 && ent[0] == '#') out += static_cast<char>(std::stoi(ent.substr(1)));
-            else throw std::runtime_error("unknown entity &" + ent + ";");
+            if (ent == "amp")
+                out += '&';
+            else if (ent == "lt")
+                out += '<';
+            else if (ent == "gt")
+                out += '>';
+            else if (ent == "quot")
+                out += '"';
+            else if (ent == "apos")
+                out += '\'';
+            else if (ent.size() > 1 && ent[0] == '#')
+                out += static_cast<char>(std::stoi(ent.substr(1)));
+            else
+                throw std::runtime_error("unknown entity &" + ent + ";");
             k = semi;
         }
         return out;
@@ -242,9 +249,12 @@ std::vector<std::uint64_t> check_data_item(const Element& item, const fs::path& 
         const std::size_t size = H5Tget_size(t);
         const bool is_signed = cls == H5T_INTEGER && H5Tget_sign(t) == H5T_SGN_2;
         std::string expected;
-        if (cls == H5T_FLOAT) expected = "Float";
-        else if (cls == H5T_INTEGER && size == 1) expected = is_signed ? "Char" : "UChar";
-        else if (cls == H5T_INTEGER) expected = is_signed ? "Int" : "UInt";
+        if (cls == H5T_FLOAT)
+            expected = "Float";
+        else if (cls == H5T_INTEGER && size == 1)
+            expected = is_signed ? "Char" : "UChar";
+        else if (cls == H5T_INTEGER)
+            expected = is_signed ? "Int" : "UInt";
         EXPECT_EQ(item.attr("NumberType"), expected) << ref;
         EXPECT_EQ(item.attr("Precision"), std::to_string(size)) << ref;
         H5Tclose(t);
@@ -315,7 +325,8 @@ TEST(XdmfWriter, RejectsMalformedDescriptions) {
     series.steps.push_back(step);
     EXPECT_THROW(xdmf_document(series), std::invalid_argument);
     series.steps[0].grids[0].geometry_xyz.dims = {4, 3};
-    series.steps[0].grids[0].attributes.push_back({"r", XdmfCenter::node, XdmfValueKind::scalar, {"/r", {5}, H5Type::f64}});
+    series.steps[0].grids[0].attributes.push_back(
+        {"r", XdmfCenter::node, XdmfValueKind::scalar, {"/r", {5}, H5Type::f64}});
     EXPECT_THROW(xdmf_document(series), std::invalid_argument);  // 5 values for 4 points
     series.steps[0].grids[0].attributes.clear();
     EXPECT_NO_THROW(XmlReader(xdmf_document(series)).parse());
@@ -433,7 +444,8 @@ TEST(XdmfWriter, FolderCanBeMoved) {
     };
     collect(*root, collect);
     EXPECT_EQ(items.size(), 10u);
-    for (const Element* item : items) EXPECT_FALSE(check_data_item(*item, dir / "moved").empty()) << item->text;
+    for (const Element* item : items)
+        EXPECT_FALSE(check_data_item(*item, dir / "moved").empty()) << item->text;
 }
 
 // Where ParaView's Python is installed (not a project dependency: Debian's python3-paraview), open the

@@ -25,7 +25,8 @@ json full_specimen_job(const json& dataset) {
     return job;
 }
 
-const std::vector<SyntheticCondition> kThreeSpeeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
+const std::vector<SyntheticCondition> kThreeSpeeds = {
+    {5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
 
 TEST(DiscrepancyFullSpecimen, NullDataGivesNoFinding) {
     const json r = gmdem::testing::run_discrepancy_in_process(
@@ -52,7 +53,8 @@ TEST(DiscrepancyFullSpecimen, PreYieldNonlinearityIsNamedAlone) {
     const json r = gmdem::testing::run_discrepancy_in_process(
                        full_specimen_job(gmdem::testing::synthetic_dataset(h, kThreeSpeeds)))
                        .result;
-    EXPECT_EQ(named_effects(r), std::vector<std::string>{"pre_yield_nonlinearity"}) << r["candidates"].dump(1);
+    EXPECT_EQ(named_effects(r), std::vector<std::string>{"pre_yield_nonlinearity"})
+        << r["candidates"].dump(1);
     for (const auto& f : r["findings"])
         EXPECT_LE(f["heldout_error_after"].get<double>(), 0.5 * f["heldout_error_before"].get<double>());
 }
