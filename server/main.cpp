@@ -1,10 +1,12 @@
 // gmdemd: the gmdem job server.
 //   gmdemd --listen 127.0.0.1:8080 --data-dir ./var [--workers N] [--threads-per-job T] [--token-file F]
-//          [--schema-dir D] [--max-particles N] [--io-threads K]
-// Defaults: loopback only; T = 1 engine thread per job; N = max(1, cores / T) workers.
-// DATA_DIR/gmdem.sqlite is the store, DATA_DIR/artifacts/JOB_ID/ the files each job writes.
+//          [--schema-dir D] [--max-particles N] [--io-threads K] [--executor local|slurm|in-process] ...
+// Defaults: loopback only; T = 1 engine thread per job; N = max(1, cores / T) workers; every simulation a
+// `gmdem worker` process of its own (server/README.md lists every option).
+// DATA_DIR/gmdem.sqlite is the store; SHARED_DIR (default DATA_DIR) holds runs/JOB_ID/ (the worker's job
+// file, progress, log) and artifacts/JOB_ID/ (its result).
 // SIGTERM/SIGINT: stop accepting, finish in-flight answers, stop running jobs at a safe point and leave
-// them queued (no attempt used), exit 0 within 10 s.
+// them queued (no attempt used; Slurm jobs go on and are re-attached), exit 0 within 10 s.
 #include <pthread.h>
 #include <signal.h>
 
@@ -13,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -24,8 +27,10 @@
 #include "server/http/http_server.hpp"
 #include "server/jobs/child_jobs.hpp"
 #include "server/jobs/local_pool_executor.hpp"
+#include "server/jobs/local_worker_launcher.hpp"
 #include "server/jobs/seed_datasets.hpp"
 #include "server/jobs/seed_parameter_sets.hpp"
+#include "server/jobs/slurm_launcher.hpp"
 
 namespace fs = std::filesystem;
 using namespace gmdem::server;
@@ -49,6 +54,13 @@ int main(int argc, char** argv) {
     std::string token_file;
     std::string schema_dir;
     std::size_t max_particles = 2'000'000;
+    std::string executor_name = "local";
+    std::string worker_binary;
+    std::string shared_dir;
+    double job_timeout_s = 0;
+    std::size_t job_memory_mb = 0;
+    double cancel_grace_s = 5;
+    SlurmOptions slurm;
     app.add_option("--listen", listen, "HOST:PORT to listen on (loopback by default)")->capture_default_str();
     app.add_option("--data-dir", data_dir, "folder for gmdem.sqlite and artifacts/")->capture_default_str();
     app.add_option("--workers", workers,
@@ -65,6 +77,36 @@ int main(int argc, char** argv) {
                    "folder of the JSON Schemas, openapi.json and parameter-sets/");
     app.add_option("--max-particles", max_particles, "largest specimen (spheres) a job may ask for")
         ->capture_default_str();
+    app.add_option("--executor", executor_name,
+                   "where simulations run: local (a worker process each, on this machine), slurm (an sbatch "
+                   "each), in-process (threads of the daemon; no isolation, for comparison)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"local", "slurm", "in-process"}));
+    app.add_option(
+        "--worker-binary", worker_binary,
+        "the gmdem executable workers run (default: beside gmdemd, else on PATH); under Slurm, its "
+        "path on the compute nodes");
+    app.add_option("--shared-dir", shared_dir,
+                   "folder for runs/ and artifacts/ (default: DATA_DIR); under Slurm, on a filesystem the "
+                   "compute nodes share");
+    app.add_option("--job-timeout", job_timeout_s,
+                   "wall-time limit of one simulation job in seconds (0: none)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--job-memory-mb", job_memory_mb,
+                   "memory (address-space) limit of one simulation job in MiB (0: none)")
+        ->capture_default_str();
+    app.add_option("--cancel-grace", cancel_grace_s,
+                   "seconds between SIGTERM and SIGKILL when a job is stopped")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--slurm-partition", slurm.partition, "sbatch --partition");
+    app.add_option("--slurm-account", slurm.account, "sbatch --account");
+    app.add_option("--slurm-sbatch-arg", slurm.extra_args,
+                   "one more sbatch argument (repeat the option for more)");
+    app.add_option("--slurm-poll-ms", slurm.poll_interval_ms, "how often squeue is asked about gmdem's jobs")
+        ->capture_default_str()
+        ->check(CLI::Range(50, 60000));
     CLI11_PARSE(app, argc, argv);
 
     // Signals are taken by sigwait() below; every thread started from here on inherits the mask.
@@ -76,36 +118,83 @@ int main(int argc, char** argv) {
     signal(SIGPIPE, SIG_IGN);
 
     try {
+        // Under Slurm the slots bound the jobs in flight on the cluster, not this machine's cores.
         if (workers < 0)
-            workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads_per_job);
+            workers =
+                executor_name == "slurm"
+                    ? 256
+                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / threads_per_job);
         const fs::path data(data_dir);
-        fs::create_directories(data / "artifacts");
+        const fs::path shared = shared_dir.empty() ? data : fs::path(shared_dir);
+        fs::create_directories(data);
+        fs::create_directories(shared / "artifacts");
+        fs::create_directories(shared / "runs");
         const fs::path schemas = schema_dir.empty() ? gmdem::io::default_schema_dir() : fs::path(schema_dir);
 
+        WorkerLimits limits{threads_per_job, job_memory_mb, job_timeout_s};
+        const auto grace = std::chrono::milliseconds(static_cast<long>(cancel_grace_s * 1000));
+        std::unique_ptr<WorkerLauncher> launcher;
+        if (executor_name != "in-process") {
+            const fs::path binary = worker_binary.empty() ? default_worker_binary() : fs::path(worker_binary);
+            if (binary.empty())
+                throw std::runtime_error(
+                    "no gmdem worker binary beside gmdemd or on PATH; give --worker-binary");
+            if (executor_name == "local") {
+                launcher = std::make_unique<LocalWorkerLauncher>(LocalWorkerOptions{binary, limits, grace});
+            } else {
+                slurm.binary = binary;
+                slurm.limits = limits;
+                slurm.cancel_grace = grace;
+                launcher = std::make_unique<SlurmLauncher>(slurm);
+            }
+        }
+
         Store store(data / "gmdem.sqlite");
-        if (int n = store.recover_interrupted_jobs(); n > 0)
+        KindRegistry kinds;
+        register_builtin_kinds(kinds);
+        Metrics metrics;
+        LifecycleOptions lifecycle_options{shared / "artifacts", threads_per_job,
+                                           std::chrono::milliseconds(250)};
+        lifecycle_options.runs_root = shared / "runs";
+        lifecycle_options.launcher = launcher.get();
+        JobLifecycle lifecycle(store, kinds, &metrics, lifecycle_options);
+        // Jobs left running: a committed result is taken as it is; runs that outlive the daemon (Slurm) are
+        // re-attached; the rest go back to the queue.
+        std::set<std::string> keep_running;
+        std::vector<JobRecord> reattach;
+        for (const JobRecord& job : store.running_jobs()) {
+            if (lifecycle.finish_from_committed_result(job)) {
+                std::cerr << "gmdemd: job " << job.id << " had committed its result before the restart\n";
+                continue;
+            }
+            if (launcher && launcher->runs_outlive_daemon() && job.runner == launcher->name() &&
+                !job.runner_handle.empty()) {
+                keep_running.insert(job.id);
+                reattach.push_back(job);
+            }
+        }
+        if (int n = store.recover_interrupted_jobs(keep_running); n > 0)
             std::cerr << "gmdemd: " << n
                       << " job(s) were running when the daemon last stopped; requeued or failed\n";
+        if (!reattach.empty())
+            std::cerr << "gmdemd: re-attaching to " << reattach.size() << " " << launcher->name()
+                      << " job(s)\n";
         JobValidator validator(schemas, max_particles);
         if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
             std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets")
                       << "\n";
         if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
             std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
-        KindRegistry kinds;
-        register_builtin_kinds(kinds);
-        Metrics metrics;
-        JobLifecycle lifecycle(store, kinds, &metrics,
-                               {data / "artifacts", threads_per_job, std::chrono::milliseconds(250)});
         // Sweep and calibration children are ordinary jobs; a sweep runs up to `workers` of them at once.
         ChildJobs children(store, validator, workers);
         lifecycle.set_child_jobs(&children);
         LocalPoolExecutor executor(lifecycle, workers);
+        executor.adopt(std::move(reattach));
         children.set_executor(&executor);
 
         ApiContext context{store, kinds, validator, metrics};
         context.executor = &executor;
-        context.artifacts_root = data / "artifacts";
+        context.artifacts_root = shared / "artifacts";
         if (fs::exists(schemas / "openapi.json")) context.openapi_json = read_file(schemas / "openapi.json");
         if (!token_file.empty()) context.token = http::read_token_file(token_file);
         context.workers = workers;
@@ -120,8 +209,9 @@ int main(int argc, char** argv) {
         executor.start();
         std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":"
                   << server.port() << " (data " << data.string() << ", " << workers << " worker(s) x "
-                  << threads_per_job << " thread(s), schemas " << schemas.string()
-                  << (context.token.empty() ? "" : ", token required") << ")" << std::endl;
+                  << threads_per_job << " thread(s), executor " << executor_name << ", schemas "
+                  << schemas.string() << (context.token.empty() ? "" : ", token required") << ")"
+                  << std::endl;
 
         int sig = 0;
         sigwait(&signals, &sig);

@@ -35,6 +35,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/client AND TARGET gmdemd)
     ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
 endif()
 
+# gmdemd --executor slurm against a real single-node Slurm that the test starts itself (tests/slurm/).
+if(TARGET gmdemd AND TARGET gmdem)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME slurm_executor
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_executor.py -v
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm_executor PROPERTIES TIMEOUT 900 LABELS slurm RUN_SERIAL TRUE
+    ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
+endif()
+
 if(GMDEM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -12,5 +12,6 @@ void add_version_command(CLI::App& app, int& exit_code);      // gmdem version
 void add_sweep_command(CLI::App& app, int& exit_code);        // gmdem sweep SWEEP.json --out DIR
 void add_calibrate_command(CLI::App& app, int& exit_code);    // gmdem calibrate CAL.json --out DIR
 void add_discrepancy_command(CLI::App& app, int& exit_code);  // gmdem discrepancy JOB.json --out DIR
+void add_worker_command(CLI::App& app, int& exit_code);       // gmdem worker RUN/job.json ARTIFACT_DIR
 
 }  // namespace gmdem::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     gmdem::cli::add_sweep_command(app, exit_code);
     gmdem::cli::add_calibrate_command(app, exit_code);
     gmdem::cli::add_discrepancy_command(app, exit_code);
+    gmdem::cli::add_worker_command(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

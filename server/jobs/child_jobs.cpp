@@ -35,7 +35,22 @@ ChildJobRun::ChildJobRun(ChildJobs& jobs, const JobRecord& parent, const std::at
     : jobs_(jobs), parent_(parent), cancel_(cancel), progress_(std::move(progress)) {}
 
 analysis::ChildRunner ChildJobRun::runner() {
-    return [this](const json& job, const std::string& label) { return run_child(job, label); };
+    return [this](const json& job, const std::string& label) {
+        const JobRecord child = run_child(job, label);
+        return child.summary.is_null() ? json::object() : child.summary;
+    };
+}
+
+analysis::CurveRunner ChildJobRun::curve_runner() {
+    return [this](const json& job, const std::string& label) {
+        const JobRecord child = run_child(job, label);
+        io::RunOutcome out;
+        out.summary = child.summary.is_null() ? json::object() : child.summary;
+        auto curve = jobs_.store().curve(child.id);
+        if (!curve) throw io::JobError("child job " + child.id + " succeeded without a curve");
+        out.curve = std::move(*curve);
+        return out;
+    };
 }
 
 std::string ChildJobRun::child_id(const std::string& label) const {
@@ -53,7 +68,7 @@ bool ChildJobRun::parent_cancelled() {
     return (cancel_ && cancel_->load()) || store_cancelled_.load();
 }
 
-json ChildJobRun::run_child(const json& job, const std::string& label) {
+JobRecord ChildJobRun::run_child(const json& job, const std::string& label) {
     if (parent_cancelled()) throw io::JobCancelled();
     Store& store = jobs_.store();
     const std::string stem = "c" + fnv1a64_hex(job.dump());
@@ -104,7 +119,7 @@ json ChildJobRun::run_child(const json& job, const std::string& label) {
     }
     if (child.status == kSucceeded) {
         if (progress_) progress_(label, 1.0);
-        return child.summary.is_null() ? json::object() : child.summary;
+        return child;
     }
     if (child.status == kCancelled) {
         if (parent_cancelled()) throw io::JobCancelled();

@@ -1,6 +1,7 @@
 #pragma once
-// Sweep and calibration children as ordinary jobs: rows of the jobs table with parent_id = the parent, each
-// with its own status, progress, result, curve and artifacts (GET /v1/jobs?parent_id=ID lists them).
+// Sweep, calibration and discrepancy children as ordinary jobs: rows of the jobs table with parent_id = the
+// parent, each with its own status, progress, result, curve and artifacts (GET /v1/jobs?parent_id=ID lists
+// them).
 //
 // ChildJobs is the daemon's service (one per gmdemd): the store, the executor, and how many children of one
 // parent may run at once (the worker count). ChildJobRun is one parent's run: its runner() is the
@@ -29,6 +30,7 @@
 
 #include "engine/analysis/child_preparation.hpp"
 #include "engine/analysis/child_runner.hpp"
+#include "engine/analysis/test_simulation.hpp"
 #include "server/jobs/executor.hpp"
 #include "server/jobs/job_validation.hpp"
 #include "server/store/store.hpp"
@@ -68,13 +70,16 @@ class ChildJobRun {
                 ChildProgressFn progress = {});
     // The ChildRunner for the engine; valid while this object lives. Thread-safe (parallel sweeps).
     analysis::ChildRunner runner();
+    // The same with each child's recorded curve (the discrepancy analysis compares curves).
+    analysis::CurveRunner curve_runner();
     // The job id of the child the runner ran for label ("" if none).
     std::string child_id(const std::string& label) const;
     // Children found finished from an earlier run of the parent (not run again).
     int reused() const;
 
   private:
-    nlohmann::json run_child(const nlohmann::json& job, const std::string& label);
+    // Submits (or finds) the child and waits for it; returns its succeeded row.
+    JobRecord run_child(const nlohmann::json& job, const std::string& label);
     bool parent_cancelled();
     ChildJobs& jobs_;
     JobRecord parent_;

@@ -1,7 +1,7 @@
 #pragma once
 // A job kind: what a "kind" value in a job body means to the server. Each kind is registered in one file
-// (kind_tensile.cpp, kind_puncture.cpp; later kinds such as sweep or calibration add theirs) and nothing
-// else in the server switches on the kind's name.
+// (kind_tensile.cpp, kind_puncture.cpp, kind_sweep.cpp, kind_calibration.cpp, kind_discrepancy.cpp) and
+// nothing else in the server switches on the kind's name.
 #include <functional>
 #include <map>
 #include <string>
@@ -38,6 +38,10 @@ struct JobKind {
     // (parent_id = this job). `run` stays the in-process fallback (tests, a store without the service).
     std::function<RunOutcome(const nlohmann::json& job, const RunContext& ctx, const ParentRun& parent)>
         run_with_children = nullptr;
+    // The kind is one simulation that `gmdem worker` runs (tensile, puncture): gmdemd runs it as a process of
+    // its own through its WorkerLauncher (server/jobs/worker_launcher.hpp), never in the daemon. `run` stays
+    // the in-process form (gmdemd --executor in-process, tests).
+    bool runs_in_worker = false;
 };
 
 class KindRegistry {
@@ -50,12 +54,12 @@ class KindRegistry {
     std::map<std::string, JobKind> kinds_;
 };
 
-// Registers every kind this build ships (tensile, puncture).
+// Registers every kind this build ships (kind_registry.cpp).
 void register_builtin_kinds(KindRegistry& registry);
 void register_tensile_kind(KindRegistry& registry);
 void register_puncture_kind(KindRegistry& registry);
 void register_sweep_kind(KindRegistry& registry);  // children as ordinary jobs, in parallel on the workers
 void register_calibration_kind(KindRegistry& registry);  // the paper's procedure, children as ordinary jobs
-void register_discrepancy_kind(KindRegistry& registry);  // measured data vs the model, DEM runs in-process
+void register_discrepancy_kind(KindRegistry& registry);  // measured data vs the model, DEM runs as child jobs
 
 }  // namespace gmdem::server

@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <new>
+#include <thread>
 
 #include "engine/version.hpp"
 #include "server/jobs/child_jobs.hpp"
@@ -11,12 +12,70 @@ namespace gmdem::server {
 
 using nlohmann::json;
 
+// The job's progress into the store, at most every progress_interval; the last update the throttle held
+// back is written by flush(), so a job's last word is not lost. Every second it also reads the store's
+// cancel flag (a cancel written by another process, or missed in memory).
+class JobLifecycle::ProgressRecorder {
+  public:
+    ProgressRecorder(Store& store, const JobRecord& job, std::chrono::milliseconds interval,
+                     std::atomic<bool>& cancel)
+        : store_(store),
+          job_(job),
+          interval_(interval),
+          cancel_(cancel),
+          last_write_(std::chrono::steady_clock::now() - interval),
+          last_cancel_poll_(std::chrono::steady_clock::now()) {}
+
+    void operator()(const io::Progress& p) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_write_ < interval_) {
+            dropped_ = p;
+            return;
+        }
+        dropped_.reset();
+        last_write_ = now;
+        write(p);
+        if (now - last_cancel_poll_ > std::chrono::seconds(1)) {
+            last_cancel_poll_ = now;
+            try {
+                if (store_.cancel_requested(job_.id)) cancel_ = true;
+            } catch (const std::exception&) {
+            }
+        }
+    }
+    void flush() {
+        if (dropped_) write(*dropped_);
+        dropped_.reset();
+    }
+
+  private:
+    void write(const io::Progress& p) {
+        try {
+            store_.update_progress(job_.id, p.fraction, static_cast<std::int64_t>(p.step), p.message);
+        } catch (const std::exception& e) {
+            std::cerr << "gmdemd: job " << job_.id << ": progress not recorded: " << e.what() << "\n";
+        }
+    }
+    Store& store_;
+    const JobRecord& job_;
+    std::chrono::milliseconds interval_;
+    std::atomic<bool>& cancel_;
+    std::chrono::steady_clock::time_point last_write_, last_cancel_poll_;
+    std::optional<io::Progress> dropped_;
+};
+
 JobLifecycle::JobLifecycle(Store& store, const KindRegistry& kinds, Metrics* metrics,
                            LifecycleOptions options)
-    : store_(store), kinds_(kinds), metrics_(metrics), options_(std::move(options)) {}
+    : store_(store), kinds_(kinds), metrics_(metrics), options_(std::move(options)) {
+    if (options_.runs_root.empty()) options_.runs_root = options_.artifacts_root.parent_path() / "runs";
+}
 
 std::optional<JobRecord> JobLifecycle::claim() {
     return store_.claim_next(gmdem::engine_version());
+}
+
+WorkerPaths JobLifecycle::worker_paths(const std::string& job_id) const {
+    return {options_.runs_root / job_id, options_.artifacts_root / job_id};
 }
 
 json JobLifecycle::engine_job(const JobRecord& job) {
@@ -38,74 +97,181 @@ json JobLifecycle::engine_job(const JobRecord& job) {
     return j;
 }
 
-void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, const std::string& title,
-                                 const std::string& detail) {
+void JobLifecycle::observe_duration(const JobRecord& job) {
+    std::chrono::system_clock::time_point started;
+    if (metrics_ && !job.started_at.empty() && parse_rfc3339(job.started_at, started))
+        metrics_->observe_job_duration(
+            job.kind, std::chrono::duration<double>(std::chrono::system_clock::now() - started).count());
+}
+
+void JobLifecycle::finish_durably(const JobRecord& job, const JobFinish& finish,
+                                  const std::atomic<bool>* stopping) {
+    for (int failures = 0;; ++failures) {
+        try {
+            store_.finish_job(job.id, finish);
+            return;
+        } catch (const std::exception& e) {
+            // One line for the first failure and then one a minute, not one a second.
+            if (failures % 60 == 0)
+                std::cerr << "gmdemd: recording the end of job " << job.id
+                          << " failed (retrying each second): " << e.what() << "\n";
+            if (stopping && stopping->load()) throw;
+            std::this_thread::sleep_for(std::chrono::seconds(1));
+        }
+    }
+}
+
+void JobLifecycle::finish_failed(const JobRecord& job, json problem) {
+    if (!problem.contains("status")) problem["status"] = 500;
     JobFinish f;
     f.status = kFailed;
-    f.problem = {
-        {"type", "urn:gmdem:problem:" + type}, {"title", title}, {"status", 500}, {"detail", detail}};
-    store_.finish_job(job.id, f);
+    std::cerr << "gmdemd: job " << job.id << " failed: " << problem.value("detail", std::string()) << "\n";
+    f.problem = std::move(problem);
+    finish_durably(job, f, nullptr);
     if (children_) children_->cancel_children(job.id);  // nothing of a failed parent keeps running
-    std::cerr << "gmdemd: job " << job.id << " failed: " << detail << "\n";
-    if (metrics_ && !job.started_at.empty()) {
-        std::chrono::system_clock::time_point started;
-        if (parse_rfc3339(job.started_at, started))
-            metrics_->observe_job_duration(
-                job.kind, std::chrono::duration<double>(std::chrono::system_clock::now() - started).count());
-    }
+    observe_duration(job);
+}
+
+void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, const std::string& title,
+                                 const std::string& detail) {
+    finish_failed(job, {{"type", "urn:gmdem:problem:" + type}, {"title", title}, {"detail", detail}});
 }
 
 void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& cancel,
                                    const std::atomic<bool>& stopping) {
-    const auto started = std::chrono::steady_clock::now();
     const JobKind* kind = kinds_.find(job.kind);
     if (!kind || !kind->run) {
         finish_failed(job, "unknown-kind", "Unknown job kind",
                       "this gmdemd has no job kind '" + job.kind + "'");
         return;
     }
+    if (kind->runs_in_worker && options_.launcher)
+        run_in_worker(job, cancel, stopping, false);
+    else
+        run_in_process(job, *kind, cancel, stopping);
+}
+
+void JobLifecycle::reattach_job(const JobRecord& job, std::atomic<bool>& cancel,
+                                const std::atomic<bool>& stopping) {
+    run_in_worker(job, cancel, stopping, true);
+}
+
+bool JobLifecycle::finish_from_committed_result(const JobRecord& job) {
+    const JobKind* kind = kinds_.find(job.kind);
+    if (!kind || !kind->runs_in_worker) return false;
+    const WorkerPaths paths = worker_paths(job.id);
+    WorkerLeftovers left = collect_worker_run(paths);
+    if (!left.committed) return false;
+    JobFinish f;
+    f.status = kSucceeded;
+    f.summary = std::move(left.summary);
+    f.curve = std::move(left.curve);
+    f.artifact_dir = paths.artifact_dir.string();
+    store_.finish_job(job.id, f);
+    return true;
+}
+
+void JobLifecycle::run_in_worker(const JobRecord& job, std::atomic<bool>& cancel,
+                                 const std::atomic<bool>& stopping, bool reattach) {
+    WorkerLauncher& launcher = *options_.launcher;
+    const WorkerTask task{job.id, job.label, job.attempts, worker_paths(job.id)};
+    ProgressRecorder progress(store_, job, options_.progress_interval, cancel);
+    WorkerWatch watch;
+    watch.cancel = &cancel;
+    watch.stopping = &stopping;
+    watch.on_progress = [&progress](const io::Progress& p) { progress(p); };
+    watch.on_submitted = [&](const std::string& handle) {
+        try {
+            store_.set_runner(job.id, launcher.name(), handle);
+        } catch (const std::exception& e) {
+            std::cerr << "gmdemd: job " << job.id << ": its runner was not recorded: " << e.what() << "\n";
+        }
+    };
+    WorkerReport report;
+    if (reattach) {
+        report = launcher.reattach(task, job.runner_handle, watch);
+    } else {
+        if (WorkerLeftovers left = collect_worker_run(task.paths); left.committed) {
+            report.end = WorkerEnd::Finished;  // an earlier attempt committed before the daemon went down
+        } else {
+            try {
+                prepare_worker_run(task.paths, engine_job(job));
+            } catch (const std::exception& e) {
+                // The disk is full or the folder unwritable: not the job's fault, so it runs again later.
+                std::cerr << "gmdemd: job " << job.id << ": " << e.what() << "; requeued\n";
+                std::this_thread::sleep_for(std::chrono::seconds(1));
+                store_.requeue_lost(job.id, std::string("its run folder could not be prepared: ") + e.what());
+                return;
+            }
+            report = launcher.run(task, watch);
+        }
+    }
+    progress.flush();
+    switch (report.end) {
+        case WorkerEnd::Detached:
+            return;  // re-attached after the restart
+        case WorkerEnd::Lost:
+            store_.requeue_lost(job.id, report.problem.is_object()
+                                            ? report.problem.value("detail", std::string("its run was lost"))
+                                            : std::string("its run was lost"));
+            return;
+        case WorkerEnd::Cancelled:
+            if (stopping && !store_.cancel_requested(job.id)) {  // daemon stopping: back to the queue
+                store_.requeue_interrupted(job.id);
+                return;
+            }
+            {
+                JobFinish f;
+                f.status = kCancelled;
+                finish_durably(job, f, &stopping);
+            }
+            if (children_) children_->cancel_children(job.id);
+            observe_duration(job);
+            return;
+        case WorkerEnd::Failed:
+            finish_failed(job, report.problem);
+            return;
+        case WorkerEnd::Finished:
+            break;
+    }
+    WorkerLeftovers left = collect_worker_run(task.paths);
+    if (!left.committed) {
+        if (left.problem) {
+            finish_failed(job, *left.problem);
+        } else {
+            const int code = report.resources.value("exit_code", -1);
+            std::string detail = "the worker ended (exit code " + std::to_string(code) + ") without a result";
+            if (const std::string line = last_log_line(task.paths); !line.empty())
+                detail += "; its last words: " + line;
+            finish_failed(job, "worker-no-result", "The job failed", detail);
+        }
+        return;
+    }
+    JobFinish f;
+    f.status = kSucceeded;
+    f.summary = std::move(left.summary);
+    f.curve = std::move(left.curve);
+    f.artifact_dir = task.paths.artifact_dir.string();
+    finish_durably(job, f, &stopping);
+    observe_duration(job);
+}
+
+void JobLifecycle::run_in_process(const JobRecord& job, const JobKind& kind, std::atomic<bool>& cancel,
+                                  const std::atomic<bool>& stopping) {
     const std::filesystem::path artifact_dir = options_.artifacts_root / job.id;
-    auto last_write = std::chrono::steady_clock::now() - options_.progress_interval;
-    auto last_cancel_poll = std::chrono::steady_clock::now();
+    ProgressRecorder progress(store_, job, options_.progress_interval, cancel);
     RunContext ctx;
     ctx.cancel = &cancel;
     ctx.artifact_dir = artifact_dir;
     ctx.threads = options_.threads_per_job;
-    std::optional<gmdem::io::Progress> dropped;  // the last update the throttle skipped
-    ctx.on_progress = [&](const gmdem::io::Progress& p) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_write < options_.progress_interval) {
-            dropped = p;
-            return;
-        }
-        dropped.reset();
-        last_write = now;
-        try {
-            store_.update_progress(job.id, p.fraction, static_cast<std::int64_t>(p.step), p.message);
-            // A cancel written by another process (or missed in memory) is seen here within a second.
-            if (now - last_cancel_poll > std::chrono::seconds(1)) {
-                last_cancel_poll = now;
-                if (store_.cancel_requested(job.id)) cancel = true;
-            }
-        } catch (const std::exception& e) {
-            std::cerr << "gmdemd: job " << job.id << ": progress not recorded: " << e.what() << "\n";
-        }
-    };
+    ctx.on_progress = [&progress](const io::Progress& p) { progress(p); };
 
     JobFinish f;
     try {
-        RunOutcome out = kind->run_with_children && children_
-                             ? kind->run_with_children(engine_job(job), ctx, ParentRun{job, *children_})
-                             : kind->run(engine_job(job), ctx);
-        // The job's last word on its progress (a sweep's "4/4 children done") is not lost to the throttle.
-        if (dropped) {
-            try {
-                store_.update_progress(job.id, dropped->fraction, static_cast<std::int64_t>(dropped->step),
-                                       dropped->message);
-            } catch (const std::exception& e) {
-                std::cerr << "gmdemd: job " << job.id << ": progress not recorded: " << e.what() << "\n";
-            }
-        }
+        RunOutcome out = kind.run_with_children && children_
+                             ? kind.run_with_children(engine_job(job), ctx, ParentRun{job, *children_})
+                             : kind.run(engine_job(job), ctx);
+        progress.flush();  // a sweep's "4/4 children done" is not lost to the throttle
         f.status = kSucceeded;
         f.summary = std::move(out.summary);
         f.curve = std::move(out.curve);
@@ -141,11 +307,9 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
         finish_failed(job, "internal-error", "The job failed", "unexpected non-standard exception");
         return;
     }
-    store_.finish_job(job.id, f);
+    finish_durably(job, f, &stopping);
     if (children_ && f.status == kCancelled) children_->cancel_children(job.id);
-    if (metrics_)
-        metrics_->observe_job_duration(
-            job.kind, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    observe_duration(job);
 }
 
 }  // namespace gmdem::server

@@ -3,13 +3,15 @@
 // The summary is the report (findings, unexplained, data support, the selected parameter set under
 // "parameter_set", which the lifecycle stores as a new revision); the curve is the per-test error table;
 // overlays.json (measured, baseline and extended curves per test) is an artifact the client plots.
-// The DEM runs run in this worker, one after another (each is a fraction of a second to a minute; they are
-// many and short, and a run's curve is needed at once).
+// In gmdemd every DEM run is a child job (run_with_children): a worker process of its own, found again by its
+// key when the analysis runs again after a restart. `run` is the in-process form (tests, --executor
+// in-process), its runs one after another in this thread.
 #include <fstream>
 #include <memory>
 
 #include "engine/analysis/discrepancy.hpp"
 #include "engine/io/parameter_resolution.hpp"
+#include "server/jobs/child_jobs.hpp"
 #include "server/jobs/job_kind.hpp"
 
 namespace gmdem::server {
@@ -17,10 +19,7 @@ namespace gmdem::server {
 namespace {
 
 RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
-                               const analysis::ChildPreparer& prepare) {
-    analysis::InProcessRunnerOptions o;
-    o.threads = ctx.threads;
-    o.cancel = ctx.cancel;
+                               const analysis::ChildPreparer& prepare, const analysis::CurveRunner& runner) {
     analysis::DiscrepancyHooks hooks;
     if (ctx.on_progress)
         hooks.on_run = [&ctx](const std::string& label, int runs, const std::string& phase) {
@@ -31,8 +30,7 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
             p.message = phase + ": " + label;
             ctx.on_progress(p);
         };
-    const analysis::DiscrepancyOutcome d =
-        analysis::run_discrepancy(job, prepare, analysis::in_process_curve_runner(o), hooks);
+    const analysis::DiscrepancyOutcome d = analysis::run_discrepancy(job, prepare, runner, hooks);
     RunOutcome outcome;
     outcome.summary = d.result;
     outcome.curve = d.table;
@@ -47,6 +45,14 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
     return outcome;
 }
 
+RunOutcome run_discrepancy_as_parent(const nlohmann::json& job, const RunContext& ctx,
+                                     const ParentRun& parent) {
+    ChildJobRun children(parent.children, parent.job, ctx.cancel);
+    RunOutcome outcome = run_discrepancy_job(job, ctx, parent.children.preparer(), children.curve_runner());
+    outcome.summary["children_reused"] = children.reused();
+    return outcome;
+}
+
 }  // namespace
 
 void register_discrepancy_kind(KindRegistry& registry) {
@@ -54,12 +60,17 @@ void register_discrepancy_kind(KindRegistry& registry) {
         std::make_shared<io::SchemaRegistry>(io::SchemaRegistry::load(io::default_schema_dir()));
     auto prepare = analysis::make_child_preparer(
         schemas.get(), io::directory_parameter_sets(schemas->dir() / "parameter-sets", schemas.get()));
-    registry.add(
-        {"discrepancy", "job-discrepancy",
-         "measured data against the calibrated model: findings named, extensions fitted, held-out gain",
-         [prepare](const nlohmann::json& job, const RunContext& ctx) {
-             return run_discrepancy_job(job, ctx, prepare);
-         }});
+    JobKind kind{
+        "discrepancy", "job-discrepancy",
+        "measured data against the calibrated model: findings named, extensions fitted, held-out gain",
+        [prepare](const nlohmann::json& job, const RunContext& ctx) {
+            analysis::InProcessRunnerOptions o;
+            o.threads = ctx.threads;
+            o.cancel = ctx.cancel;
+            return run_discrepancy_job(job, ctx, prepare, analysis::in_process_curve_runner(o));
+        }};
+    kind.run_with_children = run_discrepancy_as_parent;
+    registry.add(std::move(kind));
 }
 
 }  // namespace gmdem::server

@@ -4,8 +4,10 @@
 namespace gmdem::server {
 
 void register_puncture_kind(KindRegistry& registry) {
-    registry.add(
-        {"puncture", "job-puncture", "ASTM D4833 index puncture of a bonded-sphere disc", run_engine_job});
+    JobKind kind{"puncture", "job-puncture", "ASTM D4833 index puncture of a bonded-sphere disc",
+                 run_engine_job};
+    kind.runs_in_worker = true;
+    registry.add(std::move(kind));
 }
 
 }  // namespace gmdem::server

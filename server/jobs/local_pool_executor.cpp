@@ -50,6 +50,11 @@ bool LocalPoolExecutor::lend_slot(const std::string& job_id) {
     return true;
 }
 
+void LocalPoolExecutor::adopt(std::vector<JobRecord> jobs) {
+    std::lock_guard lock(mutex_);
+    for (auto& j : jobs) to_adopt_.push_back(std::move(j));
+}
+
 void LocalPoolExecutor::worker_loop() {
     std::unique_lock lock(mutex_);
     while (!stopping_) {
@@ -62,10 +67,21 @@ void LocalPoolExecutor::worker_loop() {
         const auto generation = wake_generation_;
         lock.unlock();
         std::optional<JobRecord> job;
-        try {
-            job = lifecycle_.claim();
-        } catch (const std::exception& e) {
-            std::cerr << "gmdemd: claiming a job failed: " << e.what() << "\n";
+        bool adopted = false;
+        {
+            std::lock_guard adopt_lock(mutex_);
+            if (!to_adopt_.empty()) {
+                job = std::move(to_adopt_.back());
+                to_adopt_.pop_back();
+                adopted = true;
+            }
+        }
+        if (!job) {
+            try {
+                job = lifecycle_.claim();
+            } catch (const std::exception& e) {
+                std::cerr << "gmdemd: claiming a job failed: " << e.what() << "\n";
+            }
         }
         lock.lock();
         if (!job) {
@@ -78,7 +94,10 @@ void LocalPoolExecutor::worker_loop() {
         running_[job->id] = Running{flag, false};
         lock.unlock();
         try {
-            lifecycle_.run_claimed_job(*job, *flag, stopping_);
+            if (adopted)
+                lifecycle_.reattach_job(*job, *flag, stopping_);
+            else
+                lifecycle_.run_claimed_job(*job, *flag, stopping_);
         } catch (const std::exception& e) {  // a store error while finishing: the job stays for recovery
             std::cerr << "gmdemd: recording job " << job->id << " failed: " << e.what() << "\n";
         }

@@ -1,8 +1,9 @@
 #pragma once
-// Executor on this machine: N worker slots, each running one job at a time with T engine threads. A job that
-// only waits for its children (a sweep, a calibration) lends its slot (lend_slot): another thread, started
-// when none is idle, takes the slot, so at most N jobs compute at once and a parent never blocks its own
-// children.
+// The daemon's executor: N slots, each a thread that claims one job at a time and runs it through
+// JobLifecycle (a worker kind as a process of its own through the lifecycle's WorkerLauncher, on this machine
+// or on Slurm; a parent kind in the daemon, waiting for its children). A job that only waits for its children
+// (a sweep, a calibration) lends its slot (lend_slot): another thread, started when none is idle, takes the
+// slot, so at most N jobs run at once and a parent never blocks its own children.
 #include <atomic>
 #include <condition_variable>
 #include <map>
@@ -27,6 +28,9 @@ class LocalPoolExecutor final : public Executor {
     bool shutdown(std::chrono::steady_clock::time_point deadline) override;
     std::size_t running_jobs() const override;
     bool lend_slot(const std::string& job_id) override;
+    // Jobs an earlier daemon left running whose runs outlive it (Slurm jobs): call before start(); the slots
+    // take them before claiming new ones, re-attaching through JobLifecycle::reattach_job.
+    void adopt(std::vector<JobRecord> jobs);
     // Ids of the jobs the workers run now (shutdown requeues these if they do not stop in time).
     std::vector<std::string> running_ids() const;
     std::size_t threads()
@@ -51,6 +55,7 @@ class LocalPoolExecutor final : public Executor {
     int slots_in_use_ = 0;    // jobs (or claims in progress) holding a slot; at most workers_
     int busy_threads_ = 0;    // threads claiming or running a job (a parent that lent its slot included)
     std::map<std::string, Running> running_;
+    std::vector<JobRecord> to_adopt_;
 };
 
 }  // namespace gmdem::server

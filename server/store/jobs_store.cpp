@@ -19,7 +19,7 @@ constexpr const char* kJobColumns =
     "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
     "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, "
     "artifact_dir, "
-    "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key";
+    "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key, runner, runner_handle";
 
 json parse_or_null(const sql::Statement& st, int col) {
     if (st.is_null(col)) return nullptr;
@@ -55,6 +55,8 @@ JobRecord read_job(const sql::Statement& st) {
     r.parent_id = st.text(24);
     r.resolved_dataset = parse_or_null(st, 25);
     r.child_key = st.text(26);
+    r.runner = st.text(27);
+    r.runner_handle = st.text(28);
     return r;
 }
 
@@ -167,7 +169,9 @@ std::optional<JobRecord> Store::claim_next(const std::string& engine_version) {
     sql::ImmediateTransaction tx(*db_);
     sql::Statement st(*db_,
                       "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = ?1, "
-                      "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '' "
+                      "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '', "
+                      "runner = NULL, "
+                      "runner_handle = NULL "
                       "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' AND NOT cancel_requested "
                       "ORDER BY priority DESC, created_seq ASC LIMIT 1) RETURNING id");
     st.bind(1, now_rfc3339()).bind(2, engine_version);
@@ -311,22 +315,73 @@ std::optional<json> Store::curve(const std::string& id) {
     return json::parse(st.text(0), nullptr, false);
 }
 
-int Store::recover_interrupted_jobs() {
+std::vector<JobRecord> Store::running_jobs() {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, std::string("SELECT ") + kJobColumns +
+                                " FROM jobs WHERE status = 'running' ORDER BY created_seq");
+    std::vector<JobRecord> out;
+    while (st.step()) out.push_back(read_job(st));
+    return out;
+}
+
+void Store::set_runner(const std::string& id, const std::string& runner, const std::string& handle) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    sql::Statement st(*db_,
+                      "UPDATE jobs SET runner = ?2, runner_handle = ?3 WHERE id = ?1 AND status = 'running'");
+    st.bind(1, id).bind(2, runner).bind(3, handle).run();
+    tx.commit();
+}
+
+bool Store::requeue_lost(const std::string& id, const std::string& reason) {
+    std::lock_guard lock(mutex_);
+    sql::ImmediateTransaction tx(*db_);
+    auto job = select_job(*db_, id);
+    if (!job || job->status != kRunning) return false;
+    bool requeued = false;
+    if (job->attempts < job->max_attempts) {
+        sql::Statement st(*db_,
+                          "UPDATE jobs SET status = 'queued', started_at = NULL, progress_fraction = 0, "
+                          "progress_step = 0, progress_message = '', runner = NULL, runner_handle = NULL "
+                          "WHERE id = ?1");
+        st.bind(1, id).run();
+        append_event_locked(id, "status", {{"status", kQueued}, {"reason", reason}});
+        requeued = true;
+    } else {
+        const json problem = {{"type", "urn:gmdem:problem:lost"},
+                              {"title", "The job's runs were lost"},
+                              {"status", 500},
+                              {"detail", reason + "; " + std::to_string(job->attempts) + " attempts used"}};
+        sql::Statement st(
+            *db_, "UPDATE jobs SET status = 'failed', finished_at = ?2, problem_json = ?3 WHERE id = ?1");
+        st.bind(1, id).bind(2, now_rfc3339()).bind(3, problem.dump()).run();
+        append_event_locked(id, "status", {{"status", kFailed}, {"problem", problem}});
+    }
+    tx.commit();
+    return requeued;
+}
+
+int Store::recover_interrupted_jobs(const std::set<std::string>& keep_running) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
     std::vector<std::pair<std::string, int>> running;
     {
-        // A cancel asked for before the crash is honoured now rather than run again.
-        sql::Statement cancelled(
-            *db_,
-            "UPDATE jobs SET status = 'cancelled', finished_at = ?1 WHERE status = 'running' "
-            "AND cancel_requested RETURNING id");
-        cancelled.bind(1, now_rfc3339());
+        // A cancel asked for before the crash is honoured now rather than run again (a kept run is
+        // re-attached and cancelled where it runs).
         std::vector<std::string> ids;
-        while (cancelled.step()) ids.push_back(cancelled.text(0));
-        for (const auto& id : ids) append_event_locked(id, "status", {{"status", kCancelled}});
+        {
+            sql::Statement st(*db_, "SELECT id FROM jobs WHERE status = 'running' AND cancel_requested");
+            while (st.step())
+                if (!keep_running.count(st.text(0))) ids.push_back(st.text(0));
+        }
+        for (const auto& id : ids) {
+            sql::Statement st(*db_, "UPDATE jobs SET status = 'cancelled', finished_at = ?2 WHERE id = ?1");
+            st.bind(1, id).bind(2, now_rfc3339()).run();
+            append_event_locked(id, "status", {{"status", kCancelled}});
+        }
         sql::Statement st(*db_, "SELECT id, attempts, max_attempts FROM jobs WHERE status = 'running'");
         while (st.step()) {
+            if (keep_running.count(st.text(0))) continue;
             const int attempts = static_cast<int>(st.integer(1));
             running.emplace_back(st.text(0), attempts < st.integer(2) ? -1 : attempts);
         }
@@ -335,7 +390,8 @@ int Store::recover_interrupted_jobs() {
         if (exhausted_attempts < 0) {
             sql::Statement st(*db_,
                               "UPDATE jobs SET status = 'queued', started_at = NULL, progress_fraction = 0, "
-                              "progress_step = 0, progress_message = '' WHERE id = ?1");
+                              "progress_step = 0, progress_message = '', runner = NULL, runner_handle = NULL "
+                              "WHERE id = ?1");
             st.bind(1, id).run();
             append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon restarted"}});
         } else {

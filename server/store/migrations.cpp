@@ -6,7 +6,7 @@
 namespace gmdem::server {
 
 namespace {
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 4> kMigrations = {
     // 1: jobs, parameter sets, events
     R"sql(
 CREATE TABLE jobs (
@@ -75,6 +75,12 @@ ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
     R"sql(
 ALTER TABLE jobs ADD COLUMN child_key TEXT;
 CREATE UNIQUE INDEX jobs_child_key ON jobs(parent_id, child_key) WHERE child_key IS NOT NULL;
+)sql",
+    // 4: which launcher runs a job's current attempt as a worker process ("local", "slurm") and its handle
+    // there (a pid, a Slurm job id), so a restarted daemon re-attaches to runs that outlive it
+    R"sql(
+ALTER TABLE jobs ADD COLUMN runner TEXT;
+ALTER TABLE jobs ADD COLUMN runner_handle TEXT;
 )sql",
 };
 

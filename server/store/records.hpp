@@ -37,8 +37,10 @@ struct JobRecord {
     bool cancel_requested = false;
     std::string parent_id;
     nlohmann::json
-        resolved_dataset;   // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
-    std::string child_key;  // a child job's key among its parent's children ("" for top-level jobs)
+        resolved_dataset;       // {"inline": {...}, "resolved_from"?: {name, revision}}; null: no dataset
+    std::string child_key;      // a child job's key among its parent's children ("" for top-level jobs)
+    std::string runner;         // the launcher of the current attempt ("local", "slurm"; "" in-process)
+    std::string runner_handle;  // its handle there (a pid, a Slurm job id)
 };
 
 // What POST /v1/jobs commits.

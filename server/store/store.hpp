@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -76,8 +77,15 @@ class Store {
     bool cancel_requested(const std::string& id);
     std::optional<nlohmann::json> curve(const std::string& id);
     // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how
-    // many.
-    int recover_interrupted_jobs();
+    // many. Jobs in keep_running stay running (their runs outlive the daemon and are re-attached).
+    int recover_interrupted_jobs(const std::set<std::string>& keep_running = {});
+    // Jobs now running, oldest first (start-up: recovery looks at each before requeueing).
+    std::vector<JobRecord> running_jobs();
+    // The launcher that runs the job's current attempt ("local", "slurm") and its handle there.
+    void set_runner(const std::string& id, const std::string& runner, const std::string& handle);
+    // A run that vanished (a scheduler lost it): back to the queue with its attempt counted, or failed with
+    // `reason` when no attempt is left. Returns true when it was requeued.
+    bool requeue_lost(const std::string& id, const std::string& reason);
     std::vector<StatusCount> count_jobs();
     std::int64_t queue_depth();
 
