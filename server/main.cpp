@@ -1,6 +1,7 @@
 // gmdemd: the gmdem job server.
 //   gmdemd --listen 127.0.0.1:8080 --data-dir ./var [--workers N] [--threads-per-job T] [--token-file F]
-//          [--schema-dir D] [--max-particles N] [--io-threads K]
+//          [--schema-dir D] [--max-particles N] [--io-threads K] [--allow-origin ORIGIN ...]
+//          [--max-connections C] [--max-event-streams S]
 // Defaults: loopback only; T = 1 engine thread per job; N = max(1, cores / T) workers.
 // DATA_DIR/gmdem.sqlite is the store, DATA_DIR/artifacts/JOB_ID/ the files each job writes.
 // SIGTERM/SIGINT: stop accepting, finish in-flight answers, stop running jobs at a safe point and leave
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +28,8 @@
 #include "server/jobs/local_pool_executor.hpp"
 #include "server/jobs/seed_datasets.hpp"
 #include "server/jobs/seed_parameter_sets.hpp"
+#include "server/store/startup_recovery.hpp"
+#include "server/store/storage_full.hpp"
 
 namespace fs = std::filesystem;
 using namespace gmdem::server;
@@ -49,6 +53,8 @@ int main(int argc, char** argv) {
     std::string token_file;
     std::string schema_dir;
     std::size_t max_particles = 2'000'000;
+    std::vector<std::string> allowed_origins;
+    std::size_t max_connections = 0, max_event_streams = 0;
     app.add_option("--listen", listen, "HOST:PORT to listen on (loopback by default)")->capture_default_str();
     app.add_option("--data-dir", data_dir, "folder for gmdem.sqlite and artifacts/")->capture_default_str();
     app.add_option("--workers", workers,
@@ -65,6 +71,13 @@ int main(int argc, char** argv) {
                    "folder of the JSON Schemas, openapi.json and parameter-sets/");
     app.add_option("--max-particles", max_particles, "largest specimen (spheres) a job may ask for")
         ->capture_default_str();
+    app.add_option("--allow-origin", allowed_origins,
+                   "a web origin (http://host:port) whose pages may call this daemon; repeatable; '*' for any "
+                   "(other cross-site browser requests get 403)");
+    app.add_option("--max-connections", max_connections,
+                   "connections served at once (default: from the file descriptor limit; more get 503)");
+    app.add_option("--max-event-streams", max_event_streams,
+                   "event streams open at once (default: from the file descriptor limit; more get 503)");
     CLI11_PARSE(app, argc, argv);
 
     // Signals are taken by sigwait() below; every thread started from here on inherits the mask.
@@ -83,15 +96,19 @@ int main(int argc, char** argv) {
         const fs::path schemas = schema_dir.empty() ? gmdem::io::default_schema_dir() : fs::path(schema_dir);
 
         Store store(data / "gmdem.sqlite");
-        if (int n = store.recover_interrupted_jobs(); n > 0)
-            std::cerr << "gmdemd: " << n
-                      << " job(s) were running when the daemon last stopped; requeued or failed\n";
+        const auto log_line = [](const std::string& line) { std::cerr << line + "\n"; };
+        StartupRecovery recovery(store, log_line);  // a full disk postpones it rather than stopping here
         JobValidator validator(schemas, max_particles);
-        if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
-            std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets")
-                      << "\n";
-        if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
-            std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
+        try {
+            if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
+                std::cerr << "gmdemd: seeded " << n << " parameter set(s) from "
+                          << (schemas / "parameter-sets") << "\n";
+            if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
+                std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
+        } catch (const std::exception& e) {
+            if (!is_storage_full(e)) throw;
+            std::cerr << "gmdemd: the disk is full: shipped parameter sets and datasets not seeded yet\n";
+        }
         KindRegistry kinds;
         register_builtin_kinds(kinds);
         Metrics metrics;
@@ -109,19 +126,24 @@ int main(int argc, char** argv) {
         if (fs::exists(schemas / "openapi.json")) context.openapi_json = read_file(schemas / "openapi.json");
         if (!token_file.empty()) context.token = http::read_token_file(token_file);
         context.workers = workers;
-        context.log = [](const std::string& line) { std::cerr << line + "\n"; };
+        context.log = log_line;
         api::RequestHandler handler(context);
 
         http::ServerOptions so;
         http::parse_listen_address(listen, so.host, so.port);
         so.io_threads = io_threads;
+        so.max_connections = max_connections;
+        so.max_event_streams = max_event_streams;
         http::HttpServer server(handler, so);
+        context.cross_site = {so.host, server.port(), allowed_origins, !context.token.empty()};
         server.start();
         executor.start();
         std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":"
                   << server.port() << " (data " << data.string() << ", " << workers << " worker(s) x "
                   << threads_per_job << " thread(s), schemas " << schemas.string()
-                  << (context.token.empty() ? "" : ", token required") << ")" << std::endl;
+                  << (context.token.empty() ? "" : ", token required") << ", at most "
+                  << server.budget().max_connections << " connections and " << server.budget().max_event_streams
+                  << " event streams for " << server.budget().fd_limit << " file descriptors)" << std::endl;
 
         int sig = 0;
         sigwait(&signals, &sig);

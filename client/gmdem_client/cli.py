@@ -25,6 +25,7 @@ from .errors import (
     ValidationError,
     WaitTimeout,
 )
+from .progress import format_duration
 
 EXIT_OK, EXIT_JOB_FAILED, EXIT_USAGE, EXIT_UNREACHABLE = 0, 1, 2, 3
 
@@ -92,7 +93,10 @@ def _status_text(j: dict[str, Any]) -> str:
     if p:
         frac = p.get("fraction")
         pct = f"{100 * frac:.1f}%" if isinstance(frac, (int, float)) else "-"
-        lines.append(f"  progress  {pct}  step {p.get('step', '-')}" + (f"  {p['message']}" if p.get("message") else ""))
+        eta = p.get("eta_s")
+        left = f"  about {format_duration(eta)} left" if isinstance(eta, (int, float)) and eta >= 0 else ""
+        lines.append(f"  progress  {pct}  step {p.get('step', '-')}{left}"
+                     + (f"  {p['message']}" if p.get("message") else ""))
     params = j.get("parameters") or {}
     if params.get("set"):
         lines.append(f"  params    {params['set']} revision {params.get('revision')}")

@@ -408,7 +408,7 @@ class Client:
             else:
                 p = current.get("progress") or {}
                 bar.update(fraction=p.get("fraction"), step=p.get("step"), status=current.get("status"),
-                           message=p.get("message"), force=True)
+                           message=p.get("message"), force=True, eta_s=p.get("eta_s"))
             if final is None and use_events:
                 final = self._wait_events(jid, bar, remaining)
             while final is None:
@@ -419,7 +419,7 @@ class Client:
                 current = self.get_job(jid)
                 p = current.get("progress") or {}
                 bar.update(fraction=p.get("fraction"), step=p.get("step"), status=current.get("status"),
-                           message=p.get("message"))
+                           message=p.get("message"), eta_s=p.get("eta_s"))
                 if current.get("status") in TERMINAL_STATUSES:
                     final = current
         except BaseException:
@@ -444,7 +444,7 @@ class Client:
                     data = ev.json_or_none() or {}
                     if ev.event == "progress":
                         bar.update(fraction=data.get("fraction"), step=data.get("step"),
-                                   message=data.get("message"), status="running")
+                                   message=data.get("message"), status="running", eta_s=data.get("eta_s"))
                     elif ev.event == "status":
                         st = data.get("status")
                         if st in TERMINAL_STATUSES:

@@ -35,8 +35,9 @@ class ProgressBar:
     """Draws ``label [#####-----]  42.0%  step 12345  ETA 1:23  message``.
 
     On a tty the line is redrawn in place (``\\r``) at most ``tty_interval`` seconds apart; otherwise a plain
-    line is printed when the status changes, or at most every ``plain_interval`` seconds. The ETA is
-    extrapolated from the rate of progress since the first update.
+    line is printed when the status changes, or at most every ``plain_interval`` seconds. The ETA is the
+    server's estimate (``eta_s``) where it gives one, else extrapolated from the rate of progress since the
+    first update.
     """
 
     def __init__(
@@ -68,8 +69,12 @@ class ProgressBar:
         self.step: int | None = None
         self.status = ""
         self.message = ""
+        self.server_eta: float | None = None
+        self._server_eta_at = 0.0
 
     def eta(self) -> float | None:
+        if self.server_eta is not None:
+            return max(0.0, self.server_eta - (self.clock() - self._server_eta_at))
         if self._t0 is None:
             return None
         done = self.fraction - self._f0
@@ -102,8 +107,10 @@ class ProgressBar:
         return text
 
     def update(self, fraction: float | None = None, step: int | None = None, status: str | None = None,
-               message: str | None = None, force: bool = False) -> None:
+               message: str | None = None, force: bool = False, eta_s: float | None = None) -> None:
         now = self.clock()
+        if isinstance(eta_s, (int, float)) and not isinstance(eta_s, bool) and eta_s >= 0:
+            self.server_eta, self._server_eta_at = float(eta_s), now
         if fraction is not None:
             try:
                 fraction = float(fraction)

@@ -38,6 +38,33 @@ json default_discrepancy_templates() {
 }
 
 namespace {
+// base with patch merged over it, except that a specimen of another shape replaces base's specimen: the
+// keys of one shape (a Type IV's grip_length_modeled_mm) mean nothing, or something else, for another.
+json merged_block(json base, const json& patch) {
+    if (!patch.is_object()) return base;
+    const json* given = patch.contains("specimen") && patch["specimen"].is_object() ? &patch["specimen"] : nullptr;
+    if (given && given->contains("shape") && base.contains("specimen") && base["specimen"].is_object() &&
+        base["specimen"].value("shape", json()) != (*given)["shape"])
+        base.erase("specimen");
+    base.merge_patch(patch);
+    return base;
+}
+}  // namespace
+
+json discrepancy_spec_with_defaults(const json& spec) {
+    json out = spec;
+    if (!out.is_object()) return out;
+    const json defaults = default_discrepancy_templates();
+    for (const char* k : {"tensile", "puncture"}) {
+        json block = merged_block(defaults[k], spec.contains(k) ? spec[k] : json());
+        const std::string fk = std::string("fit_") + k;
+        if (spec.contains(fk) && spec[fk].is_object()) out[fk] = merged_block(block, spec[fk]);
+        out[k] = std::move(block);
+    }
+    return out;
+}
+
+namespace {
 
 std::string num(double v) {
     char buf[32];
@@ -254,11 +281,13 @@ class Analysis {
             start_set_ = spec_.value("start", std::string("calibrate"));
             data_ = parse_measured_dataset(ds, start_set_ == "calibrate");
             if (spec_.contains("parameters")) start_parameters_ = spec_["parameters"];
-            const json defaults = default_discrepancy_templates();
+            // A block changes the defaults, it does not replace them: {"loading": {"method": "fire"}} keeps
+            // the default specimen.
+            const json completed = discrepancy_spec_with_defaults(spec_);
             for (const char* k : {"tensile", "puncture"}) {
-                templates_[k] = spec_.contains(k) ? spec_[k] : defaults[k];
+                templates_[k] = completed[k];
                 const std::string fk = std::string("fit_") + k;
-                fit_templates_[k] = spec_.contains(fk) ? spec_[fk] : templates_[k];
+                fit_templates_[k] = completed.contains(fk) ? completed[fk] : templates_[k];
                 has_fit_templates_ = has_fit_templates_ || spec_.contains(fk);
             }
             const json o = spec_.value("options", json::object());

@@ -51,4 +51,10 @@ DiscrepancyOutcome run_discrepancy(const nlohmann::json& spec, const ChildPrepar
 // The default tensile / puncture templates (the paper's 1-layer specimens; see schemas/examples).
 nlohmann::json default_discrepancy_templates();
 
+// The spec with its "tensile" and "puncture" blocks merged over the default templates (RFC 7386 JSON merge:
+// a block gives only what it changes; a specimen of another shape replaces the default specimen) and
+// "fit_tensile" / "fit_puncture", where given, merged over those. Idempotent on schema-valid specs (they
+// hold no nulls), so a spec completed at submission runs the same.
+nlohmann::json discrepancy_spec_with_defaults(const nlohmann::json& spec);
+
 }  // namespace gmdem::analysis

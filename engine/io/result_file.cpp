@@ -130,8 +130,9 @@ std::string units_from_column_name(std::string_view column) {
 
 // ----------------------------------------------------------------------------------------- the writer
 
-ResultFileWriter::ResultFileWriter(std::filesystem::path h5_path) : h5_path_(std::move(h5_path)) {
-    file_.emplace(H5File::create(h5_path_));
+ResultFileWriter::ResultFileWriter(std::filesystem::path h5_path)
+    : h5_path_(std::move(h5_path)), uncaught_at_start_(std::uncaught_exceptions()) {
+    file_.emplace(H5File::create(temporary_h5_path()));
     file_->write_attribute("/", "format", kResultFormat);
     file_->write_attribute("/", "format_version", kResultFormatVersion);
     file_->write_attribute("/", "engine_version", gmdem::engine_version());
@@ -143,12 +144,31 @@ ResultFileWriter::ResultFileWriter(std::filesystem::path h5_path) : h5_path_(std
 }
 
 ResultFileWriter::~ResultFileWriter() {
+    // Destroyed while an exception unwinds: the job failed, and its results are not results.
+    if (std::uncaught_exceptions() > uncaught_at_start_) {
+        discard();
+        return;
+    }
     try {
         close();
     } catch (const std::exception&) {
-        // The destructor may run while a job's exception unwinds; the file stays as far as it got.
-        file_.reset();
+        discard();
     }
+}
+
+std::filesystem::path ResultFileWriter::temporary_h5_path() const {
+    std::filesystem::path p = h5_path_;
+    p += std::string(kTemporarySuffix);
+    return p;
+}
+
+void ResultFileWriter::discard() noexcept {
+    try {
+        file_.reset();
+    } catch (...) {
+    }
+    std::error_code ec;
+    std::filesystem::remove(temporary_h5_path(), ec);
 }
 
 std::filesystem::path ResultFileWriter::xdmf_path() const {
@@ -358,10 +378,27 @@ XdmfSeries ResultFileWriter::xdmf_series() const {
 
 void ResultFileWriter::close() {
     if (!file_) return;
-    H5File file = std::move(*file_);
-    file_.reset();
-    file.close();
-    write_xdmf_file(xdmf_path(), xdmf_series());
+    try {
+        H5File file = std::move(*file_);
+        file_.reset();
+        file.close();
+    } catch (...) {
+        discard();
+        throw;
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary_h5_path(), h5_path_, ec);
+    if (ec) {
+        discard();
+        throw std::runtime_error("result file: cannot rename '" + temporary_h5_path().string() + "' to '" +
+                                 h5_path_.string() + "': " + ec.message());
+    }
+    try {
+        write_xdmf_file(xdmf_path(), xdmf_series());
+    } catch (...) {
+        std::filesystem::remove(h5_path_, ec);  // no result.h5 without its sidecar: the pair or nothing
+        throw;
+    }
 }
 
 // ---------------------------------------------------------------------------------------------- reading

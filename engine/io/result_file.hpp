@@ -71,13 +71,19 @@ struct Snapshot {
     std::string label;  // e.g. "strain 0.06"
 };
 
+// Files being written carry this suffix until complete; artifact listings never show them.
+inline constexpr std::string_view kTemporarySuffix = ".tmp";
+
 // Unit of a curve column from its name's suffix: "force_N" -> "N", "time_s" -> "s", "strain" -> "".
 std::string units_from_column_name(std::string_view column);
 
 // Writes result.h5 and, on close(), result.xdmf next to it (same stem). Call in any order:
 // write_attributes and write_curve at most once each, add_snapshot any number of times, then close().
-// The destructor closes too (errors swallowed), so a job that fails midway still leaves readable files.
-// Every failure throws: std::invalid_argument for bad input (naming the field), std::runtime_error for I/O.
+// Until close() completes, the file is written as result.h5.tmp (temporary_suffix()), and only a complete
+// file is renamed to result.h5, so no reader ever sees half a file: a close() that fails (a full disk), or
+// a writer destroyed while an exception unwinds (the job failed), removes what it wrote. Otherwise the
+// destructor closes (errors swallowed). Every failure throws: std::invalid_argument for bad input (naming
+// the field), std::runtime_error for I/O.
 class ResultFileWriter {
   public:
     explicit ResultFileWriter(std::filesystem::path h5_path);  // creates/truncates the file
@@ -91,6 +97,7 @@ class ResultFileWriter {
     void close();  // writes the XDMF sidecar and closes the .h5; a second call does nothing
 
     const std::filesystem::path& h5_path() const { return h5_path_; }
+    std::filesystem::path temporary_h5_path() const;  // where the file is written until close()
     std::filesystem::path xdmf_path() const;  // h5_path with extension .xdmf
     std::size_t snapshot_count() const { return snapshots_.size(); }
     // File names (no folder) this writer produces: {"result.h5", "result.xdmf"}, for RunOutcome::artifacts.
@@ -105,8 +112,11 @@ class ResultFileWriter {
     };
     XdmfSeries xdmf_series() const;
 
+    void discard() noexcept;  // closes and removes the temporary file, if any
+
     std::filesystem::path h5_path_;
     std::optional<H5File> file_;
+    int uncaught_at_start_ = 0;  // std::uncaught_exceptions() when constructed
     std::vector<SnapshotRecord> snapshots_;
     std::set<std::uint64_t> particle_counts_;
     bool curve_written_ = false;

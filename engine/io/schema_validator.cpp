@@ -224,6 +224,19 @@ struct SchemaRegistry::Impl {
                     expand({&(*p)[token], n.file}, next);
                     continue;
                 }
+                if (const auto pp = s.find("patternProperties"); pp != s.end() && pp->is_object()) {
+                    bool matched = false;
+                    for (const auto& [pattern, sub] : pp->items()) {
+                        try {
+                            if (std::regex_search(token, std::regex(pattern))) {
+                                expand({&sub, n.file}, next);
+                                matched = true;
+                            }
+                        } catch (const std::regex_error&) {
+                        }
+                    }
+                    if (matched) continue;
+                }
                 const bool index = !token.empty() && std::all_of(token.begin(), token.end(), ::isdigit);
                 if (const auto i = s.find("items"); index && i != s.end() && i->is_object()) {
                     expand({&*i, n.file}, next);

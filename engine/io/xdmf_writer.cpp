@@ -170,14 +170,17 @@ void write_xdmf_file(const std::filesystem::path& xdmf_path, const XdmfSeries& s
     const std::string text = xdmf_document(series);
     std::filesystem::path tmp = xdmf_path;
     tmp += ".tmp";
+    std::error_code ec;
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw std::runtime_error("XDMF: cannot create '" + tmp.string() + "'");
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
         out.close();
-        if (!out) throw std::runtime_error("XDMF: cannot write '" + tmp.string() + "'");
+        if (!out) {
+            std::filesystem::remove(tmp, ec);  // a full disk leaves no partial sidecar behind
+            throw std::runtime_error("XDMF: cannot write '" + tmp.string() + "'");
+        }
     }
-    std::error_code ec;
     std::filesystem::rename(tmp, xdmf_path, ec);
     if (ec) {
         const std::string why = ec.message();

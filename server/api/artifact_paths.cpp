@@ -1,5 +1,6 @@
 #include "server/api/artifact_paths.hpp"
 
+#include "engine/io/result_file.hpp"
 #include "server/util/ids.hpp"
 
 namespace gmdem::server::api {
@@ -13,6 +14,9 @@ bool valid_artifact_name(const std::string& name) {
                         ch == '.' || ch == '_' || ch == '-';
         if (!ok) return false;
     }
+    // A file still being written (kTemporarySuffix) is not an artifact yet: never listed, never served.
+    const std::string_view tmp = gmdem::io::kTemporarySuffix;
+    if (name.size() >= tmp.size() && name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0) return false;
     return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The only way a request reaches the file system: a job id (checked) and an artifact name matching
-// ^[A-Za-z0-9._-]+$ (not "." or ".."), resolved inside DATA_DIR/artifacts/JOB_ID and nowhere else.
+// ^[A-Za-z0-9._-]+$ (not "." or "..", not a temporary "*.tmp" still being written), resolved inside
+// DATA_DIR/artifacts/JOB_ID and nowhere else.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -4,6 +4,7 @@
 #include "server/http/problem.hpp"
 #include "server/jobs/dataset_resolver.hpp"
 #include "server/jobs/parameter_resolver.hpp"
+#include "server/jobs/submission_checks.hpp"
 #include "server/util/ids.hpp"
 
 namespace gmdem::server::api {
@@ -31,6 +32,9 @@ Response jobs_create(ApiContext& c, const Request& req, const PathParams&) {
     if (!kind)
         return http::validation_problem("unknown job kind",
                                         {{"/kind", "this server has no kind '" + kind_name + "'"}});
+    errors = complete_and_check_at_submission(*body, c.validator);
+    if (!errors.empty())
+        return http::validation_problem("the job would fail when it runs; see errors", errors);
     // Sweep and calibration jobs have no parameters of their own: their children are resolved one by one.
     ResolvedParameters resolved;
     if (body->contains("parameters")) {

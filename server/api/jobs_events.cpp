@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 
@@ -37,11 +38,15 @@ Response jobs_events(ApiContext& c, const Request& req, const PathParams& p) {
     r.events = std::make_shared<http::EventStream>();
     r.events->poll = [&store, id, cursor, heartbeat]() {
         http::EventStream::Chunk chunk;
-        for (const auto& e : store.events_after(id, cursor->last_seq)) {
+        constexpr int kBatch = 100;
+        const auto batch = store.events_after(id, cursor->last_seq, kBatch);
+        chunk.more = batch.size() == static_cast<std::size_t>(kBatch);
+        for (const auto& e : batch) {
             cursor->last_seq = e.seq;
             chunk.text += format_event(e);
             if (e.type == "status" && is_terminal_status(e.data.value("status", ""))) {
                 chunk.done = true;
+                chunk.more = false;
                 break;
             }
         }
@@ -63,6 +68,11 @@ Response jobs_events(ApiContext& c, const Request& req, const PathParams& p) {
         }
         return chunk;
     };
+    // Woken by the store when the job has a new event, not by polling it: streams cost nothing while idle.
+    r.events->subscribe = [&store, id](std::function<void()> wake) {
+        return store.watch_events(id, std::move(wake));
+    };
+    r.events->idle_poll = std::max(std::chrono::milliseconds(100), heartbeat / 3);
     return r;
 }
 

@@ -21,4 +21,15 @@ std::size_t ConnectionTracker::live() {
     return sessions_.size();
 }
 
+bool ConnectionTracker::try_open_stream(std::size_t limit) {
+    std::size_t n = streams_.load();
+    while (n < limit)
+        if (streams_.compare_exchange_weak(n, n + 1)) return true;
+    return false;
+}
+
+void ConnectionTracker::close_stream() {
+    --streams_;
+}
+
 }  // namespace gmdem::server::http

@@ -1,5 +1,8 @@
 #include "server/http/http_server.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 #include <thread>
@@ -16,9 +19,10 @@ namespace net = boost::asio;
 
 struct HttpServer::Impl {
     ServerOptions options;
+    FdBudget budget;
+    ConnectionTracker tracker;  // before ioc: sessions destroyed with ioc's queued handlers still use it
     net::io_context ioc;
     net::executor_work_guard<net::io_context::executor_type> work{ioc.get_executor()};
-    ConnectionTracker tracker;
     std::shared_ptr<Listener> listener;
     std::vector<std::thread> threads;
     explicit Impl(int threads_hint) : ioc(threads_hint) {}
@@ -27,12 +31,34 @@ struct HttpServer::Impl {
 HttpServer::HttpServer(api::RequestHandler& handler, ServerOptions options)
     : impl_(std::make_unique<Impl>(options.io_threads)) {
     impl_->options = options;
+    impl_->budget = fd_budget(options.max_connections, options.max_event_streams);
     const auto address = net::ip::make_address(options.host);
     SessionOptions so;
     so.body_limit_bytes = options.body_limit_bytes;
     so.read_timeout = options.read_timeout;
+    so.max_event_streams = impl_->budget.max_event_streams;
     impl_->listener = std::make_shared<Listener>(impl_->ioc, net::ip::tcp::endpoint(address, options.port),
-                                                 handler, impl_->tracker, so);
+                                                 handler, impl_->tracker, so, impl_->budget.max_connections);
+}
+
+FdBudget fd_budget(std::size_t requested_connections, std::size_t requested_streams) {
+    FdBudget b;
+    rlimit lim{};
+    b.fd_limit = ::getrlimit(RLIMIT_NOFILE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY
+                     ? static_cast<std::size_t>(lim.rlim_cur)
+                     : 1u << 20;
+    const std::size_t reserve = std::max<std::size_t>(48, b.fd_limit / 8);
+    b.max_connections = requested_connections > 0 ? requested_connections
+                        : b.fd_limit > reserve + 8 ? std::min<std::size_t>(16384, b.fd_limit - reserve)
+                                                   : 8;
+    b.max_event_streams = requested_streams > 0
+                              ? requested_streams
+                              : std::min<std::size_t>(4096, std::max<std::size_t>(1, b.max_connections * 3 / 4));
+    return b;
+}
+
+const FdBudget& HttpServer::budget() const {
+    return impl_->budget;
 }
 
 HttpServer::~HttpServer() {

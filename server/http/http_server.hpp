@@ -16,7 +16,19 @@ struct ServerOptions {
     int io_threads = 2;
     std::size_t body_limit_bytes = 1 << 20;
     std::chrono::seconds read_timeout{30};
+    // 0: derived from the file descriptor limit (fd_budget below).
+    std::size_t max_connections = 0;
+    std::size_t max_event_streams = 0;
 };
+
+// How many connections and event streams the server takes at once: the soft RLIMIT_NOFILE less a reserve
+// for what is not a connection (the store's files, running jobs' result files, the listener; an eighth of
+// the limit, at least 48) and at most 16384 (memory: some KiB of buffers each); streams at most three
+// quarters of the connections (the rest stays for health checks and submissions) and at most 4096.
+struct FdBudget {
+    std::size_t fd_limit = 0, max_connections = 0, max_event_streams = 0;
+};
+FdBudget fd_budget(std::size_t requested_connections, std::size_t requested_streams);
 
 class HttpServer {
   public:
@@ -24,6 +36,7 @@ class HttpServer {
     ~HttpServer();
     void start();
     std::uint16_t port() const;
+    const FdBudget& budget() const;
     // Stop accepting, close idle connections, let in-flight answers finish (up to grace), then stop.
     void stop(std::chrono::milliseconds grace);
 

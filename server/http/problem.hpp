@@ -14,6 +14,9 @@ using FieldError = gmdem::io::ValidationError;
 
 // slug: the last part of the type URI, "urn:gmdem:problem:<slug>".
 Response problem(int status, const std::string& slug, const std::string& title, const std::string& detail);
+// The same with "errors": [{pointer, message}] naming the one place in the body the problem is about.
+Response problem_at(int status, const std::string& slug, const std::string& title, const std::string& detail,
+                    const std::string& pointer, const std::string& message);
 Response validation_problem(const std::string& detail, const std::vector<FieldError>& errors);
 Response not_found(const std::string& detail);
 

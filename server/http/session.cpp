@@ -12,6 +12,7 @@
 
 #include "server/http/beast_request.hpp"
 #include "server/http/problem.hpp"
+#include "server/http/request_framing.hpp"
 
 namespace gmdem::server::http {
 
@@ -29,6 +30,11 @@ Session::Session(net::ip::tcp::socket&& socket, api::RequestHandler& handler, Co
     beast::error_code ec;
     auto ep = stream_.socket().remote_endpoint(ec);
     if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+
+Session::~Session() {
+    events_subscription_.reset();  // before the members the wake callback posts to go away
+    if (holds_stream_slot_) tracker_.close_stream();
 }
 
 void Session::run() {
@@ -67,10 +73,23 @@ void Session::on_read(beast::error_code ec, std::size_t) {
     }
     busy_ = true;
     auto& req = parser_->get();
+    // Bytes after a request with ambiguous framing are never read as another request: answer and close.
+    if (auto bad = check_request_framing(req)) return send(std::move(*bad), false, false);
     const bool keep_alive = req.keep_alive();
     const bool head = req.method() == bhttp::verb::head;
     Response res = handler_.handle(from_beast(req, remote_));
-    if (res.events) return start_events(res.events);
+    if (res.events) {
+        if (tracker_.try_open_stream(options_.max_event_streams)) {
+            holds_stream_slot_ = true;
+            return start_events(res.events);
+        }
+        Response busy = problem(503, "too-many-streams", "Too many event streams",
+                                "this server has " + std::to_string(options_.max_event_streams) +
+                                    " event streams open, its limit for the file descriptors and memory it "
+                                    "has; poll GET /v1/jobs/{id} or retry later");
+        busy.headers.emplace_back("Retry-After", "5");
+        return send(std::move(busy), false, head);  // closed: a refused stream keeps no descriptor
+    }
     send(std::move(res), keep_alive, head);
 }
 
@@ -128,6 +147,17 @@ void Session::start_events(std::shared_ptr<EventStream> events) {
         "HTTP/1.1 200 OK\r\nServer: gmdemd\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
         "X-Accel-Buffering: no\r\nConnection: close\r\n\r\n");
     busy_ = false;  // a stream may be closed at shutdown at any time
+    if (events->subscribe) {
+        // Called from the store's threads: hop onto this session's strand. The subscription is dropped before
+        // the session is destroyed, so a live weak_ptr never points into a destroyed session.
+        std::weak_ptr<Session> weak = shared_from_this();
+        auto executor = stream_.get_executor();
+        events_subscription_ = events->subscribe([weak, executor] {
+            net::post(executor, [weak] {
+                if (auto self = weak.lock()) self->wake_events();
+            });
+        });
+    }
     stream_.expires_after(std::chrono::seconds(60));
     net::async_write(stream_, net::buffer(*header),
                      [self = shared_from_this(), header, events](beast::error_code ec, std::size_t) {
@@ -137,21 +167,23 @@ void Session::start_events(std::shared_ptr<EventStream> events) {
 }
 
 void Session::poll_events(std::shared_ptr<EventStream> events) {
+    if (closed_) return;
     if (draining_ || tracker_.draining()) return do_close();
+    wake_pending_ = false;
     EventStream::Chunk chunk;
     try {
         chunk = events->poll();
     } catch (const std::exception&) {
         return do_close();
     }
-    auto next = [self = shared_from_this(), events, done = chunk.done](beast::error_code ec,
-                                                                       std::size_t = 0) {
+    auto next = [self = shared_from_this(), events, done = chunk.done, more = chunk.more](
+                    beast::error_code ec, std::size_t = 0) {
         if (ec || done) return self->do_close();
-        self->timer_.expires_after(self->options_.events_poll);
-        self->timer_.async_wait([self, events](beast::error_code wait_ec) {
-            if (wait_ec) return self->do_close();
-            self->poll_events(events);
-        });
+        if (more || self->wake_pending_) {
+            return net::post(self->stream_.get_executor(),
+                             [self, events] { self->poll_events(events); });
+        }
+        self->wait_events(events);
     };
     if (chunk.text.empty()) return next({});
     auto text = std::make_shared<std::string>(std::move(chunk.text));
@@ -160,8 +192,29 @@ void Session::poll_events(std::shared_ptr<EventStream> events) {
                      [text, next](beast::error_code ec, std::size_t n) { next(ec, n); });
 }
 
+void Session::wait_events(std::shared_ptr<EventStream> events) {
+    waiting_events_ = true;
+    timer_.expires_after(events->subscribe ? events->idle_poll : options_.events_poll);
+    timer_.async_wait([self = shared_from_this(), events](beast::error_code ec) {
+        self->waiting_events_ = false;
+        if (self->closed_) return;
+        if (ec && ec != net::error::operation_aborted) return self->do_close();
+        self->poll_events(events);  // the idle interval passed, or wake_events() cut it short
+    });
+}
+
+void Session::wake_events() {
+    if (closed_) return;
+    if (waiting_events_)
+        timer_.cancel();
+    else
+        wake_pending_ = true;  // polling or writing now: poll again once that is done
+}
+
 void Session::do_close() {
     beast::error_code ec;
+    closed_ = true;
+    events_subscription_.reset();
     timer_.cancel();
     stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ec);
     stream_.socket().close(ec);

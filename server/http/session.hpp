@@ -19,13 +19,15 @@ namespace gmdem::server::http {
 struct SessionOptions {
     std::size_t body_limit_bytes = 1 << 20;
     std::chrono::seconds read_timeout{30};
-    std::chrono::milliseconds events_poll{250};
+    std::chrono::milliseconds events_poll{250};  // streams without a subscription poll this often
+    std::size_t max_event_streams = 1024;        // more at once are answered 503 with Retry-After
 };
 
 class Session : public Drainable, public std::enable_shared_from_this<Session> {
   public:
     Session(boost::asio::ip::tcp::socket&& socket, api::RequestHandler& handler, ConnectionTracker& tracker,
             SessionOptions options);
+    ~Session() override;
     void run();
     void drain() override;
 
@@ -36,6 +38,8 @@ class Session : public Drainable, public std::enable_shared_from_this<Session> {
     void on_write(bool close, boost::beast::error_code ec, std::size_t bytes);
     void start_events(std::shared_ptr<EventStream> events);
     void poll_events(std::shared_ptr<EventStream> events);
+    void wait_events(std::shared_ptr<EventStream> events);
+    void wake_events();
     void do_close();
 
     boost::beast::tcp_stream stream_;
@@ -49,6 +53,11 @@ class Session : public Drainable, public std::enable_shared_from_this<Session> {
     std::string remote_;
     bool busy_ = false;
     bool draining_ = false;
+    bool closed_ = false;
+    bool holds_stream_slot_ = false;  // counted in tracker_'s event streams
+    bool waiting_events_ = false;     // timer_ armed until the next poll
+    bool wake_pending_ = false;       // woken while not waiting: poll again at once
+    std::shared_ptr<void> events_subscription_;
 };
 
 }  // namespace gmdem::server::http

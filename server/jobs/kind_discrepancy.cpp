@@ -10,6 +10,7 @@
 
 #include "engine/analysis/discrepancy.hpp"
 #include "engine/io/parameter_resolution.hpp"
+#include "engine/io/result_file.hpp"
 #include "server/jobs/job_kind.hpp"
 
 namespace gmdem::server {
@@ -38,10 +39,19 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
     outcome.curve = d.table;
     if (!ctx.artifact_dir.empty()) {
         std::filesystem::create_directories(ctx.artifact_dir);
-        std::ofstream out(ctx.artifact_dir / "overlays.json", std::ios::binary);
+        // Written under a temporary name and renamed when complete: never listed half-written.
+        const auto final_path = ctx.artifact_dir / "overlays.json";
+        auto tmp = final_path;
+        tmp += std::string(io::kTemporarySuffix);
+        std::ofstream out(tmp, std::ios::binary);
         out << d.overlays.dump() << "\n";
         out.close();
-        if (!out) throw io::JobError("cannot write the overlays artifact");
+        std::error_code ec;
+        if (out) std::filesystem::rename(tmp, final_path, ec);
+        if (!out || ec) {
+            std::filesystem::remove(tmp, ec);
+            throw io::JobError("cannot write the overlays artifact (" + final_path.string() + ")");
+        }
         outcome.artifacts.push_back("overlays.json");
     }
     return outcome;

@@ -17,8 +17,26 @@ void Store::append_event(const std::string& job_id, const std::string& type, con
 void Store::append_event_locked(const std::string& job_id, const std::string& type, const json& data) {
     sql::Statement st(*db_,
                       "INSERT INTO events (job_id, seq, time, type, data_json) VALUES (?1, "
-                      "(SELECT COALESCE(MAX(seq), 0) + 1 FROM events WHERE job_id = ?1), ?2, ?3, ?4)");
-    st.bind(1, job_id).bind(2, now_rfc3339()).bind(3, type).bind(4, data.dump()).run();
+                      "(SELECT COALESCE(MAX(seq), 0) + 1 FROM events WHERE job_id = ?1), ?2, ?3, ?4) "
+                      "RETURNING seq");
+    st.bind(1, job_id).bind(2, now_rfc3339()).bind(3, type).bind(4, data.dump());
+    const std::int64_t seq = st.step() ? st.integer(0) : 0;
+    st.run();
+    // Streams are woken now; they read under mutex_, so not before this transaction commits (or rolls back,
+    // and they find nothing new).
+    notifier_.notify(job_id, seq);
+}
+
+std::int64_t Store::latest_event_seq(const std::string& job_id) {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT COALESCE(MAX(seq), 0) FROM events WHERE job_id = ?1");
+    st.bind(1, job_id);
+    st.step();
+    return st.integer(0);
+}
+
+std::shared_ptr<void> Store::watch_events(const std::string& job_id, std::function<void()> on_event) {
+    return notifier_.subscribe(job_id, std::move(on_event));
 }
 
 std::vector<EventRecord> Store::events_after(const std::string& job_id, std::int64_t after_seq, int limit) {

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <chrono>
+
 #include "server/store/migrations.hpp"
 #include "server/store/sqlite.hpp"
 #include "server/store/store.hpp"
@@ -19,7 +22,8 @@ constexpr const char* kJobColumns =
     "parameter_set_revision, attempts, max_attempts, progress_fraction, progress_step, progress_message, "
     "created_at, started_at, finished_at, engine_version, summary_json, curve_json IS NOT NULL, "
     "artifact_dir, "
-    "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key";
+    "problem_json, cancel_requested, parent_id, resolved_dataset_json, child_key, interruptions, "
+    "progress_eta_s";
 
 json parse_or_null(const sql::Statement& st, int col) {
     if (st.is_null(col)) return nullptr;
@@ -55,6 +59,8 @@ JobRecord read_job(const sql::Statement& st) {
     r.parent_id = st.text(24);
     r.resolved_dataset = parse_or_null(st, 25);
     r.child_key = st.text(26);
+    r.interruptions = static_cast<int>(st.integer(27));
+    r.progress_eta_s = st.is_null(28) ? -1.0 : st.real(28);
     return r;
 }
 
@@ -65,17 +71,30 @@ std::optional<JobRecord> select_job(sql::Connection& db, const std::string& id) 
     return read_job(st);
 }
 
-json interrupted_problem(int attempts) {
-    return {
-        {"type", "urn:gmdem:problem:interrupted"},
-        {"title", "Job interrupted"},
-        {"status", 500},
-        {"detail", "the daemon stopped while the job ran, " + std::to_string(attempts) + " attempts used"}};
+json interrupted_problem(int interruptions) {
+    return {{"type", "urn:gmdem:problem:interrupted"},
+            {"title", "Job interrupted too often"},
+            {"status", 500},
+            {"detail", "the daemon stopped " + std::to_string(interruptions) +
+                           " times while this job ran; a job that brings the daemon down each time it runs "
+                           "is not run again"}};
+}
+
+// Estimated seconds left from the share done and the time since the job started: known once 0.1 % is done
+// and a second has passed (before that the rate is mostly start-up).
+double eta_seconds(const std::string& started_at, double fraction) {
+    std::chrono::system_clock::time_point started;
+    if (!parse_rfc3339(started_at, started)) return -1;
+    const double elapsed = std::chrono::duration<double>(std::chrono::system_clock::now() - started).count();
+    if (!(fraction >= 1e-3) || fraction >= 1 || elapsed < 1) return -1;
+    return elapsed * (1 - fraction) / fraction;
 }
 
 }  // namespace
 
-Store::Store(const std::filesystem::path& file) : db_(std::make_unique<sql::Connection>(file)) {
+Store::Store(const std::filesystem::path& file)
+    : db_(std::make_unique<sql::Connection>(file)),
+      notifier_([this](const std::string& job_id) { return latest_event_seq(job_id); }, kEventFallbackPoll) {
     migrate(*db_);
 }
 Store::~Store() = default;
@@ -167,9 +186,11 @@ std::optional<JobRecord> Store::claim_next(const std::string& engine_version) {
     sql::ImmediateTransaction tx(*db_);
     sql::Statement st(*db_,
                       "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = ?1, "
-                      "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '' "
+                      "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '', "
+                      "progress_eta_s = NULL "
                       "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' AND NOT cancel_requested "
-                      "ORDER BY priority DESC, created_seq ASC LIMIT 1) RETURNING id");
+                      "ORDER BY priority DESC, COALESCE(queue_seq, created_seq) ASC, created_seq ASC LIMIT 1) "
+                      "RETURNING id");
     st.bind(1, now_rfc3339()).bind(2, engine_version);
     if (!st.step()) return std::nullopt;
     const std::string id = st.text(0);
@@ -184,11 +205,24 @@ void Store::update_progress(const std::string& id, double fraction, std::int64_t
                             const std::string& message) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
+    double eta = -1;
+    {
+        sql::Statement started(*db_, "SELECT started_at FROM jobs WHERE id = ?1 AND status = 'running'");
+        started.bind(1, id);
+        if (started.step()) eta = eta_seconds(started.text(0), fraction);
+    }
     sql::Statement st(*db_,
-                      "UPDATE jobs SET progress_fraction = ?2, progress_step = ?3, progress_message = ?4 "
-                      "WHERE id = ?1 AND status = 'running'");
-    st.bind(1, id).bind(2, fraction).bind(3, step).bind(4, message).run();
-    append_event_locked(id, "progress", {{"fraction", fraction}, {"step", step}, {"message", message}});
+                      "UPDATE jobs SET progress_fraction = ?2, progress_step = ?3, progress_message = ?4, "
+                      "progress_eta_s = ?5 WHERE id = ?1 AND status = 'running'");
+    st.bind(1, id).bind(2, fraction).bind(3, step).bind(4, message);
+    if (eta >= 0)
+        st.bind(5, eta);
+    else
+        st.bind_null(5);
+    st.run();
+    json data = {{"fraction", fraction}, {"step", step}, {"message", message}};
+    if (eta >= 0) data["eta_s"] = eta;
+    append_event_locked(id, "progress", data);
     tx.commit();
 }
 
@@ -226,7 +260,7 @@ void Store::requeue_interrupted(const std::string& id) {
     sql::Statement st(
         *db_,
         "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), started_at = NULL, "
-        "progress_fraction = 0, progress_step = 0, progress_message = '' "
+        "progress_fraction = 0, progress_step = 0, progress_message = '', progress_eta_s = NULL "
         "WHERE id = ?1 AND status = 'running'");
     st.bind(1, id).run();
     if (db_->changes() > 0)
@@ -311,43 +345,72 @@ std::optional<json> Store::curve(const std::string& id) {
     return json::parse(st.text(0), nullptr, false);
 }
 
-int Store::recover_interrupted_jobs() {
+// A crash is not the job's fault: an interrupted run gives its attempt back (as a clean stop does) and counts
+// as an interruption instead. Order: the interrupted jobs go behind every job queued before the restart (but
+// ahead of those submitted after), so crashes close together interrupt different jobs rather than the same
+// oldest ones each time, and a job that brings the daemon down lets the others run before it is tried again.
+// The kMaxInterruptions-th interruption fails the job, so such a job cannot crash the daemon forever.
+int Store::recover_interrupted_jobs(const std::vector<std::string>* only) {
     std::lock_guard lock(mutex_);
     sql::ImmediateTransaction tx(*db_);
-    std::vector<std::pair<std::string, int>> running;
+    struct Interrupted {
+        std::string id;
+        bool cancel_requested;
+        int interruptions;  // including this one
+    };
+    std::vector<Interrupted> running;
     {
-        // A cancel asked for before the crash is honoured now rather than run again.
-        sql::Statement cancelled(
-            *db_,
-            "UPDATE jobs SET status = 'cancelled', finished_at = ?1 WHERE status = 'running' "
-            "AND cancel_requested RETURNING id");
-        cancelled.bind(1, now_rfc3339());
-        std::vector<std::string> ids;
-        while (cancelled.step()) ids.push_back(cancelled.text(0));
-        for (const auto& id : ids) append_event_locked(id, "status", {{"status", kCancelled}});
-        sql::Statement st(*db_, "SELECT id, attempts, max_attempts FROM jobs WHERE status = 'running'");
+        sql::Statement st(*db_,
+                          "SELECT id, cancel_requested, interruptions + 1 FROM jobs WHERE status = 'running' "
+                          "ORDER BY COALESCE(queue_seq, created_seq), created_seq");
         while (st.step()) {
-            const int attempts = static_cast<int>(st.integer(1));
-            running.emplace_back(st.text(0), attempts < st.integer(2) ? -1 : attempts);
+            Interrupted j{st.text(0), st.integer(1) != 0, static_cast<int>(st.integer(2))};
+            if (!only || std::find(only->begin(), only->end(), j.id) != only->end()) running.push_back(j);
         }
     }
-    for (const auto& [id, exhausted_attempts] : running) {
-        if (exhausted_attempts < 0) {
+    std::int64_t back_of_queue = 0;
+    {
+        sql::Statement st(*db_, "SELECT COALESCE(MAX(created_seq), 0) FROM jobs");
+        st.step();
+        back_of_queue = st.integer(0);
+    }
+    const std::string now = now_rfc3339();
+    for (const auto& j : running) {
+        if (j.cancel_requested) {  // a cancel asked for before the crash is honoured now rather than run again
             sql::Statement st(*db_,
-                              "UPDATE jobs SET status = 'queued', started_at = NULL, progress_fraction = 0, "
-                              "progress_step = 0, progress_message = '' WHERE id = ?1");
-            st.bind(1, id).run();
-            append_event_locked(id, "status", {{"status", kQueued}, {"reason", "daemon restarted"}});
+                              "UPDATE jobs SET status = 'cancelled', finished_at = ?2, progress_eta_s = NULL "
+                              "WHERE id = ?1");
+            st.bind(1, j.id).bind(2, now).run();
+            append_event_locked(j.id, "status", {{"status", kCancelled}});
+        } else if (j.interruptions < kMaxInterruptions) {
+            sql::Statement st(*db_,
+                              "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), "
+                              "interruptions = ?2, queue_seq = ?3, started_at = NULL, progress_fraction = 0, "
+                              "progress_step = 0, progress_message = '', progress_eta_s = NULL WHERE id = ?1");
+            st.bind(1, j.id).bind(2, j.interruptions).bind(3, back_of_queue).run();
+            append_event_locked(j.id, "status",
+                                {{"status", kQueued},
+                                 {"reason", "daemon restarted"},
+                                 {"interruptions", j.interruptions}});
         } else {
-            const json problem = interrupted_problem(exhausted_attempts);
-            sql::Statement st(
-                *db_, "UPDATE jobs SET status = 'failed', finished_at = ?2, problem_json = ?3 WHERE id = ?1");
-            st.bind(1, id).bind(2, now_rfc3339()).bind(3, problem.dump()).run();
-            append_event_locked(id, "status", {{"status", kFailed}, {"problem", problem}});
+            const json problem = interrupted_problem(j.interruptions);
+            sql::Statement st(*db_,
+                              "UPDATE jobs SET status = 'failed', interruptions = ?4, finished_at = ?2, "
+                              "problem_json = ?3, progress_eta_s = NULL WHERE id = ?1");
+            st.bind(1, j.id).bind(2, now).bind(3, problem.dump()).bind(4, j.interruptions).run();
+            append_event_locked(j.id, "status", {{"status", kFailed}, {"problem", problem}});
         }
     }
     tx.commit();
     return static_cast<int>(running.size());
+}
+
+std::vector<std::string> Store::running_job_ids() {
+    std::lock_guard lock(mutex_);
+    sql::Statement st(*db_, "SELECT id FROM jobs WHERE status = 'running' ORDER BY created_seq");
+    std::vector<std::string> ids;
+    while (st.step()) ids.push_back(st.text(0));
+    return ids;
 }
 
 std::vector<StatusCount> Store::count_jobs() {

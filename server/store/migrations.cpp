@@ -6,7 +6,7 @@
 namespace gmdem::server {
 
 namespace {
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 4> kMigrations = {
     // 1: jobs, parameter sets, events
     R"sql(
 CREATE TABLE jobs (
@@ -75,6 +75,15 @@ ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
     R"sql(
 ALTER TABLE jobs ADD COLUMN child_key TEXT;
 CREATE UNIQUE INDEX jobs_child_key ON jobs(parent_id, child_key) WHERE child_key IS NOT NULL;
+)sql",
+    // 4: a daemon crash is not the job's fault: interruptions are counted apart from attempts, and a job
+    // requeued after a crash waits behind those queued before it (queue_seq; NULL = its created_seq). The
+    // estimated time left of a running job.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN queue_seq INTEGER;
+ALTER TABLE jobs ADD COLUMN progress_eta_s REAL;
+CREATE INDEX jobs_claim_order ON jobs(status, priority DESC, COALESCE(queue_seq, created_seq), created_seq);
 )sql",
 };
 

@@ -24,10 +24,12 @@ struct JobRecord {
     nlohmann::json resolved_parameters;  // the complete parameter set the job runs with
     std::string parameter_set;           // "" for inline parameters
     int parameter_set_revision = 0;      // 0 for inline parameters
-    int attempts = 0, max_attempts = 3;
+    int attempts = 0, max_attempts = 3;  // runs that counted: started, less those the daemon interrupted
+    int interruptions = 0;               // runs cut short by a daemon crash (not the job's fault)
     double progress_fraction = 0;
     std::int64_t progress_step = 0;
     std::string progress_message;
+    double progress_eta_s = -1;  // estimated seconds left while running; < 0: not known yet
     std::string created_at, started_at, finished_at;
     std::string engine_version;
     nlohmann::json summary;  // null until succeeded

@@ -2,24 +2,44 @@
 
 #include <sqlite3.h>
 
+#include <cerrno>
+
 namespace gmdem::server::sql {
 
 namespace {
 [[noreturn]] void fail(sqlite3* db, std::string_view what) {
-    throw StoreError("sqlite: " + std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+    throw StoreError("sqlite: " + std::string(what) + ": " + (db ? sqlite3_errmsg(db) : "out of memory"),
+                     db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM, db ? sqlite3_system_errno(db) : 0);
 }
 }  // namespace
+
+bool StoreError::storage_full() const {
+    if ((sqlite_code & 0xff) == SQLITE_FULL) return true;
+    return (sqlite_code & 0xff) == SQLITE_IOERR && (system_errno == ENOSPC || system_errno == EDQUOT);
+}
 
 Connection::Connection(const std::filesystem::path& file) {
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
     if (sqlite3_open_v2(file.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
         std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+        const int code = db_ ? sqlite3_extended_errcode(db_) : SQLITE_NOMEM;
+        const int sys = db_ ? sqlite3_system_errno(db_) : 0;
         sqlite3_close(db_);
         db_ = nullptr;
-        throw StoreError("sqlite: cannot open " + file.string() + ": " + msg);
+        throw StoreError("sqlite: cannot open " + file.string() + ": " + msg, code, sys);
     }
     sqlite3_busy_timeout(db_, 5000);
-    exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+    // The -wal and -shm files stay when the last connection closes: reopening then creates no file, so a
+    // daemon restarted on a full disk can still open its store and read (writes fail with SQLITE_FULL).
+    int persist_wal = 1;
+    sqlite3_file_control(db_, "main", SQLITE_FCNTL_PERSIST_WAL, &persist_wal);
+    try {
+        exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+    } catch (...) {
+        sqlite3_close(db_);
+        db_ = nullptr;
+        throw;
+    }
 }
 
 Connection::~Connection() {
@@ -29,10 +49,11 @@ Connection::~Connection() {
 void Connection::exec(std::string_view sql) {
     char* err = nullptr;
     const std::string s(sql);
-    if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    if (const int rc = sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &err); rc != SQLITE_OK) {
         std::string msg = err ? err : "unknown error";
         sqlite3_free(err);
-        throw StoreError("sqlite: " + msg + " in: " + s.substr(0, 80));
+        throw StoreError("sqlite: " + msg + " in: " + s.substr(0, 80), sqlite3_extended_errcode(db_),
+                         sqlite3_system_errno(db_));
     }
 }
 

@@ -14,7 +14,12 @@ struct sqlite3_stmt;
 namespace gmdem::server::sql {
 
 struct StoreError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+    explicit StoreError(const std::string& what, int sqlite_code = 0, int system_errno = 0)
+        : std::runtime_error(what), sqlite_code(sqlite_code), system_errno(system_errno) {}
+    int sqlite_code;   // extended result code; 0 when the error is not SQLite's
+    int system_errno;  // errno of the failed system call, where SQLite had one
+    // The disk (or quota) is full: SQLITE_FULL, or an I/O error whose system call failed with ENOSPC/EDQUOT.
+    bool storage_full() const;
 };
 
 class Connection {

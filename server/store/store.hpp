@@ -3,7 +3,9 @@
 // connection guarded by a mutex; every write is one BEGIN IMMEDIATE transaction, so several processes
 // (or a crashed one) never leave half a change. Implemented in jobs_store.cpp, parameter_sets_store.cpp,
 // datasets_store.cpp, events_store.cpp.
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "server/store/event_notifier.hpp"
 #include "server/store/records.hpp"
 
 namespace gmdem::server {
@@ -59,7 +62,8 @@ class Store {
     InsertResult insert_job(const NewJob& job);
     std::optional<JobRecord> get_job(const std::string& id);
     std::vector<JobRecord> list_jobs(const JobFilter& filter);
-    // Atomically moves the best queued job (priority, then FIFO) to running, attempts + 1.
+    // Atomically moves the best queued job (priority, then queue order: FIFO, a job requeued after a crash
+    // behind the jobs queued before it) to running, attempts + 1.
     std::optional<JobRecord> claim_next(const std::string& engine_version);
     void update_progress(const std::string& id, double fraction, std::int64_t step,
                          const std::string& message);
@@ -75,9 +79,13 @@ class Store {
     std::vector<std::string> cancel_descendants(const std::string& id);
     bool cancel_requested(const std::string& id);
     std::optional<nlohmann::json> curve(const std::string& id);
-    // Start-up after a crash: running jobs go back to queued if attempts remain, else failed. Returns how
-    // many.
-    int recover_interrupted_jobs();
+    // Start-up after a crash: running jobs go back to the queue without using an attempt, behind the jobs
+    // queued before the restart; a job interrupted kMaxInterruptions times fails instead, one whose cancel
+    // was asked for is cancelled. `only`: just these ids (a recovery retried once the disk has room again
+    // must not touch jobs started since). Returns how many.
+    int recover_interrupted_jobs(const std::vector<std::string>* only = nullptr);
+    std::vector<std::string> running_job_ids();
+    static constexpr int kMaxInterruptions = 10;
     std::vector<StatusCount> count_jobs();
     std::int64_t queue_depth();
 
@@ -101,12 +109,18 @@ class Store {
     // events
     void append_event(const std::string& job_id, const std::string& type, const nlohmann::json& data);
     std::vector<EventRecord> events_after(const std::string& job_id, std::int64_t after_seq, int limit = 100);
+    std::int64_t latest_event_seq(const std::string& job_id);  // 0 when the job has none
+    // on_event runs when the job may have new events: at once for events appended through this Store, within
+    // kEventFallbackPoll for those another process appended. See EventNotifier::subscribe for the rules.
+    std::shared_ptr<void> watch_events(const std::string& job_id, std::function<void()> on_event);
+    static constexpr std::chrono::milliseconds kEventFallbackPoll{2000};
 
   private:
     void append_event_locked(const std::string& job_id, const std::string& type, const nlohmann::json& data);
     std::vector<std::string> cancel_descendants_locked(const std::string& id);
     std::unique_ptr<sql::Connection> db_;
     std::mutex mutex_;
+    EventNotifier notifier_;  // after db_: its poll thread stops before the connection closes
 };
 
 }  // namespace gmdem::server

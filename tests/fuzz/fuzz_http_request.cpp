@@ -1,4 +1,5 @@
-// Raw bytes -> Beast's HTTP request parser (1 MiB body limit, as the session) -> the pure handler.
+// Raw bytes -> Beast's HTTP request parser (1 MiB body limit, as the session) -> the framing check the session
+// makes (transfer codings) -> the pure handler.
 #include <cstddef>
 #include <cstdint>
 
@@ -7,6 +8,7 @@
 
 #include "fuzz_app.hpp"
 #include "server/http/beast_request.hpp"
+#include "server/http/request_framing.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     auto& app = gmdem::fuzz::FuzzApp::get();
@@ -24,6 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         parser.put_eof(ec);
         if (ec || !parser.is_done()) return 0;
     }
+    if (gmdem::server::http::check_request_framing(parser.get())) return 0;  // answered 400 and closed
     auto response = app.handler->handle(gmdem::server::http::from_beast(parser.get(), "fuzz"));
     if (response.events) response.events->poll();
     return 0;

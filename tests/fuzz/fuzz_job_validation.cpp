@@ -10,6 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     gmdem::server::http::Request req;
     req.method = "POST";
     req.target = "/v1/jobs";
+    req.headers["content-type"] = "application/json";
     req.body.assign(reinterpret_cast<const char*>(data), size);
     app.handler->handle(req);
     req.target = "/v1/parameter-sets";

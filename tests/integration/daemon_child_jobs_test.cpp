@@ -233,7 +233,8 @@ TEST(DaemonChildJobs, AfterKillAndRestartFinishedChildrenAreReused) {
     auto c = d.client();
     const json parent = wait_status(c, id, "succeeded,failed", std::chrono::seconds(120));
     ASSERT_EQ(parent["status"], "succeeded") << parent.dump();
-    EXPECT_EQ(parent["attempts"], 2);
+    EXPECT_EQ(parent["attempts"], 1);  // the kill cut a run short: no attempt used, one interruption
+    EXPECT_EQ(parent["interruptions"], 1);
     EXPECT_EQ(parent["summary"]["children_reused"], 2);
     const json after = children_of(c, id);
     ASSERT_EQ(after.size(), 3u) << after.dump();  // nothing submitted twice
@@ -244,7 +245,8 @@ TEST(DaemonChildJobs, AfterKillAndRestartFinishedChildrenAreReused) {
     }
     EXPECT_EQ(after[2]["id"], before[2]["id"]);
     EXPECT_EQ(after[2]["status"], "succeeded");
-    EXPECT_EQ(after[2]["attempts"], 2);  // interrupted by the kill, then run to its end
+    EXPECT_EQ(after[2]["attempts"], 1);  // interrupted by the kill, then run to its end
+    EXPECT_EQ(after[2]["interruptions"], 1);
     d.signal(SIGTERM);
     d.wait_exit(std::chrono::seconds(10));
     std::error_code ec;

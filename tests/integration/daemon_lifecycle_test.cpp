@@ -87,7 +87,8 @@ TEST(DaemonLifecycle, KillNineWhileRunningThenRestartCompletes) {
     ASSERT_TRUE(d.wait_healthy());
     auto job = wait_status(d.client(), id, "succeeded,failed", std::chrono::seconds(150));
     EXPECT_EQ(job["status"], "succeeded") << job.dump();
-    EXPECT_EQ(job["attempts"], 2);
+    EXPECT_EQ(job["attempts"], 1);  // the run the crash cut short gave its attempt back
+    EXPECT_EQ(job["interruptions"], 1);
     d.signal(SIGTERM);
     EXPECT_EQ(d.wait_exit(std::chrono::seconds(10)), 0);
     std::filesystem::remove_all(dir);

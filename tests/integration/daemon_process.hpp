@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +12,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -61,6 +64,10 @@ class Daemon {
         if (pid_ == 0) {
             int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
             if (fd >= 0) ::dup2(fd, 2);
+            if (fd_limit_ > 0) {
+                const rlimit lim{fd_limit_, fd_limit_};
+                ::setrlimit(RLIMIT_NOFILE, &lim);
+            }
             std::vector<char*> argv;
             for (auto& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
@@ -82,6 +89,28 @@ class Daemon {
     }
 
     void signal(int sig) const { ::kill(pid_, sig); }
+    // RLIMIT_NOFILE of the daemon started next (0: inherit the test's).
+    void set_fd_limit(rlim_t limit) { fd_limit_ = limit; }
+    pid_t pid() const { return pid_; }
+
+    // CPU time (user + system) the daemon has used so far, from /proc/PID/stat; -1 if unreadable.
+    double cpu_seconds() const {
+        std::ifstream in("/proc/" + std::to_string(pid_) + "/stat");
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const auto close = text.rfind(')');  // the command name may hold spaces
+        if (close == std::string::npos) return -1;
+        std::istringstream fields(text.substr(close + 2));
+        std::string f;
+        double ticks = 0;
+        for (int i = 3; i <= 15 && fields >> f; ++i)
+            if (i == 14 || i == 15) ticks += std::stod(f);  // utime, stime
+        return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+    }
+
+    std::string log_text() const {
+        std::ifstream in(data_dir_ / "gmdemd.log");
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }
 
     // Exit status after a signal was sent, or -1 if it did not exit within limit.
     int wait_exit(std::chrono::milliseconds limit) {
@@ -106,6 +135,7 @@ class Daemon {
     std::vector<std::string> extra_;
     unsigned short port_;
     pid_t pid_ = -1;
+    rlim_t fd_limit_ = 0;
 };
 
 // How much longer a job takes in this build than in Release: GMDEM_TEST_TIME_SCALE (make test-asan sets it,

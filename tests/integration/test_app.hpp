@@ -76,6 +76,8 @@ struct TestApp {
         r.method = method;
         r.target = target;
         r.body = body;
+        // As every client sends it (and the server requires it for a body); a test may set another one.
+        if (!body.empty() && !headers.count("content-type")) headers["content-type"] = "application/json";
         r.headers = std::move(headers);
         return handler->handle(r);
     }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -294,4 +295,63 @@ TEST(ResultFile, LargeSnapshotIsCompressedAndH5dumpReadsTheFile) {
     if (std::system("command -v h5dump >/dev/null 2>&1") != 0) GTEST_SKIP() << "h5dump not installed";
     const std::string cmd = "h5dump -H '" + h5.string() + "' > '" + (dir / "h5dump.txt").string() + "' 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(ResultFile, TheFileIsWrittenUnderATemporaryNameAndRenamedOnlyWhenComplete) {
+    const fs::path dir = temp_dir();
+    const fs::path h5 = dir / "result.h5";
+    ResultFileWriter w(h5);
+    EXPECT_FALSE(fs::exists(h5));  // a reader never sees half a file under the final name
+    EXPECT_TRUE(fs::exists(dir / "result.h5.tmp"));
+    w.write_curve(small_curve());
+    w.add_snapshot(small_snapshot(0.5, "a"));
+    EXPECT_FALSE(fs::exists(h5));
+    w.close();
+    EXPECT_TRUE(fs::exists(h5));
+    EXPECT_TRUE(fs::exists(dir / "result.xdmf"));
+    EXPECT_FALSE(fs::exists(dir / "result.h5.tmp"));
+    EXPECT_FALSE(fs::exists(dir / "result.xdmf.tmp"));
+    EXPECT_TRUE(check_result_file(h5).empty());
+}
+
+TEST(ResultFile, AWriterDestroyedByAFailureLeavesNoFile) {
+    const fs::path dir = temp_dir();
+    const fs::path h5 = dir / "result.h5";
+    try {
+        ResultFileWriter w(h5);
+        w.add_snapshot(small_snapshot(0.5, "a"));
+        throw std::runtime_error("the job failed");
+    } catch (const std::runtime_error&) {
+    }
+    EXPECT_TRUE(fs::is_empty(dir)) << "left: " << fs::directory_iterator(dir)->path();
+}
+
+// Needs the right to mount a tmpfs (skipped without it).
+TEST(ResultFile, AFullDiskLeavesNoFileBehind) {
+    const fs::path dir = temp_dir();
+    const fs::path disk = dir / "disk";
+    fs::create_directories(disk);
+    if (std::system(("mount -t tmpfs -o size=1m tmpfs '" + disk.string() + "' 2>/dev/null").c_str()) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here";
+    {
+        Snapshot big;
+        const std::size_t n = 200000;  // 4.8 MB of positions alone: more than the disk holds
+        for (std::size_t i = 0; i < n; ++i) {
+            big.x.push_back(static_cast<double>(i) * 1e-6);
+            big.y.push_back(static_cast<double>(i % 7) * 1e-6);
+            big.z.push_back(static_cast<double>(i % 13) * 1e-6);
+            big.radius.push_back(1.5e-4);
+        }
+        bool threw = false;
+        try {
+            ResultFileWriter w(disk / "result.h5");
+            w.add_snapshot(big);
+            w.close();
+        } catch (const std::runtime_error&) {
+            threw = true;
+        }
+        EXPECT_TRUE(threw);
+        EXPECT_TRUE(fs::is_empty(disk)) << "left: " << fs::directory_iterator(disk)->path();
+    }
+    EXPECT_EQ(std::system(("umount '" + disk.string() + "'").c_str()), 0);
 }
