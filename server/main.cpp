@@ -1,6 +1,7 @@
 // gmdemd: the gmdem job server.
 //   gmdemd --listen 127.0.0.1:8080 --data-dir ./var [--workers N] [--threads-per-job T] [--token-file F]
-//          [--schema-dir D] [--max-particles N] [--io-threads K] [--executor local|slurm|in-process] ...
+//          [--schema-dir D] [--max-particles N] [--io-threads K] [--allow-origin ORIGIN ...]
+//          [--max-connections C] [--max-event-streams S] [--executor local|slurm|in-process] ...
 // Defaults: loopback only; T = 1 engine thread per job; N = max(1, cores / T) workers; every simulation a
 // `gmdem worker` process of its own (server/README.md lists every option).
 // DATA_DIR/gmdem.sqlite is the store; SHARED_DIR (default DATA_DIR) holds runs/JOB_ID/ (the worker's job
@@ -18,6 +19,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -31,6 +33,8 @@
 #include "server/jobs/seed_datasets.hpp"
 #include "server/jobs/seed_parameter_sets.hpp"
 #include "server/jobs/slurm_launcher.hpp"
+#include "server/store/startup_recovery.hpp"
+#include "server/store/storage_full.hpp"
 
 namespace fs = std::filesystem;
 using namespace gmdem::server;
@@ -61,6 +65,8 @@ int main(int argc, char** argv) {
     std::size_t job_memory_mb = 0;
     double cancel_grace_s = 5;
     SlurmOptions slurm;
+    std::vector<std::string> allowed_origins;
+    std::size_t max_connections = 0, max_event_streams = 0;
     app.add_option("--listen", listen, "HOST:PORT to listen on (loopback by default)")->capture_default_str();
     app.add_option("--data-dir", data_dir, "folder for gmdem.sqlite and artifacts/")->capture_default_str();
     app.add_option("--workers", workers,
@@ -107,6 +113,13 @@ int main(int argc, char** argv) {
     app.add_option("--slurm-poll-ms", slurm.poll_interval_ms, "how often squeue is asked about gmdem's jobs")
         ->capture_default_str()
         ->check(CLI::Range(50, 60000));
+    app.add_option("--allow-origin", allowed_origins,
+                   "a web origin (http://host:port) whose pages may call this daemon; repeatable; '*' for any "
+                   "(other cross-site browser requests get 403)");
+    app.add_option("--max-connections", max_connections,
+                   "connections served at once (default: from the file descriptor limit; more get 503)");
+    app.add_option("--max-event-streams", max_event_streams,
+                   "event streams open at once (default: from the file descriptor limit; more get 503)");
     CLI11_PARSE(app, argc, argv);
 
     // Signals are taken by sigwait() below; every thread started from here on inherits the mask.
@@ -150,6 +163,7 @@ int main(int argc, char** argv) {
         }
 
         Store store(data / "gmdem.sqlite");
+        const auto log_line = [](const std::string& line) { std::cerr << line + "\n"; };
         KindRegistry kinds;
         register_builtin_kinds(kinds);
         Metrics metrics;
@@ -159,13 +173,18 @@ int main(int argc, char** argv) {
         lifecycle_options.launcher = launcher.get();
         JobLifecycle lifecycle(store, kinds, &metrics, lifecycle_options);
         // Jobs left running: a committed result is taken as it is; runs that outlive the daemon (Slurm) are
-        // re-attached; the rest go back to the queue.
+        // re-attached; the rest go back to the queue (StartupRecovery).
         std::set<std::string> keep_running;
         std::vector<JobRecord> reattach;
         for (const JobRecord& job : store.running_jobs()) {
-            if (lifecycle.finish_from_committed_result(job)) {
-                std::cerr << "gmdemd: job " << job.id << " had committed its result before the restart\n";
-                continue;
+            try {
+                if (lifecycle.finish_from_committed_result(job)) {
+                    std::cerr << "gmdemd: job " << job.id << " had committed its result before the restart\n";
+                    continue;
+                }
+            } catch (const std::exception& e) {
+                // A full disk: the job is requeued and its worker, seeing the committed result, ends at once.
+                if (!is_storage_full(e)) throw;
             }
             if (launcher && launcher->runs_outlive_daemon() && job.runner == launcher->name() &&
                 !job.runner_handle.empty()) {
@@ -173,18 +192,21 @@ int main(int argc, char** argv) {
                 reattach.push_back(job);
             }
         }
-        if (int n = store.recover_interrupted_jobs(keep_running); n > 0)
-            std::cerr << "gmdemd: " << n
-                      << " job(s) were running when the daemon last stopped; requeued or failed\n";
+        StartupRecovery recovery(store, log_line, keep_running);  // a full disk postpones it
         if (!reattach.empty())
             std::cerr << "gmdemd: re-attaching to " << reattach.size() << " " << launcher->name()
                       << " job(s)\n";
         JobValidator validator(schemas, max_particles);
-        if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
-            std::cerr << "gmdemd: seeded " << n << " parameter set(s) from " << (schemas / "parameter-sets")
-                      << "\n";
-        if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
-            std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
+        try {
+            if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
+                std::cerr << "gmdemd: seeded " << n << " parameter set(s) from "
+                          << (schemas / "parameter-sets") << "\n";
+            if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
+                std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
+        } catch (const std::exception& e) {
+            if (!is_storage_full(e)) throw;
+            std::cerr << "gmdemd: the disk is full: shipped parameter sets and datasets not seeded yet\n";
+        }
         // Sweep and calibration children are ordinary jobs; a sweep runs up to `workers` of them at once.
         ChildJobs children(store, validator, workers);
         lifecycle.set_child_jobs(&children);
@@ -198,20 +220,24 @@ int main(int argc, char** argv) {
         if (fs::exists(schemas / "openapi.json")) context.openapi_json = read_file(schemas / "openapi.json");
         if (!token_file.empty()) context.token = http::read_token_file(token_file);
         context.workers = workers;
-        context.log = [](const std::string& line) { std::cerr << line + "\n"; };
+        context.log = log_line;
         api::RequestHandler handler(context);
 
         http::ServerOptions so;
         http::parse_listen_address(listen, so.host, so.port);
         so.io_threads = io_threads;
+        so.max_connections = max_connections;
+        so.max_event_streams = max_event_streams;
         http::HttpServer server(handler, so);
+        context.cross_site = {so.host, server.port(), allowed_origins, !context.token.empty()};
         server.start();
         executor.start();
         std::cerr << "gmdemd " << gmdem::engine_version() << ": listening on http://" << so.host << ":"
                   << server.port() << " (data " << data.string() << ", " << workers << " worker(s) x "
                   << threads_per_job << " thread(s), executor " << executor_name << ", schemas "
-                  << schemas.string() << (context.token.empty() ? "" : ", token required") << ")"
-                  << std::endl;
+                  << schemas.string() << (context.token.empty() ? "" : ", token required") << ", at most "
+                  << server.budget().max_connections << " connections and " << server.budget().max_event_streams
+                  << " event streams for " << server.budget().fd_limit << " file descriptors)" << std::endl;
 
         int sig = 0;
         sigwait(&signals, &sig);

@@ -76,7 +76,16 @@ ALTER TABLE jobs ADD COLUMN resolved_dataset_json TEXT;
 ALTER TABLE jobs ADD COLUMN child_key TEXT;
 CREATE UNIQUE INDEX jobs_child_key ON jobs(parent_id, child_key) WHERE child_key IS NOT NULL;
 )sql",
-    // 4: which launcher runs a job's current attempt as a worker process ("local", "slurm") and its handle
+    // 4: a daemon crash is not the job's fault: interruptions are counted apart from attempts, and a job
+    // requeued after a crash waits behind those queued before it (queue_seq; NULL = its created_seq). The
+    // estimated time left of a running job.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN queue_seq INTEGER;
+ALTER TABLE jobs ADD COLUMN progress_eta_s REAL;
+CREATE INDEX jobs_claim_order ON jobs(status, priority DESC, COALESCE(queue_seq, created_seq), created_seq);
+)sql",
+    // 5: which launcher runs a job's current attempt as a worker process ("local", "slurm") and its handle
     // there (a pid, a Slurm job id), so a restarted daemon re-attaches to runs that outlive it
     R"sql(
 ALTER TABLE jobs ADD COLUMN runner TEXT;
