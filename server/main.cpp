@@ -167,8 +167,9 @@ int main(int argc, char** argv) {
         KindRegistry kinds;
         register_builtin_kinds(kinds);
         Metrics metrics;
-        LifecycleOptions lifecycle_options{shared / "artifacts", threads_per_job,
-                                           std::chrono::milliseconds(250)};
+        LifecycleOptions lifecycle_options;
+        lifecycle_options.artifacts_root = shared / "artifacts";
+        lifecycle_options.threads_per_job = threads_per_job;
         lifecycle_options.runs_root = shared / "runs";
         lifecycle_options.launcher = launcher.get();
         JobLifecycle lifecycle(store, kinds, &metrics, lifecycle_options);

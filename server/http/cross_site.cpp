@@ -17,7 +17,8 @@ std::string lower(std::string s) {
 // including the opaque origin "null".
 std::string normalized_origin(const std::string& origin) {
     const std::string o = lower(origin);
-    std::string scheme, rest, default_port;
+    std::string scheme, rest;
+    const char* default_port = "";
     if (o.rfind("http://", 0) == 0) {
         scheme = "http://";
         default_port = "80";

@@ -23,7 +23,7 @@ std::optional<Response> check_request_framing(const BeastRequest& request) {
     for (const auto& f : request) {
         if (f.name() != boost::beast::http::field::transfer_encoding) continue;
         ++fields;
-        value = trimmed(f.value());
+        value = trimmed(std::string_view(f.value().data(), f.value().size()));
     }
     if (fields == 0) return std::nullopt;
     if (fields == 1 && strcasecmp(value.c_str(), "chunked") == 0 && request.version() >= 11) return std::nullopt;

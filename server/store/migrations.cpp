@@ -6,7 +6,7 @@
 namespace gmdem::server {
 
 namespace {
-constexpr std::array<const char*, 4> kMigrations = {
+constexpr std::array<const char*, 5> kMigrations = {
     // 1: jobs, parameter sets, events
     R"sql(
 CREATE TABLE jobs (
