@@ -503,7 +503,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--timeout-http", type=float, default=argparse.SUPPRESS, dest="http_timeout",
                    help="seconds per HTTP request (default 30)")
 
-    p = _Parser(prog="python3 -m gmdem_client", parents=[common],
+    # Installed, the command is gmdem-client (client/pyproject.toml); from a checkout, python3 -m gmdem_client.
+    prog = "gmdem-client" if os.path.basename(sys.argv[0]) == "gmdem-client" else "python3 -m gmdem_client"
+    p = _Parser(prog=prog, parents=[common],
                 description="Command-line client of gmdemd, the gmdem job server.",
                 epilog="exit codes: 0 success, 1 job failed or cancelled, 2 usage or validation error, "
                        "3 server unreachable")
