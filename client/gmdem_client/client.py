@@ -6,7 +6,7 @@
 >>> done = c.wait(job)                    # progress bar on stderr
 >>> c.result(done["id"])["peak_force_N"]
 
-Every method maps to one endpoint of the API (issue 4, schemas/openapi.json). HTTP errors raise the
+Every method maps to one endpoint of the API (schemas/openapi.json). HTTP errors raise the
 typed exceptions of :mod:`gmdem_client.errors` with the server's problem details; connection errors are
 retried with exponential backoff (``retries`` times) and then raise :class:`ServerUnreachable`. HTTP
 errors are never retried.

@@ -1,5 +1,5 @@
 #pragma once
-// The discrepancy analysis (issue 6 item 2): given measured index-test data, where does the calibrated
+// The discrepancy analysis (docs/discrepancy.md): given measured index-test data, where does the calibrated
 // bonded-sphere model depart from it, which physical effect explains each departure, which bond-law
 // extension captures it, and how much does it gain on data it was not fitted to.
 //   a) baseline: the paper's calibration (calibration.hpp) on the reference tensile condition's tests

@@ -1,5 +1,5 @@
 #pragma once
-// Names the physical causes behind a model's departures from measurements (issue 6 item 2c): systematic
+// Names the physical causes behind a model's departures from measurements (docs/discrepancy.md): systematic
 // patterns in the per-test errors against the test conditions and curve regions, each mapped to one effect
 // of the vocabulary (model_extension.hpp). A pattern counts only when it is both significant against the
 // noise floor (|t| >= t_critical, the spread lower-bounded by the replicate scatter) and larger than a

@@ -1,6 +1,5 @@
 #pragma once
-// Fits an extension's few parameters by DEM runs and measures what it gains on data it was not fitted to
-// (issue 6 item 2e).
+// Fits an extension's few parameters by DEM runs and measures what it gains on data it was not fitted to.
 //
 // Objective: the sum over the fit tests of each test's mean squared error (model - measured) / measured peak
 // over its measured curve (or, for a summary-only test, the relative peak error), so every test weighs the

@@ -1,15 +1,15 @@
 #pragma once
 // The named effects the discrepancy analysis can find, and for each the bond-law extension that carries its
 // physics (engine/core/bond_law_*.hpp) and the few parameters a fit adjusts:
-//   pre_yield_nonlinearity  elastoplastic bond, Jeon & Yoo pre-yield exponent n (initial tangent = n x
-//   secant) post_yield_ductility    elastoplastic bond: yield force below breakage (yield_fraction),
-//   post-yield slope
-//                           (hardening_ratio, < 0 softens); the ultimate plastic elongation is set long
-//                           enough to carry the measured range (stated in the result)
-//   rate_dependence         rate-dependent bond: strength and stiffness x (rate / rate_ref)^m, the PHYSICAL
-//   lab rate temperature_dependence  rate-dependent bond: strength and stiffness x (1 + c (T - T_ref))
-//   anisotropy              anisotropic bond: strength and stiffness x (1 + a cos 2 theta) to the machine
-//   direction
+//   pre_yield_nonlinearity   elastoplastic bond: Jeon & Yoo pre-yield exponent n (initial tangent n x secant)
+//   post_yield_ductility     elastoplastic bond: yield force below breakage (yield_fraction) and post-yield
+//                            slope (hardening_ratio, < 0 softens); the ultimate plastic elongation is set
+//                            long enough to carry the measured range (stated in the result)
+//   rate_dependence          rate-dependent bond: strength and stiffness x (rate / rate_ref)^m, the PHYSICAL
+//                            lab rate
+//   temperature_dependence   rate-dependent bond: strength and stiffness x (1 + c (T - T_ref))
+//   anisotropy               anisotropic bond: strength and stiffness x (1 + a cos 2 theta) to the machine
+//                            direction
 // The references (rate_ref, T_ref) are the reference condition's, where the baseline was calibrated, so each
 // extension leaves the calibrated condition where it was.
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
-// How one simulated test departs from its measurement (issue 6 item 2b), and the noise floor the replicates
-// give. Every curve error is normalised by the measured peak.
+// How one simulated test departs from its measurement (docs/discrepancy.md), and the noise floor the
+// replicates give. Every curve error is normalised by the measured peak.
 #include <string>
 #include <vector>
 

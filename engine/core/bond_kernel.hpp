@@ -1,6 +1,6 @@
 #pragma once
-// Which kernel advances a BondedModel (issue 7). All three give bit-identical results (same operations in the
-// same order, no fused multiply-add); they differ in speed only:
+// Which kernel advances a BondedModel (docs/model.md, Kernels). All three give bit-identical results (same
+// operations in the same order, no fused multiply-add); they differ in speed only:
 //   reference: the original scalar loop over the bond list, per-bond force buffers, CSR gather, integration;
 //   scalar:    the slot layout (slot_layout.hpp), each bond by its law's scalar compute, the force sum fused
 //              with the integration;

@@ -299,8 +299,8 @@ GMDEM_AVX512 inline __m512d std_max8(__m512d a, __m512d b) {
 // The slots go kSlotGroup at a time, every statement written once per slot in turn: one slot's arithmetic is
 // a chain (partner load, |d|, sqrt, divide, normal, shear rotation, breakage, force) some 120 cycles long
 // that fills the core's floating-point scheduler before the next slot's independent chain can start;
-// interleaving two chains lets them overlap (5-12 % on the 1-layer disc; three spill registers and measured
-// slower). Each lane's operations are unchanged.
+// interleaving two chains lets them overlap (three at a time spill registers). Each lane's operations are
+// unchanged.
 #define GMDEM_EACH _Pragma("GCC unroll 4") for (int g = 0; g < G; ++g)
 template <class K, bool Uniform>
 GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,

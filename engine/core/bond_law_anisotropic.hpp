@@ -1,6 +1,7 @@
 #pragma once
-// Anisotropic bond (issue 6 item 2d: anisotropy). HDPE sheet is stronger along its machine direction (MD)
-// than across it (XMD) (Xue et al. 2013; GRI-GM13 lists MD and XMD separately). A wrapper around another law:
+// Anisotropic bond (the discrepancy analysis' anisotropy). HDPE sheet is stronger along its machine
+// direction (MD) than across it (XMD) (Xue et al. 2013; GRI-GM13 lists MD and XMD separately;
+// docs/hdpe-facts.md). A wrapper around another law:
 // each bond's stiffness (E_i) and strengths (Cn, Cs) are scaled at construction by
 //   s = 1 + a cos(2 theta),   cos(2 theta) = (d_MD^2 - d_XMD^2) / |d|^2
 // for the bond's initial direction d, so an in-plane bond at angle theta to the MD gets exactly 1 + a cos(2

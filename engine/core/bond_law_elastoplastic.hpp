@@ -1,21 +1,21 @@
 #pragma once
-// Elastoplastic bond (issue 6 item 2d: pre_yield_nonlinearity, post_yield_ductility). The paper's law is
-// linear to a brittle break; HDPE yields, draws and hardens. In the normal direction this bond follows a
-// monotonic backbone curve in the elongation e = -un = |d| - (rA + rB):
-//   0 <= e <= u_y:  F = Fy (1 - ((u_y - e) / u_y)^n)   Jeon & Yoo 1997 pre-yield form (n = 1: linear, F = Kn
-//   e) e >  u_y:       F = max(0, Fy + Kh (e - u_y))       bilinear post-yield, Kh = hardening_ratio Kn (< 0
-//   softens)
+// Elastoplastic bond (the discrepancy analysis' pre_yield_nonlinearity and post_yield_ductility). The
+// paper's law is linear to a brittle break; HDPE yields, draws and hardens. In the normal direction this bond
+// follows a monotonic backbone curve in the elongation e = -un = |d| - (rA + rB):
+//   0 <= e <= u_y:  F = Fy (1 - ((u_y - e) / u_y)^n)   Jeon & Yoo 1997 pre-yield form (n = 1: F = Kn e)
+//   e >  u_y:       F = max(0, Fy + Kh (e - u_y))       bilinear post-yield, Kh = hardening_ratio Kn (< 0:
+//                                                         softening)
 // with Fy = yield_fraction Cn A and u_y = Fy / Kn, so the secant to yield is the paper's Kn (eq. 6) and the
-// yield point does not move with n; the initial tangent is K0 = n Kn (n times the secant, HDPE-NOTES).
-// Off the backbone the bond is elastic with K0 about a plastic elongation u_p (YADE's unp semantics,
-// CohFrictPhys: Fn = Kn (un - unp)): tension T = K0 (e - u_p), never above the backbone; when the trial force
-// exceeds it the force returns to the backbone and u_p = e - F_b(e) / K0 grows (it never shrinks).
-// Compression is elastic. For n > 1 the curved branch is reached by flow, so u_p at the yield point is u_y (1
-// - 1/n); unloading from anywhere is linear with K0. Breakage: the post-yield plastic elongation u_p - u_y (1
-// - 1/n) exceeds ultimate_plastic_strain (rA + rB), or the force exceeds Cn A (eq. 10), or shear exceeds Fn
-// tan(phi) + Cs A (eq. 11, as the paper's law). Shear is the paper's incremental spring Ks = alpha Kn (eq.
-// 3). At the defaults (yield_fraction 1, hardening 0, n 1, ultimate_plastic_strain 0) the bond is the paper's
-// law. Moments are not carried (rotations may be on).
+// yield point does not move with n; the initial tangent is K0 = n Kn (n times the secant,
+// docs/hdpe-facts.md). Off the backbone the bond is elastic with K0 about a plastic elongation u_p (YADE's
+// unp semantics, CohFrictPhys: Fn = Kn (un - unp)): tension T = K0 (e - u_p), never above the backbone; when
+// the trial force exceeds it the force returns to the backbone and u_p = e - F_b(e) / K0 grows (it never
+// shrinks). Compression is elastic. For n > 1 the curved branch is reached by flow, so u_p at the yield point
+// is u_y (1 - 1/n); unloading from anywhere is linear with K0. Breakage: the post-yield plastic elongation
+// u_p - u_y (1 - 1/n) exceeds ultimate_plastic_strain (rA + rB), or the force exceeds Cn A (eq. 10), or shear
+// exceeds Fn tan(phi) + Cs A (eq. 11, as the paper's law). Shear is the paper's incremental spring
+// Ks = alpha Kn (eq. 3). At the defaults (yield_fraction 1, hardening 0, n 1, ultimate_plastic_strain 0) the
+// bond is the paper's law. Moments are not carried (rotations may be on).
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,12 +1,14 @@
 #pragma once
-// Rate- and temperature-dependent bond (issue 6 item 2d: rate_dependence, temperature_dependence). A wrapper
-// around another law (the paper's or the elastoplastic one): at construction, each bond's strengths (Cn, Cs,
-// and with them the elastoplastic yield force) and its stiffness (E_i) are scaled by
+// Rate- and temperature-dependent bond (the discrepancy analysis' rate_dependence and
+// temperature_dependence). A wrapper around another law (the paper's or the elastoplastic one): at
+// construction, each bond's strengths (Cn, Cs, and with them the elastoplastic yield force) and its stiffness
+// (E_i) are scaled by
 //   strength:  s = (rate / rate_ref)^m_s  (1 + c_s (T - T_ref))
 //   stiffness: k = (rate / rate_ref)^m_k  (1 + c_k (T - T_ref))
 // The rate factor is a power law, the small-range form of the Eyring yield law of polyethylene (Hillmansen et
-// al. 2000): a few % per decade, m of roughly 0.03 to 0.1 (HDPE-NOTES). The temperature factor is linear, the
-// room-temperature slope of HDPE's yield stress, about -0.5 to -1 % per degree C (Amjadi & Fatemi 2020).
+// al. 2000): a few % per decade, m of roughly 0.03 to 0.1 (docs/hdpe-facts.md). The temperature factor is
+// linear, the room-temperature slope of HDPE's yield stress, about -0.5 to -1 % per degree C (Amjadi & Fatemi
+// 2020).
 // rate is the PHYSICAL (lab) strain rate from LawConditions (io::apply_test_conditions: the job's
 // loading.physical_speed_mm_min over the gauge length); the numerical loading speed never enters. An unknown
 // rate (0) is taken as the reference. The per-bond work is the wrapped law's: no cost in the hot loop.

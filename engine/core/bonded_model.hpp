@@ -13,7 +13,7 @@
 // Two implementations of that step (bond_kernel.hpp), bit-identical to each other:
 //   reference (step_reference): the bond list as given, per-bond force buffers, a CSR gather, a separate
 //     integration sweep;
-//   slots (step_slots, issue 7): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
+//   slots (step_slots): bonds in the slot layout (slot_layout.hpp), the bond sweep by chunks of 8
 //     spheres (AVX-512 for the brittle and elastoplastic law families, bond_kernel_avx512.cpp, or the law's
 //     scalar compute), then one sweep that sums each sphere's forces in the reference order and integrates
 //     it at once. Spheres that unbonded contacts or the probe may touch this step ("deferred") get their

@@ -16,7 +16,8 @@ enum class AdhesionArea {
 struct LawConditions {
     double physical_strain_rate_per_s =
         0;  // lab strain rate of the test; 0 = unknown (laws use the reference)
-    double reference_strain_rate_per_s = 0.025;  // D6693: 50 mm/min over the 33 mm yield gauge (HDPE-NOTES)
+    // D6693: 50 mm/min over the 33 mm yield gauge (docs/hdpe-facts.md)
+    double reference_strain_rate_per_s = 0.025;
     double temperature_C = 23;
     double reference_temperature_C = 23;
     double machine_direction_rad = 0;  // angle of the sheet's machine direction from the specimen's x axis
@@ -39,7 +40,7 @@ struct Material {
     double rolling_stiffness_beta = 0;   // beta_r in eq. 9
     double twisting_stiffness_beta = 0;  // same form for twisting
 
-    // Model extensions (issue 6 item 2d); each default leaves the paper's law unchanged.
+    // Model extensions (docs/model.md, Bond laws); each default leaves the paper's law unchanged.
     // elastoplastic (bond_law_elastoplastic.hpp):
     double yield_fraction = 1.0;   // Fy = yield_fraction Cn A
     double hardening_ratio = 0.0;  // post-yield slope of the bond's force-elongation curve / Kn (< 0 softens)

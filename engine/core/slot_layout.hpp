@@ -1,7 +1,7 @@
 #pragma once
-// Bond layout of the fast kernels (issue 7). Each bond k is owned by its sphere a = bond_a[k] and lives in
-// one slot of a: slot r of a is a's r-th own bond in bond order. Spheres are grouped in chunks of 8 (one
-// AVX-512 vector of doubles) and a chunk's data is contiguous, slot after slot ("chunk-major"):
+// Bond layout of the fast kernels (bond_kernel.hpp). Each bond k is owned by its sphere a = bond_a[k] and
+// lives in one slot of a: slot r of a is a's r-th own bond in bond order. Spheres are grouped in chunks of 8
+// (one AVX-512 vector of doubles) and a chunk's data is contiguous, slot after slot ("chunk-major"):
 //   slot (a, r)        -> ((a / 8) S + r) 8 + a % 8           partner, status, per-slot constants
 //   vector (a, r, x|y|z) -> ((a / 8) S + r) 24 + {0, 8, 16} + a % 8   shear history, force on the owner
 // so one chunk's bonds are a single stream of memory, whatever the number of slots S.

@@ -5,8 +5,7 @@
 // microseconds), then yield the core until kYieldSeconds, then sleep until the next run; a run wakes a
 // sleeping worker with one system call, a spinning one with none. An OpenMP parallel region makes a futex
 // system call at every fork and join whether or not a thread sleeps (libgomp's barriers wake
-// unconditionally): about 2.5 us each on this project's virtual machine, 5 us per step, a tenth of a step of
-// a 10,000-bond sheet on 2 threads.
+// unconditionally), a cost of the order of a small sheet's whole step on 2 threads.
 #include <atomic>
 #include <chrono>
 #include <cstddef>

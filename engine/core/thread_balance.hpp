@@ -1,7 +1,7 @@
 #pragma once
 // Work shares of the threads of the slot kernels' pass (bonded_model.hpp, step_slots). The pass is cut into
 // one range of spheres per thread, each of a share of the step's work (a cost model of bonds and sums); on
-// this project's virtual machine the cores run at different speeds that change for minutes, and an equal cut
+// a shared virtual machine the cores can run at different speeds that change for minutes, and an equal cut
 // leaves the faster thread waiting for the slower one at the end of every step. ThreadBalance adds up each
 // thread's busy time (wall time computing, not waiting) over windows of steps; when the same thread is the
 // slowest, by more than kTolerance over the mean, in kPersistWindows windows in a row, it moves the shares
@@ -51,7 +51,7 @@ class ThreadBalance {
 
     // One step's busy seconds per thread (wall time computing, not waiting for another thread), the part of
     // them each thread held its core (its CPU time; nullptr on the steps that did not read it: a CPU clock
-    // read is a system call of ~1.3 us here, so the caller reads it every kCpuSampleSteps steps), and the
+    // read is a system call, so the caller reads it every kCpuSampleSteps steps), and the
     // wall time of the step's parallel pass (the rebuild budget's measure of a step). True when the shares
     // changed: the caller rebuilds its schedule, and reports the rebuild's time.
     bool observe(const double* busy_s, const double* on_cpu_s, std::size_t threads, double step_wall_s) {

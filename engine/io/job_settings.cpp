@@ -54,7 +54,7 @@ Material material_from_json(const nlohmann::json& raw) {
     m.moment_transfer = p.value("moment_transfer", false);
     m.rolling_stiffness_beta = p.value("rolling_stiffness_beta", 0.0);
     m.twisting_stiffness_beta = p.value("twisting_stiffness_beta", 0.0);
-    // Model extensions (issue 6 item 2d, schemas/parameters.schema.json); the defaults leave the paper's law.
+    // Model extensions (schemas/parameters.schema.json); the defaults leave the paper's law.
     m.yield_fraction = p.value("yield_fraction", 1.0);
     m.hardening_ratio = p.value("hardening_ratio", 0.0);
     m.ultimate_plastic_strain = p.value("ultimate_plastic_strain", 0.0);

@@ -116,14 +116,12 @@ LoadingResult run_incremental_loading(Simulation& sim, LoadingDriver& driver, co
         displace_with_boundary(sim, driver, d, inc, chunk_m);
         // A relaxation in which bonds break and the boundary force falls below the stop fraction of the peak
         // is the specimen giving way at this boundary position: past the peak there is no equilibrium
-        // nearby, and relaxing on would follow the whole cascade with FIRE's mixing decayed to nothing
-        // (measured on the 6-layer disc: 20,000 steps per increment, bonds breaking throughout). It ends
-        // there, unconverged, and the drop rule below decides on that point; so does the increment that
+        // nearby, and relaxing on would follow the whole cascade with FIRE's mixing decayed to nothing. It
+        // ends there, unconverged, and the drop rule below decides on that point; so does the increment that
         // confirms the drop (1 % of the travel limit on), once the force is still below the fraction.
         // So is one in which bonds broke, the force is below the peak, and no equilibrium is reached within
-        // kGaveWayChecks checks (64 steps apart): measured on the 6-layer Type IV, 4,346 bonds broke in the
-        // first 640 steps of one relaxation at its first failure, then the force swung between 1,900 and
-        // 2,850 N (76 % of the peak at the end) for the remaining 19,000 steps to fire_max_iterations.
+        // kGaveWayChecks checks (64 steps apart): a fracture swinging between partial load paths, which
+        // would otherwise run to fire_max_iterations (docs/model.md, FIRE loading).
         constexpr int kGaveWayChecks = 64;
         const std::uint64_t broken_before = sim.broken_bonds();
         const bool below_before =

@@ -21,7 +21,7 @@ struct LatticeSpec {
 // Kept: sites whose centre outline.contains(). Order: row by row (j), within a row the layers in turn, along
 // a row (i): a sphere's partners in the adjacent layers are then about a row away in index, not a layer (the
 // fast kernels carry each bond's force to its partner through a ring of recent spheres, slot_layout.hpp,
-// whose size is that distance: 6-layer disc step 9.4 -> 6.8 ns per bond on 2 threads, measured 2026-12-14).
+// whose size is that distance, so it stays in cache).
 // Bonds: every pair of touching sites (the six in-plane neighbours, three in each adjacent layer), each once
 // as (lower index, higher index), sorted by (i, j); found from lattice indices, O(N).
 // Fills x, y, z, radius, tag (all Free), layer, bond_i, bond_j, sphere_diameter, lattice_angle_rad, layers.

@@ -1,6 +1,6 @@
 #pragma once
-// Synthetic "measured" HDPE index-test data for the discrepancy tests (issue 6 item 4). Independent of the
-// DEM engine on purpose: an analytic tensile law, so the analysis is tested against effects it cannot see
+// Synthetic "measured" HDPE index-test data for the discrepancy tests (docs/discrepancy.md). Independent of
+// the DEM engine on purpose: an analytic tensile law, so the analysis is tested against effects it cannot see
 // the source of. Every effect can be switched off; with all off the curve is the paper's model shape,
 // linear to a brittle break.
 //
@@ -27,7 +27,7 @@ namespace gmdem::testing {
 struct SyntheticHdpe {
     double yield_strength_kN_per_m = 22.0;  // at the reference condition (GRI-GM13 1.5 mm minimum)
     double yield_strain = 0.12;
-    double pre_yield_exponent = 1.0;  // n; HDPE-NOTES: initial tangent ~ 3-5 x the secant to yield
+    double pre_yield_exponent = 1.0;  // n; initial tangent n x the secant to yield (docs/hdpe-facts.md)
     bool drawing = false;             // false: brittle at yield; true: draws on after yield
     double yield_drop = 0.0;          // fraction of the yield force lost as the neck forms (HDPE ~0.2-0.4)
     double drop_width = 0.15;         // of the yield strain

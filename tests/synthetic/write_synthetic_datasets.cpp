@@ -1,7 +1,7 @@
 // gmdem_synthetic_datasets DIR: writes the synthetic datasets the discrepancy tests use (one per hidden
 // effect, the null case, two effects together, and grip slack outside the vocabulary) as DIR/NAME.json, and a
 // discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem discrepancy` can be run on
-// them by hand (tests/validate/discrepancy_table.py prints the table the README quotes).
+// them by hand (tests/validate/discrepancy_table.py prints the table docs/discrepancy.md quotes).
 #include <filesystem>
 #include <fstream>
 #include <iostream>

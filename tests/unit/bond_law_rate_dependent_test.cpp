@@ -142,7 +142,8 @@ TEST(RateDependentBond, ElastoplasticYieldForceScalesWithRate) {
 TEST(TestConditions, TensileRateIsOnTheFullSizeGaugeLength) {
     Material m = paper_material();
     io::apply_test_conditions(m, tensile_job(50, 500), 33e-3);
-    EXPECT_NEAR(m.conditions.physical_strain_rate_per_s, 0.0252525, 1e-6);  // HDPE-NOTES: about 0.025 /s
+    // About 0.025 /s (docs/hdpe-facts.md).
+    EXPECT_NEAR(m.conditions.physical_strain_rate_per_s, 0.0252525, 1e-6);
     // A quarter-scale specimen models the same lab test: same rate.
     nlohmann::json job = tensile_job(50, 500);
     job["specimen"]["scale"] = 0.25;

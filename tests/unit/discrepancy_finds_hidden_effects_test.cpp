@@ -1,5 +1,5 @@
-// The discrepancy analysis, specified by what it must find (issue 6 item 4): synthetic measurements from an
-// analytic HDPE law independent of the DEM engine (tests/synthetic/synthetic_hdpe.hpp), each hiding one
+// The discrepancy analysis, specified by what it must find (docs/discrepancy.md): synthetic measurements from
+// an analytic HDPE law independent of the DEM engine (tests/synthetic/synthetic_hdpe.hpp), each hiding one
 // effect (every other one off) in a realistic dataset (several conditions, 3 replicates, 1 % point noise,
 // 2 % replicate scatter). The analysis must name that effect and nothing else, recover its size, and its
 // extension must at least halve the held-out error. The DEM runs on a reduced specimen (3 mm x 8 mm strip).
@@ -73,7 +73,7 @@ TEST(Discrepancy, BaselineShapedDataWithNoiseGivesNoFinding) {
 
 TEST(Discrepancy, RateDependenceIsNamedAloneAndItsExponentRecovered) {
     SyntheticHdpe h;
-    h.rate_exponent = 0.06;  // 15 % per decade of speed (HDPE-NOTES: m ~ 0.03 to 0.1)
+    h.rate_exponent = 0.06;  // 15 % per decade of speed (m ~ 0.03 to 0.1, docs/hdpe-facts.md)
     const json r = analyse(h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}, {2, 23, "MD", 3}});
     EXPECT_EQ(named_effects(r), std::vector<std::string>{"rate_dependence"}) << r["candidates"].dump(1);
     EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);

@@ -2,7 +2,7 @@
 """The discrepancy analysis on the synthetic datasets (tests/synthetic), on the reduced strip: one row per case.
 
 Usage: discrepancy_table.py [BUILD_DIR]   (default build/release; needs gmdem and gmdem_synthetic_datasets built)
-The README's discrepancy table is this script's output.
+docs/discrepancy.md's synthetic-data table is this script's output.
 """
 import json
 import os
