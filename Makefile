@@ -8,7 +8,7 @@ LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
 
-.PHONY: deps build test test-asan bench serve validate crosscheck fuzz format format-check clean
+.PHONY: deps build test test-asan bench serve validate crosscheck figures fuzz format format-check clean
 
 deps:
 	@scripts/install-deps
@@ -44,6 +44,18 @@ validate: build
 crosscheck: build
 	@scripts/install-deps --with-yade
 	tests/crosscheck/run-crosscheck $(BUILD_DIR)
+
+# ParaView (scripts/install-deps --with-paraview): its readers open a result's XDMF sidecar (the one test that
+# needs ParaView), then pvbatch renders the docs' force-network picture from the paper's 1-layer Type IV run
+# (docs/figures/render_force_network.py; xvfb-run, since Debian's ParaView renders through X).
+FIGURE_JOB ?= schemas/examples/paper-tensile-1layer.json
+figures: build
+	@scripts/install-deps --with-paraview
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -R 'XdmfWriter.ParaViewReadersOpenTheSidecar'
+	rm -rf $(BUILD_DIR)/figures/force-network
+	$(BUILD_DIR)/engine/gmdem run $(FIGURE_JOB) --out $(BUILD_DIR)/figures/force-network >/dev/null
+	xvfb-run -a pvbatch docs/figures/render_force_network.py $(BUILD_DIR)/figures/force-network/result.xdmf \
+	  docs/figures/force-network.png
 
 fuzz:
 	@scripts/install-deps --with-fuzz

@@ -448,12 +448,19 @@ TEST(XdmfWriter, FolderCanBeMoved) {
         EXPECT_FALSE(check_data_item(*item, dir / "moved").empty()) << item->text;
 }
 
-// Where ParaView's Python is installed (not a project dependency: Debian's python3-paraview), open the
+// Where ParaView is installed (scripts/install-deps --with-paraview; make figures runs this test), open the
 // sidecar with the readers ParaView offers and check what they build: the particles as poly-vertex points
 // with radius (double), displacement (3 components) and tag (unsigned char); the bonds as 2-node lines with
-// cell data bond_normal_force_N (float), bond_shear_force_N, bond_broken (unsigned char).
+// cell data bond_normal_force_N (float), bond_shear_force_N, bond_broken (unsigned char). Debian 12 ships
+// pvbatch but no pvpython; either runs the script, and neither needs a display to read data.
 TEST(XdmfWriter, ParaViewReadersOpenTheSidecar) {
-    if (std::system("command -v pvpython >/dev/null 2>&1") != 0) GTEST_SKIP() << "pvpython not installed";
+    std::string paraview;
+    if (std::system("command -v pvpython >/dev/null 2>&1") == 0)
+        paraview = "pvpython --force-offscreen-rendering";
+    else if (std::system("command -v pvbatch >/dev/null 2>&1") == 0)
+        paraview = "pvbatch";
+    else
+        GTEST_SKIP() << "neither pvpython nor pvbatch is installed (scripts/install-deps --with-paraview)";
     const fs::path dir = temp_dir();
     {
         ResultFileWriter w(dir / "result.h5");
@@ -504,8 +511,8 @@ for reader in ("Xdmf3ReaderS", "Xdmf3ReaderT", "XDMFReader"):
 print("OK" if ok else "FAILED")
 sys.exit(0 if ok else 1)
 )PY";
-    const fs::path log = dir / "pvpython.log";
-    const std::string cmd = "timeout 300 pvpython --force-offscreen-rendering '" + script.string() + "' '" +
+    const fs::path log = dir / "paraview.log";
+    const std::string cmd = "timeout 300 " + paraview + " '" + script.string() + "' '" +
                             (dir / "result.xdmf").string() + "' > '" + log.string() + "' 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text(log);
 }
