@@ -49,3 +49,12 @@ if(TARGET gmdemd AND TARGET gmdem)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docker/check_dockerfile.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(dockerfile_paths PROPERTIES LABELS docker)
 endif()
+
+# README.md and docs/ name only files that exist, and the README's job files pass gmdem validate.
+if(TARGET gmdem)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME docs_links
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py --root ${PROJECT_SOURCE_DIR}
+            --gmdem $<TARGET_FILE:gmdem>)
+  set_tests_properties(docs_links PROPERTIES LABELS docs TIMEOUT 120)
+endif()
