@@ -37,7 +37,7 @@ if hasattr(view, "UseColorPaletteForBackground"):
 
 shown = simple.Show(bonds, view)
 shown.Representation = "Surface"
-shown.LineWidth = 1.5
+shown.LineWidth = 1.2
 simple.ColorBy(shown, ("CELLS", "bond_normal_force_N"))
 lut = simple.GetColorTransferFunction("bond_normal_force_N")
 lut.ApplyPreset("Cool to Warm", True)
@@ -51,12 +51,19 @@ bar.WindowLocation = "Lower Center"
 bar.ScalarBarLength = 0.4
 shown.SetScalarBarVisibility(view, True)
 
-view.CameraPosition = [0, 0, 1]
-view.CameraFocalPoint = [0, 0, 0]
-view.CameraViewUp = [0, 1, 0]
+# Seen from above (+z), the specimen filling the width, room below it for the colour bar (after a first
+# render, which would reset the camera).
+simple.Render(view)
+x0, x1, y0, y1, _, _ = bonds.GetDataInformation().GetBounds()
+cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+aspect = view.ViewSize[0] / view.ViewSize[1]
+below = 0.3  # of the half height, for the colour bar
+scale = max(0.5 * (x1 - x0) / aspect * 1.04, 0.5 * (y1 - y0) * 1.04 / (1 - below))
 view.CameraParallelProjection = 1
-view.ResetCamera()
-view.CameraParallelScale *= 0.62
+view.CameraFocalPoint = [cx, cy - below * scale, 0]
+view.CameraPosition = [cx, cy - below * scale, 1]
+view.CameraViewUp = [0, 1, 0]
+view.CameraParallelScale = scale
 simple.Render(view)
 simple.SaveScreenshot(png, view, ImageResolution=view.ViewSize)
 print(f"{png}: t = {time:.6g} s of {times}, bond normal force {low:.4g} .. {high:.4g} N")
