@@ -1,9 +1,11 @@
 """client/pyproject.toml and its standard-library build backend: the wheel pip installs."""
 
 import os
+import subprocess
 import sys
 import tempfile
 import unittest
+import venv
 import zipfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -36,6 +38,32 @@ class WheelTest(unittest.TestCase):
         import gmdem_client
 
         self.assertEqual(gmdem_build._project()["version"], gmdem_client.__version__)
+
+
+class PipInstallTest(unittest.TestCase):
+    """What a user types: pip install ./client in a fresh virtual environment, without the network."""
+
+    def test_pip_install_gives_the_package_and_the_gmdem_client_command(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            env_dir = os.path.join(tmp, "venv")
+            try:
+                venv.create(env_dir, with_pip=True)
+            except Exception as e:  # Debian without python3-venv has no ensurepip
+                self.skipTest(f"no venv with pip here ({e}); scripts/install-deps installs python3-venv")
+            bin_dir = os.path.join(env_dir, "bin")
+            pip = subprocess.run([os.path.join(bin_dir, "pip"), "install", "--no-index", "--disable-pip-version-check",
+                                  "-q", os.path.join(ROOT, "client")], capture_output=True, text=True)
+            self.assertEqual(pip.returncode, 0, pip.stdout + pip.stderr)
+            env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+            cmd = subprocess.run([os.path.join(bin_dir, "gmdem-client"), "--help"], capture_output=True,
+                                 text=True, env=env, cwd=tmp)
+            self.assertEqual(cmd.returncode, 0, cmd.stderr)
+            self.assertTrue(cmd.stdout.startswith("usage: gmdem-client"), cmd.stdout)
+            where = subprocess.run([os.path.join(bin_dir, "python"), "-c",
+                                    "import gmdem_client; print(gmdem_client.__file__)"],
+                                   capture_output=True, text=True, env=env, cwd=tmp)
+            self.assertEqual(where.returncode, 0, where.stderr)
+            self.assertTrue(where.stdout.strip().startswith(env_dir), where.stdout)
 
 
 if __name__ == "__main__":
