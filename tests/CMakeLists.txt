@@ -50,11 +50,16 @@ if(TARGET gmdemd AND TARGET gmdem)
   set_tests_properties(dockerfile_paths PROPERTIES LABELS docker)
 endif()
 
-# README.md and docs/ name only files that exist, and the README's job files pass gmdem validate.
+# README.md and docs/ name only files that exist, the README's command blocks parse and its job files pass
+# gmdem validate (tests/docs/check_docs.py).
 if(TARGET gmdem)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME docs_links
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py --root ${PROJECT_SOURCE_DIR}
             --gmdem $<TARGET_FILE:gmdem>)
   set_tests_properties(docs_links PROPERTIES LABELS docs TIMEOUT 120)
+  # The checker itself, on made-up pages with one failure of each kind.
+  add_test(NAME docs_checker
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_check_docs.py -v)
+  set_tests_properties(docs_checker PROPERTIES LABELS docs TIMEOUT 60)
 endif()

@@ -10,6 +10,7 @@ Checks, and prints one line per failure (exit 1 if any):
   alternatives and * globs expanded) exists; paths with a placeholder in capitals (NAME, KIND) are patterns,
   not files, and are skipped;
 - every `make TARGET` in code names a target of the Makefile;
+- every command block of README.md parses: `bash -n` on each sh block, Python's compile() on each python one;
 - with --gmdem, every job file named in README.md's command blocks passes `gmdem validate`.
 ctest runs it as docs_links (tests/CMakeLists.txt). Standard library only.
 """
@@ -135,6 +136,16 @@ def main():
             if is_code and os.path.relpath(page, root) == "README.md" and info in ("sh", "bash", "console", ""):
                 for m in re.finditer(r"(?<![\w/])((?:\./)?schemas/[\w./-]+\.json)", piece):
                     jobs.append(m.group(1))
+                checked += 1
+                p = subprocess.run(["bash", "-n"], input=piece, capture_output=True, text=True)
+                if p.returncode != 0:
+                    fail(page, f"sh block does not parse (bash -n): {p.stderr.strip()}")
+            if is_code and os.path.relpath(page, root) == "README.md" and info in ("python", "py"):
+                checked += 1
+                try:
+                    compile(piece, "README.md python block", "exec")
+                except SyntaxError as e:
+                    fail(page, f"python block does not parse: {e}")
 
     if args.gmdem:
         for job in sorted(set(jobs)):
