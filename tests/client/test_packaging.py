@@ -51,8 +51,9 @@ class PipInstallTest(unittest.TestCase):
             except Exception as e:  # Debian without python3-venv has no ensurepip
                 self.skipTest(f"no venv with pip here ({e}); scripts/install-deps installs python3-venv")
             bin_dir = os.path.join(env_dir, "bin")
-            pip = subprocess.run([os.path.join(bin_dir, "pip"), "install", "--no-index", "--disable-pip-version-check",
-                                  "-q", os.path.join(ROOT, "client")], capture_output=True, text=True)
+            pip = subprocess.run([os.path.join(bin_dir, "pip"), "install", "--no-index",
+                                  "--disable-pip-version-check", "-q", os.path.join(ROOT, "client")],
+                                 capture_output=True, text=True)
             self.assertEqual(pip.returncode, 0, pip.stdout + pip.stderr)
             env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
             cmd = subprocess.run([os.path.join(bin_dir, "gmdem-client"), "--help"], capture_output=True,
