@@ -43,7 +43,7 @@ lut = simple.GetColorTransferFunction("bond_normal_force_N")
 lut.ApplyPreset("Cool to Warm", True)
 lut.RescaleTransferFunction(-span, span)
 bar = simple.GetScalarBar(lut, view)
-bar.Title = "bond normal force [N] (tension > 0)"
+bar.Title = "bond normal force (N) (tension > 0)"
 bar.ComponentTitle = ""
 bar.TitleColor = bar.LabelColor = [0, 0, 0]
 bar.Orientation = "Horizontal"
