@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The documentation names only what exists: README.md, CHANGELOG.md and docs/*.md.
+"""The documentation names only what exists: README.md, CHANGELOG.md, docs/*.md and the folders' READMEs.
 
   check_docs.py --root REPO [--gmdem PATH/TO/gmdem]
 
@@ -22,7 +22,7 @@ import re
 import subprocess
 import sys
 
-PAGES = ["README.md", "CHANGELOG.md", "docs/*.md"]
+PAGES = ["README.md", "CHANGELOG.md", "docs/*.md", "*/README.md", "tests/*/README.md"]
 TOP = ("engine", "server", "client", "schemas", "tests", "docs", "scripts", "docker", ".ci")
 TOP_FILES = ("README.md", "CHANGELOG.md", "Makefile", "CMakeLists.txt", ".clang-format", ".gitignore")
 PATH = re.compile(r"(?<![\w./$-])(?:\./)?((?:%s)/[\w./{},*+-]*[\w/}*]|%s)(?![\w/])"
