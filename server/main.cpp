@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     int io_threads = 2;
     std::string token_file;
     std::string schema_dir;
-    std::size_t max_particles = 2'000'000;
+    std::size_t max_particles = 500'000;  // about 3 x the paper's largest specimen (171,384 spheres)
     std::string executor_name = "local";
     std::string worker_binary;
     std::string shared_dir;

@@ -10,6 +10,7 @@
 #include "engine/io/result_file.hpp"
 #include "engine/io/test_conditions.hpp"
 #include "engine/protocol/puncture.hpp"
+#include "engine/protocol/quasi_static_verdict.hpp"
 #include "engine/protocol/tensile.hpp"
 #include "engine/specimen/build.hpp"
 #include "engine/version.hpp"
@@ -158,21 +159,26 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
     }
     const double qs_threshold = 0.01;
+    const auto verdict = protocol::judge_quasi_static(r, lo, spec.sphere_diameter, qs_threshold);
     s["quasi_static"] = {
         {"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},
         {"ke_to_elastic_max_pre_peak", r.ke_to_elastic_max_pre_peak},
         {"ke_to_elastic_max_pre_failure", r.ke_to_elastic_max_pre_failure},
         {"threshold", qs_threshold},
-        {"passed", r.ke_to_elastic_max_pre_failure < qs_threshold},
+        {"samples_to_peak", verdict.samples_to_peak},
+        {"speed_to_wave_speed", verdict.speed_to_wave_speed},
+        {"failures", verdict.failures},
+        {"passed", verdict.passed},
         {"method", lo.method == protocol::LoadingOptions::Method::Fire ? "fire" : "dynamic"},
         {"adaptive_speed", lo.adaptive},
         {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
         {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
         {"physical_speed_mm_min", js.physical_speed_mm_min},
         {"note",
-         "kinetic / elastic energy before the first bond breaks must stay below the threshold; brittle "
-         "breakage itself releases kinetic energy at the peak. Halving numerical_speed_mm_s should move "
-         "the peak by < 2 % (make validate checks it)"}};
+         "passed: kinetic / elastic energy before the first bond breaks below the threshold, enough "
+         "recorded points to judge it, the boundary far slower than the elastic wave, no more kinetic "
+         "than elastic energy at the peak (failures names each one missed). Halving "
+         "numerical_speed_mm_s should move the peak by < 2 % (make validate checks it)"}};
     if (lo.method == protocol::LoadingOptions::Method::Fire)
         s["fire"] = {{"increments", r.increments},
                      {"unconverged_increments", r.unconverged_increments},

@@ -1,5 +1,5 @@
 #pragma once
-// The files through which `gmdem worker` and gmdemd talk (docs/executors.md). The daemon writes
+// The files through which `gmdem worker` and gmdemd talk (docs/cluster.md). The daemon writes
 // RUN_DIR/job.json; the worker replaces RUN_DIR/progress.json a few times a second and, when the job
 // fails, writes RUN_DIR/problem.json; on success it commits ARTIFACT_DIR (summary.json, curve.json and
 // the HDF5 + XDMF pair) with one rename, so a reader sees either no result or all of it.

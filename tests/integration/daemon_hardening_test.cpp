@@ -249,3 +249,19 @@ TEST(DaemonHardening, IdleEventStreamsCostAlmostNoCpu) {
             << "stream " << i;
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(1000));
 }
+
+TEST(DaemonHardening, TheDefaultParticleLimitRefusesASpecimenA2CoreMachineCannotFinish) {
+    DaemonFixture f({"--workers", "0"}, "gmdem-limit");
+    auto c = f.daemon.client();
+    // A 150 mm x 300 mm sheet of 0.3 mm spheres: about 6e5 spheres, over three times the paper's largest
+    // specimen (the 6-layer block, 171,384).
+    json big = example_job("tensile-small");
+    big["specimen"]["width_mm"] = 150;
+    big["specimen"]["length_mm"] = 300;
+    big["specimen"]["grip_length_mm"] = 10;
+    big["specimen"]["grip_length_modeled_mm"] = 5;
+    const auto answer = c.request("POST", "/v1/jobs", big.dump());
+    EXPECT_EQ(answer.status, 422) << answer.body;
+    EXPECT_NE(answer.body.find("over the limit of 500000"), std::string::npos) << answer.body;
+    EXPECT_EQ(c.request("POST", "/v1/jobs", example_job("paper-block-tensile-6layer").dump()).status, 201);
+}

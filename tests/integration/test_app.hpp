@@ -86,8 +86,10 @@ struct TestApp {
         return nlohmann::json::parse(call(method, target, body).body);
     }
     server::JobLifecycle lifecycle() {
-        return server::JobLifecycle(store, kinds, &metrics,
-                                    {dir / "artifacts", 1, std::chrono::milliseconds(0)});
+        server::LifecycleOptions options;
+        options.artifacts_root = dir / "artifacts";
+        options.progress_interval = std::chrono::milliseconds(0);
+        return server::JobLifecycle(store, kinds, &metrics, options);
     }
 };
 

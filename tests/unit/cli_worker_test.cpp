@@ -20,10 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-json read_json(const fs::path& p) {
-    return json::parse(slurp(p));
-}
-
 // A resolved job as gmdemd writes it (parameters inline), taken from `gmdem run`'s result folder.
 struct ResolvedJob {
     json job;
@@ -193,18 +189,21 @@ TEST(CliWorker, AJobThatFailsWritesItsReasonAndNoResult) {
 
 TEST(CliWorker, AJobOverItsMemoryLimitFailsNamingTheLimit) {
     ScratchDir dir("worker-memory");
-    // The paper's 1-layer Type IV specimen (~1e5 spheres) needs far more than 200 MiB of address space
-    // with the engine, HDF5 and OpenMP mapped; the small strip needs less.
-    const ResolvedJob ref = resolved(dir, "tensile-small");
-    json big = read_json(kExamples / "paper-tensile-1layer.json");
-    big["parameters"] = ref.job["parameters"];
+    // A 150 mm x 300 mm sheet of 0.3 mm spheres (about 6e5) needs several hundred MiB; the small strip of
+    // the same job runs in about 25 MiB of resident memory. The time limit only bounds a failing test.
+    ResolvedJob big = resolved(dir, "tensile-small");
+    big.job["specimen"]["width_mm"] = 150;
+    big.job["specimen"]["length_mm"] = 300;
+    big.job["specimen"]["grip_length_mm"] = 10;
+    big.job["specimen"]["grip_length_modeled_mm"] = 5;
     fs::create_directories(dir.path / "run");
-    const auto job_file = dir.write_json("run/job.json", big);
+    const auto job_file = dir.write_json("run/job.json", big.job);
     const fs::path art = dir.path / "artifacts" / "J7";
-    const auto r = run_cli({"worker", job_file.string(), art.string(), "--memory-mb", "200"}, dir.path);
+    const auto r = run_cli(
+        {"worker", job_file.string(), art.string(), "--memory-mb", "300", "--time-limit-s", "120"}, dir.path);
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_FALSE(fs::exists(art));
     const json problem = read_json(dir.path / "run" / "problem.json");
     EXPECT_EQ(problem["type"], "urn:gmdem:problem:memory-limit") << problem.dump();
-    EXPECT_NE(problem["detail"].get<std::string>().find("200 MB"), std::string::npos);
+    EXPECT_NE(problem["detail"].get<std::string>().find("300 MB"), std::string::npos) << problem.dump();
 }
