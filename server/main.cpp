@@ -113,9 +113,10 @@ int main(int argc, char** argv) {
     app.add_option("--slurm-poll-ms", slurm.poll_interval_ms, "how often squeue is asked about gmdem's jobs")
         ->capture_default_str()
         ->check(CLI::Range(50, 60000));
-    app.add_option("--allow-origin", allowed_origins,
-                   "a web origin (http://host:port) whose pages may call this daemon; repeatable; '*' for any "
-                   "(other cross-site browser requests get 403)");
+    app.add_option(
+        "--allow-origin", allowed_origins,
+        "a web origin (http://host:port) whose pages may call this daemon; repeatable; '*' for any "
+        "(other cross-site browser requests get 403)");
     app.add_option("--max-connections", max_connections,
                    "connections served at once (default: from the file descriptor limit; more get 503)");
     app.add_option("--max-event-streams", max_event_streams,
@@ -237,8 +238,9 @@ int main(int argc, char** argv) {
                   << server.port() << " (data " << data.string() << ", " << workers << " worker(s) x "
                   << threads_per_job << " thread(s), executor " << executor_name << ", schemas "
                   << schemas.string() << (context.token.empty() ? "" : ", token required") << ", at most "
-                  << server.budget().max_connections << " connections and " << server.budget().max_event_streams
-                  << " event streams for " << server.budget().fd_limit << " file descriptors)" << std::endl;
+                  << server.budget().max_connections << " connections and "
+                  << server.budget().max_event_streams << " event streams for " << server.budget().fd_limit
+                  << " file descriptors)" << std::endl;
 
         int sig = 0;
         sigwait(&signals, &sig);

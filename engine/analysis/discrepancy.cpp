@@ -42,7 +42,8 @@ namespace {
 // keys of one shape (a Type IV's grip_length_modeled_mm) mean nothing, or something else, for another.
 json merged_block(json base, const json& patch) {
     if (!patch.is_object()) return base;
-    const json* given = patch.contains("specimen") && patch["specimen"].is_object() ? &patch["specimen"] : nullptr;
+    const json* given =
+        patch.contains("specimen") && patch["specimen"].is_object() ? &patch["specimen"] : nullptr;
     if (given && given->contains("shape") && base.contains("specimen") && base["specimen"].is_object() &&
         base["specimen"].value("shape", json()) != (*given)["shape"])
         base.erase("specimen");

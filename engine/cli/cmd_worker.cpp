@@ -134,7 +134,6 @@ int run_worker(const WorkerArgs& args) {
                       job_file.string() + " is missing or is not a JSON object");
         return kExitBadInput;
     }
-    inject_test_fault(*job);
 
     const std::atomic<bool>* interrupted = arm_interrupt_flag();
     // The time limit stops the run at its next safe point, as a cancel does, and names itself.
@@ -164,6 +163,7 @@ int run_worker(const WorkerArgs& args) {
     ProgressFile progress(run_dir / wf::kProgress);
     progress.write(io::Progress{0.0, 0, "starting"}, true);
     try {
+        inject_test_fault(*job);  // inside the try: an "alloc" fault ends as a real job's bad_alloc does
         StagingDir staging(artifact_dir);
         io::RunContext ctx;
         ctx.on_progress = [&progress](const io::Progress& p) { progress.write(p); };

@@ -98,7 +98,7 @@ class ResultFileWriter {
 
     const std::filesystem::path& h5_path() const { return h5_path_; }
     std::filesystem::path temporary_h5_path() const;  // where the file is written until close()
-    std::filesystem::path xdmf_path() const;  // h5_path with extension .xdmf
+    std::filesystem::path xdmf_path() const;          // h5_path with extension .xdmf
     std::size_t snapshot_count() const { return snapshots_.size(); }
     // File names (no folder) this writer produces: {"result.h5", "result.xdmf"}, for RunOutcome::artifacts.
     std::vector<std::string> artifact_names() const;

@@ -1,7 +1,8 @@
 #pragma once
 // Whether a run's peak is a quasi-static resistance, judged from its recorded curve (docs/model.md,
 // "Quasi-static check"). Four criteria, each of which a run can fail on its own:
-//   1. before the first bond breaks, kinetic / elastic energy stays below `threshold` (above 20 % of the peak);
+//   1. before the first bond breaks, kinetic / elastic energy stays below `threshold` (above 20 % of the
+//   peak);
 //   2. the curve holds at least kMinSamplesToPeak recorded points up to the peak above 20 % of it, so
 //      criterion 1 judged something (a run of a few steps has no such points and proves nothing);
 //   3. dynamic loading: the boundary moves at under kMaxSpeedToWaveSpeed of the lattice's elastic wave speed,

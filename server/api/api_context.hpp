@@ -26,7 +26,7 @@ struct ApiContext {
     std::filesystem::path artifacts_root;  // DATA_DIR/artifacts
     std::string openapi_json;              // schemas/openapi.json, read at start
     std::string token;                     // "" = no authentication
-    http::CrossSitePolicy cross_site;      // which browser origins may call (main fills in the listen address)
+    http::CrossSitePolicy cross_site;  // which browser origins may call (main fills in the listen address)
     std::size_t max_body_bytes = 1 << 20;
     int workers = 0;
     std::chrono::milliseconds events_heartbeat{15000};

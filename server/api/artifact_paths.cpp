@@ -16,7 +16,8 @@ bool valid_artifact_name(const std::string& name) {
     }
     // A file still being written (kTemporarySuffix) is not an artifact yet: never listed, never served.
     const std::string_view tmp = gmdem::io::kTemporarySuffix;
-    if (name.size() >= tmp.size() && name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0) return false;
+    if (name.size() >= tmp.size() && name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0)
+        return false;
     return true;
 }
 

@@ -10,7 +10,8 @@ namespace gmdem::server::api {
 // and answers 202 (it ends cancelled within about a second); a finished one is a 409. The job's children
 // (a sweep's, a calibration's) are cancelled with it, queued ones at once, running ones within a second.
 Response jobs_cancel(ApiContext& c, const Request& req, const PathParams& p) {
-    if (auto refused = http::check_json_content_type(req)) return *refused;  // no body needed; a form is not one
+    if (auto refused = http::check_json_content_type(req))
+        return *refused;  // no body needed; a form is not one
     const std::string& id = p.at("id");
     std::vector<std::string> running_children;  // a sweep's children: cancelled with it
     const auto outcome =

@@ -18,7 +18,8 @@ std::optional<http::Response> check_target_encoding(const http::Request& request
     std::size_t bad = 0;
     if (!http::is_valid_utf8(request.path(), &bad))
         return http::problem(400, "bad-path", "Bad path",
-                             "the request path is not UTF-8 once percent-decoded (byte " + std::to_string(bad) +
+                             "the request path is not UTF-8 once percent-decoded (byte " +
+                                 std::to_string(bad) +
                                  " of the decoded path); percent-encode UTF-8 text only");
     for (const auto& [k, v] : request.query())
         if (!http::is_valid_utf8(k) || !http::is_valid_utf8(v))
@@ -63,8 +64,9 @@ http::Response RequestHandler::route(const http::Request& request) {
             return r;
         }
         // The exception's text is for the operator's log, not the client: it may name internals.
-        if (context_.log) context_.log(now_rfc3339() + " error answering " + request.method.substr(0, 16) +
-                                       " " + request.path().substr(0, 200) + ": " + e.what());
+        if (context_.log)
+            context_.log(now_rfc3339() + " error answering " + request.method.substr(0, 16) + " " +
+                         request.path().substr(0, 200) + ": " + e.what());
         auto r = http::problem(500, "internal-error", "Internal server error",
                                "the server failed to answer this request; its log has the reason");
         r.route = "error";

@@ -36,7 +36,8 @@ class BoundedBuilder : public nlohmann::json_sax<json> {
     bool parse_error(std::size_t position, const std::string& last_token,
                      const nlohmann::detail::exception& ex) override {
         // 406: a number too large for a double (1e999); every other id is a syntax error.
-        result_.error = ex.id == 406 ? BoundedJsonParse::Error::NumberOverflow : BoundedJsonParse::Error::Syntax;
+        result_.error =
+            ex.id == 406 ? BoundedJsonParse::Error::NumberOverflow : BoundedJsonParse::Error::Syntax;
         result_.byte = position > 0 ? position - 1 : 0;
         result_.token = last_token.substr(0, 64);
         result_.pointer = pointer();

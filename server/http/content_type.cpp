@@ -21,12 +21,12 @@ std::string trimmed_lower(std::string_view s) {
 bool is_json_media_type(std::string_view content_type) {
     const auto semi = content_type.find(';');
     const std::string type = trimmed_lower(content_type.substr(0, semi));
-    const bool json = type == "application/json" ||
-                      (type.rfind("application/", 0) == 0 && type.size() > 17 &&
-                       type.compare(type.size() - 5, 5, "+json") == 0);
+    const bool json = type == "application/json" || (type.rfind("application/", 0) == 0 && type.size() > 17 &&
+                                                     type.compare(type.size() - 5, 5, "+json") == 0);
     if (!json) return false;
     // Parameters: only a UTF-8 charset (or none) is JSON.
-    std::string_view rest = semi == std::string_view::npos ? std::string_view() : content_type.substr(semi + 1);
+    std::string_view rest =
+        semi == std::string_view::npos ? std::string_view() : content_type.substr(semi + 1);
     while (!rest.empty()) {
         const auto next = rest.find(';');
         const std::string param = trimmed_lower(rest.substr(0, next));

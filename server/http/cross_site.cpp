@@ -62,8 +62,9 @@ bool same_origin(const std::string& origin, const Request& request, const CrossS
 
 Response refused(const std::string& detail) {
     return problem(403, "cross-site", "Cross-site request refused",
-                   detail + "; a browser page may call this daemon only from its own origin or from one "
-                            "started with --allow-origin ORIGIN");
+                   detail +
+                       "; a browser page may call this daemon only from its own origin or from one "
+                       "started with --allow-origin ORIGIN");
 }
 
 }  // namespace

@@ -48,12 +48,13 @@ FdBudget fd_budget(std::size_t requested_connections, std::size_t requested_stre
                      ? static_cast<std::size_t>(lim.rlim_cur)
                      : 1u << 20;
     const std::size_t reserve = std::max<std::size_t>(48, b.fd_limit / 8);
-    b.max_connections = requested_connections > 0 ? requested_connections
+    b.max_connections = requested_connections > 0  ? requested_connections
                         : b.fd_limit > reserve + 8 ? std::min<std::size_t>(16384, b.fd_limit - reserve)
                                                    : 8;
-    b.max_event_streams = requested_streams > 0
-                              ? requested_streams
-                              : std::min<std::size_t>(4096, std::max<std::size_t>(1, b.max_connections * 3 / 4));
+    b.max_event_streams =
+        requested_streams > 0
+            ? requested_streams
+            : std::min<std::size_t>(4096, std::max<std::size_t>(1, b.max_connections * 3 / 4));
     return b;
 }
 

@@ -38,15 +38,15 @@ void answer_and_close(tcp::socket& socket, const std::string& answer) {
 }  // namespace
 
 std::string service_unavailable_response(const std::string& detail, int retry_after_s) {
-    const std::string body = nlohmann::json{{"type", "urn:gmdem:problem:unavailable"},
-                                            {"title", "Service unavailable"},
-                                            {"status", 503},
-                                            {"detail", detail}}
-                                 .dump();
+    const std::string body = nlohmann::json{
+        {"type", "urn:gmdem:problem:unavailable"},
+        {"title", "Service unavailable"},
+        {"status", 503},
+        {"detail", detail}}.dump();
     return "HTTP/1.1 503 Service Unavailable\r\nServer: gmdemd\r\nContent-Type: application/problem+json\r\n"
            "Retry-After: " +
-           std::to_string(retry_after_s) + "\r\nConnection: close\r\nContent-Length: " +
-           std::to_string(body.size()) + "\r\n\r\n" + body;
+           std::to_string(retry_after_s) +
+           "\r\nConnection: close\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
 }
 
 Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint, api::RequestHandler& handler,

@@ -26,10 +26,12 @@ std::optional<Response> check_request_framing(const BeastRequest& request) {
         value = trimmed(std::string_view(f.value().data(), f.value().size()));
     }
     if (fields == 0) return std::nullopt;
-    if (fields == 1 && strcasecmp(value.c_str(), "chunked") == 0 && request.version() >= 11) return std::nullopt;
+    if (fields == 1 && strcasecmp(value.c_str(), "chunked") == 0 && request.version() >= 11)
+        return std::nullopt;
     return problem(400, "bad-transfer-encoding", "Unsupported transfer coding",
                    "Transfer-Encoding must be a single 'chunked' (HTTP/1.1) or absent; got '" +
-                       value.substr(0, 100) + "'" + (fields > 1 ? " in " + std::to_string(fields) + " fields" : "") +
+                       value.substr(0, 100) + "'" +
+                       (fields > 1 ? " in " + std::to_string(fields) + " fields" : "") +
                        ". The connection is closed");
 }
 

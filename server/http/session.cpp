@@ -54,8 +54,23 @@ void Session::do_read() {
     parser_.emplace();
     parser_->body_limit(options_.body_limit_bytes);
     stream_.expires_after(options_.read_timeout);
-    bhttp::async_read(stream_, buffer_, *parser_,
-                      beast::bind_front_handler(&Session::on_read, shared_from_this()));
+    // The header first: a request with ambiguous framing is refused before its body is read at all.
+    bhttp::async_read_header(stream_, buffer_, *parser_,
+                             beast::bind_front_handler(&Session::on_header, shared_from_this()));
+}
+
+void Session::on_header(beast::error_code ec, std::size_t bytes) {
+    if (!ec) {
+        // Bytes after a request with ambiguous framing are never read as another request: answer and close.
+        if (auto bad = check_request_framing(parser_->get())) {
+            busy_ = true;
+            return send(std::move(*bad), false, false);
+        }
+        if (!parser_->is_done())
+            return bhttp::async_read(stream_, buffer_, *parser_,
+                                     beast::bind_front_handler(&Session::on_read, shared_from_this()));
+    }
+    on_read(ec, bytes);
 }
 
 void Session::on_read(beast::error_code ec, std::size_t) {
@@ -73,8 +88,6 @@ void Session::on_read(beast::error_code ec, std::size_t) {
     }
     busy_ = true;
     auto& req = parser_->get();
-    // Bytes after a request with ambiguous framing are never read as another request: answer and close.
-    if (auto bad = check_request_framing(req)) return send(std::move(*bad), false, false);
     const bool keep_alive = req.keep_alive();
     const bool head = req.method() == bhttp::verb::head;
     Response res = handler_.handle(from_beast(req, remote_));
@@ -180,8 +193,7 @@ void Session::poll_events(std::shared_ptr<EventStream> events) {
                     beast::error_code ec, std::size_t = 0) {
         if (ec || done) return self->do_close();
         if (more || self->wake_pending_) {
-            return net::post(self->stream_.get_executor(),
-                             [self, events] { self->poll_events(events); });
+            return net::post(self->stream_.get_executor(), [self, events] { self->poll_events(events); });
         }
         self->wait_events(events);
     };

@@ -33,6 +33,7 @@ class Session : public Drainable, public std::enable_shared_from_this<Session> {
 
   private:
     void do_read();
+    void on_header(boost::beast::error_code ec, std::size_t bytes);
     void on_read(boost::beast::error_code ec, std::size_t bytes);
     void send(Response&& response, bool keep_alive, bool head);
     void on_write(bool close, boost::beast::error_code ec, std::size_t bytes);

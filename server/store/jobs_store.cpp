@@ -191,7 +191,9 @@ std::optional<JobRecord> Store::claim_next(const std::string& engine_version) {
                       "engine_version = ?2, progress_fraction = 0, progress_step = 0, progress_message = '', "
                       "progress_eta_s = NULL, runner = NULL, runner_handle = NULL "
                       "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' AND NOT cancel_requested "
-                      "ORDER BY priority DESC, COALESCE(queue_seq, created_seq) ASC, created_seq ASC LIMIT 1) "
+                      "ORDER BY priority DESC, COALESCE(queue_seq, created_seq) ASC, queue_seq IS NOT NULL, "
+                      "created_seq ASC "
+                      "LIMIT 1) "
                       "RETURNING id");
     st.bind(1, now_rfc3339()).bind(2, engine_version);
     if (!st.step()) return std::nullopt;
@@ -397,6 +399,7 @@ bool Store::requeue_lost(const std::string& id, const std::string& reason) {
 // as an interruption instead. Order: the interrupted jobs go behind every job queued before the restart (but
 // ahead of those submitted after), so crashes close together interrupt different jobs rather than the same
 // oldest ones each time, and a job that brings the daemon down lets the others run before it is tried again.
+// They take the last place in the queue order; ties at that place go to the jobs never interrupted.
 // The kMaxInterruptions-th interruption fails the job, so such a job cannot crash the daemon forever.
 int Store::recover_interrupted_jobs(const std::vector<std::string>* only) {
     std::lock_guard lock(mutex_);
@@ -410,7 +413,7 @@ int Store::recover_interrupted_jobs(const std::vector<std::string>* only) {
     {
         sql::Statement st(*db_,
                           "SELECT id, cancel_requested, interruptions + 1 FROM jobs WHERE status = 'running' "
-                          "ORDER BY COALESCE(queue_seq, created_seq), created_seq");
+                          "ORDER BY COALESCE(queue_seq, created_seq), queue_seq IS NOT NULL, created_seq");
         while (st.step()) {
             Interrupted j{st.text(0), st.integer(1) != 0, static_cast<int>(st.integer(2))};
             if (!only || std::find(only->begin(), only->end(), j.id) != only->end()) running.push_back(j);
@@ -418,29 +421,30 @@ int Store::recover_interrupted_jobs(const std::vector<std::string>* only) {
     }
     std::int64_t back_of_queue = 0;
     {
-        sql::Statement st(*db_, "SELECT COALESCE(MAX(created_seq), 0) FROM jobs");
+        sql::Statement st(*db_, "SELECT COALESCE(MAX(COALESCE(queue_seq, created_seq)), 0) + 1 FROM jobs");
         st.step();
         back_of_queue = st.integer(0);
     }
     const std::string now = now_rfc3339();
     for (const auto& j : running) {
-        if (j.cancel_requested) {  // a cancel asked for before the crash is honoured now rather than run again
+        if (j.cancel_requested) {  // a cancel asked for before the crash is honoured now rather than run
+                                   // again
             sql::Statement st(*db_,
                               "UPDATE jobs SET status = 'cancelled', finished_at = ?2, progress_eta_s = NULL "
                               "WHERE id = ?1");
             st.bind(1, j.id).bind(2, now).run();
             append_event_locked(j.id, "status", {{"status", kCancelled}});
         } else if (j.interruptions < kMaxInterruptions) {
-            sql::Statement st(*db_,
-                              "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), "
-                              "interruptions = ?2, queue_seq = ?3, started_at = NULL, progress_fraction = 0, "
-                              "progress_step = 0, progress_message = '', progress_eta_s = NULL, runner = NULL, "
-                              "runner_handle = NULL WHERE id = ?1");
+            sql::Statement st(
+                *db_,
+                "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), "
+                "interruptions = ?2, queue_seq = ?3, started_at = NULL, progress_fraction = 0, "
+                "progress_step = 0, progress_message = '', progress_eta_s = NULL, runner = NULL, "
+                "runner_handle = NULL WHERE id = ?1");
             st.bind(1, j.id).bind(2, j.interruptions).bind(3, back_of_queue).run();
-            append_event_locked(j.id, "status",
-                                {{"status", kQueued},
-                                 {"reason", "daemon restarted"},
-                                 {"interruptions", j.interruptions}});
+            append_event_locked(
+                j.id, "status",
+                {{"status", kQueued}, {"reason", "daemon restarted"}, {"interruptions", j.interruptions}});
         } else {
             const json problem = interrupted_problem(j.interruptions);
             sql::Statement st(*db_,

@@ -44,7 +44,8 @@ bool StartupRecovery::pending() const {
 bool StartupRecovery::try_recover() {
     try {
         const int n = store_.recover_interrupted_jobs(&ids_);
-        if (log_) log_("gmdemd: the disk has room again: " + std::to_string(n) + " interrupted job(s) recovered");
+        if (log_)
+            log_("gmdemd: the disk has room again: " + std::to_string(n) + " interrupted job(s) recovered");
         return true;
     } catch (const std::exception& e) {
         if (is_storage_full(e)) return false;

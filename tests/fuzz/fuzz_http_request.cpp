@@ -1,5 +1,5 @@
-// Raw bytes -> Beast's HTTP request parser (1 MiB body limit, as the session) -> the framing check the session
-// makes (transfer codings) -> the pure handler.
+// Raw bytes -> Beast's HTTP request parser (1 MiB body limit, as the session) -> the framing check the
+// session makes (transfer codings) -> the pure handler.
 #include <cstddef>
 #include <cstdint>
 

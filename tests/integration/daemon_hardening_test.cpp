@@ -7,12 +7,12 @@
 #include <memory>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read_until.hpp>
 #include <boost/asio/streambuf.hpp>
 #include <boost/asio/write.hpp>
-#include <gtest/gtest.h>
 
 #include "daemon_process.hpp"
 #include "test_app.hpp"
@@ -56,7 +56,8 @@ class HeldConnection {
     std::string read_until(const std::string& text) {
         boost::system::error_code ec;
         boost::asio::read_until(socket_, buffer_, text, ec);
-        return std::string(boost::asio::buffers_begin(buffer_.data()), boost::asio::buffers_end(buffer_.data()));
+        return std::string(boost::asio::buffers_begin(buffer_.data()),
+                           boost::asio::buffers_end(buffer_.data()));
     }
 
     // What has arrived already, without waiting.
@@ -85,14 +86,14 @@ TEST(DaemonHardening, ADeeplyNestedBodyNeitherCrashesTheDaemonNorDisturbsARunnin
     ASSERT_EQ(wait_status(c, id, "running", std::chrono::seconds(30))["status"], "running");
     // A sweep whose override value nests 47,600 arrays: under 100 KB, within the body limit.
     const std::string body = R"({"kind":"sweep","base":)" + example_job("tensile-small").dump() +
-                             R"(,"overrides":[{"label":)" + std::string(47'600, '[') + std::string(47'600, ']') +
-                             "}]}";
+                             R"(,"overrides":[{"label":)" + std::string(47'600, '[') +
+                             std::string(47'600, ']') + "}]}";
     ASSERT_LT(body.size(), 100'000u);
     for (int i = 0; i < 3; ++i) {
-        const std::string answer =
-            c.raw("POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nConnection: "
-                  "close\r\nContent-Length: " +
-                  std::to_string(body.size()) + "\r\n\r\n" + body);
+        const std::string answer = c.raw(
+            "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nConnection: "
+            "close\r\nContent-Length: " +
+            std::to_string(body.size()) + "\r\n\r\n" + body);
         ASSERT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u) << answer.substr(0, 300);
         EXPECT_NE(answer.find("urn:gmdem:problem:too-deep"), std::string::npos) << answer.substr(0, 600);
         EXPECT_NE(answer.find("64 levels"), std::string::npos);
@@ -116,13 +117,15 @@ TEST(DaemonHardening, TransferCodingsOtherThanOneChunkedAreRefusedAndTheConnecti
             coding + "\r\n\r\n" + smuggled);
         EXPECT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u) << coding << ": " << answer.substr(0, 300);
         EXPECT_NE(answer.find("bad-transfer-encoding"), std::string::npos) << coding << ": " << answer;
-        EXPECT_EQ(count_of(answer, "HTTP/1.1 "), 1u) << coding << ": the body was read as a request:\n" << answer;
+        EXPECT_EQ(count_of(answer, "HTTP/1.1 "), 1u) << coding << ": the body was read as a request:\n"
+                                                     << answer;
     }
     // Two Transfer-Encoding fields, or one beside a Content-Length: refused as well.
     for (const std::string headers : {"Transfer-Encoding: chunked\r\nTransfer-Encoding: chunked\r\n",
                                       "Transfer-Encoding: chunked\r\nContent-Length: 7\r\n"}) {
-        const std::string answer = c.raw("POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers +
-                                         "Content-Type: application/json\r\n\r\n2\r\n{}\r\n0\r\n\r\n" + smuggled);
+        const std::string answer =
+            c.raw("POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers +
+                  "Content-Type: application/json\r\n\r\n2\r\n{}\r\n0\r\n\r\n" + smuggled);
         EXPECT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u) << answer.substr(0, 300);
         EXPECT_EQ(count_of(answer, "HTTP/1.1 "), 1u) << answer;
     }
@@ -130,10 +133,10 @@ TEST(DaemonHardening, TransferCodingsOtherThanOneChunkedAreRefusedAndTheConnecti
     const std::string job = example_job("tensile-small").dump();
     char size[16];
     std::snprintf(size, sizeof size, "%zx", job.size());
-    const std::string answer =
-        c.raw("POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nConnection: close\r\n"
-              "Transfer-Encoding: chunked\r\n\r\n" +
-              std::string(size) + "\r\n" + job + "\r\n0\r\n\r\n");
+    const std::string answer = c.raw(
+        "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nConnection: close\r\n"
+        "Transfer-Encoding: chunked\r\n\r\n" +
+        std::string(size) + "\r\n" + job + "\r\n0\r\n\r\n");
     EXPECT_EQ(answer.rfind("HTTP/1.1 201", 0), 0u) << answer.substr(0, 300);
 }
 

@@ -42,7 +42,8 @@ class HttpClient {
         if (!token_.empty()) req.set(http::field::authorization, "Bearer " + token_);
         for (const auto& [k, v] : headers) req.set(k, v);
         if (!body.empty() || method == "POST") {
-            req.set(http::field::content_type, "application/json");
+            if (req.find(http::field::content_type) == req.end())  // a test may declare another type
+                req.set(http::field::content_type, "application/json");
             req.body() = body;
             req.prepare_payload();
         }

@@ -4,6 +4,7 @@
 // is checked at submission.
 #include <gtest/gtest.h>
 
+#include "server/jobs/seed_datasets.hpp"
 #include "test_app.hpp"
 
 using gmdem::test::TestApp;
@@ -55,9 +56,11 @@ TEST(RequestHardening, ADeeplyNestedBodyIsRefusedNamingTheLimit) {
     EXPECT_EQ(p["type"], "urn:gmdem:problem:too-deep");
     EXPECT_NE(p["detail"].get<std::string>().find("64 levels"), std::string::npos) << p.dump();
     ASSERT_EQ(p["errors"].size(), 1u);
-    EXPECT_EQ(p["errors"][0]["pointer"].get<std::string>().rfind("/overrides/0/label/0/0/0", 0), 0u) << p.dump();
+    EXPECT_EQ(p["errors"][0]["pointer"].get<std::string>().rfind("/overrides/0/label/0/0/0", 0), 0u)
+        << p.dump();
     // The same limit holds for every body the server reads.
-    EXPECT_EQ(app.call("POST", "/v1/parameter-sets", std::string(100, '[') + std::string(100, ']')).status, 400);
+    EXPECT_EQ(app.call("POST", "/v1/parameter-sets", std::string(100, '[') + std::string(100, ']')).status,
+              400);
     EXPECT_EQ(app.call("POST", "/v1/datasets", std::string(65, '[') + std::string(65, ']')).status, 400);
     EXPECT_EQ(app.call("POST", "/v1/datasets", std::string(64, '[') + std::string(64, ']')).status, 422);
 }
@@ -126,7 +129,8 @@ TEST(RequestHardening, BodiesMustBeDeclaredAsJson) {
     bare.body = "{}";
     EXPECT_EQ(app.handler->handle(bare).status, 415);
     EXPECT_EQ(app.call("GET", "/v1/jobs").status, 200);  // nothing to declare without a body
-    EXPECT_EQ(app.call("POST", "/v1/jobs", job, {{"content-type", "Application/JSON; charset=UTF-8"}}).status, 201);
+    EXPECT_EQ(app.call("POST", "/v1/jobs", job, {{"content-type", "Application/JSON; charset=UTF-8"}}).status,
+              201);
     EXPECT_EQ(app.call("POST", "/v1/jobs", job, {{"content-type", "application/vnd.gmdem.job+json"}}).status,
               201);
     // A cancel has no body; a form posted to it is refused too.
@@ -166,7 +170,8 @@ TEST(RequestHardening, ASweepGridOverTheChildLimitIsRefusedAtSubmission) {
     ASSERT_EQ(r.status, 422) << r.body.substr(0, 400);
     const json p = problem_of(r);
     ASSERT_TRUE(has_pointer(p, "/grid")) << p.dump();
-    EXPECT_NE(p["errors"][0]["message"].get<std::string>().find("40000 children (200 x 200)"), std::string::npos)
+    EXPECT_NE(p["errors"][0]["message"].get<std::string>().find("40000 children (200 x 200)"),
+              std::string::npos)
         << p.dump();
     EXPECT_NE(p["errors"][0]["message"].get<std::string>().find("10000"), std::string::npos);
     EXPECT_EQ(app.call("POST", "/v1/jobs", sweep_grid(100, 100).dump()).status, 201);
@@ -175,6 +180,8 @@ TEST(RequestHardening, ASweepGridOverTheChildLimitIsRefusedAtSubmission) {
 TEST(RequestHardening, ADiscrepancyBlockGivenInPartIsMergedOverTheDefaults) {
     TestApp app;
     add_analysis_kinds(app);
+    ASSERT_EQ(gmdem::server::seed_datasets(app.store, app.validator, gmdem::test::schema_dir() / "datasets"),
+              1);
     const json job = {{"kind", "discrepancy"},
                       {"dataset", "meidani2017-layfield-hdpe"},
                       {"tensile", {{"loading", {{"method", "fire"}}}}}};

@@ -1,4 +1,5 @@
-// The SQLite store: migrations, claim order, crash recovery, parameter-set revisions, progress, event wake-ups.
+// The SQLite store: migrations, claim order, crash recovery, parameter-set revisions, progress, event
+// wake-ups.
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -122,9 +123,10 @@ TEST(Store, AJobThatIsRunningAtEveryCrashFailsAfterTenInterruptions) {
     const auto j = store.get_job(id);
     EXPECT_EQ(j->status, "failed");
     EXPECT_EQ(j->interruptions, Store::kMaxInterruptions);
-    EXPECT_EQ(j->problem["detail"],
-              "the daemon stopped 10 times while this job ran; a job that brings the daemon down each time it "
-              "runs is not run again");
+    EXPECT_EQ(
+        j->problem["detail"],
+        "the daemon stopped 10 times while this job ran; a job that brings the daemon down each time it "
+        "runs is not run again");
     std::filesystem::remove_all(dir);
 }
 
@@ -191,7 +193,8 @@ TEST(Store, AnEventAppendedByAnotherProcessWakesWatchersWithinTheFallbackPoll) {
         Store other(dir / "db.sqlite");  // another connection stands for another process
         other.append_event(id, "progress", {{"fraction", 0.5}});
     }
-    const auto end = std::chrono::steady_clock::now() + 2 * Store::kEventFallbackPoll + std::chrono::seconds(1);
+    const auto end =
+        std::chrono::steady_clock::now() + 2 * Store::kEventFallbackPoll + std::chrono::seconds(1);
     while (woken == before && std::chrono::steady_clock::now() < end)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     EXPECT_GT(woken, before);

@@ -32,8 +32,8 @@ ResolvedJob resolved(const ScratchDir& dir, const std::string& example,
     json j = read_json(kExamples / (example + ".json"));
     j.merge_patch(changes);
     const auto file = dir.write_json("input.json", j);
-    const auto r =
-        run_cli({"run", file.string(), "--out", (dir.path / "reference").string(), "-q"}, dir.path);
+    const auto r = run_cli(
+        {"run", file.string(), "--out", (dir.path / "reference").string(), "-q", "-j", "1"}, dir.path);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return {read_json(dir.path / "reference" / "job.json"),
             read_json(dir.path / "reference" / "summary.json"), slurp(dir.path / "reference" / "curve.csv")};
