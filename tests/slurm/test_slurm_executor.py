@@ -81,6 +81,19 @@ def slurm_runs(name: str) -> list[dict]:
     return runs
 
 
+def ended_slurm_runs(name: str, timeout_s: float = 30) -> list[dict]:
+    """slurm_runs once Slurm has recorded the end of every run of name: a worker commits its result (and the
+    daemon reports the job done) a moment before slurmctld sees the batch job end and writes its record."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if not any(line.split("|")[0] == name for line in live_slurm_jobs()):
+            runs = slurm_runs(name)
+            if all(r["end"] not in ("", "Unknown") for r in runs):
+                return runs
+        time.sleep(0.2)
+    return slurm_runs(name)
+
+
 def live_slurm_jobs() -> list[str]:
     out = subprocess.run(["squeue", "--me", "-h", "-o", "%j|%T"], capture_output=True, text=True, timeout=30).stdout
     return [l for l in out.splitlines() if l.strip()]
@@ -190,7 +203,7 @@ class SlurmExecutor(unittest.TestCase):
         with open(os.path.join(self.tmp, "local", "curve.csv")) as f:
             rows = [[float(x) for x in line.split(",")] for line in f.read().splitlines()[1:]]
         self.assertEqual(d.client.curve(jid)["rows"], rows)
-        runs = slurm_runs("gmdem-" + jid)
+        runs = ended_slurm_runs("gmdem-" + jid)
         self.assertEqual([r["state"] for r in runs], ["COMPLETED"], runs)
 
     def test_a_sweep_of_eight_children_runs_two_at_a_time_and_tabulates_like_a_local_one(self):
@@ -198,6 +211,8 @@ class SlurmExecutor(unittest.TestCase):
             sweep = json.load(f)
         sweep["grid"] = {"parameters.overrides.particle_modulus_Pa": [1.5e9, 2e9, 2.5e9, 3e9, 3.5e9, 4e9, 4.5e9, 5e9]}
         sweep["base"]["loading"]["max_strain"] = 0.3
+        # Children of a few seconds each: Slurm records start and end to the second.
+        sweep["base"]["loading"]["numerical_speed_mm_s"] = 40
         d = self.daemon("slurm")
         jid = d.submit(sweep)
         job = d.wait(jid, timeout=300)
@@ -208,7 +223,7 @@ class SlurmExecutor(unittest.TestCase):
         children = [r[table["columns"].index("job_id")] for r in table["rows"]]
         spans = []
         for cid in children:
-            runs = [r for r in slurm_runs("gmdem-" + cid) if r["state"] == "COMPLETED"]
+            runs = [r for r in ended_slurm_runs("gmdem-" + cid) if r["state"] == "COMPLETED"]
             self.assertEqual(len(runs), 1, runs)
             spans.append((runs[0]["start"], runs[0]["end"]))
         events = sorted([(s, 1) for s, _ in spans] + [(e, -1) for _, e in spans], key=lambda x: (x[0], x[1]))
@@ -265,7 +280,7 @@ class SlurmExecutor(unittest.TestCase):
             job = again.wait(j, timeout=240)
             self.assertEqual(job["status"], "succeeded", job)
             self.assertEqual(job["attempts"], 1, job)
-            runs = slurm_runs("gmdem-" + j)
+            runs = ended_slurm_runs("gmdem-" + j)
             self.assertEqual(len(runs), 1, f"{j} ran {len(runs)} times: {runs}")
 
     def test_every_accepted_job_succeeds_when_slurmctld_is_killed_with_9_during_a_burst(self):
