@@ -149,7 +149,9 @@ int main(int argc, char** argv) {
         const auto grace = std::chrono::milliseconds(static_cast<long>(cancel_grace_s * 1000));
         std::unique_ptr<WorkerLauncher> launcher;
         if (executor_name != "in-process") {
-            const fs::path binary = worker_binary.empty() ? default_worker_binary() : fs::path(worker_binary);
+            // Absolute: workers start in their run folder (under Slurm, on another node).
+            fs::path binary = worker_binary.empty() ? default_worker_binary() : fs::path(worker_binary);
+            if (!binary.empty()) binary = fs::absolute(binary);
             if (binary.empty())
                 throw std::runtime_error(
                     "no gmdem worker binary beside gmdemd or on PATH; give --worker-binary");
