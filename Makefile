@@ -4,6 +4,8 @@ JOBS ?= $(shell nproc)
 BUILD_DIR ?= build/release
 ASAN_DIR ?= build/asan
 FUZZ_DIR ?= build/fuzz
+# seconds per fuzz target; make fuzz FUZZ_SECONDS=600 is the 10-minute run docs/guarantees.md cites
+FUZZ_SECONDS ?= 60
 LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
@@ -61,7 +63,7 @@ fuzz:
 	@scripts/install-deps --with-fuzz
 	CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGMDEM_FUZZ=ON -DGMDEM_BUILD_BENCH=OFF
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
-	tests/fuzz/run-fuzz $(FUZZ_DIR) 60
+	tests/fuzz/run-fuzz $(FUZZ_DIR) $(FUZZ_SECONDS)
 
 CXX_SOURCES = find engine server tests \( -name '*.cpp' -o -name '*.hpp' \) -print0
 

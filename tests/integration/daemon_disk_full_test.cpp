@@ -154,3 +154,37 @@ TEST(DaemonDiskFull, AJobLeftRunningByACrashOnTheFullDiskIsRecoveredOnceThereIsS
     d.signal(SIGTERM);
     EXPECT_EQ(d.wait_exit(std::chrono::seconds(10)), 0);
 }
+
+TEST(DaemonDiskFull, AJobThatFinishesWhileTheStoreIsFullIsRecordedOnceThereIsSpace) {
+    SmallDisk disk("24m");
+    if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.why();
+    // Only the store's disk fills: the worker's result goes to a shared folder elsewhere.
+    const auto shared = temp_dir("gmdem-disk-full-shared");
+    Daemon d(disk.dir() / "data", {"--workers", "1", "--shared-dir", shared.string()});
+    d.start();
+    ASSERT_TRUE(d.wait_healthy());
+    auto c = d.client();
+    json job = small_job("finishes on a full disk");
+    job["loading"]["numerical_speed_mm_s"] = 100;  // a few seconds
+    const std::string id = c.request("POST", "/v1/jobs", job.dump()).json()["id"];
+    ASSERT_EQ(wait_status(c, id, "running", std::chrono::seconds(30))["status"], "running");
+    disk.fill();
+    expect_insufficient_storage(submit_until_refused(c, 3000));
+    // The worker commits its result; the store cannot record it yet.
+    const auto summary = shared / "artifacts" / id / "summary.json";
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!std::filesystem::exists(summary) && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(std::filesystem::exists(summary));
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    EXPECT_EQ(c.request("GET", "/v1/jobs/" + id).json()["status"], "running");
+    disk.free_space();
+    const json done = wait_status(c, id, "succeeded", std::chrono::seconds(20));
+    EXPECT_EQ(done["status"], "succeeded") << done.dump();
+    // Its event stream ends with the final status instead of waiting for ever.
+    const auto events = c.request("GET", "/v1/jobs/" + id + "/events");
+    EXPECT_NE(events.body.find("succeeded"), std::string::npos) << events.body;
+    d.signal(SIGTERM);
+    EXPECT_EQ(d.wait_exit(std::chrono::seconds(10)), 0);
+    std::filesystem::remove_all(shared);
+}
