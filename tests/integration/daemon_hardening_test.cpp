@@ -158,7 +158,7 @@ TEST(DaemonHardening, CrossSiteRequestsGet403UnlessTheOriginIsAllowed) {
 
 TEST(DaemonHardening, EventStreamsBeyondTheDescriptorBudgetGet503WhileHealthStillAnswers) {
     auto dir = temp_dir("gmdem-fd-budget");
-    Daemon d(dir, {"--workers", "0"});
+    Daemon d(dir, {"--workers", "2"});
     d.set_fd_limit(128);  // budget: 128 - 48 reserved = 80 connections, 60 of them event streams
     d.start();
     ASSERT_TRUE(d.wait_healthy());
@@ -186,10 +186,15 @@ TEST(DaemonHardening, EventStreamsBeyondTheDescriptorBudgetGet503WhileHealthStil
     EXPECT_EQ(other, 0);
     // Refused streams were closed: health still has room while every stream slot is taken.
     EXPECT_EQ(d.client().request("GET", "/v1/health").status, 200);
+    // A job submitted now runs to its end: its worker has a descriptor table of its own.
+    auto c = d.client();
+    const std::string small = c.request("POST", "/v1/jobs", example_job("tensile-small").dump()).json()["id"];
+    EXPECT_EQ(wait_status(c, small, "succeeded", std::chrono::seconds(60))["status"], "succeeded");
     streams.clear();
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     EXPECT_EQ(d.client().request("GET", "/v1/health").status, 200);
     EXPECT_EQ(d.client().request("GET", "/v1/jobs/" + id).status, 200);
+    EXPECT_EQ(d.client().request("POST", "/v1/jobs/" + id + ":cancel").status, 202);
     d.signal(SIGTERM);
     EXPECT_EQ(d.wait_exit(std::chrono::seconds(10)), 0);
     std::filesystem::remove_all(dir);
