@@ -180,6 +180,17 @@ int main(int argc, char** argv) {
         // re-attached; the rest go back to the queue (StartupRecovery).
         std::set<std::string> keep_running;
         std::vector<JobRecord> reattach;
+        // Runs alive now, by gmdem id: a crash between sbatch and recording its id left no handle.
+        std::set<std::string> alive;
+        const std::string launcher_name = launcher ? launcher->name() : "";
+        if (launcher && launcher->runs_outlive_daemon()) {
+            try {
+                alive = launcher->live_job_ids();
+            } catch (const std::exception& e) {
+                std::cerr << "gmdemd: cannot list the " << launcher->name() << " runs alive (" << e.what()
+                          << "); only those with a recorded handle are re-attached\n";
+            }
+        }
         for (const JobRecord& job : store.running_jobs()) {
             try {
                 if (lifecycle.finish_from_committed_result(job)) {
@@ -190,8 +201,8 @@ int main(int argc, char** argv) {
                 // A full disk: the job is requeued and its worker, seeing the committed result, ends at once.
                 if (!is_storage_full(e)) throw;
             }
-            if (launcher && launcher->runs_outlive_daemon() && job.runner == launcher->name() &&
-                !job.runner_handle.empty()) {
+            const bool recorded = job.runner == launcher_name && !job.runner_handle.empty();
+            if (launcher && launcher->runs_outlive_daemon() && (recorded || alive.count(job.id))) {
                 keep_running.insert(job.id);
                 reattach.push_back(job);
             }

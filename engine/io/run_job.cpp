@@ -143,8 +143,17 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     s["kind"] = js.kind;
     s["engine_version"] = engine_version();
     s["bond_law"] = sim->law_name();
+    const double qs_threshold = 0.01;
+    // The index metrics are read at the highest force in equilibrium; the dynamic maximum is kept beside
+    // them.
+    const protocol::PeakReading peak = protocol::quasi_static_peak(r, qs_threshold);
+    const protocol::PeakReading dynamic = protocol::dynamic_peak(r);
+    s["peak_reading"] = peak.quasi_static ? "quasi-static" : "dynamic (no recorded state in equilibrium)";
+    s["dynamic_peak"] = {
+        {"force_N", dynamic.force_N}, {"displacement_mm", dynamic.travel_m * 1e3}, {"step", dynamic.step}};
+    if (tensile) s["dynamic_peak"]["elongation_at_yield_extensometer"] = dynamic.gauge_strain;
     if (tensile) {
-        const auto m = protocol::tensile_metrics(r, spec);
+        const auto m = protocol::tensile_metrics(r, spec, peak, qs_threshold);
         s["peak_force_N"] = m.peak_force_N;
         s["yield_strength_kN_per_m"] = m.yield_strength_kN_per_m;
         s["elongation_at_yield"] = m.elongation_at_yield;
@@ -153,12 +162,11 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         s["initial_modulus_MPa"] = m.initial_modulus_MPa;
         s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
     } else {
-        const auto m = protocol::puncture_metrics(r);
+        const auto m = protocol::puncture_metrics(peak);
         s["peak_force_N"] = m.puncture_resistance_N;
         s["puncture_resistance_N"] = m.puncture_resistance_N;
         s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
     }
-    const double qs_threshold = 0.01;
     const auto verdict = protocol::judge_quasi_static(r, lo, spec.sphere_diameter, qs_threshold);
     s["quasi_static"] = {
         {"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},

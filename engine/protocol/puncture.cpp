@@ -24,8 +24,8 @@ double PunctureDriver::force(const Simulation& sim) const {
     return sim.probe_force_z();
 }
 
-PunctureMetrics puncture_metrics(const LoadingResult& r) {
-    return PunctureMetrics{r.peak_force_N, r.travel_at_peak_m * 1e3};
+PunctureMetrics puncture_metrics(const PeakReading& peak) {
+    return PunctureMetrics{peak.force_N, peak.travel_m * 1e3};
 }
 
 }  // namespace gmdem::protocol

@@ -49,20 +49,27 @@ double TensileDriver::gauge_strain(const Simulation& sim) const {
     return (mean_x(sim, spec_.gauge_mark_b) - mean_x(sim, spec_.gauge_mark_a)) / mark_separation0_ - 1.0;
 }
 
-TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen& s) {
+TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen& s, const PeakReading& peak,
+                               double threshold) {
     TensileMetrics m;
-    m.peak_force_N = r.peak_force_N;
-    m.yield_strength_kN_per_m = r.peak_force_N / s.narrow_width / 1e3;  // N/m -> kN/m
-    m.elongation_at_yield = r.travel_at_peak_m / s.gauge_length;
-    m.elongation_at_yield_extensometer = r.gauge_strain_at_peak;
-    m.displacement_at_peak_mm = r.travel_at_peak_m * 1e3;
+    m.peak_force_N = peak.force_N;
+    m.yield_strength_kN_per_m = peak.force_N / s.narrow_width / 1e3;  // N/m -> kN/m
+    m.elongation_at_yield = peak.travel_m / s.gauge_length;
+    m.elongation_at_yield_extensometer = peak.gauge_strain;
+    m.displacement_at_peak_mm = peak.travel_m * 1e3;
     const double area = s.narrow_width * s.nominal_thickness;
-    if (m.elongation_at_yield > 0) m.secant_modulus_MPa = r.peak_force_N / area / m.elongation_at_yield / 1e6;
-    // Least-squares slope through the origin-free line over 0 < strain <= 1 %.
+    if (m.elongation_at_yield > 0) m.secant_modulus_MPa = peak.force_N / area / m.elongation_at_yield / 1e6;
+    // Least-squares slope through the origin-free line over 1 % strain from the first point in equilibrium:
+    // in a dynamic run the start-up is a transient (kinetic energy above the threshold), not the material's
+    // slope.
+    const std::size_t first = first_equilibrium_point(r, threshold);
+    const double e0 = first < r.curve.size() ? std::max(r.curve[first].travel_m / s.gauge_length, 0.0) : 0.0;
     double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (const CurvePoint& c : r.curve) {
+    for (std::size_t i = first; i < r.curve.size(); ++i) {
+        const CurvePoint& c = r.curve[i];
         const double e = c.travel_m / s.gauge_length;
-        if (e <= 0 || e > 0.01 || c.step > r.step_at_peak) continue;
+        if (e <= 0 || e > e0 + 0.01 || c.step > peak.step) continue;
+        if (!(c.elastic_J > 0) || !(c.kinetic_J < threshold * c.elastic_J)) continue;
         const double sigma = c.force_N / area;
         n += 1;
         sx += e;

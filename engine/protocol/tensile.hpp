@@ -3,6 +3,7 @@
 // is pulled along +x at constant (numerical) speed. Strain is D6693's (grip displacement over the 33 mm yield
 // gauge length, Note 1) and, separately, an extensometer strain from the gauge-mark spheres.
 #include "engine/protocol/loading.hpp"
+#include "engine/protocol/quasi_static_peak.hpp"
 #include "engine/specimen/specimen.hpp"
 
 namespace gmdem::protocol {
@@ -32,9 +33,12 @@ struct TensileMetrics {
     double elongation_at_yield = 0;      // D6693: grip displacement at peak / gauge length
     double elongation_at_yield_extensometer = 0;
     double secant_modulus_MPa = 0;   // stress at yield / D6693 strain at yield, nominal thickness
-    double initial_modulus_MPa = 0;  // least-squares tangent over the first 1 % D6693 strain
+    double initial_modulus_MPa = 0;  // least-squares tangent over 1 % D6693 strain from the first equilibrium
     double displacement_at_peak_mm = 0;
 };
-TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen& s);
+// Read at `peak` (quasi_static_peak.hpp); the initial modulus from the points in equilibrium (kinetic /
+// elastic energy below threshold) up to it.
+TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen& s, const PeakReading& peak,
+                               double threshold);
 
 }  // namespace gmdem::protocol

@@ -139,6 +139,12 @@ void JobLifecycle::finish_failed(const JobRecord& job, const std::string& type, 
 
 void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& cancel,
                                    const std::atomic<bool>& stopping) {
+    // A cancel that came between the claim and the executor's registration of this job reached only the
+    // store: read it once here (the executor has registered the flag by now).
+    try {
+        if (store_.cancel_requested(job.id)) cancel = true;
+    } catch (const std::exception&) {
+    }
     const JobKind* kind = kinds_.find(job.kind);
     if (!kind || !kind->run) {
         finish_failed(job, "unknown-kind", "Unknown job kind",
@@ -153,6 +159,7 @@ void JobLifecycle::run_claimed_job(const JobRecord& job, std::atomic<bool>& canc
 
 void JobLifecycle::reattach_job(const JobRecord& job, std::atomic<bool>& cancel,
                                 const std::atomic<bool>& stopping) {
+    if (job.cancel_requested) cancel = true;
     run_in_worker(job, cancel, stopping, true);
 }
 

@@ -260,6 +260,22 @@ WorkerReport SlurmLauncher::run(const WorkerTask& task, const WorkerWatch& watch
     return wait_for(task, watch);
 }
 
+std::set<std::string> SlurmLauncher::live_job_ids() {
+    const CommandResult r =
+        run_command({"squeue", "--me", "-h", "-t", "all", "-o", "%j|%T"}, kCommandTimeout);
+    if (!r.ok()) throw std::runtime_error("squeue failed: " + one_line(r.err.empty() ? r.out : r.err));
+    std::set<std::string> ids;
+    std::istringstream lines(r.out);
+    std::string line;
+    const std::string prefix = slurm_job_name("");
+    while (std::getline(lines, line)) {
+        const auto bar = line.find('|');
+        if (bar == std::string::npos || line.rfind(prefix, 0) != 0) continue;
+        if (is_live_state(line.substr(bar + 1))) ids.insert(line.substr(prefix.size(), bar - prefix.size()));
+    }
+    return ids;
+}
+
 WorkerReport SlurmLauncher::reattach(const WorkerTask& task, const std::string& handle,
                                      const WorkerWatch& watch) {
     (void)handle;  // informational: the run is found by its name

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +43,7 @@ class SlurmLauncher final : public WorkerLauncher {
     WorkerReport reattach(const WorkerTask& task, const std::string& handle,
                           const WorkerWatch& watch) override;
     bool runs_outlive_daemon() const override { return true; }
+    std::set<std::string> live_job_ids() override;
 
     // The batch script for a run (RUN_DIR/job.sbatch): the worker command, and a problem.json naming the
     // signal when the worker dies of one.

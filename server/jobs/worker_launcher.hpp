@@ -4,6 +4,7 @@
 // the run folder, calls run() (or reattach() after a restart), then reads the result from the shared folder.
 #include <atomic>
 #include <functional>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,9 @@ class WorkerLauncher {
     }
     // Runs outlive the daemon (so recovery re-attaches instead of requeueing).
     virtual bool runs_outlive_daemon() const { return false; }
+    // The gmdem job ids with a run alive now (start-up: a run submitted just before a crash, whose handle
+    // was never recorded, is re-attached rather than submitted again). Throws when it cannot tell.
+    virtual std::set<std::string> live_job_ids() { return {}; }
 };
 
 }  // namespace gmdem::server
