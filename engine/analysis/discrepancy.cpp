@@ -16,6 +16,10 @@
 
 namespace gmdem::analysis {
 
+// The largest relative miss of a calibrated target the analysis accepts as its baseline (the calibration's
+// own tolerance is 1 %).
+constexpr double kBaselineMissLimit = 0.10;
+
 using nlohmann::json;
 
 json default_discrepancy_templates() {
@@ -383,7 +387,34 @@ class Analysis {
         try {
             result = run_calibration(cal, prepare_, summary_runner(run_));
         } catch (const CalibrationFailed& e) {
-            throw io::JobError(std::string("the baseline calibration failed: ") + e.what());
+            // A missed tolerance does not end the analysis: it goes on from the calibration's best point and
+            // the report says by how much the baseline misses its targets.
+            // A best point far from the targets (over kBaselineMissLimit) is no baseline: that still fails.
+            const json& best = e.result.value("best", json());
+            double worst = double(INFINITY);
+            if (best.is_object() && best.contains("parameters") && best["errors"].is_object()) {
+                worst = 0;
+                for (const auto& [name, err] : best["errors"].items())
+                    if (err.value("fitted", false))
+                        worst = std::max(worst, std::abs(err.value("relative_error", double(INFINITY))));
+            }
+            if (!(worst <= kBaselineMissLimit))
+                throw io::JobError(std::string("the baseline calibration failed: ") + e.what());
+            baseline_source_ = {
+                {"kind", "calibration"},
+                {"reference_condition", ref.key},
+                {"targets", cal["targets"]},
+                {"missed", e.what()},
+                {"best_errors", best.value("errors", json())},
+                {"runs",
+                 e.result.value("provenance", json::object()).value("children", json::array()).size()},
+                {"note",
+                 "the calibration missed its 1 % tolerance but its best point is within 10 % of "
+                 "every target; the analysis goes on from it, and the baseline's errors include "
+                 "that miss"}};
+            json p = best["parameters"];
+            p["bond_law"] = "cohesive-brittle";
+            return p;
         }
         baseline_source_ = {{"kind", "calibration"},
                             {"reference_condition", ref.key},
