@@ -8,6 +8,7 @@
 // in-process), its runs one after another in this thread.
 #include <fstream>
 #include <memory>
+#include <mutex>
 
 #include "engine/analysis/discrepancy.hpp"
 #include "engine/io/parameter_resolution.hpp"
@@ -21,17 +22,41 @@ namespace {
 
 RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
                                const analysis::ChildPreparer& prepare, const analysis::CurveRunner& runner) {
+    // Progress before each run as well as after it: a run of the full specimen can take minutes, and the job
+    // must say what it is doing meanwhile. The number of runs is not known in advance: the fraction creeps
+    // towards 0.95.
+    struct Tracker {
+        std::mutex mutex;
+        int done = 0, started = 0;
+        std::string phase = "calibration";
+    };
+    auto tracker = std::make_shared<Tracker>();
+    const auto publish = [&ctx, tracker](const std::string& message) {
+        if (!ctx.on_progress) return;
+        io::Progress p;
+        p.fraction = std::min(0.95, 1.0 - 1.0 / (1.0 + tracker->done / 40.0));
+        p.step = static_cast<std::uint64_t>(tracker->done);
+        p.message = message;
+        ctx.on_progress(p);
+    };
     analysis::DiscrepancyHooks hooks;
-    if (ctx.on_progress)
-        hooks.on_run = [&ctx](const std::string& label, int runs, const std::string& phase) {
-            io::Progress p;
-            // The number of runs is not known in advance: the fraction creeps towards 0.95.
-            p.fraction = std::min(0.95, 1.0 - 1.0 / (1.0 + runs / 40.0));
-            p.step = static_cast<std::uint64_t>(runs);
-            p.message = phase + ": " + label;
-            ctx.on_progress(p);
-        };
-    const analysis::DiscrepancyOutcome d = analysis::run_discrepancy(job, prepare, runner, hooks);
+    hooks.on_run = [tracker, publish](const std::string& label, int runs, const std::string& phase) {
+        std::lock_guard lock(tracker->mutex);
+        tracker->done = runs;
+        tracker->phase = phase;
+        publish(phase + ": " + label + " (run " + std::to_string(runs) + " done)");
+    };
+    const analysis::CurveRunner announced = [tracker, publish, &runner](const nlohmann::json& child,
+                                                                        const std::string& label) {
+        {
+            std::lock_guard lock(tracker->mutex);
+            ++tracker->started;
+            publish(tracker->phase + ": " + label + " (run " + std::to_string(tracker->started) +
+                    " running)");
+        }
+        return runner(child, label);
+    };
+    const analysis::DiscrepancyOutcome d = analysis::run_discrepancy(job, prepare, announced, hooks);
     RunOutcome outcome;
     outcome.summary = d.result;
     outcome.curve = d.table;

@@ -1,0 +1,38 @@
+// The discrepancy kind says what it is doing before each DEM run starts, not only after it ends: a run of
+// the full specimen can take minutes, and a job must not sit at progress 0 with no message meanwhile.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "server/jobs/job_kind.hpp"
+#include "tests/synthetic/discrepancy_fixture.hpp"
+#include "tests/synthetic/synthetic_hdpe.hpp"
+
+TEST(DiscrepancyKindProgress, EachRunIsAnnouncedWithItsPhaseBeforeItStarts) {
+    gmdem::server::KindRegistry kinds;
+    gmdem::server::register_builtin_kinds(kinds);
+    const gmdem::server::JobKind* kind = kinds.find("discrepancy");
+    ASSERT_NE(kind, nullptr);
+    const auto dataset =
+        gmdem::testing::synthetic_dataset(gmdem::testing::SyntheticHdpe{}, {{50, 23, "MD", 3}});
+    std::vector<std::string> messages;
+    gmdem::server::RunContext ctx;
+    ctx.threads = 1;
+    ctx.on_progress = [&](const gmdem::io::Progress& p) { messages.push_back(p.message); };
+    kind->run(gmdem::testing::discrepancy_job(dataset), ctx);
+    ASSERT_FALSE(messages.empty());
+    // The first word comes before the first run has ended: the calibration's first run, running.
+    EXPECT_EQ(messages.front().rfind("calibration: ", 0), 0u) << messages.front();
+    EXPECT_NE(messages.front().find("(run 1 running)"), std::string::npos) << messages.front();
+    // Every run that ends was announced before.
+    int running = 0, done = 0;
+    for (const auto& m : messages) {
+        if (m.find(" running)") != std::string::npos) ++running;
+        if (m.find(" done)") != std::string::npos) {
+            ++done;
+            EXPECT_LE(done, running) << m;
+        }
+    }
+    EXPECT_GT(done, 1);
+}
