@@ -22,9 +22,9 @@ namespace {
 
 RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
                                const analysis::ChildPreparer& prepare, const analysis::CurveRunner& runner) {
-    // Progress before each run as well as after it: a run of the full specimen can take minutes, and the job
-    // must say what it is doing meanwhile. The number of runs is not known in advance: the fraction creeps
-    // towards 0.95.
+    // Progress as each run starts (one message a run, so the daemon's throttle never holds it back): a run of
+    // the full specimen can take minutes, and the job must say what it is doing meanwhile. The number of runs
+    // is not known in advance: the fraction creeps towards 0.95.
     struct Tracker {
         std::mutex mutex;
         int done = 0, started = 0;
@@ -40,11 +40,11 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
         ctx.on_progress(p);
     };
     analysis::DiscrepancyHooks hooks;
-    hooks.on_run = [tracker, publish](const std::string& label, int runs, const std::string& phase) {
+    hooks.on_run = [tracker](const std::string& label, int runs, const std::string& phase) {
         std::lock_guard lock(tracker->mutex);
+        (void)label;
         tracker->done = runs;
         tracker->phase = phase;
-        publish(phase + ": " + label + " (run " + std::to_string(runs) + " done)");
     };
     const analysis::CurveRunner announced = [tracker, publish, &runner](const nlohmann::json& child,
                                                                         const std::string& label) {
@@ -52,7 +52,7 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
             std::lock_guard lock(tracker->mutex);
             ++tracker->started;
             publish(tracker->phase + ": " + label + " (run " + std::to_string(tracker->started) +
-                    " running)");
+                    " running, " + std::to_string(tracker->done) + " done)");
         }
         return runner(child, label);
     };

@@ -24,15 +24,13 @@ TEST(DiscrepancyKindProgress, EachRunIsAnnouncedWithItsPhaseBeforeItStarts) {
     ASSERT_FALSE(messages.empty());
     // The first word comes before the first run has ended: the calibration's first run, running.
     EXPECT_EQ(messages.front().rfind("calibration: ", 0), 0u) << messages.front();
-    EXPECT_NE(messages.front().find("(run 1 running)"), std::string::npos) << messages.front();
-    // Every run that ends was announced before.
-    int running = 0, done = 0;
-    for (const auto& m : messages) {
-        if (m.find(" running)") != std::string::npos) ++running;
-        if (m.find(" done)") != std::string::npos) {
-            ++done;
-            EXPECT_LE(done, running) << m;
-        }
+    EXPECT_NE(messages.front().find("(run 1 running, 0 done)"), std::string::npos) << messages.front();
+    // One message as each run starts, counting up, each with the runs done before it.
+    ASSERT_GT(messages.size(), 2u);
+    for (std::size_t i = 0; i < messages.size(); ++i) {
+        EXPECT_NE(messages[i].find("(run " + std::to_string(i + 1) + " running, "), std::string::npos)
+            << messages[i];
     }
-    EXPECT_GT(done, 1);
+    EXPECT_EQ(messages.back().find(" running, 0 done)"), std::string::npos)
+        << "the runs done are counted: " << messages.back();
 }
