@@ -243,17 +243,20 @@ class SlurmExecutor(unittest.TestCase):
 
     def test_cancel_of_a_pending_and_of_a_running_slurm_job(self):
         d = self.daemon("slurm")
-        # Two slow jobs fill the two CPUs; the third waits in Slurm's queue.
-        running = [d.submit(tensile(f"fill {i}", speed_mm_s=2)) for i in range(2)]
-        pending = d.submit(tensile("pending", speed_mm_s=2))
+        # Three slow jobs on two CPUs: two run, one waits in Slurm's queue (which one is Slurm's choice: the
+        # daemon submits them from several threads).
+        ids = [d.submit(tensile(f"slow {i}", speed_mm_s=2)) for i in range(3)]
         deadline = time.monotonic() + 60
+        running, pending = [], []
         while time.monotonic() < deadline:
             states = dict(line.split("|") for line in live_slurm_jobs())
-            if all(states.get("gmdem-" + j) == "RUNNING" for j in running) and states.get(
-                    "gmdem-" + pending) == "PENDING":
+            running = [j for j in ids if states.get("gmdem-" + j) == "RUNNING"]
+            pending = [j for j in ids if states.get("gmdem-" + j) == "PENDING"]
+            if len(running) == 2 and len(pending) == 1:
                 break
             time.sleep(0.1)
-        self.assertEqual(states.get("gmdem-" + pending), "PENDING", states)
+        self.assertEqual((len(running), len(pending)), (2, 1), states)
+        pending = pending[0]
         d.client.cancel(pending)
         d.client.cancel(running[0])
         self.assertEqual(d.wait(pending, timeout=30)["status"], "cancelled")
