@@ -73,9 +73,11 @@ CurvePoint sample_point(const Simulation& sim, const LoadingDriver& driver) {
 }
 
 void quasi_static_check(LoadingResult& r) {
+    r.samples_to_peak = 0;
     for (const CurvePoint& c : r.curve) {
         if (c.step > r.step_at_peak) break;
         if (c.force_N < 0.2 * r.peak_force_N || c.elastic_J <= 0) continue;
+        ++r.samples_to_peak;
         r.ke_to_elastic_max_pre_peak = std::max(r.ke_to_elastic_max_pre_peak, c.kinetic_J / c.elastic_J);
         if (c.broken_bonds == 0)
             r.ke_to_elastic_max_pre_failure =

@@ -89,6 +89,7 @@ struct LoadingResult {
     double ke_to_elastic_max_pre_peak = 0;
     double ke_to_elastic_max_pre_failure =
         0;                             // the same before the first bond broke: the loading's own inertia
+    int samples_to_peak = 0;           // the recorded points those ratios were taken over
     double travel_at_slowdown_m = -1;  // adaptive: travel where the speed dropped (-1: never)
     // fire: increments taken, those that hit FIRE's iteration limit, and the largest |F| / force scale left
     // at a recorded point before the peak.

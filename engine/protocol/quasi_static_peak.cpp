@@ -4,11 +4,11 @@
 
 namespace gmdem::protocol {
 
-namespace {
-
 bool in_equilibrium(const CurvePoint& c, double threshold) {
     return c.elastic_J > 0 && c.kinetic_J < threshold * c.elastic_J;
 }
+
+namespace {
 
 // Index of the first recorded point of the first unstable breakage: bonds start breaking there and, before
 // the breakage stops (two recorded points without a new broken bond), kinetic energy reaches the threshold

@@ -18,6 +18,9 @@ struct PeakReading {
     bool quasi_static = false;  // false: no recorded state was in equilibrium, the dynamic maximum is used
 };
 
+// A recorded state in equilibrium: kinetic energy below threshold times the (positive) elastic energy.
+bool in_equilibrium(const CurvePoint& c, double threshold);
+
 // The dynamic maximum of the boundary force, tracked at every step.
 PeakReading dynamic_peak(const LoadingResult& r);
 

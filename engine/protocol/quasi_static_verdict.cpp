@@ -15,10 +15,7 @@ std::string format(const char* fmt, double a, double b) {
 QuasiStaticVerdict judge_quasi_static(const LoadingResult& r, const LoadingOptions& options,
                                       double sphere_diameter_m, double threshold) {
     QuasiStaticVerdict v;
-    for (const CurvePoint& c : r.curve) {
-        if (c.step > r.step_at_peak) break;
-        if (c.force_N >= 0.2 * r.peak_force_N && c.elastic_J > 0) ++v.samples_to_peak;
-    }
+    v.samples_to_peak = r.samples_to_peak;  // counted by quasi_static_check (loading.hpp)
     if (r.ke_to_elastic_max_pre_failure >= threshold)
         v.failures.push_back(
             format("kinetic / elastic energy reached %.3g before the first bond broke "

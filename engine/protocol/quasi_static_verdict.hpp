@@ -22,7 +22,7 @@ inline constexpr double kMaxKineticToElasticAtPeak = 1.0;
 struct QuasiStaticVerdict {
     bool passed = false;
     std::vector<std::string> failures;  // one sentence per failed criterion
-    int samples_to_peak = 0;            // criterion 2's count
+    int samples_to_peak = 0;            // criterion 2's count (LoadingResult::samples_to_peak)
     double speed_to_wave_speed = 0;     // criterion 3's ratio v dt_crit / d (0 for FIRE)
 };
 

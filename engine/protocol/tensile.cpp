@@ -69,7 +69,7 @@ TensileMetrics tensile_metrics(const LoadingResult& r, const specimen::Specimen&
         const CurvePoint& c = r.curve[i];
         const double e = c.travel_m / s.gauge_length;
         if (e <= 0 || e > e0 + 0.01 || c.step > peak.step) continue;
-        if (!(c.elastic_J > 0) || !(c.kinetic_J < threshold * c.elastic_J)) continue;
+        if (!in_equilibrium(c, threshold)) continue;
         const double sigma = c.force_N / area;
         n += 1;
         sx += e;

@@ -40,9 +40,8 @@ RunOutcome run_discrepancy_job(const nlohmann::json& job, const RunContext& ctx,
         ctx.on_progress(p);
     };
     analysis::DiscrepancyHooks hooks;
-    hooks.on_run = [tracker](const std::string& label, int runs, const std::string& phase) {
+    hooks.on_run = [tracker](const std::string&, int runs, const std::string& phase) {
         std::lock_guard lock(tracker->mutex);
-        (void)label;
         tracker->done = runs;
         tracker->phase = phase;
     };
