@@ -14,7 +14,7 @@ class SimulationImpl final : public Simulation {
   public:
     SimulationImpl(const Material& m, const specimen::Specimen& s, const SimulationOptions& o) {
         const std::size_t n = s.size();
-        auto& p = model_.p;
+        auto& p = model_.particles();
         p.resize(n, Rotations);
         for (std::size_t i = 0; i < n; ++i) {
             p.x[i] = p.x0[i] = s.x[i];
@@ -39,14 +39,12 @@ class SimulationImpl final : public Simulation {
                     break;
             }
         }
-        model_.bond_a = s.bond_i;
-        model_.bond_b = s.bond_j;
-        model_.init(m, 2, o.kernel);
+        model_.init(m, s.bond_i, s.bond_j, 2, o.kernel);
         model_.set_thread_shares(o.thread_shares);
-        model_.integ.local_damping = o.local_damping;
-        model_.integ.viscous_damping_per_s = o.viscous_damping_per_s;
+        model_.integration().local_damping = o.local_damping;
+        model_.integration().viscous_damping_per_s = o.viscous_damping_per_s;
         if (o.probe) {
-            auto& pr = model_.probe;
+            auto& pr = model_.probe();
             pr.present = true;
             pr.geometry = o.probe_geometry;
             double r_min = 1e300;
@@ -59,7 +57,7 @@ class SimulationImpl final : public Simulation {
         if (!std::isfinite(critical_dt_) || critical_dt_ <= 0)
             throw std::invalid_argument(
                 "specimen has no free particle with a bond: no time step can be derived");
-        model_.integ.dt = o.timestep_safety * critical_dt_;
+        model_.integration().dt = o.timestep_safety * critical_dt_;
         weakest_bond_N_ = model_.weakest_bond_strength_N();
     }
 
@@ -68,38 +66,38 @@ class SimulationImpl final : public Simulation {
                        const std::function<void(std::size_t, std::size_t)>& body) const override {
         model_.for_each_part(n, body);
     }
-    const Particles& particles() const override { return model_.p; }
-    Particles& particles_for_relaxation() override { return model_.p; }
-    void set_dt(double dt_s) override { model_.integ.dt = dt_s; }
+    const Particles& particles() const override { return model_.particles(); }
+    Particles& particles_for_relaxation() override { return model_.particles(); }
+    void set_dt(double dt_s) override { model_.integration().dt = dt_s; }
     void set_group_velocity(int g, const Vec3& v) override {
-        model_.group_velocity.at(static_cast<std::size_t>(g)) = v;
+        model_.set_group_velocity(static_cast<std::size_t>(g), v);
     }
-    void set_local_damping(double c) override { model_.integ.local_damping = c; }
-    double local_damping() const override { return model_.integ.local_damping; }
-    Vec3 group_force(int g) const override { return model_.group_force.at(static_cast<std::size_t>(g)); }
+    void set_local_damping(double c) override { model_.integration().local_damping = c; }
+    double local_damping() const override { return model_.integration().local_damping; }
+    Vec3 group_force(int g) const override { return model_.group_force(static_cast<std::size_t>(g)); }
     void set_probe(double face_z, double velocity_z) override {
-        model_.probe.face_z = face_z;
-        model_.probe.velocity_z = velocity_z;
+        model_.probe().face_z = face_z;
+        model_.probe().velocity_z = velocity_z;
     }
-    double probe_face_z() const override { return model_.probe.face_z; }
-    double probe_force_z() const override { return model_.probe.force_z; }
+    double probe_face_z() const override { return model_.probe().face_z; }
+    double probe_force_z() const override { return model_.probe().force_z; }
     double kinetic_energy() const override { return model_.kinetic_energy(); }
     double elastic_energy() const override { return model_.elastic_energy(); }
-    double external_work() const override { return model_.external_work_J; }
-    double time() const override { return model_.time_s; }
-    double dt() const override { return model_.integ.dt; }
+    double external_work() const override { return model_.external_work_J(); }
+    double time() const override { return model_.time_s(); }
+    double dt() const override { return model_.integration().dt; }
     double critical_timestep() const override { return critical_dt_; }
-    std::uint64_t steps() const override { return model_.step_count; }
-    std::uint64_t broken_bonds() const override { return model_.broken_bonds; }
-    double max_bond_utilization() const override { return model_.max_utilization; }
+    std::uint64_t steps() const override { return model_.step_count(); }
+    std::uint64_t broken_bonds() const override { return model_.broken_bonds(); }
+    double max_bond_utilization() const override { return model_.max_utilization(); }
     double weakest_bond_strength_N() const override { return weakest_bond_N_; }
-    std::size_t bonds() const override { return model_.bond_a.size(); }
-    const std::vector<std::uint32_t>& bond_a() const override { return model_.bond_a; }
-    const std::vector<std::uint32_t>& bond_b() const override { return model_.bond_b; }
+    std::size_t bonds() const override { return model_.bond_a().size(); }
+    const std::vector<std::uint32_t>& bond_a() const override { return model_.bond_a(); }
+    const std::vector<std::uint32_t>& bond_b() const override { return model_.bond_b(); }
     std::string law_name() const override { return Law::name; }
     BondForces bond_forces() const override {
         BondForces out;
-        const std::size_t nb = model_.bond_a.size();
+        const std::size_t nb = model_.bond_a().size();
         out.normal_N.resize(nb);
         out.shear_N.resize(nb);
         out.broken.resize(nb);
@@ -111,7 +109,7 @@ class SimulationImpl final : public Simulation {
         return out;
     }
     bool finite() const override {
-        const auto& p = model_.p;
+        const auto& p = model_.particles();
         double s = 0;
         for (std::size_t i = 0; i < p.size(); ++i)
             s += p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i];

@@ -22,7 +22,7 @@ TEST(Energy, ConservedWithoutDamping) {
     o.local_damping = 0;
     o.timestep_safety = 0.3;
     PaperModel sim(m, s, o);
-    auto& p = sim.model().p;
+    auto& p = sim.model().particles();
     std::mt19937 rng(42);
     std::normal_distribution<double> g(0, 1e-2);
     for (std::size_t i = 0; i < p.size(); ++i) {
