@@ -67,6 +67,103 @@ nlohmann::json curve_json(const protocol::LoadingResult& r, const specimen::Spec
     return c;
 }
 
+// The index metrics, read at the highest force in equilibrium, with the dynamic maximum beside them.
+void add_index_metrics(nlohmann::json& s, const protocol::LoadingResult& r, const specimen::Specimen& spec,
+                       bool tensile, double qs_threshold) {
+    const protocol::PeakReading peak = protocol::quasi_static_peak(r, qs_threshold);
+    const protocol::PeakReading dynamic = protocol::dynamic_peak(r);
+    s["peak_reading"] = peak.quasi_static ? "quasi-static" : "dynamic (no recorded state in equilibrium)";
+    s["dynamic_peak"] = {
+        {"force_N", dynamic.force_N}, {"displacement_mm", dynamic.travel_m * 1e3}, {"step", dynamic.step}};
+    if (tensile) s["dynamic_peak"]["elongation_at_yield_extensometer"] = dynamic.gauge_strain;
+    if (tensile) {
+        const auto m = protocol::tensile_metrics(r, spec, peak, qs_threshold);
+        s["peak_force_N"] = m.peak_force_N;
+        s["yield_strength_kN_per_m"] = m.yield_strength_kN_per_m;
+        s["elongation_at_yield"] = m.elongation_at_yield;
+        s["elongation_at_yield_extensometer"] = m.elongation_at_yield_extensometer;
+        s["secant_modulus_MPa"] = m.secant_modulus_MPa;
+        s["initial_modulus_MPa"] = m.initial_modulus_MPa;
+        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
+    } else {
+        const auto m = protocol::puncture_metrics(peak);
+        s["peak_force_N"] = m.puncture_resistance_N;
+        s["puncture_resistance_N"] = m.puncture_resistance_N;
+        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
+    }
+}
+
+nlohmann::json quasi_static_json(const protocol::LoadingResult& r, const protocol::LoadingOptions& lo,
+                                 const specimen::Specimen& spec, const JobSettings& js, double qs_threshold) {
+    const auto verdict = protocol::judge_quasi_static(r, lo, spec.sphere_diameter, qs_threshold);
+    return {{"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},
+            {"ke_to_elastic_max_pre_peak", r.ke_to_elastic_max_pre_peak},
+            {"ke_to_elastic_max_pre_failure", r.ke_to_elastic_max_pre_failure},
+            {"threshold", qs_threshold},
+            {"samples_to_peak", verdict.samples_to_peak},
+            {"speed_to_wave_speed", verdict.speed_to_wave_speed},
+            {"failures", verdict.failures},
+            {"passed", verdict.passed},
+            {"method", lo.method == protocol::LoadingOptions::Method::Fire ? "fire" : "dynamic"},
+            {"adaptive_speed", lo.adaptive},
+            {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
+            {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
+            {"physical_speed_mm_min", js.physical_speed_mm_min},
+            {"note",
+             "passed: kinetic / elastic energy before the first bond breaks below the threshold, enough "
+             "recorded points to judge it, the boundary far slower than the elastic wave, no more kinetic "
+             "than elastic energy at the peak (failures names each one missed). Halving "
+             "numerical_speed_mm_s should move the peak by < 2 % (make validate checks it)"}};
+}
+
+nlohmann::json fire_json(const protocol::LoadingResult& r, const protocol::LoadingOptions& lo) {
+    return {{"increments", r.increments},
+            {"unconverged_increments", r.unconverged_increments},
+            {"gave_way_increments", r.gave_way_increments},
+            {"force_tolerance", lo.fire.force_tolerance},
+            {"sphere_force_tolerance", lo.fire.sphere_force_tolerance},
+            {"max_iterations", lo.fire.max_iterations},
+            {"max_relative_residual_pre_peak", r.max_relative_residual_pre_peak},
+            {"increment_mm", lo.increment_m * 1e3},
+            {"elastic_increment_mm", lo.elastic_increment_m * 1e3},
+            {"min_increment_mm", lo.min_increment_m * 1e3},
+            {"note",
+             "each increment is relaxed to static equilibrium (FIRE); steps count every force "
+             "evaluation. Halving fire_increment_mm should move the peak by < 2 %"}};
+}
+
+nlohmann::json specimen_json(const specimen::Specimen& spec, bool tensile) {
+    nlohmann::json s = {{"shape", spec.shape},
+                        {"layers", spec.layers},
+                        {"sphere_diameter_mm", spec.sphere_diameter * 1e3},
+                        {"nominal_thickness_mm", spec.nominal_thickness * 1e3}};
+    if (tensile) {
+        s["narrow_width_mm"] = spec.narrow_width * 1e3;
+        s["gauge_length_mm"] = spec.gauge_length * 1e3;
+    } else {
+        s["opening_diameter_mm"] = 2 * spec.opening_radius * 1e3;
+    }
+    return s;
+}
+
+protocol::LoadingHooks loading_hooks(const RunContext& ctx) {
+    protocol::LoadingHooks hooks;
+    hooks.cancel = ctx.cancel;
+    if (ctx.on_progress) {
+        hooks.progress = [&ctx](const protocol::LoadingProgress& p) {
+            Progress pr;
+            pr.fraction = p.fraction;
+            pr.step = p.step;
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "loading: travel %.3f mm, force %.4g N, peak %.4g N",
+                          p.travel_m * 1e3, p.force_N, p.peak_force_N);
+            pr.message = buf;
+            ctx.on_progress(pr);
+        };
+    }
+    return hooks;
+}
+
 }  // namespace
 
 RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
@@ -104,20 +201,7 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
         lo.snapshot_travels_m.clear();
         for (double e : js.snapshot_strains) lo.snapshot_travels_m.push_back(e * spec.gauge_length);
     }
-    protocol::LoadingHooks hooks;
-    hooks.cancel = ctx.cancel;
-    if (ctx.on_progress) {
-        hooks.progress = [&](const protocol::LoadingProgress& p) {
-            Progress pr;
-            pr.fraction = p.fraction;
-            pr.step = p.step;
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "loading: travel %.3f mm, force %.4g N, peak %.4g N",
-                          p.travel_m * 1e3, p.force_N, p.peak_force_N);
-            pr.message = buf;
-            ctx.on_progress(pr);
-        };
-    }
+    protocol::LoadingHooks hooks = loading_hooks(ctx);
     const double gauge = tensile ? spec.gauge_length : 0.0;
     if (writer)
         hooks.snapshot = [&](const protocol::Snapshot& s) {
@@ -144,63 +228,9 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     s["engine_version"] = engine_version();
     s["bond_law"] = sim->law_name();
     const double qs_threshold = 0.01;
-    // The index metrics are read at the highest force in equilibrium; the dynamic maximum is kept beside
-    // them.
-    const protocol::PeakReading peak = protocol::quasi_static_peak(r, qs_threshold);
-    const protocol::PeakReading dynamic = protocol::dynamic_peak(r);
-    s["peak_reading"] = peak.quasi_static ? "quasi-static" : "dynamic (no recorded state in equilibrium)";
-    s["dynamic_peak"] = {
-        {"force_N", dynamic.force_N}, {"displacement_mm", dynamic.travel_m * 1e3}, {"step", dynamic.step}};
-    if (tensile) s["dynamic_peak"]["elongation_at_yield_extensometer"] = dynamic.gauge_strain;
-    if (tensile) {
-        const auto m = protocol::tensile_metrics(r, spec, peak, qs_threshold);
-        s["peak_force_N"] = m.peak_force_N;
-        s["yield_strength_kN_per_m"] = m.yield_strength_kN_per_m;
-        s["elongation_at_yield"] = m.elongation_at_yield;
-        s["elongation_at_yield_extensometer"] = m.elongation_at_yield_extensometer;
-        s["secant_modulus_MPa"] = m.secant_modulus_MPa;
-        s["initial_modulus_MPa"] = m.initial_modulus_MPa;
-        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
-    } else {
-        const auto m = protocol::puncture_metrics(peak);
-        s["peak_force_N"] = m.puncture_resistance_N;
-        s["puncture_resistance_N"] = m.puncture_resistance_N;
-        s["displacement_at_peak_mm"] = m.displacement_at_peak_mm;
-    }
-    const auto verdict = protocol::judge_quasi_static(r, lo, spec.sphere_diameter, qs_threshold);
-    s["quasi_static"] = {
-        {"ke_to_elastic_at_peak", r.ke_to_elastic_at_peak},
-        {"ke_to_elastic_max_pre_peak", r.ke_to_elastic_max_pre_peak},
-        {"ke_to_elastic_max_pre_failure", r.ke_to_elastic_max_pre_failure},
-        {"threshold", qs_threshold},
-        {"samples_to_peak", verdict.samples_to_peak},
-        {"speed_to_wave_speed", verdict.speed_to_wave_speed},
-        {"failures", verdict.failures},
-        {"passed", verdict.passed},
-        {"method", lo.method == protocol::LoadingOptions::Method::Fire ? "fire" : "dynamic"},
-        {"adaptive_speed", lo.adaptive},
-        {"travel_at_slowdown_mm", r.travel_at_slowdown_m * 1e3},
-        {"numerical_speed_mm_s", lo.speed_m_s * 1e3},
-        {"physical_speed_mm_min", js.physical_speed_mm_min},
-        {"note",
-         "passed: kinetic / elastic energy before the first bond breaks below the threshold, enough "
-         "recorded points to judge it, the boundary far slower than the elastic wave, no more kinetic "
-         "than elastic energy at the peak (failures names each one missed). Halving "
-         "numerical_speed_mm_s should move the peak by < 2 % (make validate checks it)"}};
-    if (lo.method == protocol::LoadingOptions::Method::Fire)
-        s["fire"] = {{"increments", r.increments},
-                     {"unconverged_increments", r.unconverged_increments},
-                     {"gave_way_increments", r.gave_way_increments},
-                     {"force_tolerance", lo.fire.force_tolerance},
-                     {"sphere_force_tolerance", lo.fire.sphere_force_tolerance},
-                     {"max_iterations", lo.fire.max_iterations},
-                     {"max_relative_residual_pre_peak", r.max_relative_residual_pre_peak},
-                     {"increment_mm", lo.increment_m * 1e3},
-                     {"elastic_increment_mm", lo.elastic_increment_m * 1e3},
-                     {"min_increment_mm", lo.min_increment_m * 1e3},
-                     {"note",
-                      "each increment is relaxed to static equilibrium (FIRE); steps count every force "
-                      "evaluation. Halving fire_increment_mm should move the peak by < 2 %"}};
+    add_index_metrics(s, r, spec, tensile, qs_threshold);
+    s["quasi_static"] = quasi_static_json(r, lo, spec, js, qs_threshold);
+    if (lo.method == protocol::LoadingOptions::Method::Fire) s["fire"] = fire_json(r, lo);
     s["steps_to_peak"] = r.step_at_peak;
     s["broken_bonds"] = sim->broken_bonds();
     s["particles"] = spec.size();
@@ -211,16 +241,7 @@ RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx) {
     s["dt_s"] = r.dt_s;
     s["critical_dt_s"] = r.critical_dt_s;
     s["stop_reason"] = r.stop_reason;
-    s["specimen"] = {{"shape", spec.shape},
-                     {"layers", spec.layers},
-                     {"sphere_diameter_mm", spec.sphere_diameter * 1e3},
-                     {"nominal_thickness_mm", spec.nominal_thickness * 1e3}};
-    if (tensile) {
-        s["specimen"]["narrow_width_mm"] = spec.narrow_width * 1e3;
-        s["specimen"]["gauge_length_mm"] = spec.gauge_length * 1e3;
-    } else {
-        s["specimen"]["opening_diameter_mm"] = 2 * spec.opening_radius * 1e3;
-    }
+    s["specimen"] = specimen_json(spec, tensile);
     if (job.contains("conditions")) s["conditions"] = job["conditions"];
     s["law_conditions"] = {
         {"physical_strain_rate_per_s", material.conditions.physical_strain_rate_per_s},

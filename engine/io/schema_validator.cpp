@@ -334,46 +334,32 @@ std::vector<std::string> SchemaRegistry::names() const {
     return out;
 }
 
-std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_name, const json& doc) const {
-    if (!has(schema_name)) throw std::invalid_argument("unknown schema '" + schema_name + "'");
-    const Impl& impl = *impl_;
+namespace {
 
-    // Kind dispatch: validate against NAME-KIND directly when that schema is the kind's.
-    std::string name = schema_name;
-    if (doc.is_object() && doc.contains("kind") && doc["kind"].is_string()) {
-        const std::string sub = schema_name + "-" + doc["kind"].get<std::string>();
-        const auto it = impl.documents.find(sub + kSchemaSuffix);
-        if (it != impl.documents.end() && impl.compiled.count(sub)) {
-            const json* kind_const = nullptr;
-            try {
-                kind_const = &it->second.at(json::json_pointer("/properties/kind/const"));
-            } catch (const json::exception&) {
-            }
-            if (kind_const && *kind_const == doc["kind"]) name = sub;
-        }
+using Impl = SchemaRegistry::Impl;
+
+// The schema a document is checked against: NAME-KIND directly when that schema is the kind's.
+std::string schema_for_kind(const Impl& impl, const std::string& schema_name, const json& doc) {
+    if (!doc.is_object() || !doc.contains("kind") || !doc["kind"].is_string()) return schema_name;
+    const std::string sub = schema_name + "-" + doc["kind"].get<std::string>();
+    const auto it = impl.documents.find(sub + kSchemaSuffix);
+    if (it == impl.documents.end() || !impl.compiled.count(sub)) return schema_name;
+    const json* kind_const = nullptr;
+    try {
+        kind_const = &it->second.at(json::json_pointer("/properties/kind/const"));
+    } catch (const json::exception&) {
     }
+    return kind_const && *kind_const == doc["kind"] ? sub : schema_name;
+}
 
-    valijson::Validator validator(valijson::Validator::kStrongTypes);
-    valijson::ValidationResults results;
-    valijson::adapters::NlohmannJsonAdapter target(doc);
-    if (validator.validate(*impl.compiled.at(name), target, &results)) return {};
+// valijson's errors in the words of ValidationError: one line per field, naming the field and the reason,
+// with the bounds, types and allowed values read from the schema nodes that apply at that place.
+class ErrorWords {
+  public:
+    ErrorWords(const Impl& impl, const std::string& name, const json& doc)
+        : impl_(impl), name_(name), doc_(doc) {}
 
-    std::vector<ValidationError> out;
-    std::set<std::pair<std::string, std::string>> seen;
-    auto add = [&](const std::string& pointer, const std::string& message) {
-        if (seen.insert({pointer, message}).second) out.push_back({pointer, message});
-    };
-    std::vector<ValidationError> wrappers;  // "failed to validate against child schema": only if nothing else
-
-    static const std::regex re_unknown(
-        R"(^Object contains a property that could not be validated using 'properties' or 'additionalProperties' constraints: '(.*)'\.$)");
-    static const std::regex re_required(R"(^Missing required property '(.*)'\.$)");
-    static const std::regex re_compare(R"(^Expected number (greater|less) than (or equal to )?(.*)$)");
-    static const std::regex re_count(
-        R"(^(Array|String|Object) should (contain|be|have) no (more|fewer) than ([0-9]+) .*$)");
-
-    valijson::ValidationResults::Error error;
-    while (results.popError(error)) {
+    void add(const valijson::ValidationResults::Error& error) {
         std::vector<std::string> tokens;
         for (std::size_t i = 0; i < error.context.size(); ++i) {
             const std::string& c = error.context[i];
@@ -386,138 +372,205 @@ std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_
         const std::string pointer = pointer_of(tokens);
         const json* value = nullptr;
         try {
-            value = &doc.at(json::json_pointer(pointer));
+            value = &doc_.at(json::json_pointer(pointer));
         } catch (const json::exception&) {
         }
-        const std::string& d = error.description;
-        std::smatch m;
+        describe(error.description, tokens, pointer, value);
+    }
 
+    // The errors, or when only wrappers ("failed to validate against child schema") came, those; then
+    // merged per field.
+    std::vector<ValidationError> finish() {
+        if (out_.empty()) {
+            for (const auto& w : wrappers_) add_line(w.pointer, w.message);
+            if (out_.empty()) add_line("", "does not match schema '" + name_ + "'");
+        }
+        return merged_per_field(out_);
+    }
+
+  private:
+    const Impl& impl_;
+    const std::string& name_;
+    const json& doc_;
+    std::vector<ValidationError> out_;
+    std::set<std::pair<std::string, std::string>> seen_;
+    std::vector<ValidationError> wrappers_;
+
+    void add_line(const std::string& pointer, const std::string& message) {
+        if (seen_.insert({pointer, message}).second) out_.push_back({pointer, message});
+    }
+    std::vector<Impl::Node> nodes_at(const std::vector<std::string>& tokens) const {
+        return impl_.candidates(name_, tokens);
+    }
+    // The first applicable node's value of key (formatted), or empty.
+    std::string first_value_of(const std::vector<std::string>& tokens, const char* key) const {
+        for (const auto& n : nodes_at(tokens))
+            if (const auto v = n.schema->find(key); v != n.schema->end()) return format_value(*v);
+        return "";
+    }
+
+    void describe(const std::string& d, const std::vector<std::string>& tokens, const std::string& pointer,
+                  const json* value) {
+        static const std::regex re_unknown(
+            R"(^Object contains a property that could not be validated using 'properties' or 'additionalProperties' constraints: '(.*)'\.$)");
+        static const std::regex re_required(R"(^Missing required property '(.*)'\.$)");
+        static const std::regex re_compare(R"(^Expected number (greater|less) than (or equal to )?(.*)$)");
+        static const std::regex re_count(
+            R"(^(Array|String|Object) should (contain|be|have) no (more|fewer) than ([0-9]+) .*$)");
+        std::smatch m;
         if (std::regex_match(d, m, re_unknown)) {
-            // valijson names only the first unknown key; report every key no applicable schema lists.
-            std::set<std::string> known;
-            for (const auto& n : impl.candidates(name, tokens))
-                if (const auto p = n.schema->find("properties"); p != n.schema->end() && p->is_object())
-                    for (const auto& [k, _] : p->items()) known.insert(k);
-            std::vector<std::string> unknown{m[1].str()};
-            if (value && value->is_object())
-                for (const auto& [k, _] : value->items())
-                    if (!known.count(k) && k != unknown.front()) unknown.push_back(k);
-            for (const auto& k : unknown) {
-                std::string msg = "unknown key";
-                std::string best;
-                std::size_t best_d = 3;
-                for (const auto& kk : known) {
-                    const std::size_t dist = edit_distance(k, kk);
-                    if (dist < best_d) best_d = dist, best = kk;
-                }
-                if (!best.empty()) msg += " (did you mean '" + best + "'?)";
-                add(pointer + "/" + json_pointer_escape(k), msg);
-            }
+            unknown_keys(m[1].str(), tokens, pointer, value);
         } else if (std::regex_match(d, m, re_required)) {
-            add(pointer + "/" + json_pointer_escape(m[1].str()), "required key is missing");
+            add_line(pointer + "/" + json_pointer_escape(m[1].str()), "required key is missing");
         } else if (d == "Value type not permitted by 'type' constraint.") {
-            std::vector<std::string> types;
-            for (const auto& n : impl.candidates(name, tokens)) {
-                const auto t = n.schema->find("type");
-                if (t == n.schema->end()) continue;
-                std::vector<std::string> ts;
-                if (t->is_string())
-                    ts.push_back(t->get<std::string>());
-                else if (t->is_array())
-                    for (const auto& x : *t)
-                        if (x.is_string()) ts.push_back(x.get<std::string>());
-                for (const auto& x : ts) {
-                    const std::string phrase = schema_type_phrase(x);
-                    if (std::find(types.begin(), types.end(), phrase) == types.end()) types.push_back(phrase);
-                }
-            }
-            std::string msg = types.empty() ? "has the wrong type" : "must be " + join_or(types);
-            if (value) msg += ", not " + type_name(*value);
-            add(pointer, msg);
+            wrong_type(tokens, pointer, value);
         } else if (std::regex_match(d, m, re_compare)) {
-            const bool greater = m[1] == "greater";
-            const bool inclusive = m[2].matched && m[2].length() > 0;
-            std::string bound;
-            const char* key = greater ? (inclusive ? "minimum" : "exclusiveMinimum")
-                                      : (inclusive ? "maximum" : "exclusiveMaximum");
-            for (const auto& n : impl.candidates(name, tokens))
-                if (const auto b = n.schema->find(key); b != n.schema->end() && b->is_number()) {
-                    bound = format_value(*b);
-                    break;
-                }
-            if (bound.empty()) {
-                try {
-                    bound = format_number(std::stod(m[3].str()));
-                } catch (const std::exception&) {
-                    bound = m[3].str();
-                }
-            }
-            add(pointer, std::string("must be ") + (greater ? ">" : "<") + (inclusive ? "= " : " ") + bound);
+            out_of_bounds(m, tokens, pointer);
         } else if (d == "Failed to match against any enum values.") {
-            std::vector<std::string> allowed;
-            for (const auto& n : impl.candidates(name, tokens))
-                if (const auto e = n.schema->find("enum"); e != n.schema->end() && e->is_array())
-                    for (const auto& x : *e) allowed.push_back(format_value(x));
-            const std::string what =
-                tokens.size() == 1 && tokens[0] == "kind" ? "unknown kind" : "unknown value";
-            std::string msg = value ? what + " " + format_value(*value) : what;
-            if (!allowed.empty()) msg += "; must be one of " + join_or(allowed);
-            add(pointer, msg);
+            not_in_enum(tokens, pointer, value);
         } else if (d == "Failed to match expected value set by 'const' constraint.") {
-            std::string expected;
-            for (const auto& n : impl.candidates(name, tokens))
-                if (const auto c = n.schema->find("const"); c != n.schema->end()) {
-                    expected = format_value(*c);
-                    break;
-                }
-            add(pointer, expected.empty() ? "has the wrong value" : "must be " + expected);
+            const std::string expected = first_value_of(tokens, "const");
+            add_line(pointer, expected.empty() ? "has the wrong value" : "must be " + expected);
         } else if (d == "Failed to match regex specified by 'pattern' constraint.") {
             std::string pattern;
-            for (const auto& n : impl.candidates(name, tokens))
+            for (const auto& n : nodes_at(tokens))
                 if (const auto p = n.schema->find("pattern"); p != n.schema->end() && p->is_string()) {
                     pattern = p->get<std::string>();
                     break;
                 }
-            add(pointer, pattern.empty() ? "has the wrong format" : "must match the pattern " + pattern);
+            add_line(pointer, pattern.empty() ? "has the wrong format" : "must match the pattern " + pattern);
         } else if (std::regex_match(d, m, re_count)) {
             const std::string what =
                 m[1] == "Array" ? " items" : (m[1] == "String" ? " characters" : " keys");
             const std::string bound = m[3] == "more" ? "at most " : "at least ";
-            add(pointer, "must have " + bound + m[4].str() + what);
+            add_line(pointer, "must have " + bound + m[4].str() + what);
         } else if (d.rfind("Failed to validate", 0) == 0 || d.rfind("Cannot validate item", 0) == 0) {
-            wrappers.push_back({pointer, "does not match the schema"});
+            wrappers_.push_back({pointer, "does not match the schema"});
         } else {
             std::string msg = d;
             if (!msg.empty()) msg[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(msg[0])));
             if (!msg.empty() && msg.back() == '.') msg.pop_back();
-            add(pointer, msg);
+            add_line(pointer, msg);
         }
     }
-    if (out.empty()) {
-        for (const auto& w : wrappers) add(w.pointer, w.message);
-        if (out.empty()) add("", "does not match schema '" + name + "'");
-    }
-    // One error per field: a wrong type makes the other complaints about that value moot; distinct
-    // reasons for the same field are joined.
-    std::vector<ValidationError> merged;
-    for (const auto& e : out) {
-        auto it = std::find_if(merged.begin(), merged.end(),
-                               [&](const ValidationError& x) { return x.pointer == e.pointer; });
-        if (it == merged.end()) {
-            merged.push_back(e);
-            continue;
+
+    // valijson names only the first unknown key; report every key no applicable schema lists.
+    void unknown_keys(const std::string& first, const std::vector<std::string>& tokens,
+                      const std::string& pointer, const json* value) {
+        std::set<std::string> known;
+        for (const auto& n : nodes_at(tokens))
+            if (const auto p = n.schema->find("properties"); p != n.schema->end() && p->is_object())
+                for (const auto& [k, _] : p->items()) known.insert(k);
+        std::vector<std::string> unknown{first};
+        if (value && value->is_object())
+            for (const auto& [k, _] : value->items())
+                if (!known.count(k) && k != unknown.front()) unknown.push_back(k);
+        for (const auto& k : unknown) {
+            std::string msg = "unknown key";
+            std::string best;
+            std::size_t best_d = 3;
+            for (const auto& kk : known) {
+                const std::size_t dist = edit_distance(k, kk);
+                if (dist < best_d) best_d = dist, best = kk;
+            }
+            if (!best.empty()) msg += " (did you mean '" + best + "'?)";
+            add_line(pointer + "/" + json_pointer_escape(k), msg);
         }
-        const bool new_is_type =
-            e.message.rfind("must be ", 0) == 0 && e.message.find(", not ") != std::string::npos;
-        const bool old_is_type =
-            it->message.rfind("must be ", 0) == 0 && it->message.find(", not ") != std::string::npos;
-        if (old_is_type) continue;
-        if (new_is_type)
-            it->message = e.message;
-        else
-            it->message += "; " + e.message;
     }
-    return merged;
+
+    void wrong_type(const std::vector<std::string>& tokens, const std::string& pointer, const json* value) {
+        std::vector<std::string> types;
+        for (const auto& n : nodes_at(tokens)) {
+            const auto t = n.schema->find("type");
+            if (t == n.schema->end()) continue;
+            std::vector<std::string> ts;
+            if (t->is_string())
+                ts.push_back(t->get<std::string>());
+            else if (t->is_array())
+                for (const auto& x : *t)
+                    if (x.is_string()) ts.push_back(x.get<std::string>());
+            for (const auto& x : ts) {
+                const std::string phrase = schema_type_phrase(x);
+                if (std::find(types.begin(), types.end(), phrase) == types.end()) types.push_back(phrase);
+            }
+        }
+        std::string msg = types.empty() ? "has the wrong type" : "must be " + join_or(types);
+        if (value) msg += ", not " + type_name(*value);
+        add_line(pointer, msg);
+    }
+
+    void out_of_bounds(const std::smatch& m, const std::vector<std::string>& tokens,
+                       const std::string& pointer) {
+        const bool greater = m[1] == "greater";
+        const bool inclusive = m[2].matched && m[2].length() > 0;
+        std::string bound;
+        const char* key = greater ? (inclusive ? "minimum" : "exclusiveMinimum")
+                                  : (inclusive ? "maximum" : "exclusiveMaximum");
+        for (const auto& n : nodes_at(tokens))
+            if (const auto b = n.schema->find(key); b != n.schema->end() && b->is_number()) {
+                bound = format_value(*b);
+                break;
+            }
+        if (bound.empty()) {
+            try {
+                bound = format_number(std::stod(m[3].str()));
+            } catch (const std::exception&) {
+                bound = m[3].str();
+            }
+        }
+        add_line(pointer, std::string("must be ") + (greater ? ">" : "<") + (inclusive ? "= " : " ") + bound);
+    }
+
+    void not_in_enum(const std::vector<std::string>& tokens, const std::string& pointer, const json* value) {
+        std::vector<std::string> allowed;
+        for (const auto& n : nodes_at(tokens))
+            if (const auto e = n.schema->find("enum"); e != n.schema->end() && e->is_array())
+                for (const auto& x : *e) allowed.push_back(format_value(x));
+        const std::string what = tokens.size() == 1 && tokens[0] == "kind" ? "unknown kind" : "unknown value";
+        std::string msg = value ? what + " " + format_value(*value) : what;
+        if (!allowed.empty()) msg += "; must be one of " + join_or(allowed);
+        add_line(pointer, msg);
+    }
+
+    // One error per field: a wrong type makes the other complaints about that value moot; distinct reasons
+    // for the same field are joined.
+    static std::vector<ValidationError> merged_per_field(const std::vector<ValidationError>& out) {
+        std::vector<ValidationError> merged;
+        for (const auto& e : out) {
+            auto it = std::find_if(merged.begin(), merged.end(),
+                                   [&](const ValidationError& x) { return x.pointer == e.pointer; });
+            if (it == merged.end()) {
+                merged.push_back(e);
+                continue;
+            }
+            const bool new_is_type =
+                e.message.rfind("must be ", 0) == 0 && e.message.find(", not ") != std::string::npos;
+            const bool old_is_type =
+                it->message.rfind("must be ", 0) == 0 && it->message.find(", not ") != std::string::npos;
+            if (old_is_type) continue;
+            if (new_is_type)
+                it->message = e.message;
+            else
+                it->message += "; " + e.message;
+        }
+        return merged;
+    }
+};
+
+}  // namespace
+
+std::vector<ValidationError> SchemaRegistry::validate(const std::string& schema_name, const json& doc) const {
+    if (!has(schema_name)) throw std::invalid_argument("unknown schema '" + schema_name + "'");
+    const Impl& impl = *impl_;
+    const std::string name = schema_for_kind(impl, schema_name, doc);
+    valijson::Validator validator(valijson::Validator::kStrongTypes);
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter target(doc);
+    if (validator.validate(*impl.compiled.at(name), target, &results)) return {};
+    ErrorWords words(impl, name, doc);
+    valijson::ValidationResults::Error error;
+    while (results.popError(error)) words.add(error);
+    return words.finish();
 }
 
 std::filesystem::path default_schema_dir() {
