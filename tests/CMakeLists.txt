@@ -1,17 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per test file: tests/unit/*_test.cpp link the engine; tests/integration/*_test.cpp the server.
+# One executable per folder (gmdem_unit_tests, gmdem_integration_tests, gmdem_validate_tests): each links the
+# engine once, not once per file; ctest still runs every test by itself (gtest_discover_tests).
 function(gmdem_add_tests dir lib)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
-  foreach(src ${srcs})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main gmdem_warnings)
-    target_compile_definitions(${name} PRIVATE
-      GMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GMDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${dir})
-  endforeach()
+  set(name gmdem_${dir}_tests)
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main gmdem_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GMDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${dir})
 endfunction()
 
 gmdem_add_tests(unit gmdem_engine)
