@@ -123,7 +123,8 @@ GMDEM_AVX512 inline Vec8 cross8(const Vec8& a, const Vec8& b) {
             _mm512_sub_pd(_mm512_mul_pd(a.x, b.y), _mm512_mul_pd(a.y, b.x))};
 }
 
-// YADE cundallDamping2nd as BondedModel::integrate_particle: a (1 - lambda sign(a (v + (0.5 dt) a))).
+// YADE cundallDamping2nd as integrate_sphere (leapfrog_integrator.hpp): a (1 - lambda sign(a (v + (0.5 dt)
+// a))).
 GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m512d lambda) {
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512d s = _mm512_mul_pd(acc, _mm512_add_pd(v, _mm512_mul_pd(half_dt, acc)));
@@ -705,7 +706,7 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         _mm512_mask_storeu_pd(a.fx + i0, live, sx);
         _mm512_mask_storeu_pd(a.fy + i0, live, sy);
         _mm512_mask_storeu_pd(a.fz + i0, live, sz);
-        // Integration (BondedModel::integrate_particle), spheres that are not deferred.
+        // Integration (integrate_sphere, leapfrog_integrator.hpp), spheres that are not deferred.
         const __m128i g8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.group + i0));
         const __m128i d8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.deferred + i0));
         const __mmask8 go = static_cast<__mmask8>(live & _mm_cmpeq_epi8_mask(d8, _mm_setzero_si128()));

@@ -66,7 +66,8 @@ struct CohesiveBrittleLaw {
         return c;
     }
 
-    // Inlined into every kernel loop (engine/core/bonded_model.hpp): a call per bond costs more than the law.
+    // Inlined into every kernel loop (reference_kernel.hpp, slot_kernel_scalar.hpp): a call per bond costs
+    // more than the law.
     template <bool Rotations>
     [[gnu::always_inline]] static Output compute(const Constants& c, State& s, const PairKinematics& k,
                                                  double dt) {

@@ -8,7 +8,7 @@
 //
 // The force a bond puts on its partner b goes to b's own "back" entries, (b, q) for the q-th bond b is the
 // partner of (back_rank), at (block of b's chunk) Q 24 + q 24 + {0, 8, 16} + b % 8, already negated, in a
-// ring of recent chunks the kernels' schedule places (bonded_model.hpp). A sphere's force is then the sum of
+// ring of recent chunks the kernels' schedule places (slot_schedule.hpp). A sphere's force is then the sum of
 // its Q back entries and its S own slots, in that order, read sequentially: with the bond list sorted by
 // (a, b), a < b (the specimens' order), that is the reference kernel's order (all bonds in ascending bond
 // index) exactly, so the fast kernels are bit-identical to it. Every bond rewrites its back entry each step

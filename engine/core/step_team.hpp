@@ -1,5 +1,5 @@
 #pragma once
-// The threads of the slot kernels' pass (bonded_model.hpp, step_slots): the caller and threads - 1 workers
+// The threads of the slot kernels' pass (slot_kernel.hpp): the caller and threads - 1 workers
 // that live as long as the team. run(fn) calls fn(t) once on every thread t (t = 0 on the caller) and returns
 // when all have returned. Between runs the workers spin for kSpinSeconds (a step's serial part is a few
 // microseconds), then yield the core until kYieldSeconds, then sleep until the next run; a run wakes a

@@ -1,5 +1,5 @@
 #pragma once
-// Work shares of the threads of the slot kernels' pass (bonded_model.hpp, step_slots). The pass is cut into
+// Work shares of the threads of the slot kernels' pass (slot_kernel.hpp). The pass is cut into
 // one range of spheres per thread, each of a share of the step's work (a cost model of bonds and sums); on
 // a shared virtual machine the cores can run at different speeds that change for minutes, and an equal cut
 // leaves the faster thread waiting for the slower one at the end of every step. ThreadBalance adds up each
