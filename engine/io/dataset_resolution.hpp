@@ -3,32 +3,26 @@
 // "resolved_from": {"name": NAME, "revision": K}} ("resolved_from" absent for an inline dataset). The
 // member may be a dataset name (latest revision), {"name": NAME, "revision": K?}, a whole dataset document
 // (an object with "tests") or an already resolved {"inline": {...}, "resolved_from"?: ...}. Named datasets
-// come from a lookup: the offline CLI reads schemas/datasets/NAME.json (revision 1), gmdemd its store
-// (server/jobs/dataset_resolver.hpp). Inline datasets are checked with check_dataset.
+// come from a lookup (engine/io/revisioned_documents.hpp): the offline CLI reads schemas/datasets/NAME.json
+// (revision 1), gmdemd its store. Inline datasets are checked with check_dataset.
 #include <filesystem>
-#include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/revisioned_documents.hpp"
 #include "engine/io/schema_validator.hpp"
 
 namespace gmdem::io {
 
-struct DatasetRevision {
-    nlohmann::json document;  // the dataset document as stored
-    int revision = 1;
-};
+// Datasets as revisioned documents: schema "dataset" and check_dataset; a job reads the whole document.
+const DocumentKind& dataset_documents();
 
-// name, revision (nullopt = latest) -> the revision, or nullopt when the dataset or that revision is absent.
-using DatasetLookup =
-    std::function<std::optional<DatasetRevision>(const std::string& name, std::optional<int> revision)>;
+using DatasetRevision = DocumentRevision;  // the dataset document as stored
+using DatasetLookup = RevisionLookup;
 
-// Datasets stored as DIR/NAME.json, each holding revision 1. With a registry each file read is checked
-// (check_dataset; a bad file throws std::runtime_error naming it and its first error) and its "name" must
-// equal NAME.
+// Datasets stored as DIR/NAME.json (directory_documents of dataset_documents()).
 DatasetLookup directory_datasets(const std::filesystem::path& dir, const SchemaRegistry* registry = nullptr);
 
 struct DatasetResolution {

@@ -1,54 +1,19 @@
 #include "engine/io/parameter_resolution.hpp"
 
-#include <fstream>
-#include <regex>
-#include <stdexcept>
-
 #include "engine/io/job_runner.hpp"
 
 namespace gmdem::io {
 
-namespace {
-
 using nlohmann::json;
 
-bool valid_set_name(const std::string& name) {
-    static const std::regex re("^[a-z0-9][a-z0-9._-]{0,63}$");
-    return std::regex_match(name, re);
+const DocumentKind& parameter_set_documents() {
+    static const DocumentKind kind{"parameter set", "parameter-set", nullptr, "parameters"};
+    return kind;
 }
-
-}  // namespace
 
 ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir,
                                             const SchemaRegistry* registry) {
-    return [dir, registry](const std::string& name,
-                           std::optional<int> revision) -> std::optional<ParameterSetRevision> {
-        if (!valid_set_name(name)) return std::nullopt;  // never build a path from a bad name
-        const std::filesystem::path path = dir / (name + ".json");
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-        if (revision && *revision != 1) return std::nullopt;
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw std::runtime_error("parameter set file " + path.string() + ": cannot be opened");
-        json doc;
-        try {
-            doc = json::parse(in);
-        } catch (const json::exception& e) {
-            throw std::runtime_error("parameter set file " + path.string() + ": invalid JSON: " + e.what());
-        }
-        if (registry && registry->has("parameter-set")) {
-            const auto errors = registry->validate("parameter-set", doc);
-            if (!errors.empty())
-                throw std::runtime_error("parameter set file " + path.string() + ": " +
-                                         format_error(errors.front()));
-        }
-        if (!doc.is_object() || !doc.contains("parameters") || !doc["parameters"].is_object())
-            throw std::runtime_error("parameter set file " + path.string() + ": no \"parameters\" object");
-        if (doc.contains("name") && doc["name"] != name)
-            throw std::runtime_error("parameter set file " + path.string() + ": \"name\" is " +
-                                     doc["name"].dump() + ", not the file's name '" + name + "'");
-        return ParameterSetRevision{doc["parameters"], 1};
-    };
+    return directory_documents(dir, parameter_set_documents(), registry);
 }
 
 ParameterResolution resolve_parameters(const json& member, const ParameterSetLookup& lookup,
@@ -68,35 +33,16 @@ ParameterResolution resolve_parameters(const json& member, const ParameterSetLoo
         const bool by_name = member.is_string();
         const std::string pointer = by_name ? "/parameters" : "/parameters/set";
         if (!by_name && !member["set"].is_string()) return fail(pointer, "must be a string");
-        const std::string name = by_name ? member.get<std::string>() : member["set"].get<std::string>();
-        std::optional<int> revision;
+        RevisionReference reference{by_name ? member.get<std::string>() : member["set"].get<std::string>(),
+                                    std::nullopt, pointer, "/parameters/revision"};
         if (!by_name && member.contains("revision")) {
-            if (!member["revision"].is_number_integer() || member["revision"].get<long long>() < 1)
-                return fail("/parameters/revision", "must be an integer >= 1");
-            revision = member["revision"].get<int>();
+            reference.revision = revision_number(member["revision"]);
+            if (!reference.revision) return fail(reference.revision_pointer, "must be an integer >= 1");
         }
-        std::optional<ParameterSetRevision> found;
-        try {
-            found = lookup(name, revision);
-        } catch (const std::exception& e) {
-            return fail(pointer, std::string("parameter set '") + name + "' cannot be read: " + e.what());
-        }
-        if (!found) {
-            if (revision) {
-                std::optional<ParameterSetRevision> latest;
-                try {
-                    latest = lookup(name, std::nullopt);
-                } catch (const std::exception&) {
-                }
-                if (latest)
-                    return fail("/parameters/revision",
-                                "parameter set '" + name + "' has no revision " + std::to_string(*revision) +
-                                    " (latest: " + std::to_string(latest->revision) + ")");
-            }
-            return fail(pointer, "unknown parameter set '" + name + "'");
-        }
-        base = found->parameters;
-        resolved_from = {{"set", name}, {"revision", found->revision}};
+        const auto found = find_revision(parameter_set_documents(), lookup, reference, out.errors);
+        if (!found) return out;
+        base = found->document;
+        resolved_from = {{"set", reference.name}, {"revision", found->revision}};
         set_pointer = pointer;
         if (!by_name && member.contains("overrides")) {
             overrides = member["overrides"];

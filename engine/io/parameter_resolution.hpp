@@ -2,32 +2,27 @@
 // Resolves a job's "parameters" member (a set name | {set, revision?, overrides?} | {inline: {...}})
 // into the form run_job needs: {"inline": {...complete parameters...}, "resolved_from": {"set": NAME,
 // "revision": K, "overrides": {...}?}} ("resolved_from" absent for inline parameters). Sets come from a
-// lookup: the offline CLI reads schemas/parameter-sets/NAME.json (revision 1), the server its store.
+// lookup (engine/io/revisioned_documents.hpp): the offline CLI reads schemas/parameter-sets/NAME.json
+// (revision 1), the server its store.
 #include <filesystem>
-#include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/revisioned_documents.hpp"
 #include "engine/io/schema_validator.hpp"
 
 namespace gmdem::io {
 
-struct ParameterSetRevision {
-    nlohmann::json parameters;  // the set's "parameters" object (as stored; defaults not yet filled)
-    int revision = 1;
-};
+// Parameter sets as revisioned documents: schema "parameter-set"; a job reads the set's "parameters".
+const DocumentKind& parameter_set_documents();
 
-// name, revision (nullopt = latest) -> the revision, or nullopt when the set or that revision is absent.
-// May throw std::runtime_error for a store that cannot be read (a broken file names itself).
-using ParameterSetLookup =
-    std::function<std::optional<ParameterSetRevision>(const std::string& name, std::optional<int> revision)>;
+// The set's "parameters" object (as stored; defaults not yet filled) and its revision.
+using ParameterSetRevision = DocumentRevision;
+using ParameterSetLookup = RevisionLookup;
 
-// Sets stored as DIR/NAME.json, each a parameter-set document holding revision 1. When registry is
-// given, each file read is validated against "parameter-set" (a bad file throws std::runtime_error
-// naming it and the first error) and its "name" must equal NAME.
+// Sets stored as DIR/NAME.json (directory_documents of parameter_set_documents()).
 ParameterSetLookup directory_parameter_sets(const std::filesystem::path& dir,
                                             const SchemaRegistry* registry = nullptr);
 
