@@ -30,8 +30,7 @@
 #include "server/jobs/child_jobs.hpp"
 #include "server/jobs/local_pool_executor.hpp"
 #include "server/jobs/local_worker_launcher.hpp"
-#include "server/jobs/seed_datasets.hpp"
-#include "server/jobs/seed_parameter_sets.hpp"
+#include "server/jobs/seed_documents.hpp"
 #include "server/jobs/slurm_launcher.hpp"
 #include "server/store/startup_recovery.hpp"
 #include "server/store/storage_full.hpp"
@@ -213,11 +212,10 @@ int main(int argc, char** argv) {
                       << " job(s)\n";
         JobValidator validator(schemas, max_particles);
         try {
-            if (int n = seed_parameter_sets(store, validator, schemas / "parameter-sets"); n > 0)
-                std::cerr << "gmdemd: seeded " << n << " parameter set(s) from "
-                          << (schemas / "parameter-sets") << "\n";
-            if (int n = seed_datasets(store, validator, schemas / "datasets"); n > 0)
-                std::cerr << "gmdemd: seeded " << n << " dataset(s) from " << (schemas / "datasets") << "\n";
+            for (const RevisionedResource* r : revisioned_resources())
+                if (int n = seed_documents(store, validator, *r, schemas / r->path); n > 0)
+                    std::cerr << "gmdemd: seeded " << n << " " << r->document.noun << "(s) from "
+                              << (schemas / r->path) << "\n";
         } catch (const std::exception& e) {
             if (!is_storage_full(e)) throw;
             std::cerr << "gmdemd: the disk is full: shipped parameter sets and datasets not seeded yet\n";

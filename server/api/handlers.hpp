@@ -1,5 +1,6 @@
 #pragma once
-// One function per endpoint; routes.cpp registers them all in one place.
+// One function per endpoint (per resource for revisioned documents); routes.cpp registers them all in one
+// place.
 #include "server/api/api_context.hpp"
 #include "server/http/router.hpp"
 
@@ -18,12 +19,13 @@ Response jobs_curve(ApiContext& c, const Request& req, const PathParams& p);
 Response jobs_artifacts_list(ApiContext& c, const Request& req, const PathParams& p);
 Response jobs_artifact_get(ApiContext& c, const Request& req, const PathParams& p);
 Response jobs_events(ApiContext& c, const Request& req, const PathParams& p);
-Response parameter_sets_create(ApiContext& c, const Request& req, const PathParams& p);
-Response parameter_sets_list(ApiContext& c, const Request& req, const PathParams& p);
-Response parameter_sets_get(ApiContext& c, const Request& req, const PathParams& p);
-Response datasets_create(ApiContext& c, const Request& req, const PathParams& p);
-Response datasets_list(ApiContext& c, const Request& req, const PathParams& p);
-Response datasets_get(ApiContext& c, const Request& req, const PathParams& p);
+// The routes of each revisioned resource (server/api/revisioned_documents.cpp).
+Response documents_create(const RevisionedResource& resource, ApiContext& c, const Request& req,
+                          const PathParams& p);
+Response documents_list(const RevisionedResource& resource, ApiContext& c, const Request& req,
+                        const PathParams& p);
+Response documents_get(const RevisionedResource& resource, ApiContext& c, const Request& req,
+                       const PathParams& p);
 Response health(ApiContext& c, const Request& req, const PathParams& p);
 Response openapi(ApiContext& c, const Request& req, const PathParams& p);
 Response schema_file(ApiContext& c, const Request& req, const PathParams& p);

@@ -61,28 +61,6 @@ json job_view(const JobRecord& j, bool full) {
     return v;
 }
 
-json parameter_set_view(const ParameterSetRecord& s) {
-    return {{"name", s.name},
-            {"revision", s.revision},
-            {"description", s.description},
-            {"parameters", s.parameters},
-            {"created_at", s.created_at}};
-}
-
-json dataset_list_view(const DatasetRecord& d) {
-    return {{"name", d.name},
-            {"revision", d.revision},
-            {"test_count", d.test_count},
-            {"created_at", d.created_at},
-            {"href", "/v1/datasets/" + d.name + "?revision=" + std::to_string(d.revision)}};
-}
-
-json dataset_view(const DatasetRecord& d) {
-    json v = dataset_list_view(d);
-    v["dataset"] = d.document;
-    return v;
-}
-
 http::Response json_response(int status, const json& body) {
     http::Response r;
     r.status = status;

@@ -1,16 +1,13 @@
 #include "server/jobs/dataset_resolver.hpp"
 
+#include "server/jobs/revision_lookup.hpp"
+
 namespace gmdem::server {
 
 using nlohmann::json;
 
 gmdem::io::DatasetLookup store_dataset_lookup(Store& store) {
-    return [&store](const std::string& name,
-                    std::optional<int> revision) -> std::optional<gmdem::io::DatasetRevision> {
-        auto d = store.get_dataset(name, revision.value_or(0));
-        if (!d) return std::nullopt;
-        return gmdem::io::DatasetRevision{d->document, d->revision};
-    };
+    return store_revision_lookup(store, datasets_resource());
 }
 
 gmdem::io::DatasetResolution resolve_dataset(const json& member, Store& store,

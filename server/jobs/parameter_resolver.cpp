@@ -1,18 +1,13 @@
 #include "server/jobs/parameter_resolver.hpp"
 
-#include "engine/io/parameter_resolution.hpp"
+#include "server/jobs/revision_lookup.hpp"
 
 namespace gmdem::server {
 
 using nlohmann::json;
 
 gmdem::io::ParameterSetLookup store_parameter_set_lookup(Store& store) {
-    return [&store](const std::string& name,
-                    std::optional<int> revision) -> std::optional<gmdem::io::ParameterSetRevision> {
-        auto set = store.get_parameter_set(name, revision.value_or(0));
-        if (!set) return std::nullopt;
-        return gmdem::io::ParameterSetRevision{set->parameters, set->revision};
-    };
+    return store_revision_lookup(store, parameter_sets_resource());
 }
 
 ResolvedParameters resolve_parameters(const json& spec, Store& store,

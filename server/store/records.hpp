@@ -63,6 +63,14 @@ struct NewJob {
     std::string child_key;
 };
 
+// A revision of a revisioned document (server/revisioned/revisioned_resource.hpp) as its table holds it.
+struct DocumentRecord {
+    std::string name;
+    int revision = 0;
+    nlohmann::json columns;  // {COLUMN: value} of the resource's columns (JSON ones parsed)
+    std::string created_at;
+};
+
 struct ParameterSetRecord {
     std::string name;
     int revision = 0;

@@ -1,8 +1,9 @@
 #pragma once
-// The job store: one SQLite file (WAL) holding jobs, parameter sets, datasets and events. Thread-safe: one
-// connection guarded by a mutex; every write is one BEGIN IMMEDIATE transaction, so several processes
-// (or a crashed one) never leave half a change. Implemented in jobs_store.cpp, parameter_sets_store.cpp,
-// datasets_store.cpp, events_store.cpp.
+// The job store: one SQLite file (WAL) holding jobs, revisioned documents (parameter sets, datasets) and
+// events. Thread-safe: one connection guarded by a mutex; every write is one BEGIN IMMEDIATE transaction,
+// so several processes (or a crashed one) never leave half a change. Implemented in jobs_store.cpp,
+// documents_store.cpp, events_store.cpp; the typed shorthands of each kind beside its declaration
+// (server/revisioned/parameter_sets.cpp, datasets.cpp).
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "server/revisioned/revisioned_resource.hpp"
 #include "server/store/event_notifier.hpp"
 #include "server/store/records.hpp"
 
@@ -42,6 +44,11 @@ struct JobFinish {
     std::string status;  // succeeded | failed | cancelled
     nlohmann::json summary, curve, problem;
     std::string artifact_dir;
+};
+
+struct DocumentPut {
+    DocumentRecord record;  // the new revision, or the latest one when the body equals it
+    bool created = false;
 };
 
 struct DatasetPut {
@@ -97,22 +104,31 @@ class Store {
     std::vector<StatusCount> count_jobs();
     std::int64_t queue_depth();
 
-    // parameter sets (immutable; put adds revision + 1)
+    // revisioned documents (immutable; put adds revision + 1, unless the resource's
+    // same_body_adds_no_revision and the body equals the latest revision's)
+    DocumentPut put_document(const RevisionedResource& resource, const std::string& name,
+                             const nlohmann::json& body);
+    // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
+    bool seed_document(const RevisionedResource& resource, const std::string& name,
+                       const nlohmann::json& body);
+    std::optional<DocumentRecord> get_document(const RevisionedResource& resource, const std::string& name,
+                                               int revision = 0);  // 0 = latest
+    // The latest revision of each name, by name, without the unlisted columns.
+    std::vector<DocumentRecord> list_documents(const RevisionedResource& resource);
+
+    // parameter sets, typed (server/revisioned/parameter_sets.cpp)
     ParameterSetRecord put_parameter_set(const std::string& name, const std::string& description,
                                          const nlohmann::json& parameters);
-    // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
     bool seed_parameter_set(const std::string& name, const std::string& description,
                             const nlohmann::json& parameters);
-    std::optional<ParameterSetRecord> get_parameter_set(const std::string& name,
-                                                        int revision = 0);  // 0 = latest
-    std::vector<ParameterSetRecord> list_parameter_sets();                  // latest revision of each name
+    std::optional<ParameterSetRecord> get_parameter_set(const std::string& name, int revision = 0);
+    std::vector<ParameterSetRecord> list_parameter_sets();
 
-    // measured datasets (immutable; put adds revision + 1 unless the document equals the latest revision)
+    // measured datasets, typed (server/revisioned/datasets.cpp)
     DatasetPut put_dataset(const std::string& name, const nlohmann::json& document);
-    // Seeds revision 1 if the name has no revision yet; returns true if it wrote.
     bool seed_dataset(const std::string& name, const nlohmann::json& document);
-    std::optional<DatasetRecord> get_dataset(const std::string& name, int revision = 0);  // 0 = latest
-    std::vector<DatasetRecord> list_datasets();  // latest revision of each name, without the document
+    std::optional<DatasetRecord> get_dataset(const std::string& name, int revision = 0);
+    std::vector<DatasetRecord> list_datasets();  // without the document
 
     // events
     void append_event(const std::string& job_id, const std::string& type, const nlohmann::json& data);

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "server/api/request_handler.hpp"
-#include "server/jobs/seed_parameter_sets.hpp"
+#include "server/jobs/seed_documents.hpp"
 
 namespace gmdem::fuzz {
 

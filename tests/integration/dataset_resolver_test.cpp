@@ -5,7 +5,7 @@
 
 #include "server/jobs/dataset_resolver.hpp"
 #include "server/jobs/job_lifecycle.hpp"
-#include "server/jobs/seed_datasets.hpp"
+#include "server/jobs/seed_documents.hpp"
 #include "test_app.hpp"
 
 using namespace gmdem::test;

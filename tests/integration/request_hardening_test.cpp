@@ -4,7 +4,7 @@
 // is checked at submission.
 #include <gtest/gtest.h>
 
-#include "server/jobs/seed_datasets.hpp"
+#include "server/jobs/seed_documents.hpp"
 #include "test_app.hpp"
 
 using gmdem::test::TestApp;

@@ -12,7 +12,7 @@
 
 #include "server/api/request_handler.hpp"
 #include "server/jobs/job_lifecycle.hpp"
-#include "server/jobs/seed_parameter_sets.hpp"
+#include "server/jobs/seed_documents.hpp"
 
 namespace gmdem::test {
 
