@@ -20,6 +20,7 @@
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/bond_law_rate_dependent.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/parameter_declaration.hpp"
 
 namespace gmdem {
 
@@ -32,9 +33,32 @@ inline double machine_direction_cos2(const LawConditions& c, const Vec3& d) {
     return (along * along - across * across) / l2;
 }
 
+// What the machine-direction scaling reads; each default leaves the wrapped law isotropic.
+inline std::vector<ParameterDeclaration> anisotropic_parameters() {
+    return {
+        {.name = "anisotropy_stiffness",
+         .description = "anisotropic: a in bond stiffness x (1 + a cos(2 theta)), theta = bond angle to the "
+                        "machine direction (conditions.direction). Read with specimen.lattice_angle_deg: the "
+                        "lattice alone differs ~1.44x in strength between 0 and 90 deg.",
+         .default_value = 0.0,
+         .range = {above(-1), below(1)},
+         .valid = {above(-1), below(1)},
+         .store = field(&Material::anisotropy_stiffness)},
+        {.name = "anisotropy_strength",
+         .description = "anisotropic: a in bond strengths (Cn, Cs) x (1 + a cos(2 theta)).",
+         .default_value = 0.0,
+         .range = {above(-1), below(1)},
+         .valid = {above(-1), below(1)},
+         .store = field(&Material::anisotropy_strength)},
+    };
+}
+
 template <class Base, const char* Name>
 struct AnisotropicLaw : Base {
     static constexpr const char* name = Name;
+    static std::vector<ParameterDeclaration> parameters() {
+        return joined(parameters_of<Base>(), anisotropic_parameters());
+    }
     static typename Base::Constants constants(const Material& m, double ra, double rb,
                                               const Vec3& initial_direction) {
         const double c2 = machine_direction_cos2(m.conditions, initial_direction);

@@ -25,12 +25,51 @@
 #include "engine/core/contact_kinematics.hpp"
 #include "engine/core/frictional_contact.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/parameter_declaration.hpp"
 #include "engine/core/power_function.hpp"
 
 namespace gmdem {
 
 struct ElastoplasticLaw {
     static constexpr const char* name = "elastoplastic";
+
+    // What this law reads beyond shared_parameters(); each default gives the paper's law.
+    static std::vector<ParameterDeclaration> parameters() {
+        return {
+            {.name = "yield_fraction",
+             .description =
+                 "elastoplastic: bond yield force Fy = yield_fraction Cn A (1: yield is breakage, the "
+                 "paper's law).",
+             .default_value = 1.0,
+             .range = {above(0), at_most(1)},
+             .valid = {above(0), at_most(1)},
+             .store = field(&Material::yield_fraction)},
+            {.name = "hardening_ratio",
+             .description =
+                 "elastoplastic: post-yield slope of the bond's force-elongation curve over Kn; < 0 "
+                 "softens (drawing).",
+             .default_value = 0.0,
+             .range = {at_least(-10), below(1)},
+             .valid = {std::nullopt, below(1)},
+             .store = field(&Material::hardening_ratio)},
+            {.name = "ultimate_plastic_strain",
+             .description =
+                 "elastoplastic: post-yield plastic elongation at break over rA + rB (0: breaks at "
+                 "yield).",
+             .default_value = 0.0,
+             .range = {at_least(0), at_most(100)},
+             .valid = {at_least(0)},
+             .store = field(&Material::ultimate_plastic_strain)},
+            {.name = "nonlinearity_exponent",
+             .description =
+                 "elastoplastic: n of the pre-yield curve F = Fy (1 - ((u_y - u)/u_y)^n) (Jeon & Yoo "
+                 "1997); initial tangent n Kn, secant to yield Kn; 1 = linear.",
+             .default_value = 1.0,
+             .range = {at_least(1), at_most(20)},
+             .valid = {at_least(1)},
+             .store = field(&Material::nonlinearity_exponent)},
+        };
+    }
 
     struct Constants {
         double kn = 0;           // [N/m] K0 = n Kn: initial tangent, unloading and compression stiffness

@@ -19,6 +19,7 @@
 #include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/parameter_declaration.hpp"
 
 namespace gmdem {
 
@@ -57,9 +58,64 @@ inline BondScaleFactors rate_temperature_factors(const Material& m) {
     return f;
 }
 
+// What the rate and temperature scaling reads; each default leaves the wrapped law unscaled.
+inline std::vector<ParameterDeclaration> rate_dependent_parameters() {
+    return {
+        {.name = "rate_exponent_strength",
+         .description = "rate-dependent: m in strength x (rate / reference_strain_rate_per_s)^m, rate = the "
+                        "physical (lab) strain rate.",
+         .default_value = 0.0,
+         .range = {at_least(0), at_most(1)},
+         .store = field(&Material::rate_exponent_strength)},
+        {.name = "rate_exponent_stiffness",
+         .description = "rate-dependent: m in stiffness (particle_modulus_Pa) x (rate / "
+                        "reference_strain_rate_per_s)^m.",
+         .default_value = 0.0,
+         .range = {at_least(0), at_most(1)},
+         .store = field(&Material::rate_exponent_stiffness)},
+        {.name = "reference_strain_rate_per_s",
+         .unit = "1/s",
+         .description = "rate-dependent: strain rate at which the other parameters hold (0.025 /s: D6693, 50 "
+                        "mm/min over 33 mm).",
+         .default_value = 0.025,
+         .range = {above(0), at_most(1e6)},
+         .valid = {above(0)},
+         .store =
+             [](Material& m, const ParameterValue& v) {
+                 m.conditions.reference_strain_rate_per_s = std::get<double>(v);
+             }},
+        {.name = "temperature_coefficient_strength_per_C",
+         .unit = "1/C",
+         .description =
+             "rate-dependent: c in strength x (1 + c (T - reference_temperature_C)); HDPE about -0.005 "
+             "to -0.01.",
+         .default_value = 0.0,
+         .range = {at_least(-0.05), at_most(0.05)},
+         .store = field(&Material::temperature_coefficient_strength_per_C)},
+        {.name = "temperature_coefficient_stiffness_per_C",
+         .unit = "1/C",
+         .description = "rate-dependent: c in stiffness x (1 + c (T - reference_temperature_C)).",
+         .default_value = 0.0,
+         .range = {at_least(-0.05), at_most(0.05)},
+         .store = field(&Material::temperature_coefficient_stiffness_per_C)},
+        {.name = "reference_temperature_C",
+         .unit = "C",
+         .description = "rate-dependent: temperature at which the other parameters hold.",
+         .default_value = 23.0,
+         .range = {at_least(-100), at_most(300)},
+         .store =
+             [](Material& m, const ParameterValue& v) {
+                 m.conditions.reference_temperature_C = std::get<double>(v);
+             }},
+    };
+}
+
 template <class Base, const char* Name>
 struct RateDependentLaw : Base {
     static constexpr const char* name = Name;
+    static std::vector<ParameterDeclaration> parameters() {
+        return joined(parameters_of<Base>(), rate_dependent_parameters());
+    }
     static typename Base::Constants constants(const Material& m, double ra, double rb,
                                               const Vec3& initial_direction) {
         return Base::constants(scaled_bond_material(m, rate_temperature_factors(m)), ra, rb,

@@ -1,5 +1,9 @@
 #pragma once
-// Micro-parameters of the bonded-sphere model (the paper's Table 1), SI units.
+// Micro-parameters of the bonded-sphere model (the paper's Table 1), SI units. Each parameter is declared
+// once, with its default and range, in engine/core/shared_parameters.cpp or its law's header; the
+// initializers here are those defaults (tests/unit/parameter_declarations_test.cpp compares them).
+#include <functional>
+#include <map>
 #include <string>
 
 namespace gmdem {
@@ -22,6 +26,7 @@ struct LawConditions {
     double reference_temperature_C = 23;
     double machine_direction_rad = 0;  // angle of the sheet's machine direction from the specimen's x axis
     bool direction_known = false;      // false: anisotropic laws apply their orientation mean (no effect)
+    bool operator==(const LawConditions&) const = default;
 };
 
 struct Material {
@@ -56,7 +61,11 @@ struct Material {
     double anisotropy_stiffness = 0.0;
     double anisotropy_strength = 0.0;
 
+    // Numbers of laws declared without a field here, by name (law_parameter() in parameter_declaration.hpp).
+    std::map<std::string, double, std::less<>> law_parameters;
+
     LawConditions conditions;
+    bool operator==(const Material&) const = default;
 };
 
 }  // namespace gmdem

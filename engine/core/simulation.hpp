@@ -102,5 +102,10 @@ std::unique_ptr<Simulation> make_simulation(const Material& material, const spec
 
 // Names of the registered bond laws.
 std::vector<std::string> bond_law_names();
+// The values parameters.bond_law takes, in registration order: the registered names but those another
+// parameter selects (cohesive-brittle+moments is cohesive-brittle with moment_transfer).
+std::vector<std::string> bond_law_choices();
+// parameters.bond_law's description: each law's summary from its registration.
+std::string bond_law_description();
 
 }  // namespace gmdem

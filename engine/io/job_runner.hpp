@@ -50,7 +50,8 @@ struct JobCancelled : std::runtime_error {
 // complete, resolved parameter set (resolve_parameters produces that form).
 RunOutcome run_job(const nlohmann::json& job, const RunContext& ctx);
 
-// Fills defaults for every omitted parameter (schemas/parameters.schema.json defaults).
+// Fills the shared parameters' defaults where omitted (engine/core/shared_parameters.cpp); a law's own
+// parameters stay as given.
 nlohmann::json complete_parameters(const nlohmann::json& parameters);
 
 }  // namespace gmdem::io

@@ -1,8 +1,11 @@
 #include "engine/io/job_settings.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 
+#include "engine/core/parameter_declaration.hpp"
 #include "engine/io/job_runner.hpp"
 
 namespace gmdem::io {
@@ -23,64 +26,76 @@ const nlohmann::json& member(const nlohmann::json& obj, const char* key) {
     return obj.is_object() && obj.contains(key) ? obj[key] : empty;
 }
 
+std::string number_text(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+// "must be in (0, 1]", "must be < 1", "must be >= 0": the reason for a value outside `valid`.
+std::string interval_reason(const Interval& valid) {
+    const auto& lo = valid.lower;
+    const auto& hi = valid.upper;
+    if (lo && hi)
+        return "must be in " + std::string(lo->exclusive ? "(" : "[") + number_text(lo->value) + ", " +
+               number_text(hi->value) + (hi->exclusive ? ")" : "]");
+    if (lo) return std::string("must be ") + (lo->exclusive ? "> " : ">= ") + number_text(lo->value);
+    return std::string("must be ") + (hi->exclusive ? "< " : "<= ") + number_text(hi->value);
+}
+
+std::string choices_reason(const std::vector<std::string>& choices) {
+    std::string s = "must be ";
+    for (std::size_t i = 0; i < choices.size(); ++i)
+        s += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("'" + choices[i] + "'");
+    return s;
+}
+
+// The value of d in p (or its default), checked against its type, choices and `valid` interval.
+ParameterValue read_parameter(const nlohmann::json& p, const ParameterDeclaration& d) {
+    using Type = ParameterDeclaration::Type;
+    const std::string where = "/parameters/" + d.name;
+    if (!p.contains(d.name)) {
+        if (!d.default_value)
+            throw JobError(where +
+                           (d.type == Type::Number ? ": required number missing" : ": required key missing"));
+        return *d.default_value;
+    }
+    const nlohmann::json& v = p[d.name];
+    switch (d.type) {
+        case Type::Number: {
+            if (!v.is_number())
+                throw JobError(where +
+                               (d.default_value ? ": must be a number" : ": required number missing"));
+            const double x = v.get<double>();
+            if (!d.valid.contains(x)) throw JobError(where + ": " + interval_reason(d.valid));
+            return x;
+        }
+        case Type::Boolean:
+            if (!v.is_boolean()) throw JobError(where + ": must be true or false");
+            return v.get<bool>();
+        case Type::Choice:
+            if (!v.is_string() ||
+                std::find(d.choices.begin(), d.choices.end(), v.get<std::string>()) == d.choices.end())
+                throw JobError(where + ": " + choices_reason(d.choices));
+            return v.get<std::string>();
+    }
+    throw JobError(where + ": unknown parameter type");
+}
+
 }  // namespace
 
+// Reads and checks every declared parameter (engine/core/parameter_declaration.hpp) whichever law is named,
+// so a set's values are all checked before an override switches its bond_law.
 Material material_from_json(const nlohmann::json& raw) {
     const nlohmann::json p = complete_parameters(raw);
     Material m;
-    auto required = [&](const char* key) {
-        if (!p.contains(key) || !p[key].is_number())
-            throw JobError(std::string("/parameters/") + key + ": required number missing");
-        return p[key].get<double>();
-    };
-    m.bond_law = p.value("bond_law", "cohesive-brittle");
-    m.particle_modulus_Pa = required("particle_modulus_Pa");
-    m.density_kg_m3 = required("density_kg_m3");
-    m.normal_cohesion_Pa = required("normal_cohesion_Pa");
-    m.shear_cohesion_Pa = required("shear_cohesion_Pa");
-    m.friction_angle_rad = deg(p.value("friction_angle_deg", 0.0));
-    m.stiffness_ratio = p.value("stiffness_ratio", 0.3);
-    const std::string area = p.value("adhesion_area", "yade");
-    if (area == "yade")
-        m.adhesion_area = AdhesionArea::Yade;
-    else if (area == "paper")
-        m.adhesion_area = AdhesionArea::Paper;
-    else
-        throw JobError("/parameters/adhesion_area: must be 'yade' or 'paper'");
-    if (!p["avoid_granular_ratcheting"].is_boolean())
-        throw JobError("/parameters/avoid_granular_ratcheting: must be true or false");
-    m.avoid_granular_ratcheting = p["avoid_granular_ratcheting"].get<bool>();
-    m.rotations = p.value("rotations", false);
-    m.moment_transfer = p.value("moment_transfer", false);
-    m.rolling_stiffness_beta = p.value("rolling_stiffness_beta", 0.0);
-    m.twisting_stiffness_beta = p.value("twisting_stiffness_beta", 0.0);
-    // Model extensions (schemas/parameters.schema.json); the defaults leave the paper's law.
-    m.yield_fraction = p.value("yield_fraction", 1.0);
-    m.hardening_ratio = p.value("hardening_ratio", 0.0);
-    m.ultimate_plastic_strain = p.value("ultimate_plastic_strain", 0.0);
-    m.nonlinearity_exponent = p.value("nonlinearity_exponent", 1.0);
-    m.rate_exponent_strength = p.value("rate_exponent_strength", 0.0);
-    m.rate_exponent_stiffness = p.value("rate_exponent_stiffness", 0.0);
-    m.temperature_coefficient_strength_per_C = p.value("temperature_coefficient_strength_per_C", 0.0);
-    m.temperature_coefficient_stiffness_per_C = p.value("temperature_coefficient_stiffness_per_C", 0.0);
-    m.anisotropy_stiffness = p.value("anisotropy_stiffness", 0.0);
-    m.anisotropy_strength = p.value("anisotropy_strength", 0.0);
-    m.conditions.reference_strain_rate_per_s = p.value("reference_strain_rate_per_s", 0.025);
-    m.conditions.reference_temperature_C = p.value("reference_temperature_C", 23.0);
-    if (!(m.yield_fraction > 0 && m.yield_fraction <= 1))
-        throw JobError("/parameters/yield_fraction: must be in (0, 1]");
-    if (!(m.hardening_ratio < 1)) throw JobError("/parameters/hardening_ratio: must be < 1");
-    if (!(m.ultimate_plastic_strain >= 0))
-        throw JobError("/parameters/ultimate_plastic_strain: must be >= 0");
-    if (!(m.nonlinearity_exponent >= 1)) throw JobError("/parameters/nonlinearity_exponent: must be >= 1");
-    if (!(std::abs(m.anisotropy_stiffness) < 1))
-        throw JobError("/parameters/anisotropy_stiffness: must be in (-1, 1)");
-    if (!(std::abs(m.anisotropy_strength) < 1))
-        throw JobError("/parameters/anisotropy_strength: must be in (-1, 1)");
-    if (!(m.conditions.reference_strain_rate_per_s > 0))
-        throw JobError("/parameters/reference_strain_rate_per_s: must be > 0");
-    if (!(m.particle_modulus_Pa > 0)) throw JobError("/parameters/particle_modulus_Pa: must be > 0");
-    if (!(m.density_kg_m3 > 0)) throw JobError("/parameters/density_kg_m3: must be > 0");
+    for (const ParameterDeclaration& d : parameter_declarations()) {
+        const ParameterValue v = read_parameter(p, d);
+        if (d.store)
+            d.store(m, v);
+        else
+            m.law_parameters[d.name] = std::get<double>(v);
+    }
     return m;
 }
 
