@@ -45,6 +45,8 @@ struct Interval {
 
 using ParameterValue = std::variant<double, bool, std::string>;
 
+// Written with designated initializers, naming only what differs from these member initializers (every
+// member has one, so -Wmissing-field-initializers accepts the omissions).
 struct ParameterDeclaration {
     enum class Type { Number, Boolean, Choice };
     std::string name{};

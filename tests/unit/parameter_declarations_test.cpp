@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include "engine/core/simulation.hpp"
 #include "engine/io/job_runner.hpp"
@@ -157,6 +159,10 @@ TEST(ParameterDeclarations, EachDefaultLiesInItsRangeAndEachRangeInsideWhatTheLa
             EXPECT_TRUE(std::count(d.choices.begin(), d.choices.end(), v)) << d.name;
         }
         EXPECT_FALSE(d.description.empty()) << d.name;
+        // Material::law_parameters holds numbers only.
+        if (!d.store) {
+            EXPECT_EQ(d.type, ParameterDeclaration::Type::Number) << d.name;
+        }
     }
 }
 
@@ -184,6 +190,8 @@ TEST(ParameterDeclarations, MaterialStartsAtTheDeclaredDefaults) {
     expected.density_kg_m3 = 940;
     expected.normal_cohesion_Pa = 1e9;
     expected.shear_cohesion_Pa = 1e9;
+    for (const ParameterDeclaration& d : parameter_declarations())
+        if (!d.store) expected.law_parameters[d.name] = std::get<double>(d.default_value.value());
     EXPECT_TRUE(gmdem::io::material_from_json(required_only()) == expected)
         << "an initializer in engine/core/material.hpp differs from its declared default";
 }
