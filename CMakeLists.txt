@@ -16,6 +16,21 @@ option(GMDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(GMDEM_BUILD_TESTS "Build the test suite" ON)
 option(GMDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(GMDEM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(GMDEM_PCH "Precompile the heavy third-party headers of the CLI and the tests (CLI11, GoogleTest, Beast)" ON)
+# Each target's precompiled header: parsing CLI11, gmock or Beast once per target instead of once per file
+# saves about a third of a cold build (docs/development.md, "Build time").
+function(gmdem_precompile target)
+  if(GMDEM_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+    # Through a precompiled header GCC 12 no longer treats libstdc++'s std::string code inlined at -O3 as a
+    # system header's, and reports its -Wstringop-overflow and -Warray-bounds false positives there (the
+    # family of the -Wrestrict ones below). Only the CLI and the tests are precompiled, so the engine and
+    # the server keep both warnings.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-array-bounds)
+    endif()
+  endif()
+endfunction()
 if(GMDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -32,6 +32,7 @@ test-asan: deps
 	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(CTEST_JOBS) --timeout 3600 -LE 'slow|validate|docker'
 
 bench: build
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target gmdem_bench
 	tests/bench/run-bench $(BUILD_DIR)
 
 serve: build
@@ -39,6 +40,7 @@ serve: build
 	$(BUILD_DIR)/server/gmdemd --listen $(LISTEN) --data-dir $(DATA_DIR)
 
 validate: build
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target gmdem_synthetic_datasets
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --timeout 7200 -L validate
 	tests/validate/run-validate $(BUILD_DIR)
 

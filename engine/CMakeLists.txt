@@ -25,4 +25,5 @@ file(GLOB GMDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.
 if(GMDEM_CLI_SOURCES)
   add_executable(gmdem ${GMDEM_CLI_SOURCES})
   target_link_libraries(gmdem PRIVATE gmdem_engine CLI11::CLI11 gmdem_warnings)
+  gmdem_precompile(gmdem <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <string> <vector>)
 endif()

@@ -10,19 +10,24 @@ function(gmdem_add_tests dir lib)
   target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main gmdem_warnings)
   target_compile_definitions(${name} PRIVATE
     GMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GMDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gmdem_precompile(${name} <gtest/gtest.h> <gmock/gmock.h> <nlohmann/json.hpp> <filesystem> <string> <vector>
+    ${ARGN})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${dir})
 endfunction()
 
 gmdem_add_tests(unit gmdem_engine)
-# The synthetic datasets of the discrepancy tests, as files (tests/validate/discrepancy_table.py runs them).
-add_executable(gmdem_synthetic_datasets synthetic/write_synthetic_datasets.cpp)
+# The synthetic datasets of the discrepancy tests, as files (tests/validate/discrepancy_table.py runs them);
+# built by make validate, not by make test.
+add_executable(gmdem_synthetic_datasets EXCLUDE_FROM_ALL synthetic/write_synthetic_datasets.cpp)
 target_include_directories(gmdem_synthetic_datasets PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gmdem_synthetic_datasets PRIVATE nlohmann_json::nlohmann_json gmdem_warnings)
 
 # Long validations (label "validate"): make validate runs them, make test leaves them out.
 gmdem_add_tests(validate gmdem_engine)
 if(TARGET gmdem_server)
-  gmdem_add_tests(integration gmdem_server)
+  # Most integration tests talk HTTP through Beast (http_client.hpp).
+  gmdem_add_tests(integration gmdem_server <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/asio/connect.hpp>
+    <boost/asio/ip/tcp.hpp>)
 endif()
 
 # Python client tests (standard library unittest) run against a real daemon.
