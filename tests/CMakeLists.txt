@@ -4,7 +4,8 @@ include(GoogleTest)
 # One executable per folder (gmdem_unit_tests, gmdem_integration_tests, gmdem_validate_tests): each links the
 # engine once, not once per file; ctest still runs every test by itself (gtest_discover_tests).
 function(gmdem_add_tests dir lib)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  # Every .cpp of the folder: its *_test.cpp files and the helpers they share (integration/http_client.cpp).
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   set(name gmdem_${dir}_tests)
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main gmdem_warnings)
@@ -25,9 +26,7 @@ target_link_libraries(gmdem_synthetic_datasets PRIVATE nlohmann_json::nlohmann_j
 # Long validations (label "validate"): make validate runs them, make test leaves them out.
 gmdem_add_tests(validate gmdem_engine)
 if(TARGET gmdem_server)
-  # Most integration tests talk HTTP through Beast (http_client.hpp).
-  gmdem_add_tests(integration gmdem_server <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/asio/connect.hpp>
-    <boost/asio/ip/tcp.hpp>)
+  gmdem_add_tests(integration gmdem_server)
 endif()
 
 # Python client tests (standard library unittest) run against a real daemon.
