@@ -12,6 +12,7 @@
 
 #include "engine/core/bond_kernel.hpp"
 #include "engine/core/contact_kinematics.hpp"
+#include "engine/core/particles.hpp"
 #include "engine/core/vec3.hpp"
 
 namespace gmdem {
@@ -33,6 +34,23 @@ Vec3 bond_torque_on_b(const PairKinematics& kin, const Out& out) {
     const Vec3 nrm = kin.d / dist;
     const double un = kin.ra + kin.rb - dist;
     return cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
+}
+
+// The relative motion of bond (a, b) at the current state, as every kernel's scalar law call reads it.
+template <bool Rotations>
+PairKinematics bond_kinematics(const Particles& p, std::uint32_t a, std::uint32_t b,
+                               bool avoid_granular_ratcheting) {
+    PairKinematics kin;
+    kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
+    kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+    kin.ra = p.radius[a];
+    kin.rb = p.radius[b];
+    kin.avoid_granular_ratcheting = avoid_granular_ratcheting;
+    if constexpr (Rotations) {
+        kin.wa = p.angular_velocity(a);
+        kin.wb = p.angular_velocity(b);
+    }
+    return kin;
 }
 
 template <class Law, bool Rotations>
@@ -75,17 +93,8 @@ class ReferenceKernel {
         {
 #pragma omp for schedule(static) reduction(+ : broke_now) reduction(max : util)
             for (std::size_t k = 0; k < nb; ++k) {
-                const std::uint32_t a = m.bond_a_[k], b = m.bond_b_[k];
-                PairKinematics kin;
-                kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
-                kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
-                kin.ra = p.radius[a];
-                kin.rb = p.radius[b];
-                kin.avoid_granular_ratcheting = m.avoid_ratcheting_;
-                if constexpr (Rotations) {
-                    kin.wa = p.angular_velocity(a);
-                    kin.wb = p.angular_velocity(b);
-                }
+                const PairKinematics kin =
+                    bond_kinematics<Rotations>(p, m.bond_a_[k], m.bond_b_[k], m.avoid_ratcheting_);
                 const auto out =
                     Law::template compute<Rotations>(constants_[k * stride_], states_[k], kin, dt);
                 fx_[k] = out.force_on_a.x;

@@ -52,16 +52,8 @@ struct ScalarSlotBonds {
                     const std::uint32_t b = layout.partner[slot];
                     if (b == SlotLayout::kNone) break;  // slots are filled in order
                     if (lane_mask != nullptr && (((lane_mask[ci * S + r] >> l) & 1u) != 0) != want) continue;
-                    PairKinematics kin;
-                    kin.d = {p.x[b] - p.x[a], p.y[b] - p.y[a], p.z[b] - p.z[a]};
-                    kin.dv = {p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
-                    kin.ra = p.radius[a];
-                    kin.rb = p.radius[b];
-                    kin.avoid_granular_ratcheting = avoid_granular_ratcheting;
-                    if constexpr (Rotations) {
-                        kin.wa = p.angular_velocity(a);
-                        kin.wb = p.angular_velocity(b);
-                    }
+                    const PairKinematics kin = bond_kinematics<Rotations>(p, static_cast<std::uint32_t>(a), b,
+                                                                          avoid_granular_ratcheting);
                     State s = states.get(slot);
                     const auto out =
                         Law::template compute<Rotations>(constants[slot * constants_stride], s, kin, dt);

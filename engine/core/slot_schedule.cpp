@@ -59,6 +59,10 @@ std::vector<std::size_t> thread_ranges(const SlotLayout& layout, const std::vect
 // of its last in-range bond and of its first back entry.
 struct ChunkPlaces {
     std::vector<std::uint32_t> pos, home, last, first;
+    // Chunk c's block in the back-entry ring of its range.
+    std::size_t back_block(const SlotSchedule& s, std::size_t c) const {
+        return home[c] * s.back_ring + (pos[c] - s.range[home[c]]) % s.back_ring;
+    }
 };
 
 // The bonds whose two spheres lie in different ranges; returns how many chunks own one.
@@ -123,9 +127,7 @@ void place_rings(SlotSchedule& s, const SlotLayout& layout, const ChunkPlaces& a
     for (std::size_t sl = 0; sl < s.back_entry.size(); ++sl) {
         const std::uint32_t b = layout.partner[sl];
         if (b == SlotLayout::kNone) continue;
-        const std::size_t cb = b / K;
-        const std::size_t block =
-            at.home[cb] * s.back_ring + (at.pos[cb] - s.range[at.home[cb]]) % s.back_ring;
+        const std::size_t block = at.back_block(s, b / K);
         s.back_entry[sl] = static_cast<std::uint32_t>((block * Q + layout.back_rank[sl]) * 3 * K + b % K);
     }
 }
@@ -145,11 +147,9 @@ void make_blocks(SlotSchedule& s, const std::vector<std::uint32_t>& order, const
             b.sum_begin = static_cast<std::uint32_t>(s.sum_order.size());
             for (std::size_t t = b.bond_begin; t < b.bond_end; ++t)
                 for (std::uint32_t c : due[t]) {
-                    const std::size_t home = at.home[c];
                     s.sum_order.push_back(c);
                     s.sum_entry.push_back(static_cast<std::uint32_t>((at.pos[c] - s.range[r]) % s.ring));
-                    s.sum_back.push_back(static_cast<std::uint32_t>(
-                        home * s.back_ring + (at.pos[c] - s.range[home]) % s.back_ring));
+                    s.sum_back.push_back(static_cast<std::uint32_t>(at.back_block(s, c)));
                 }
             b.sum_end = static_cast<std::uint32_t>(s.sum_order.size());
             b.wait = false;
