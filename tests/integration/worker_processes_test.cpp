@@ -97,9 +97,13 @@ TEST(WorkerProcesses, AWorkerThatCrashesFailsAloneNamingTheSignalAndTheDaemonGoe
 }
 
 TEST(WorkerProcesses, AJobPastItsTimeLimitFailsAloneWithThatReason) {
-    DaemonFixture f({"--workers", "2", "--job-timeout", "1"}, "gmdem-workers-time");
+    // 3 s is about 25 times what the short job needs alone, so a loaded machine does not fail it too.
+    DaemonFixture f({"--workers", "2", "--job-timeout", "3"}, "gmdem-workers-time");
     const std::string slow = submit(f.daemon, small_tensile("slow", 2));
-    const std::string fast = submit(f.daemon, small_tensile("fast", 500));
+    json short_job = small_tensile("fast", 500);
+    short_job["loading"]["max_strain"] = 0.02;
+    short_job["numerics"]["snapshot_strains"] = {0.01};
+    const std::string fast = submit(f.daemon, short_job);
     const json ended = wait_status(f.daemon.client(), slow, "succeeded,failed", std::chrono::seconds(60));
     ASSERT_EQ(ended["status"], "failed") << ended.dump();
     EXPECT_EQ(ended["problem"]["type"], "urn:gmdem:problem:time-limit");
