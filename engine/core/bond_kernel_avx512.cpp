@@ -25,6 +25,7 @@
 #include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/power_function.hpp"
+#include "engine/core/reference_kernel.hpp"
 #include "engine/core/slot_layout.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -139,9 +140,11 @@ GMDEM_AVX512 inline void prefetch(const T* p) {
 }
 
 // Stores 3 components of 8 lanes at base[dst_l], base[dst_l + 8], base[dst_l + 16]: as at most two
-// unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered.
+// unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered. With
+// base2, a second 3-vector (vx2, vy2, vz2) goes to the same places of base2 (forces and torques).
 GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy,
-                                          __m512d vz) {
+                                          __m512d vz, double* base2 = nullptr, __m512d vx2 = _mm512_setzero_pd(),
+                                          __m512d vy2 = _mm512_setzero_pd(), __m512d vz2 = _mm512_setzero_pd()) {
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     for (int piece = 0; piece < 2 && lanes; ++piece) {
         const int first = std::countr_zero(static_cast<unsigned>(lanes));
@@ -155,12 +158,24 @@ GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 la
         _mm512_mask_storeu_pd(p, run, vx);
         _mm512_mask_storeu_pd(p + 8, run, vy);
         _mm512_mask_storeu_pd(p + 16, run, vz);
+        if (base2) {
+            double* p2 = base2 + d0;
+            _mm512_mask_storeu_pd(p2, run, vx2);
+            _mm512_mask_storeu_pd(p2 + 8, run, vy2);
+            _mm512_mask_storeu_pd(p2 + 16, run, vz2);
+        }
         lanes = static_cast<__mmask8>(lanes & ~run);
     }
     if (lanes) {
+        const __m256i dy = _mm256_add_epi32(dst, _mm256_set1_epi32(8)), dz = _mm256_add_epi32(dst, _mm256_set1_epi32(16));
         _mm512_mask_i32scatter_pd(base, lanes, dst, vx, 8);
-        _mm512_mask_i32scatter_pd(base, lanes, _mm256_add_epi32(dst, _mm256_set1_epi32(8)), vy, 8);
-        _mm512_mask_i32scatter_pd(base, lanes, _mm256_add_epi32(dst, _mm256_set1_epi32(16)), vz, 8);
+        _mm512_mask_i32scatter_pd(base, lanes, dy, vy, 8);
+        _mm512_mask_i32scatter_pd(base, lanes, dz, vz, 8);
+        if (base2) {
+            _mm512_mask_i32scatter_pd(base2, lanes, dst, vx2, 8);
+            _mm512_mask_i32scatter_pd(base2, lanes, dy, vy2, 8);
+            _mm512_mask_i32scatter_pd(base2, lanes, dz, vz2, 8);
+        }
     }
 }
 
@@ -177,21 +192,25 @@ struct PlasticSweep {
 };
 
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
-template <class K>
+template <class K, bool Rot>
 GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
-                              const typename K::Constants& c, double* own, BondSweepStats& out) {
+                              const typename K::Constants& c, double* own, double* own_t, BondSweepStats& out) {
     PairKinematics kin;
     kin.d = {a.x[ib] - a.x[ia], a.y[ib] - a.y[ia], a.z[ib] - a.z[ia]};
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
     kin.ra = a.radius[ia];
     kin.rb = a.radius[ib];
     kin.avoid_granular_ratcheting = a.avoid_granular_ratcheting;
+    if constexpr (Rot) {
+        kin.wa = {a.wx[ia], a.wy[ia], a.wz[ia]};
+        kin.wb = {a.wx[ib], a.wy[ib], a.wz[ib]};
+    }
     const std::size_t v = SlotLayout::vec3_of_slot(slot), w = a.back_entry[slot];
     typename K::Law::State s;
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
     if constexpr (K::kPlastic) s.plastic_elongation_m = a.plastic[slot];
-    const auto o = K::Law::template compute<false>(c, s, kin, a.dt);
+    const auto o = K::Law::template compute<Rot>(c, s, kin, a.dt);
     a.shear[v] = s.shear_force.x;
     a.shear[v + 8] = s.shear_force.y;
     a.shear[v + 16] = s.shear_force.z;
@@ -203,6 +222,15 @@ GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint
     a.f_back[w] = -o.force_on_a.x;
     a.f_back[w + 8] = -o.force_on_a.y;
     a.f_back[w + 16] = -o.force_on_a.z;
+    if constexpr (Rot) {
+        const Vec3 ta = bond_torque_on_a(kin, o), tb = bond_torque_on_b(kin, o);
+        own_t[0] = ta.x;
+        own_t[8] = ta.y;
+        own_t[16] = ta.z;
+        a.t_back[w] = tb.x;
+        a.t_back[w + 8] = tb.y;
+        a.t_back[w + 16] = tb.z;
+    }
     out.broke += o.broke_now ? 1 : 0;
     out.utilization_sq = std::max(out.utilization_sq, o.utilization_sq);
 }
@@ -303,18 +331,19 @@ GMDEM_AVX512 inline __m512d std_max8(__m512d a, __m512d b) {
 // interleaving two chains lets them overlap (three at a time spill registers). Each lane's operations are
 // unchanged.
 #define GMDEM_EACH _Pragma("GCC unroll 4") for (int g = 0; g < G; ++g)
-template <class K, bool Uniform>
+template <class K, bool Uniform, bool Rot>
 GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                             const std::uint8_t* lane_mask, bool want, double* own,
+                             const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                              const std::uint32_t* own_entry, BondSweepStats& out) {
     using C = typename K::Constants;
     const auto* cst = static_cast<const C*>(a.constants);
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512d half = _mm512_set1_pd(0.5), half_dt = _mm512_set1_pd(0.5 * a.dt);
     const __m512d sign_bit = _mm512_set1_pd(-0.0);
     const std::size_t n = a.n, S = a.owned_slots;
     const bool ratchet = a.avoid_granular_ratcheting;
     const double *px = a.x, *py = a.y, *pz = a.z, *pvx = a.vx, *pvy = a.vy, *pvz = a.vz, *prad = a.radius;
-    double *shear = a.shear, *f_back = a.f_back;
+    double *shear = a.shear, *f_back = a.f_back, *t_back = a.t_back;
     // Brittle law, uniform constants with tan(phi) = 0 (the paper's case): the bounds of the utilisation
     // quotients are the same for every bond, and rounding is monotone, so max(a_k / c) = max(a_k) / c
     // exactly: track the numerators per lane and divide once at the end.
@@ -328,7 +357,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         std::size_t i0[G], slot0[G], v0[G];
         __mmask8 live[G], own_lanes[G];
         Lanes b[G];
-        double* own_r[G];
+        double *own_r[G], *own_t_r[G];
         unsigned any_valid = 0;
         GMDEM_EACH {
             const std::size_t c = chunks[ci[g]];
@@ -346,6 +375,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             // its lanes. Otherwise the entries are the list's own and every lane is written (0 without a
             // bond).
             own_r[g] = own + ((own_entry ? own_entry[ci[g]] : ci[g]) * S + r[g]) * 24;
+            if constexpr (Rot) own_t_r[g] = own_t + ((own_entry ? own_entry[ci[g]] : ci[g]) * S + r[g]) * 24;
             own_lanes[g] = own_entry ? b[g].valid : static_cast<__mmask8>(0xFF);
             if (ci[g] + kAhead <
                 count) {  // the partner data and force entries of the same slot kAhead chunks on
@@ -356,9 +386,18 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb), _MM_HINT_T0);
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
                     }
-                    const double* fb = f_back + a.back_entry[ahead];
-                    for (int k : {0, 8, 16, 23})
-                        _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
+                    if constexpr (Rot) {
+                        for (const double* arr : {a.wx, a.wy, a.wz}) {
+                            _mm_prefetch(reinterpret_cast<const char*>(arr + pb), _MM_HINT_T0);
+                            _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
+                        }
+                    }
+                    for (double* back : {f_back, t_back}) {
+                        if (!Rot && back == t_back) break;
+                        const double* fb = back + a.back_entry[ahead];
+                        for (int k : {0, 8, 16, 23})
+                            _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
+                    }
                 }
             }
         }
@@ -367,6 +406,11 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 _mm512_mask_store_pd(own_r[g], own_lanes[g], zero);
                 _mm512_mask_store_pd(own_r[g] + 8, own_lanes[g], zero);
                 _mm512_mask_store_pd(own_r[g] + 16, own_lanes[g], zero);
+                if constexpr (Rot) {
+                    _mm512_mask_store_pd(own_t_r[g], own_lanes[g], zero);
+                    _mm512_mask_store_pd(own_t_r[g] + 8, own_lanes[g], zero);
+                    _mm512_mask_store_pd(own_t_r[g] + 16, own_lanes[g], zero);
+                }
             }
             return;
         }
@@ -380,7 +424,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             else
                 return slot_c8[g];
         };
-        // pair_frame (contact_kinematics.hpp), rotations blocked. The owner's data is reloaded per slot (L1).
+        // pair_frame (contact_kinematics.hpp). The owner's data is reloaded per slot (L1).
         Vec8 d[G], dv[G];
         GMDEM_EACH {
             d[g] = {_mm512_sub_pd(load_lanes(px, b[g]), _mm512_maskz_loadu_pd(live[g], px + i0[g])),
@@ -398,6 +442,22 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             rsum[g] = a.uniform_radius ? _mm512_set1_pd(prad[0] + prad[0])
                                        : _mm512_add_pd(_mm512_maskz_loadu_pd(live[g], prad + i0[g]),
                                                        load_lanes(prad, b[g]));
+        }
+        // With rotations: each sphere's radius and angular velocity.
+        __m512d ra[Rot ? G : 1], rb[Rot ? G : 1];
+        Vec8 wa[Rot ? G : 1], wb[Rot ? G : 1];
+        if constexpr (Rot) {
+            GMDEM_EACH {
+                if (a.uniform_radius) {
+                    ra[g] = rb[g] = _mm512_set1_pd(prad[0]);
+                } else {
+                    ra[g] = _mm512_maskz_loadu_pd(live[g], prad + i0[g]);
+                    rb[g] = load_lanes(prad, b[g]);
+                }
+                wa[g] = {_mm512_maskz_loadu_pd(live[g], a.wx + i0[g]), _mm512_maskz_loadu_pd(live[g], a.wy + i0[g]),
+                         _mm512_maskz_loadu_pd(live[g], a.wz + i0[g])};
+                wb[g] = {load_lanes(a.wx, b[g]), load_lanes(a.wy, b[g]), load_lanes(a.wz, b[g])};
+            }
         }
         GMDEM_EACH dist[g] = _mm512_sqrt_pd(dot8(d[g], d[g]));
         GMDEM_EACH inv[g] = _mm512_div_pd(one, dist[g]);
@@ -420,6 +480,32 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             const __m512d alpha = ratchet ? _mm512_mul_pd(rsum[g], inv[g]) : one;
             rv[g] = {_mm512_mul_pd(dv[g].x, alpha), _mm512_mul_pd(dv[g].y, alpha),
                      _mm512_mul_pd(dv[g].z, alpha)};
+        }
+        // With rotations, the spheres' spin at their lever arms: rA, rB along +-n (avoidGranularRatcheting),
+        // else the contact point's (r - un/2); then the spin of the tangent plane about n.
+        Vec8 twist[Rot ? G : 1];
+        if constexpr (Rot) {
+            GMDEM_EACH {
+                const __m512d lever_a = ratchet ? ra[g] : _mm512_sub_pd(ra[g], _mm512_mul_pd(half, un[g]));
+                const __m512d lever_b =
+                    ratchet ? rb[g] : _mm512_sub_pd(rb[g], _mm512_mul_pd(half, un[g]));
+                const __m512d neg_b = _mm512_xor_pd(lever_b, sign_bit);
+                const Vec8 arm_a = {_mm512_mul_pd(n8[g].x, lever_a), _mm512_mul_pd(n8[g].y, lever_a),
+                                    _mm512_mul_pd(n8[g].z, lever_a)};
+                const Vec8 arm_b = {_mm512_mul_pd(n8[g].x, neg_b), _mm512_mul_pd(n8[g].y, neg_b),
+                                    _mm512_mul_pd(n8[g].z, neg_b)};
+                const Vec8 spin_b = cross8(wb[g], arm_b), spin_a = cross8(wa[g], arm_a);
+                rv[g] = {_mm512_sub_pd(_mm512_add_pd(rv[g].x, spin_b.x), spin_a.x),
+                         _mm512_sub_pd(_mm512_add_pd(rv[g].y, spin_b.y), spin_a.y),
+                         _mm512_sub_pd(_mm512_add_pd(rv[g].z, spin_b.z), spin_a.z)};
+            }
+            GMDEM_EACH {
+                const Vec8 wsum = {_mm512_add_pd(wa[g].x, wb[g].x), _mm512_add_pd(wa[g].y, wb[g].y),
+                                   _mm512_add_pd(wa[g].z, wb[g].z)};
+                const __m512d spin = _mm512_mul_pd(half_dt, dot8(n8[g], wsum));
+                twist[g] = {_mm512_mul_pd(n8[g].x, spin), _mm512_mul_pd(n8[g].y, spin),
+                            _mm512_mul_pd(n8[g].z, spin)};
+            }
         }
         GMDEM_EACH {
             const __m512d ndv = dot8(n8[g], rv[g]);
@@ -444,6 +530,13 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         GMDEM_EACH {
             const Vec8 rot = cross8(s[g], cross8(np[g], n8[g]));
             s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y), _mm512_sub_pd(s[g].z, rot.z)};
+        }
+        if constexpr (Rot) {
+            GMDEM_EACH {
+                const Vec8 rot = cross8(s[g], twist[g]);
+                s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y),
+                        _mm512_sub_pd(s[g].z, rot.z)};
+            }
         }
         GMDEM_EACH {
             const __m512d ks = c8(g).ks;
@@ -583,17 +676,40 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             const __mmask8 apart =
                 static_cast<__mmask8>(separated[g] & _mm512_cmp_pd_mask(un[g], zero, _CMP_LT_OQ));
             const __mmask8 written = static_cast<__mmask8>(holds[g] | apart);
-            store_vec3_lanes(f_back,
-                             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0[g])),
-                             written, _mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
-                             _mm512_xor_pd(f[g].z, sign_bit));
+            const __m256i back = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0[g]));
+            const Vec8 fb = {_mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
+                             _mm512_xor_pd(f[g].z, sign_bit)};
+            if constexpr (Rot) {
+                // bond_torque_on_a/b (reference_kernel.hpp): (n x F) (r - un/2), n = d / |d|, no moments;
+                // 0 where no bond holds (a pair apart has no force; lanes without a bond may hold NaN here).
+                const Vec8 nrm = {_mm512_div_pd(d[g].x, dist[g]), _mm512_div_pd(d[g].y, dist[g]),
+                                  _mm512_div_pd(d[g].z, dist[g])};
+                const Vec8 nf = cross8(nrm, f[g]);
+                const __m512d half_un = _mm512_mul_pd(half, un[g]);
+                const __m512d la = _mm512_sub_pd(ra[g], half_un);
+                const __mmask8 h = holds[g];
+                const Vec8 ta = {_mm512_maskz_mul_pd(h, nf.x, la), _mm512_maskz_mul_pd(h, nf.y, la),
+                                 _mm512_maskz_mul_pd(h, nf.z, la)};
+                Vec8 tb = ta;  // equal spheres: equal lever arms
+                if (!a.uniform_radius) {
+                    const __m512d lb = _mm512_sub_pd(rb[g], half_un);
+                    tb = {_mm512_maskz_mul_pd(h, nf.x, lb), _mm512_maskz_mul_pd(h, nf.y, lb),
+                          _mm512_maskz_mul_pd(h, nf.z, lb)};
+                }
+                _mm512_mask_store_pd(own_t_r[g], own_lanes[g], ta.x);
+                _mm512_mask_store_pd(own_t_r[g] + 8, own_lanes[g], ta.y);
+                _mm512_mask_store_pd(own_t_r[g] + 16, own_lanes[g], ta.z);
+                store_vec3_lanes(f_back, back, written, fb.x, fb.y, fb.z, t_back, tb.x, tb.y, tb.z);
+            } else {
+                store_vec3_lanes(f_back, back, written, fb.x, fb.y, fb.z);
+            }
             unsigned rest = static_cast<unsigned>(b[g].valid & ~written) & 0xFFu;
             while (rest) {
                 const unsigned l = static_cast<unsigned>(std::countr_zero(rest));
                 rest &= rest - 1;
                 const std::size_t slot = slot0[g] + l;
-                scalar_lane<K>(a, slot, static_cast<std::uint32_t>(i0[g] + l), a.partner[slot],
-                               cst[Uniform ? 0 : slot], own_r[g] + l, out);
+                scalar_lane<K, Rot>(a, slot, static_cast<std::uint32_t>(i0[g] + l), a.partner[slot],
+                                    cst[Uniform ? 0 : slot], own_r[g] + l, Rot ? own_t_r[g] + l : nullptr, out);
             }
         }
     };
@@ -628,30 +744,41 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
 
 template <class K>
 GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                             const std::uint8_t* lane_mask, bool want, double* own,
+                             const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                              const std::uint32_t* own_entry, BondSweepStats& out) {
-    if (a.uniform_constants)
-        bond_sweep<K, true>(a, chunks, count, lane_mask, want, own, own_entry, out);
-    else
-        bond_sweep<K, false>(a, chunks, count, lane_mask, want, own, own_entry, out);
+    const bool rot = a.wx != nullptr;
+    if (a.uniform_constants) {
+        if (rot)
+            bond_sweep<K, true, true>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+        else
+            bond_sweep<K, true, false>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+    } else {
+        if (rot)
+            bond_sweep<K, false, true>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+        else
+            bond_sweep<K, false, false>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+    }
 }
 }  // namespace
 
 GMDEM_AVX512 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
-                                     const std::uint8_t* lane_mask, bool want, double* own,
+                                     const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                                      const std::uint32_t* own_entry, BondSweepStats& out) {
-    bond_sweep<BrittleSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
+    bond_sweep<BrittleSweep>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
 }
 
 GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                                            std::size_t count, const std::uint8_t* lane_mask, bool want,
-                                           double* own, const std::uint32_t* own_entry, BondSweepStats& out) {
-    bond_sweep<PlasticSweep>(a, chunks, count, lane_mask, want, own, own_entry, out);
+                                           double* own, double* own_t, const std::uint32_t* own_entry,
+                                           BondSweepStats& out) {
+    bond_sweep<PlasticSweep>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
 }
 
+namespace {
+template <bool Rot>
 GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
-                                      std::size_t count, const double* own, const std::uint32_t* own_entry,
-                                      const std::uint32_t* back_entry) {
+                                      std::size_t count, const double* own, const double* own_t,
+                                      const std::uint32_t* own_entry, const std::uint32_t* back_entry) {
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
     const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
     const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
@@ -665,18 +792,27 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         if (ci + kAhead < count) {
             const std::size_t ba = back_entry[ci + kAhead];
             for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(f_back + ba * Q * 24 + k);
+            if constexpr (Rot)
+                for (std::size_t k = 0; k < Q * 24; k += 8) prefetch(a.t_back + ba * Q * 24 + k);
         }
         // The reference order: bonds the sphere is the partner of, then its own. Every bond writes its back
         // entry each step; a lane without a q-th back entry holds what an earlier chunk of the ring left
         // there and is read as +0 (no bond, nothing added: a sum that starts at +0 is unchanged by +0).
-        __m512d sx = zero, sy = zero, sz = zero;
+        __m512d sx = zero, sy = zero, sz = zero, qx = zero, qy = zero, qz = zero;
         const double* e = f_back + back_entry[ci] * Q * 24;
+        const double* te = Rot ? a.t_back + back_entry[ci] * Q * 24 : nullptr;
         const std::uint8_t* lanes = a.back_lanes + c * Q;
         for (std::size_t q = 0; q < Q; ++q, e += 24) {
             const __mmask8 m = lanes[q];
             sx = _mm512_add_pd(sx, _mm512_maskz_load_pd(m, e));
             sy = _mm512_add_pd(sy, _mm512_maskz_load_pd(m, e + 8));
             sz = _mm512_add_pd(sz, _mm512_maskz_load_pd(m, e + 16));
+            if constexpr (Rot) {
+                qx = _mm512_add_pd(qx, _mm512_maskz_load_pd(m, te));
+                qy = _mm512_add_pd(qy, _mm512_maskz_load_pd(m, te + 8));
+                qz = _mm512_add_pd(qz, _mm512_maskz_load_pd(m, te + 16));
+                te += 24;
+            }
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
         for (std::size_t r = 0; r < S; ++r) {
@@ -692,6 +828,20 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             sx = _mm512_add_pd(sx, ox);
             sy = _mm512_add_pd(sy, oy);
             sz = _mm512_add_pd(sz, oz);
+            if constexpr (Rot) {
+                const double* t = own_t + (own_entry[ci] * S + r) * 24;
+                __m512d tx = _mm512_load_pd(t), ty = _mm512_load_pd(t + 8), tz = _mm512_load_pd(t + 16);
+                if (xi >= 0) {
+                    const __mmask8 m = a.cross_mask[c * S + r];
+                    const double* x = a.cross_t + (static_cast<std::size_t>(xi) * S + r) * 24;
+                    tx = _mm512_mask_load_pd(tx, m, x);
+                    ty = _mm512_mask_load_pd(ty, m, x + 8);
+                    tz = _mm512_mask_load_pd(tz, m, x + 16);
+                }
+                qx = _mm512_add_pd(qx, tx);
+                qy = _mm512_add_pd(qy, ty);
+                qz = _mm512_add_pd(qz, tz);
+            }
         }
         if (a.extra) {  // then the probe's force, as the reference adds it to the bond sum
             const __mmask8 m = static_cast<__mmask8>(
@@ -706,6 +856,11 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         _mm512_mask_storeu_pd(a.fx + i0, live, sx);
         _mm512_mask_storeu_pd(a.fy + i0, live, sy);
         _mm512_mask_storeu_pd(a.fz + i0, live, sz);
+        if constexpr (Rot) {
+            _mm512_mask_storeu_pd(a.tx + i0, live, qx);
+            _mm512_mask_storeu_pd(a.ty + i0, live, qy);
+            _mm512_mask_storeu_pd(a.tz + i0, live, qz);
+        }
         // Integration (integrate_sphere, leapfrog_integrator.hpp), spheres that are not deferred.
         const __m128i g8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.group + i0));
         const __m128i d8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.deferred + i0));
@@ -729,6 +884,30 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             vy = _mm512_mask_add_pd(vy, free, vy, _mm512_mul_pd(ay, dt));
             vz = _mm512_mask_add_pd(vz, free, vz, _mm512_mul_pd(az, dt));
         }
+        if constexpr (Rot) {  // the same for the spin: free spheres from their torque, kinematic ones stop
+            __m512d wx = _mm512_maskz_loadu_pd(live, a.wx + i0), wy = _mm512_maskz_loadu_pd(live, a.wy + i0),
+                    wz = _mm512_maskz_loadu_pd(live, a.wz + i0);
+            if (free) {
+                const __m512d ii = _mm512_maskz_loadu_pd(live, a.inv_inertia + i0);
+                __m512d bx = _mm512_sub_pd(_mm512_mul_pd(qx, ii), _mm512_mul_pd(c_visc, wx));
+                __m512d by = _mm512_sub_pd(_mm512_mul_pd(qy, ii), _mm512_mul_pd(c_visc, wy));
+                __m512d bz = _mm512_sub_pd(_mm512_mul_pd(qz, ii), _mm512_mul_pd(c_visc, wz));
+                if (damping) {
+                    bx = damp8(bx, wx, half_dt, lambda);
+                    by = damp8(by, wy, half_dt, lambda);
+                    bz = damp8(bz, wz, half_dt, lambda);
+                }
+                wx = _mm512_mask_add_pd(wx, free, wx, _mm512_mul_pd(bx, dt));
+                wy = _mm512_mask_add_pd(wy, free, wy, _mm512_mul_pd(by, dt));
+                wz = _mm512_mask_add_pd(wz, free, wz, _mm512_mul_pd(bz, dt));
+            }
+            wx = _mm512_mask_mov_pd(wx, kinematic, zero);
+            wy = _mm512_mask_mov_pd(wy, kinematic, zero);
+            wz = _mm512_mask_mov_pd(wz, kinematic, zero);
+            _mm512_mask_storeu_pd(a.wx + i0, go, wx);
+            _mm512_mask_storeu_pd(a.wy + i0, go, wy);
+            _mm512_mask_storeu_pd(a.wz + i0, go, wz);
+        }
         if (kinematic) {
             const __m256i gi = _mm256_mullo_epi32(_mm256_cvtepu8_epi32(g8), _mm256_set1_epi32(3));
             const double* gv = reinterpret_cast<const double*>(a.group_velocity);
@@ -751,6 +930,14 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
     }
     return _mm512_reduce_max_pd(vmax2);
 }
+}  // namespace
+
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
+                                      std::size_t count, const double* own, const double* own_t,
+                                      const std::uint32_t* own_entry, const std::uint32_t* back_entry) {
+    if (a.wx != nullptr) return sum_and_integrate<true>(a, chunks, count, own, own_t, own_entry, back_entry);
+    return sum_and_integrate<false>(a, chunks, count, own, own_t, own_entry, back_entry);
+}
 
 }  // namespace simd
 
@@ -762,11 +949,11 @@ bool simd_kernels_supported() {
 
 namespace simd {
 void brittle_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*, bool,
-                        double*, const std::uint32_t*, BondSweepStats&) {}
+                        double*, double*, const std::uint32_t*, BondSweepStats&) {}
 void elastoplastic_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*,
-                              bool, double*, const std::uint32_t*, BondSweepStats&) {}
+                              bool, double*, double*, const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
-                         const std::uint32_t*, const std::uint32_t*) {
+                         const double*, const std::uint32_t*, const std::uint32_t*) {
     return 0;
 }
 }  // namespace simd

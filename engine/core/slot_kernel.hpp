@@ -38,7 +38,7 @@ class SlotKernel {
     using Constants = typename Law::Constants;
     using State = typename Law::State;
     using Model = BondedModel<Law, Rotations>;
-    static constexpr bool kSimdCapable = !Rotations && simd_law_of<Law> != SimdLaw::None;
+    static constexpr bool kSimdCapable = simd_law_of<Law> != SimdLaw::None;
 
     // Builds the slot layout; false when the bond list does not allow it (not sorted by (a, b), a < b).
     bool build_layout(std::size_t spheres, const std::vector<std::uint32_t>& a,
@@ -51,7 +51,7 @@ class SlotKernel {
     void init(Model& m, const std::vector<Constants>& per_bond, bool uniform, bool simd) {
         const std::size_t nb = per_bond.size(), ns = layout_.slots();
         simd_bonds_ = simd && kSimdCapable;
-        simd_sum_ = simd && !Rotations;
+        simd_sum_ = simd;
         stride_ = uniform ? 0 : 1;
         if (uniform) {
             constants_.assign(nb > 0 ? 1 : 0, nb > 0 ? per_bond[0] : Constants{});
@@ -219,6 +219,11 @@ class SlotKernel {
         pass.ba.back_entry = sched.back_entry.data();
         pass.ba.f_back = sched.f_back.data();
         pass.sa.f_back = sched.f_back.data();
+        if constexpr (Rotations) {
+            pass.ba.t_back = sched.t_back.data();
+            pass.sa.t_back = sched.t_back.data();
+            pass.sa.cross_t = sched.cross_t.data();
+        }
         pass.sa.extra_x = m.probe_.pass_force_x();
         pass.sa.extra_y = m.probe_.pass_force_y();
         pass.sa.extra_z = m.probe_.pass_force_z();
@@ -281,9 +286,10 @@ class SlotKernel {
             if (simd_bonds_) {
                 simd::BondSweepStats st;
                 if constexpr (simd_law_of<Law> == SimdLaw::Brittle)
-                    simd::brittle_bond_sweep(pass.ba, list, count, mask, want, own, own_entry, st);
+                    simd::brittle_bond_sweep(pass.ba, list, count, mask, want, own, own_t, own_entry, st);
                 else
-                    simd::elastoplastic_bond_sweep(pass.ba, list, count, mask, want, own, own_entry, st);
+                    simd::elastoplastic_bond_sweep(pass.ba, list, count, mask, want, own, own_t, own_entry,
+                                                   st);
                 broke += st.broke;
                 u = std::max(u, st.utilization_sq);
                 return;
@@ -297,9 +303,7 @@ class SlotKernel {
         const std::uint32_t* list = pass.sched.sum_order.data() + b;
         const std::uint32_t* entry = pass.sched.sum_entry.data() + b;
         const std::uint32_t* back = pass.sched.sum_back.data() + b;
-        if constexpr (!Rotations) {
-            if (simd_sum_) return simd::sum_and_integrate(pass.sa, list, e - b, own, entry, back);
-        }
+        if (simd_sum_) return simd::sum_and_integrate(pass.sa, list, e - b, own, own_t, entry, back);
         return pass.scalar_sums.sum_and_integrate(list, e - b, own, own_t, entry, back);
     }
 
@@ -331,6 +335,18 @@ class SlotKernel {
         ba.vy = p.vy.data();
         ba.vz = p.vz.data();
         ba.radius = p.radius.data();
+        if constexpr (Rotations) {
+            ba.wx = p.wx.data();
+            ba.wy = p.wy.data();
+            ba.wz = p.wz.data();
+            sa.wx = p.wx.data();
+            sa.wy = p.wy.data();
+            sa.wz = p.wz.data();
+            sa.tx = p.tx.data();
+            sa.ty = p.ty.data();
+            sa.tz = p.tz.data();
+            sa.inv_inertia = p.inv_inertia.data();
+        }
         ba.uniform_radius = uniform_radius_;
         ba.avoid_granular_ratcheting = m.avoid_ratcheting_;
         ba.n = p.size();

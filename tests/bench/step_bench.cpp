@@ -24,6 +24,10 @@ const std::vector<bench::BenchCase>& cases() {
          "tensile",
          {{"shape", "astm-d6693-iv"}, {"layers", 1}},
          "elastoplastic"},
+        {"disc_1layer_rotations", "puncture", {{"shape", "astm-d4833-disc"}, {"layers", 1}}, "cohesive-brittle",
+         true},
+        {"dogbone_1layer_rotations", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}, "cohesive-brittle",
+         true},
     };
     return c;
 }
@@ -125,8 +129,8 @@ void BM_Triad(benchmark::State& state) {
 
 // Args: case, threads, kernel (0 reference, 1 scalar slot kernel, 2 simd).
 BENCHMARK(BM_Step)
-    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}, {0, 2}})
-    ->ArgsProduct({{0, 1}, {1}, {1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{0, 1, 5, 6}, {1}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);

@@ -17,6 +17,7 @@ struct BenchCase {
     std::string kind;
     nlohmann::json specimen;
     std::string bond_law = "cohesive-brittle";  // "elastoplastic": the pre-yield extension below
+    bool rotations = false;                     // parameters.rotations (the paper's runs block them)
 };
 
 inline Material table3_material() {
@@ -52,8 +53,9 @@ inline Prepared prepare(const BenchCase& c, int threads, BondKernel kernel = Bon
     o.threads = threads;
     o.kernel = kernel;
     o.probe = c.kind == "puncture";
-    p.sim = make_simulation(c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material(),
-                            p.spec, o);
+    Material m = c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material();
+    m.rotations = c.rotations;
+    p.sim = make_simulation(m, p.spec, o);
     // A loaded state: pull the moving grip / push the probe a little so bonds carry force.
     if (o.probe) {
         double top = -1e300;

@@ -11,6 +11,7 @@
 
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/bond_kernel.hpp"
@@ -148,9 +149,12 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
         if (k == BondKernel::Simd) simd = t;
     }
-    // Which kernel ran: the AVX-512 bond kernels (every law but moment transfer) with rotations blocked.
-    if (!simd_kernels_supported() || c.rotations || c.law == "cohesive-brittle+moments")
+    // Which kernel ran: the AVX-512 bond kernels for every law but moment transfer, which has the AVX-512
+    // sums only, with rotations blocked or free.
+    if (!simd_kernels_supported())
         EXPECT_EQ(simd.kernel, "scalar");
+    else if (c.law == "cohesive-brittle+moments")
+        EXPECT_EQ(simd.kernel, "simd-sum");
     else
         EXPECT_EQ(simd.kernel, "simd");
 }
@@ -240,11 +244,13 @@ TEST(KernelEquivalenceProbe, ProbeAndUnbondedContactsBitForBit) {
 }
 
 // Above the size where a step runs in parallel, 1 and 2 threads give the same numbers on every kernel: a
-// strip pulled to breakage, and a 2-layer sheet under the probe (the probe's forces are computed by each
-// thread for its own spheres).
-Trace run_large(BondKernel k, int threads, bool with_probe, std::vector<double> thread_shares = {}) {
+// strip pulled to breakage (rotations blocked or free), and a 2-layer sheet under the probe (the probe's
+// forces are computed by each thread for its own spheres).
+Trace run_large(BondKernel k, int threads, bool with_probe, std::vector<double> thread_shares = {},
+                bool rotations = false) {
     omp_set_num_threads(threads);
-    const Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
+    Material m = law_material("cohesive-brittle", with_probe ? 0.3 : 0.0);
+    m.rotations = rotations;
     nlohmann::json sj = {{"shape", "rectangle"},
                          {"width_mm", with_probe ? 10 : 14},
                          {"length_mm", with_probe ? 16 : 32},
@@ -269,7 +275,8 @@ Trace run_large(BondKernel k, int threads, bool with_probe, std::vector<double> 
         for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.z[i] + s.radius[i]);
         sim->set_probe(top, -40.0);
     } else {
-        sim->set_group_velocity(kMoving, {20.0, 0, 0});
+        // With rotations, off the strip's plane too: spins about in-plane axes twist the bonds.
+        sim->set_group_velocity(kMoving, rotations ? Vec3{20.0, 1.0, 2.0} : Vec3{20.0, 0, 0});
     }
     Trace t;
     for (int i = 1; i <= 800; ++i) {
@@ -282,17 +289,17 @@ Trace run_large(BondKernel k, int threads, bool with_probe, std::vector<double> 
 }
 
 TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
-    for (bool with_probe : {false, true}) {
-        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
+    for (const auto& [with_probe, rotations] : {std::pair{false, false}, {true, false}, {false, true}}) {
+        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe, {}, rotations);
         if (with_probe)
             EXPECT_GT(ref1.probe_force, 0.0) << "the probe must push";
         else
             EXPECT_GT(ref1.broken, 0u);
         for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
-            const Trace t2 = run_large(k, 2, with_probe);
+            const Trace t2 = run_large(k, 2, with_probe, {}, rotations);
             EXPECT_EQ(mismatches(ref1, t2), 0u)
-                << bond_kernel_name(k) << " on 2 threads vs the reference on 1"
-                << (with_probe ? ", probe" : "");
+                << bond_kernel_name(k) << " on 2 threads vs the reference on 1" << (with_probe ? ", probe" : "")
+                << (rotations ? ", rotations" : "");
         }
     }
 }
@@ -301,14 +308,14 @@ TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
 // the two ranges must not change a number: lopsided fixed cuts either way give the 1-thread reference's
 // numbers on the slot kernels.
 TEST(KernelEquivalenceThreads, AnyCutOfThePassBetweenTwoThreadsGivesTheSameNumbers) {
-    for (bool with_probe : {false, true}) {
-        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe);
+    for (const auto& [with_probe, rotations] : {std::pair{false, false}, {true, false}, {false, true}}) {
+        const Trace ref1 = run_large(BondKernel::Reference, 1, with_probe, {}, rotations);
         for (BondKernel k : {BondKernel::Scalar, BondKernel::Simd})
             for (const std::vector<double>& shares : {std::vector<double>{0.15, 0.85}, {0.8, 0.2}}) {
-                const Trace t2 = run_large(k, 2, with_probe, shares);
+                const Trace t2 = run_large(k, 2, with_probe, shares, rotations);
                 EXPECT_EQ(mismatches(ref1, t2), 0u)
                     << bond_kernel_name(k) << " on 2 threads with shares " << shares[0] << " / " << shares[1]
-                    << (with_probe ? ", probe" : "");
+                    << (with_probe ? ", probe" : "") << (rotations ? ", rotations" : "");
             }
     }
 }
