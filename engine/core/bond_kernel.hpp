@@ -62,10 +62,10 @@ struct BondSweepStats {
 // slot r, goes to own[(e S + r) 24 + {0, 8, 16} + lane] with e = own_entry[i], or e = i without own_entry
 // (then every lane is written, 0 without a computed bond: a block-sized buffer that stays in cache; with
 // own_entry only the computed lanes are written, as several threads share those entries). With rotations
-// (a.wx set) the torque on the owner goes to own_t at the same place (bond_torque_on_a, reference_kernel.hpp),
-// the partner's to a.t_back.
-// brittle: CohesiveBrittleLaw<false> (constants CohesiveBrittleLaw<false>::Constants);
-// elastoplastic: ElastoplasticLaw (constants ElastoplasticLaw::Constants, plastic elongations in a.plastic).
+// (a.wx set) the torque on the owner goes to own_t at the same place (bond_torque_on_a,
+// reference_kernel.hpp), the partner's to a.t_back. brittle: CohesiveBrittleLaw<false> (constants
+// CohesiveBrittleLaw<false>::Constants); elastoplastic: ElastoplasticLaw (constants
+// ElastoplasticLaw::Constants, plastic elongations in a.plastic).
 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
                         const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                         const std::uint32_t* own_entry, BondSweepStats& out);

@@ -143,8 +143,10 @@ GMDEM_AVX512 inline void prefetch(const T* p) {
 // unit-stride runs (a run of consecutive spheres crosses at most one chunk boundary), else scattered. With
 // base2, a second 3-vector (vx2, vy2, vz2) goes to the same places of base2 (forces and torques).
 GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 lanes, __m512d vx, __m512d vy,
-                                          __m512d vz, double* base2 = nullptr, __m512d vx2 = _mm512_setzero_pd(),
-                                          __m512d vy2 = _mm512_setzero_pd(), __m512d vz2 = _mm512_setzero_pd()) {
+                                          __m512d vz, double* base2 = nullptr,
+                                          __m512d vx2 = _mm512_setzero_pd(),
+                                          __m512d vy2 = _mm512_setzero_pd(),
+                                          __m512d vz2 = _mm512_setzero_pd()) {
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     for (int piece = 0; piece < 2 && lanes; ++piece) {
         const int first = std::countr_zero(static_cast<unsigned>(lanes));
@@ -167,7 +169,8 @@ GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 la
         lanes = static_cast<__mmask8>(lanes & ~run);
     }
     if (lanes) {
-        const __m256i dy = _mm256_add_epi32(dst, _mm256_set1_epi32(8)), dz = _mm256_add_epi32(dst, _mm256_set1_epi32(16));
+        const __m256i dy = _mm256_add_epi32(dst, _mm256_set1_epi32(8)),
+                      dz = _mm256_add_epi32(dst, _mm256_set1_epi32(16));
         _mm512_mask_i32scatter_pd(base, lanes, dst, vx, 8);
         _mm512_mask_i32scatter_pd(base, lanes, dy, vy, 8);
         _mm512_mask_i32scatter_pd(base, lanes, dz, vz, 8);
@@ -194,7 +197,8 @@ struct PlasticSweep {
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
 template <class K, bool Rot>
 GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint32_t ia, std::uint32_t ib,
-                              const typename K::Constants& c, double* own, double* own_t, BondSweepStats& out) {
+                              const typename K::Constants& c, double* own, double* own_t,
+                              BondSweepStats& out) {
     PairKinematics kin;
     kin.d = {a.x[ib] - a.x[ia], a.y[ib] - a.y[ia], a.z[ib] - a.z[ia]};
     kin.dv = {a.vx[ib] - a.vx[ia], a.vy[ib] - a.vy[ia], a.vz[ib] - a.vz[ia]};
@@ -386,18 +390,9 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb), _MM_HINT_T0);
                         _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
                     }
-                    if constexpr (Rot) {
-                        for (const double* arr : {a.wx, a.wy, a.wz}) {
-                            _mm_prefetch(reinterpret_cast<const char*>(arr + pb), _MM_HINT_T0);
-                            _mm_prefetch(reinterpret_cast<const char*>(arr + pb + 7), _MM_HINT_T0);
-                        }
-                    }
-                    for (double* back : {f_back, t_back}) {
-                        if (!Rot && back == t_back) break;
-                        const double* fb = back + a.back_entry[ahead];
-                        for (int k : {0, 8, 16, 23})
-                            _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
-                    }
+                    const double* fb = f_back + a.back_entry[ahead];
+                    for (int k : {0, 8, 16, 23})
+                        _mm_prefetch(reinterpret_cast<const char*>(fb + k), _MM_HINT_ET0);  // prefetchw
                 }
             }
         }
@@ -454,7 +449,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     ra[g] = _mm512_maskz_loadu_pd(live[g], prad + i0[g]);
                     rb[g] = load_lanes(prad, b[g]);
                 }
-                wa[g] = {_mm512_maskz_loadu_pd(live[g], a.wx + i0[g]), _mm512_maskz_loadu_pd(live[g], a.wy + i0[g]),
+                wa[g] = {_mm512_maskz_loadu_pd(live[g], a.wx + i0[g]),
+                         _mm512_maskz_loadu_pd(live[g], a.wy + i0[g]),
                          _mm512_maskz_loadu_pd(live[g], a.wz + i0[g])};
                 wb[g] = {load_lanes(a.wx, b[g]), load_lanes(a.wy, b[g]), load_lanes(a.wz, b[g])};
             }
@@ -487,8 +483,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         if constexpr (Rot) {
             GMDEM_EACH {
                 const __m512d lever_a = ratchet ? ra[g] : _mm512_sub_pd(ra[g], _mm512_mul_pd(half, un[g]));
-                const __m512d lever_b =
-                    ratchet ? rb[g] : _mm512_sub_pd(rb[g], _mm512_mul_pd(half, un[g]));
+                const __m512d lever_b = ratchet ? rb[g] : _mm512_sub_pd(rb[g], _mm512_mul_pd(half, un[g]));
                 const __m512d neg_b = _mm512_xor_pd(lever_b, sign_bit);
                 const Vec8 arm_a = {_mm512_mul_pd(n8[g].x, lever_a), _mm512_mul_pd(n8[g].y, lever_a),
                                     _mm512_mul_pd(n8[g].z, lever_a)};
@@ -676,7 +671,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             const __mmask8 apart =
                 static_cast<__mmask8>(separated[g] & _mm512_cmp_pd_mask(un[g], zero, _CMP_LT_OQ));
             const __mmask8 written = static_cast<__mmask8>(holds[g] | apart);
-            const __m256i back = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0[g]));
+            const __m256i back =
+                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.back_entry + slot0[g]));
             const Vec8 fb = {_mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
                              _mm512_xor_pd(f[g].z, sign_bit)};
             if constexpr (Rot) {
@@ -709,7 +705,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 rest &= rest - 1;
                 const std::size_t slot = slot0[g] + l;
                 scalar_lane<K, Rot>(a, slot, static_cast<std::uint32_t>(i0[g] + l), a.partner[slot],
-                                    cst[Uniform ? 0 : slot], own_r[g] + l, Rot ? own_t_r[g] + l : nullptr, out);
+                                    cst[Uniform ? 0 : slot], own_r[g] + l, Rot ? own_t_r[g] + l : nullptr,
+                                    out);
             }
         }
     };

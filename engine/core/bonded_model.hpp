@@ -56,8 +56,7 @@ class BondedModel {
         kernel = resolve_bond_kernel(kernel);
         if (kernel != BondKernel::Reference && !slots_.build_layout(n, bond_a_, bond_b_))
             kernel = BondKernel::Reference;  // a bond list not sorted by (a, b), a < b
-        if (kernel == BondKernel::Simd && !simd_kernels_supported())
-            kernel = BondKernel::Scalar;
+        if (kernel == BondKernel::Simd && !simd_kernels_supported()) kernel = BondKernel::Scalar;
         kernel_ = kernel;
         avoid_ratcheting_ = m.avoid_granular_ratcheting;
         std::vector<Constants> per_bond(nb);

@@ -24,9 +24,15 @@ const std::vector<bench::BenchCase>& cases() {
          "tensile",
          {{"shape", "astm-d6693-iv"}, {"layers", 1}},
          "elastoplastic"},
-        {"disc_1layer_rotations", "puncture", {{"shape", "astm-d4833-disc"}, {"layers", 1}}, "cohesive-brittle",
+        {"disc_1layer_rotations",
+         "puncture",
+         {{"shape", "astm-d4833-disc"}, {"layers", 1}},
+         "cohesive-brittle",
          true},
-        {"dogbone_1layer_rotations", "tensile", {{"shape", "astm-d6693-iv"}, {"layers", 1}}, "cohesive-brittle",
+        {"dogbone_1layer_rotations",
+         "tensile",
+         {{"shape", "astm-d6693-iv"}, {"layers", 1}},
+         "cohesive-brittle",
          true},
     };
     return c;

@@ -298,8 +298,8 @@ TEST(KernelEquivalenceThreads, EveryKernelIsBitIdenticalOnOneAndTwoThreads) {
         for (BondKernel k : {BondKernel::Reference, BondKernel::Scalar, BondKernel::Simd}) {
             const Trace t2 = run_large(k, 2, with_probe, {}, rotations);
             EXPECT_EQ(mismatches(ref1, t2), 0u)
-                << bond_kernel_name(k) << " on 2 threads vs the reference on 1" << (with_probe ? ", probe" : "")
-                << (rotations ? ", rotations" : "");
+                << bond_kernel_name(k) << " on 2 threads vs the reference on 1"
+                << (with_probe ? ", probe" : "") << (rotations ? ", rotations" : "");
         }
     }
 }
