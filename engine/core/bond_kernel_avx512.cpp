@@ -53,6 +53,8 @@ namespace {
 
 using Brittle = CohesiveBrittleLaw<false>;
 using BrittleConstants = Brittle::Constants;
+using BrittleMoments = CohesiveBrittleLaw<true>;
+using MomentConstants = BrittleMoments::Constants;
 using PlasticConstants = ElastoplasticLaw::Constants;
 static_assert(sizeof(BrittleConstants) % sizeof(double) == 0 &&
                   sizeof(PlasticConstants) % sizeof(double) == 0,
@@ -186,13 +188,21 @@ GMDEM_AVX512 inline void store_vec3_lanes(double* base, __m256i dst, __mmask8 la
 struct BrittleSweep {
     using Law = Brittle;
     using Constants = BrittleConstants;
-    static constexpr bool kPlastic = false;
+    static constexpr bool kPlastic = false, kMoments = false;
 };
 struct PlasticSweep {
     using Law = ElastoplasticLaw;
     using Constants = PlasticConstants;
-    static constexpr bool kPlastic = true;
+    static constexpr bool kPlastic = true, kMoments = false;
 };
+struct MomentSweep {  // the brittle law with bending and twisting moments (rotations free)
+    using Law = BrittleMoments;
+    using Constants = MomentConstants;
+    static constexpr bool kPlastic = false, kMoments = true;
+};
+static_assert(sizeof(MomentConstants) == sizeof(BrittleConstants) &&
+                  std::is_standard_layout_v<MomentConstants>,
+              "the moment law's constants are the brittle law's");
 
 // One lane by the law's own scalar code (what the scalar kernel does for every bond).
 template <class K, bool Rot>
@@ -214,12 +224,24 @@ GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
     if constexpr (K::kPlastic) s.plastic_elongation_m = a.plastic[slot];
+    if constexpr (K::kMoments) {
+        s.moment_bending = {a.bending[v], a.bending[v + 8], a.bending[v + 16]};
+        s.moment_twist = {a.twist[v], a.twist[v + 8], a.twist[v + 16]};
+    }
     const auto o = K::Law::template compute<Rot>(c, s, kin, a.dt);
     a.shear[v] = s.shear_force.x;
     a.shear[v + 8] = s.shear_force.y;
     a.shear[v + 16] = s.shear_force.z;
     a.status[slot] = static_cast<std::uint8_t>(s.status);
     if constexpr (K::kPlastic) a.plastic[slot] = s.plastic_elongation_m;
+    if constexpr (K::kMoments) {
+        a.bending[v] = s.moment_bending.x;
+        a.bending[v + 8] = s.moment_bending.y;
+        a.bending[v + 16] = s.moment_bending.z;
+        a.twist[v] = s.moment_twist.x;
+        a.twist[v + 8] = s.moment_twist.y;
+        a.twist[v + 16] = s.moment_twist.z;
+    }
     own[0] = o.force_on_a.x;
     own[8] = o.force_on_a.y;
     own[16] = o.force_on_a.z;
@@ -270,6 +292,22 @@ GMDEM_AVX512 inline Constants8 constants8(const typename K::Constants* c, bool u
         r.up_break = field(offsetof(C, up_break_m));
     }
     return r;
+}
+
+// The moment law's stiffnesses and strengths on 8 lanes, as constants8.
+struct Moments8 {
+    __m512d kr, ktw, mr_max, mt_max;
+};
+GMDEM_AVX512 inline Moments8 moments8(const MomentConstants* c, bool uniform) {
+    using C = MomentConstants;
+    const double* base = reinterpret_cast<const double*>(c);
+    const __m512i stride = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
+                                              _mm512_set1_epi64(static_cast<long long>(sizeof(C) / 8)));
+    auto field = [&](std::size_t offset) GMDEM_AVX512 {
+        return uniform ? _mm512_set1_pd(base[offset / 8]) : _mm512_i64gather_pd(stride, base + offset / 8, 8);
+    };
+    return {field(offsetof(C, kr)), field(offsetof(C, ktw)), field(offsetof(C, mr_max)),
+            field(offsetof(C, mt_max))};
 }
 
 // c0 + c1 t on 8 lanes.
@@ -355,6 +393,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
     __m512d max_un_num = zero, max_us_num = zero, max_util = zero;
     Constants8 uniform_c8{};
     if constexpr (Uniform) uniform_c8 = constants8<K>(cst, true);
+    Moments8 uniform_m8{};
+    if constexpr (Uniform && K::kMoments) uniform_m8 = moments8(cst, true);
 
     // Slots ci * S + r for the G pairs (ci[g], r[g]) of list entry and slot.
     auto slots = [&]<int G>(const std::size_t(&ci)[G], const std::size_t(&r)[G]) GMDEM_AVX512 {
@@ -413,6 +453,14 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         // off: it stores 0 forces where the single-slot path stores them, and nothing else.
         Constants8 slot_c8[Uniform ? 1 : G];
         if constexpr (!Uniform) GMDEM_EACH slot_c8[g] = constants8<K>(cst + slot0[g], false);
+        Moments8 slot_m8[Uniform || !K::kMoments ? 1 : G];
+        if constexpr (!Uniform && K::kMoments) GMDEM_EACH slot_m8[g] = moments8(cst + slot0[g], false);
+        auto m8 = [&](int g) GMDEM_AVX512 -> const Moments8& {
+            if constexpr (Uniform || !K::kMoments)
+                return uniform_m8;
+            else
+                return slot_m8[g];
+        };
         auto c8 = [&](int g) GMDEM_AVX512 -> const Constants8& {
             if constexpr (Uniform)
                 return uniform_c8;
@@ -522,8 +570,10 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         __m512d fs2[G];
         GMDEM_EACH s[g] = {_mm512_load_pd(shear + v0[g]), _mm512_load_pd(shear + v0[g] + 8),
                            _mm512_load_pd(shear + v0[g] + 16)};
+        Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
+        GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
         GMDEM_EACH {
-            const Vec8 rot = cross8(s[g], cross8(np[g], n8[g]));
+            const Vec8 rot = cross8(s[g], tilt[g]);
             s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y), _mm512_sub_pd(s[g].z, rot.z)};
         }
         if constexpr (Rot) {
@@ -540,6 +590,49 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     _mm512_sub_pd(s[g].z, _mm512_mul_pd(dus[g].z, ks))};
         }
         GMDEM_EACH fs2[g] = dot8(s[g], s[g]);
+        // Bending and twisting moments (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the
+        // current plane as the shear force, then the relative spin's bending and twisting parts times Kr dt,
+        // Ktw dt. Either past its strength breaks the bond.
+        Vec8 mb[K::kMoments ? G : 1], mt[K::kMoments ? G : 1];
+        __mmask8 moment_breaks[K::kMoments ? G : 1];
+        if constexpr (K::kMoments) {
+            static_assert(Rot, "moments need rotations");
+            GMDEM_EACH {
+                const std::size_t v = v0[g];
+                mb[g] = {_mm512_load_pd(a.bending + v), _mm512_load_pd(a.bending + v + 8),
+                         _mm512_load_pd(a.bending + v + 16)};
+                mt[g] = {_mm512_load_pd(a.twist + v), _mm512_load_pd(a.twist + v + 8),
+                         _mm512_load_pd(a.twist + v + 16)};
+                for (Vec8* m : {&mb[g], &mt[g]}) {
+                    Vec8 r1 = cross8(*m, tilt[g]);
+                    *m = {_mm512_sub_pd(m->x, r1.x), _mm512_sub_pd(m->y, r1.y), _mm512_sub_pd(m->z, r1.z)};
+                    r1 = cross8(*m, twist[g]);
+                    *m = {_mm512_sub_pd(m->x, r1.x), _mm512_sub_pd(m->y, r1.y), _mm512_sub_pd(m->z, r1.z)};
+                }
+                const Vec8 rel_w = {_mm512_sub_pd(wb[g].x, wa[g].x), _mm512_sub_pd(wb[g].y, wa[g].y),
+                                    _mm512_sub_pd(wb[g].z, wa[g].z)};
+                const __m512d along = dot8(n8[g], rel_w);
+                const Vec8 w_twist = {_mm512_mul_pd(n8[g].x, along), _mm512_mul_pd(n8[g].y, along),
+                                      _mm512_mul_pd(n8[g].z, along)};
+                const Vec8 w_bend = {_mm512_sub_pd(rel_w.x, w_twist.x), _mm512_sub_pd(rel_w.y, w_twist.y),
+                                     _mm512_sub_pd(rel_w.z, w_twist.z)};
+                const Moments8& k = m8(g);
+                const __m512d kr_dt = _mm512_mul_pd(k.kr, dt), ktw_dt = _mm512_mul_pd(k.ktw, dt);
+                mb[g] = {_mm512_sub_pd(mb[g].x, _mm512_mul_pd(w_bend.x, kr_dt)),
+                         _mm512_sub_pd(mb[g].y, _mm512_mul_pd(w_bend.y, kr_dt)),
+                         _mm512_sub_pd(mb[g].z, _mm512_mul_pd(w_bend.z, kr_dt))};
+                mt[g] = {_mm512_sub_pd(mt[g].x, _mm512_mul_pd(w_twist.x, ktw_dt)),
+                         _mm512_sub_pd(mt[g].y, _mm512_mul_pd(w_twist.y, ktw_dt)),
+                         _mm512_sub_pd(mt[g].z, _mm512_mul_pd(w_twist.z, ktw_dt))};
+                const __mmask8 rolling =
+                    _mm512_cmp_pd_mask(k.mr_max, zero, _CMP_GT_OQ) &
+                    _mm512_cmp_pd_mask(dot8(mb[g], mb[g]), _mm512_mul_pd(k.mr_max, k.mr_max), _CMP_GT_OQ);
+                const __mmask8 twisting =
+                    _mm512_cmp_pd_mask(k.mt_max, zero, _CMP_GT_OQ) &
+                    _mm512_cmp_pd_mask(dot8(mt[g], mt[g]), _mm512_mul_pd(k.mt_max, k.mt_max), _CMP_GT_OQ);
+                moment_breaks[g] = static_cast<__mmask8>(rolling | twisting);
+            }
+        }
         __m512d fn[G];      // normal force, > 0 in compression
         __mmask8 holds[G];  // intact before and after this step
         __m512d up_new[G];
@@ -552,9 +645,9 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 max_fs[g] = _mm512_add_pd(fs_max, _mm512_mul_pd(fn[g], tan_phi));
                 const __m512d max_fs0 =
                     _mm512_max_pd(max_fs[g], zero);  // std::max(0.0, x): x if x > 0, else 0
-                const __mmask8 breaks =
-                    _mm512_cmp_pd_mask(_mm512_xor_pd(fn[g], sign_bit), fn_max, _CMP_GT_OQ) |
-                    _mm512_cmp_pd_mask(fs2[g], _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                __mmask8 breaks = _mm512_cmp_pd_mask(_mm512_xor_pd(fn[g], sign_bit), fn_max, _CMP_GT_OQ) |
+                                  _mm512_cmp_pd_mask(fs2[g], _mm512_mul_pd(max_fs0, max_fs0), _CMP_GT_OQ);
+                if constexpr (K::kMoments) breaks = static_cast<__mmask8>(breaks | moment_breaks[g]);
                 holds[g] = static_cast<__mmask8>(bonded[g] & ~breaks);
             }
             // Utilisation of intact bonds: max((fn < 0 && Cn A > 0) ? fn^2 / (Cn A)^2 : 0, max_fs > 0 ?
@@ -662,6 +755,14 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             _mm512_mask_store_pd(shear + v0[g] + 8, holds[g], s[g].y);
             _mm512_mask_store_pd(shear + v0[g] + 16, holds[g], s[g].z);
             if constexpr (K::kPlastic) _mm512_mask_store_pd(a.plastic + slot0[g], holds[g], up_new[g]);
+            if constexpr (K::kMoments) {
+                _mm512_mask_store_pd(a.bending + v0[g], holds[g], mb[g].x);
+                _mm512_mask_store_pd(a.bending + v0[g] + 8, holds[g], mb[g].y);
+                _mm512_mask_store_pd(a.bending + v0[g] + 16, holds[g], mb[g].z);
+                _mm512_mask_store_pd(a.twist + v0[g], holds[g], mt[g].x);
+                _mm512_mask_store_pd(a.twist + v0[g] + 8, holds[g], mt[g].y);
+                _mm512_mask_store_pd(a.twist + v0[g] + 16, holds[g], mt[g].z);
+            }
             // 0 where no bond holds (lanes done below overwrite theirs)
             _mm512_mask_store_pd(own_r[g], own_lanes[g], f[g].x);
             _mm512_mask_store_pd(own_r[g] + 8, own_lanes[g], f[g].y);
@@ -676,22 +777,31 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             const Vec8 fb = {_mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
                              _mm512_xor_pd(f[g].z, sign_bit)};
             if constexpr (Rot) {
-                // bond_torque_on_a/b (reference_kernel.hpp): (n x F) (r - un/2), n = d / |d|, no moments;
-                // 0 where no bond holds (a pair apart has no force; lanes without a bond may hold NaN here).
+                // bond_torque_on_a/b (reference_kernel.hpp): (n x F) (r - un/2) -+ the moment on B, n = d /
+                // |d|; 0 where no bond holds (a pair apart has no force; lanes without a bond may hold NaN
+                // here).
                 const Vec8 nrm = {_mm512_div_pd(d[g].x, dist[g]), _mm512_div_pd(d[g].y, dist[g]),
                                   _mm512_div_pd(d[g].z, dist[g])};
                 const Vec8 nf = cross8(nrm, f[g]);
                 const __m512d half_un = _mm512_mul_pd(half, un[g]);
                 const __m512d la = _mm512_sub_pd(ra[g], half_un);
                 const __mmask8 h = holds[g];
-                const Vec8 ta = {_mm512_maskz_mul_pd(h, nf.x, la), _mm512_maskz_mul_pd(h, nf.y, la),
-                                 _mm512_maskz_mul_pd(h, nf.z, la)};
+                Vec8 ta = {_mm512_mul_pd(nf.x, la), _mm512_mul_pd(nf.y, la), _mm512_mul_pd(nf.z, la)};
                 Vec8 tb = ta;  // equal spheres: equal lever arms
                 if (!a.uniform_radius) {
                     const __m512d lb = _mm512_sub_pd(rb[g], half_un);
-                    tb = {_mm512_maskz_mul_pd(h, nf.x, lb), _mm512_maskz_mul_pd(h, nf.y, lb),
-                          _mm512_maskz_mul_pd(h, nf.z, lb)};
+                    tb = {_mm512_mul_pd(nf.x, lb), _mm512_mul_pd(nf.y, lb), _mm512_mul_pd(nf.z, lb)};
                 }
+                if constexpr (K::kMoments) {
+                    const Vec8 m = {_mm512_add_pd(mb[g].x, mt[g].x), _mm512_add_pd(mb[g].y, mt[g].y),
+                                    _mm512_add_pd(mb[g].z, mt[g].z)};
+                    ta = {_mm512_sub_pd(ta.x, m.x), _mm512_sub_pd(ta.y, m.y), _mm512_sub_pd(ta.z, m.z)};
+                    tb = {_mm512_add_pd(tb.x, m.x), _mm512_add_pd(tb.y, m.y), _mm512_add_pd(tb.z, m.z)};
+                }
+                ta = {_mm512_maskz_mov_pd(h, ta.x), _mm512_maskz_mov_pd(h, ta.y),
+                      _mm512_maskz_mov_pd(h, ta.z)};
+                tb = {_mm512_maskz_mov_pd(h, tb.x), _mm512_maskz_mov_pd(h, tb.y),
+                      _mm512_maskz_mov_pd(h, tb.z)};
                 _mm512_mask_store_pd(own_t_r[g], own_lanes[g], ta.x);
                 _mm512_mask_store_pd(own_t_r[g] + 8, own_lanes[g], ta.y);
                 _mm512_mask_store_pd(own_t_r[g] + 16, own_lanes[g], ta.z);
@@ -762,6 +872,16 @@ GMDEM_AVX512 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t*
                                      const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                                      const std::uint32_t* own_entry, BondSweepStats& out) {
     bond_sweep<BrittleSweep>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+}
+
+GMDEM_AVX512 void brittle_moments_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
+                                             std::size_t count, const std::uint8_t* lane_mask, bool want,
+                                             double* own, double* own_t, const std::uint32_t* own_entry,
+                                             BondSweepStats& out) {
+    if (a.uniform_constants)
+        bond_sweep<MomentSweep, true, true>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
+    else
+        bond_sweep<MomentSweep, false, true>(a, chunks, count, lane_mask, want, own, own_t, own_entry, out);
 }
 
 GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
@@ -949,6 +1069,8 @@ void brittle_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, 
                         double*, double*, const std::uint32_t*, BondSweepStats&) {}
 void elastoplastic_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*,
                               bool, double*, double*, const std::uint32_t*, BondSweepStats&) {}
+void brittle_moments_bond_sweep(const SlotBondArgs&, const std::uint32_t*, std::size_t, const std::uint8_t*,
+                                bool, double*, double*, const std::uint32_t*, BondSweepStats&) {}
 double sum_and_integrate(const SumIntegrateArgs&, const std::uint32_t*, std::size_t, const double*,
                          const double*, const std::uint32_t*, const std::uint32_t*) {
     return 0;

@@ -85,9 +85,42 @@ struct SlotStates<ElastoplasticLaw::State> : SlotShearStatus {
     }
 };
 
-// The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law and the elastoplastic
-// law, each with the wrappers that only change its constants (rate dependence, anisotropy).
-enum class SimdLaw { None, Brittle, Elastoplastic };
+template <>
+struct SlotStates<CohesiveBrittleLaw<true>::State> : SlotShearStatus {
+    using State = CohesiveBrittleLaw<true>::State;
+    KernelVector<double> bending, twist;  // moments [N m], 3-vectors in the shear force's layout
+    void assign(std::size_t n) {
+        SlotShearStatus::assign(n);
+        bending.assign(3 * n, 0);
+        twist.assign(3 * n, 0);
+    }
+    State get(std::size_t i) const {
+        State st;
+        SlotShearStatus::get(i, st);
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        st.moment_bending = {bending[v], bending[v + 8], bending[v + 16]};
+        st.moment_twist = {twist[v], twist[v + 8], twist[v + 16]};
+        return st;
+    }
+    void set(std::size_t i, const State& st) {
+        SlotShearStatus::set(i, st);
+        const std::size_t v = SlotLayout::vec3_of_slot(i);
+        bending[v] = st.moment_bending.x;
+        bending[v + 8] = st.moment_bending.y;
+        bending[v + 16] = st.moment_bending.z;
+        twist[v] = st.moment_twist.x;
+        twist[v + 8] = st.moment_twist.y;
+        twist[v + 16] = st.moment_twist.z;
+    }
+    std::size_t memory_bytes() const {
+        return SlotShearStatus::memory_bytes() + (bending.capacity() + twist.capacity()) * sizeof(double);
+    }
+};
+
+// The AVX-512 kernel a law runs on (bond_kernel_avx512.cpp): the paper's brittle law (with or without
+// moments) and the elastoplastic law, each with the wrappers that only change its constants (rate dependence,
+// anisotropy).
+enum class SimdLaw { None, Brittle, BrittleMoments, Elastoplastic };
 template <class Law>
 inline constexpr SimdLaw simd_law_of =
     (std::is_same_v<Law, CohesiveBrittleLaw<false>> ||
@@ -95,6 +128,7 @@ inline constexpr SimdLaw simd_law_of =
                        Law>)&&std::is_same_v<typename Law::State, CohesiveBrittleLaw<false>::State>&& std::
             is_same_v<typename Law::Constants, CohesiveBrittleLaw<false>::Constants>
         ? SimdLaw::Brittle
+    : std::is_same_v<Law, CohesiveBrittleLaw<true>> ? SimdLaw::BrittleMoments
     : (std::is_same_v<Law, ElastoplasticLaw> || std::is_base_of_v<ElastoplasticLaw, Law>)&&std::is_same_v<
           typename Law::State, ElastoplasticLaw::State>&& std::is_same_v<typename Law::Constants,
                                                                          ElastoplasticLaw::Constants>

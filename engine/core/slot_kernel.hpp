@@ -38,7 +38,9 @@ class SlotKernel {
     using Constants = typename Law::Constants;
     using State = typename Law::State;
     using Model = BondedModel<Law, Rotations>;
-    static constexpr bool kSimdCapable = simd_law_of<Law> != SimdLaw::None;
+    // The moment law's AVX-512 sweep needs rotations, which moments always have (bond_law_registry.cpp).
+    static constexpr bool kSimdCapable =
+        simd_law_of<Law> != SimdLaw::None && (Rotations || simd_law_of<Law> != SimdLaw::BrittleMoments);
 
     // Builds the slot layout; false when the bond list does not allow it (not sorted by (a, b), a < b).
     bool build_layout(std::size_t spheres, const std::vector<std::uint32_t>& a,
@@ -287,6 +289,9 @@ class SlotKernel {
                 simd::BondSweepStats st;
                 if constexpr (simd_law_of<Law> == SimdLaw::Brittle)
                     simd::brittle_bond_sweep(pass.ba, list, count, mask, want, own, own_t, own_entry, st);
+                else if constexpr (simd_law_of<Law> == SimdLaw::BrittleMoments)
+                    simd::brittle_moments_bond_sweep(pass.ba, list, count, mask, want, own, own_t, own_entry,
+                                                     st);
                 else
                     simd::elastoplastic_bond_sweep(pass.ba, list, count, mask, want, own, own_t, own_entry,
                                                    st);
@@ -358,6 +363,10 @@ class SlotKernel {
             ba.shear = states_.shear.data();
             ba.status = states_.status.data();
             if constexpr (simd_law_of<Law> == SimdLaw::Elastoplastic) ba.plastic = states_.plastic.data();
+            if constexpr (simd_law_of<Law> == SimdLaw::BrittleMoments) {
+                ba.bending = states_.bending.data();
+                ba.twist = states_.twist.data();
+            }
         }
         ba.dt = m.integ_.dt;
         sa.x = p.x.data();

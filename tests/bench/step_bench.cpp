@@ -34,6 +34,12 @@ const std::vector<bench::BenchCase>& cases() {
          {{"shape", "astm-d6693-iv"}, {"layers", 1}},
          "cohesive-brittle",
          true},
+        {"disc_1layer_moments",
+         "puncture",
+         {{"shape", "astm-d4833-disc"}, {"layers", 1}},
+         "cohesive-brittle",
+         true,
+         true},
     };
     return c;
 }
@@ -135,7 +141,7 @@ void BM_Triad(benchmark::State& state) {
 
 // Args: case, threads, kernel (0 reference, 1 scalar slot kernel, 2 simd).
 BENCHMARK(BM_Step)
-    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {1, 2}, {0, 2}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {1, 2}, {0, 2}})
     ->ArgsProduct({{0, 1, 5, 6}, {1}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -18,6 +18,7 @@ struct BenchCase {
     nlohmann::json specimen;
     std::string bond_law = "cohesive-brittle";  // "elastoplastic": the pre-yield extension below
     bool rotations = false;                     // parameters.rotations (the paper's runs block them)
+    bool moments = false;                       // moment_transfer, rolling and twisting beta 0.5
 };
 
 inline Material table3_material() {
@@ -54,7 +55,11 @@ inline Prepared prepare(const BenchCase& c, int threads, BondKernel kernel = Bon
     o.kernel = kernel;
     o.probe = c.kind == "puncture";
     Material m = c.bond_law == "elastoplastic" ? elastoplastic_material() : table3_material();
-    m.rotations = c.rotations;
+    m.rotations = c.rotations || c.moments;
+    if (c.moments) {
+        m.moment_transfer = true;
+        m.rolling_stiffness_beta = m.twisting_stiffness_beta = 0.5;
+    }
     p.sim = make_simulation(m, p.spec, o);
     // A loaded state: pull the moving grip / push the probe a little so bonds carry force.
     if (o.probe) {

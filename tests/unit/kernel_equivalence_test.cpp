@@ -149,14 +149,8 @@ TEST_P(KernelEquivalence, FastKernelsEqualTheReferenceBitForBit) {
         EXPECT_EQ(t.broken, ref.broken) << t.kernel;
         if (k == BondKernel::Simd) simd = t;
     }
-    // Which kernel ran: the AVX-512 bond kernels for every law but moment transfer, which has the AVX-512
-    // sums only, with rotations blocked or free.
-    if (!simd_kernels_supported())
-        EXPECT_EQ(simd.kernel, "scalar");
-    else if (c.law == "cohesive-brittle+moments")
-        EXPECT_EQ(simd.kernel, "simd-sum");
-    else
-        EXPECT_EQ(simd.kernel, "simd");
+    // Which kernel ran: the AVX-512 bond kernels for every law, rotations blocked or free.
+    EXPECT_EQ(simd.kernel, simd_kernels_supported() ? "simd" : "scalar");
 }
 
 std::vector<LawCase> law_cases() {
