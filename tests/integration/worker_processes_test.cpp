@@ -152,7 +152,11 @@ TEST(WorkerProcesses, KillingTheDaemonTakesItsWorkersDownAndTheRestartRunsTheJob
         Daemon d(dir, {"--workers", "1"});
         d.start();
         ASSERT_TRUE(d.wait_healthy());
-        id = submit(d, small_tensile("orphan?", 5));
+        // Slow enough to be killed mid-run (about 4 s alone), short enough that the rerun is quick.
+        json job = small_tensile("orphan?", 5);
+        job["loading"]["max_strain"] = 0.05;
+        job["numerics"]["snapshot_strains"] = {0.01};
+        id = submit(d, job);
         ASSERT_EQ(wait_status(d.client(), id, "running", std::chrono::seconds(20))["status"], "running");
         const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
         while (live_workers(id) == 0 && std::chrono::steady_clock::now() < until)
