@@ -126,6 +126,12 @@ GMDEM_AVX512 inline Vec8 cross8(const Vec8& a, const Vec8& b) {
             _mm512_sub_pd(_mm512_mul_pd(a.x, b.y), _mm512_mul_pd(a.y, b.x))};
 }
 
+// rotate_into_current_plane's step (contact_kinematics.hpp): v -= cross(v, axis).
+GMDEM_AVX512 inline void rotate8(Vec8& v, const Vec8& axis) {
+    const Vec8 r = cross8(v, axis);
+    v = {_mm512_sub_pd(v.x, r.x), _mm512_sub_pd(v.y, r.y), _mm512_sub_pd(v.z, r.z)};
+}
+
 // YADE cundallDamping2nd as integrate_sphere (leapfrog_integrator.hpp): a (1 - lambda sign(a (v + (0.5 dt)
 // a))).
 GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m512d lambda) {
@@ -572,17 +578,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                            _mm512_load_pd(shear + v0[g] + 16)};
         Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
         GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
-        GMDEM_EACH {
-            const Vec8 rot = cross8(s[g], tilt[g]);
-            s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y), _mm512_sub_pd(s[g].z, rot.z)};
-        }
-        if constexpr (Rot) {
-            GMDEM_EACH {
-                const Vec8 rot = cross8(s[g], twist[g]);
-                s[g] = {_mm512_sub_pd(s[g].x, rot.x), _mm512_sub_pd(s[g].y, rot.y),
-                        _mm512_sub_pd(s[g].z, rot.z)};
-            }
-        }
+        GMDEM_EACH rotate8(s[g], tilt[g]);
+        if constexpr (Rot) GMDEM_EACH rotate8(s[g], twist[g]);
         GMDEM_EACH {
             const __m512d ks = c8(g).ks;
             s[g] = {_mm512_sub_pd(s[g].x, _mm512_mul_pd(dus[g].x, ks)),
@@ -604,10 +601,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 mt[g] = {_mm512_load_pd(a.twist + v), _mm512_load_pd(a.twist + v + 8),
                          _mm512_load_pd(a.twist + v + 16)};
                 for (Vec8* m : {&mb[g], &mt[g]}) {
-                    Vec8 r1 = cross8(*m, tilt[g]);
-                    *m = {_mm512_sub_pd(m->x, r1.x), _mm512_sub_pd(m->y, r1.y), _mm512_sub_pd(m->z, r1.z)};
-                    r1 = cross8(*m, twist[g]);
-                    *m = {_mm512_sub_pd(m->x, r1.x), _mm512_sub_pd(m->y, r1.y), _mm512_sub_pd(m->z, r1.z)};
+                    rotate8(*m, tilt[g]);
+                    rotate8(*m, twist[g]);
                 }
                 const Vec8 rel_w = {_mm512_sub_pd(wb[g].x, wa[g].x), _mm512_sub_pd(wb[g].y, wa[g].y),
                                     _mm512_sub_pd(wb[g].z, wa[g].z)};
@@ -932,33 +927,26 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
             }
         }
         const std::int32_t xi = a.cross_index == nullptr ? -1 : a.cross_index[c];
-        for (std::size_t r = 0; r < S; ++r) {
-            const double* e = own + (own_entry[ci] * S + r) * 24;
+        // Own slot r's entry of own (forces) or own_t (torques), the cross bonds' in their lanes, added to
+        // the sum.
+        auto add_own = [&](__m512d& x, __m512d& y, __m512d& z, const double* own_arr, const double* cross_arr,
+                           std::size_t r) GMDEM_AVX512 {
+            const double* e = own_arr + (own_entry[ci] * S + r) * 24;
             __m512d ox = _mm512_load_pd(e), oy = _mm512_load_pd(e + 8), oz = _mm512_load_pd(e + 16);
             if (xi >= 0) {
                 const __mmask8 m = a.cross_mask[c * S + r];
-                const double* x = a.cross_f + (static_cast<std::size_t>(xi) * S + r) * 24;
-                ox = _mm512_mask_load_pd(ox, m, x);
-                oy = _mm512_mask_load_pd(oy, m, x + 8);
-                oz = _mm512_mask_load_pd(oz, m, x + 16);
+                const double* cx = cross_arr + (static_cast<std::size_t>(xi) * S + r) * 24;
+                ox = _mm512_mask_load_pd(ox, m, cx);
+                oy = _mm512_mask_load_pd(oy, m, cx + 8);
+                oz = _mm512_mask_load_pd(oz, m, cx + 16);
             }
-            sx = _mm512_add_pd(sx, ox);
-            sy = _mm512_add_pd(sy, oy);
-            sz = _mm512_add_pd(sz, oz);
-            if constexpr (Rot) {
-                const double* t = own_t + (own_entry[ci] * S + r) * 24;
-                __m512d tx = _mm512_load_pd(t), ty = _mm512_load_pd(t + 8), tz = _mm512_load_pd(t + 16);
-                if (xi >= 0) {
-                    const __mmask8 m = a.cross_mask[c * S + r];
-                    const double* x = a.cross_t + (static_cast<std::size_t>(xi) * S + r) * 24;
-                    tx = _mm512_mask_load_pd(tx, m, x);
-                    ty = _mm512_mask_load_pd(ty, m, x + 8);
-                    tz = _mm512_mask_load_pd(tz, m, x + 16);
-                }
-                qx = _mm512_add_pd(qx, tx);
-                qy = _mm512_add_pd(qy, ty);
-                qz = _mm512_add_pd(qz, tz);
-            }
+            x = _mm512_add_pd(x, ox);
+            y = _mm512_add_pd(y, oy);
+            z = _mm512_add_pd(z, oz);
+        };
+        for (std::size_t r = 0; r < S; ++r) {
+            add_own(sx, sy, sz, own, a.cross_f, r);
+            if constexpr (Rot) add_own(qx, qy, qz, own_t, a.cross_t, r);
         }
         if (a.extra) {  // then the probe's force, as the reference adds it to the bond sum
             const __mmask8 m = static_cast<__mmask8>(
@@ -987,36 +975,27 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         const __mmask8 kinematic = static_cast<__mmask8>(go & ~free);
         __m512d vx = _mm512_maskz_loadu_pd(live, a.vx + i0), vy = _mm512_maskz_loadu_pd(live, a.vy + i0),
                 vz = _mm512_maskz_loadu_pd(live, a.vz + i0);
+        // A free sphere's velocity (or spin) component from its force (torque) f: a = f inv - c v, damped,
+        // v += a dt.
+        auto advance = [&](__m512d& v, __m512d f, __m512d inv) GMDEM_AVX512 {
+            __m512d acc = _mm512_sub_pd(_mm512_mul_pd(f, inv), _mm512_mul_pd(c_visc, v));
+            if (damping) acc = damp8(acc, v, half_dt, lambda);
+            v = _mm512_mask_add_pd(v, free, v, _mm512_mul_pd(acc, dt));
+        };
         if (free) {
             const __m512d im = _mm512_maskz_loadu_pd(live, a.inv_mass + i0);
-            __m512d ax = _mm512_sub_pd(_mm512_mul_pd(sx, im), _mm512_mul_pd(c_visc, vx));
-            __m512d ay = _mm512_sub_pd(_mm512_mul_pd(sy, im), _mm512_mul_pd(c_visc, vy));
-            __m512d az = _mm512_sub_pd(_mm512_mul_pd(sz, im), _mm512_mul_pd(c_visc, vz));
-            if (damping) {
-                ax = damp8(ax, vx, half_dt, lambda);
-                ay = damp8(ay, vy, half_dt, lambda);
-                az = damp8(az, vz, half_dt, lambda);
-            }
-            vx = _mm512_mask_add_pd(vx, free, vx, _mm512_mul_pd(ax, dt));
-            vy = _mm512_mask_add_pd(vy, free, vy, _mm512_mul_pd(ay, dt));
-            vz = _mm512_mask_add_pd(vz, free, vz, _mm512_mul_pd(az, dt));
+            advance(vx, sx, im);
+            advance(vy, sy, im);
+            advance(vz, sz, im);
         }
         if constexpr (Rot) {  // the same for the spin: free spheres from their torque, kinematic ones stop
             __m512d wx = _mm512_maskz_loadu_pd(live, a.wx + i0), wy = _mm512_maskz_loadu_pd(live, a.wy + i0),
                     wz = _mm512_maskz_loadu_pd(live, a.wz + i0);
             if (free) {
                 const __m512d ii = _mm512_maskz_loadu_pd(live, a.inv_inertia + i0);
-                __m512d bx = _mm512_sub_pd(_mm512_mul_pd(qx, ii), _mm512_mul_pd(c_visc, wx));
-                __m512d by = _mm512_sub_pd(_mm512_mul_pd(qy, ii), _mm512_mul_pd(c_visc, wy));
-                __m512d bz = _mm512_sub_pd(_mm512_mul_pd(qz, ii), _mm512_mul_pd(c_visc, wz));
-                if (damping) {
-                    bx = damp8(bx, wx, half_dt, lambda);
-                    by = damp8(by, wy, half_dt, lambda);
-                    bz = damp8(bz, wz, half_dt, lambda);
-                }
-                wx = _mm512_mask_add_pd(wx, free, wx, _mm512_mul_pd(bx, dt));
-                wy = _mm512_mask_add_pd(wy, free, wy, _mm512_mul_pd(by, dt));
-                wz = _mm512_mask_add_pd(wz, free, wz, _mm512_mul_pd(bz, dt));
+                advance(wx, qx, ii);
+                advance(wy, qy, ii);
+                advance(wz, qz, ii);
             }
             wx = _mm512_mask_mov_pd(wx, kinematic, zero);
             wy = _mm512_mask_mov_pd(wy, kinematic, zero);

@@ -10,6 +10,7 @@
 #include "engine/core/bond_law_elastoplastic.hpp"
 #include "engine/core/bond_status.hpp"
 #include "engine/core/slot_layout.hpp"
+#include "engine/core/vec3.hpp"
 
 namespace gmdem {
 
@@ -26,6 +27,18 @@ struct SlotStates {
     std::size_t memory_bytes() const { return s.capacity() * sizeof(State); }
 };
 
+// Slot i's 3-vector in an array of the layout's [chunk][slot][x|y|z][lane] order.
+inline Vec3 slot_vec3(const KernelVector<double>& a, std::size_t i) {
+    const std::size_t v = SlotLayout::vec3_of_slot(i);
+    return {a[v], a[v + 8], a[v + 16]};
+}
+inline void set_slot_vec3(KernelVector<double>& a, std::size_t i, const Vec3& x) {
+    const std::size_t v = SlotLayout::vec3_of_slot(i);
+    a[v] = x.x;
+    a[v + 8] = x.y;
+    a[v + 16] = x.z;
+}
+
 // The shear history and status of a slot, as the AVX-512 kernels read them.
 struct SlotShearStatus {
     KernelVector<double> shear;
@@ -36,16 +49,12 @@ struct SlotShearStatus {
     }
     template <class State>
     void get(std::size_t i, State& st) const {
-        const std::size_t v = SlotLayout::vec3_of_slot(i);
-        st.shear_force = {shear[v], shear[v + 8], shear[v + 16]};
+        st.shear_force = slot_vec3(shear, i);
         st.status = static_cast<BondStatus>(status[i]);
     }
     template <class State>
     void set(std::size_t i, const State& st) {
-        const std::size_t v = SlotLayout::vec3_of_slot(i);
-        shear[v] = st.shear_force.x;
-        shear[v + 8] = st.shear_force.y;
-        shear[v + 16] = st.shear_force.z;
+        set_slot_vec3(shear, i, st.shear_force);
         status[i] = static_cast<std::uint8_t>(st.status);
     }
     std::size_t memory_bytes() const { return shear.capacity() * sizeof(double) + status.capacity(); }
@@ -97,20 +106,14 @@ struct SlotStates<CohesiveBrittleLaw<true>::State> : SlotShearStatus {
     State get(std::size_t i) const {
         State st;
         SlotShearStatus::get(i, st);
-        const std::size_t v = SlotLayout::vec3_of_slot(i);
-        st.moment_bending = {bending[v], bending[v + 8], bending[v + 16]};
-        st.moment_twist = {twist[v], twist[v + 8], twist[v + 16]};
+        st.moment_bending = slot_vec3(bending, i);
+        st.moment_twist = slot_vec3(twist, i);
         return st;
     }
     void set(std::size_t i, const State& st) {
         SlotShearStatus::set(i, st);
-        const std::size_t v = SlotLayout::vec3_of_slot(i);
-        bending[v] = st.moment_bending.x;
-        bending[v + 8] = st.moment_bending.y;
-        bending[v + 16] = st.moment_bending.z;
-        twist[v] = st.moment_twist.x;
-        twist[v + 8] = st.moment_twist.y;
-        twist[v + 16] = st.moment_twist.z;
+        set_slot_vec3(bending, i, st.moment_bending);
+        set_slot_vec3(twist, i, st.moment_twist);
     }
     std::size_t memory_bytes() const {
         return SlotShearStatus::memory_bytes() + (bending.capacity() + twist.capacity()) * sizeof(double);

@@ -16,10 +16,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-json small_tensile(const std::string& label, double speed_mm_s = 500) {
+// max_strain > 0: pulled only that far (the snapshot at 0.01), a shorter job.
+json small_tensile(const std::string& label, double speed_mm_s = 500, double max_strain = 0) {
     json j = example_job("tensile-small");
     j["label"] = label;
     j["loading"]["numerical_speed_mm_s"] = speed_mm_s;
+    if (max_strain > 0) {
+        j["loading"]["max_strain"] = max_strain;
+        j["numerics"]["snapshot_strains"] = {0.01};
+    }
     return j;
 }
 
@@ -100,10 +105,7 @@ TEST(WorkerProcesses, AJobPastItsTimeLimitFailsAloneWithThatReason) {
     // 3 s is about 25 times what the short job needs alone, so a loaded machine does not fail it too.
     DaemonFixture f({"--workers", "2", "--job-timeout", "3"}, "gmdem-workers-time");
     const std::string slow = submit(f.daemon, small_tensile("slow", 2));
-    json short_job = small_tensile("fast", 500);
-    short_job["loading"]["max_strain"] = 0.02;
-    short_job["numerics"]["snapshot_strains"] = {0.01};
-    const std::string fast = submit(f.daemon, short_job);
+    const std::string fast = submit(f.daemon, small_tensile("fast", 500, 0.02));
     const json ended = wait_status(f.daemon.client(), slow, "succeeded,failed", std::chrono::seconds(60));
     ASSERT_EQ(ended["status"], "failed") << ended.dump();
     EXPECT_EQ(ended["problem"]["type"], "urn:gmdem:problem:time-limit");
@@ -153,10 +155,7 @@ TEST(WorkerProcesses, KillingTheDaemonTakesItsWorkersDownAndTheRestartRunsTheJob
         d.start();
         ASSERT_TRUE(d.wait_healthy());
         // Slow enough to be killed mid-run (about 4 s alone), short enough that the rerun is quick.
-        json job = small_tensile("orphan?", 5);
-        job["loading"]["max_strain"] = 0.05;
-        job["numerics"]["snapshot_strains"] = {0.01};
-        id = submit(d, job);
+        id = submit(d, small_tensile("orphan?", 5, 0.05));
         ASSERT_EQ(wait_status(d.client(), id, "running", std::chrono::seconds(20))["status"], "running");
         const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
         while (live_workers(id) == 0 && std::chrono::steady_clock::now() < until)
