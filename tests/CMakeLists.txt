@@ -44,7 +44,7 @@ if(TARGET gmdemd AND TARGET gmdem)
   add_test(NAME slurm_executor
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_executor.py -v
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(slurm_executor PROPERTIES TIMEOUT 900 LABELS slurm COST 1000
+  set_tests_properties(slurm_executor PROPERTIES TIMEOUT 900 LABELS slurm RUN_SERIAL TRUE
     ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
 endif()
 
