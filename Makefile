@@ -10,7 +10,7 @@ LISTEN ?= 127.0.0.1:8080
 DATA_DIR ?= ./var
 CTEST_JOBS ?= $(JOBS)
 
-.PHONY: deps build test test-asan bench serve validate crosscheck figures fuzz format format-check clean
+.PHONY: deps build test test-asan bench serve validate crosscheck crosscheck-specimens figures fuzz format format-check clean
 
 deps:
 	@scripts/install-deps
@@ -48,6 +48,11 @@ validate: build
 crosscheck: build
 	@scripts/install-deps --with-yade
 	tests/crosscheck/run-crosscheck $(BUILD_DIR)
+
+# The paper's 1-layer Type IV and D4833 disc in both codes, rotations blocked and free (about an hour).
+crosscheck-specimens: build
+	@scripts/install-deps --with-yade
+	tests/crosscheck/run-crosscheck $(BUILD_DIR) --specimens --work $(BUILD_DIR)/crosscheck-specimens
 
 # ParaView (scripts/install-deps --with-paraview): its readers open a result's XDMF sidecar (the one test that
 # needs ParaView), then pvbatch renders the docs' force-network picture from the paper's 1-layer Type IV run

@@ -115,7 +115,7 @@ int write_specimen(const std::string& in, const std::string& out_path) {
     const specimen::Specimen s = specimen::build_specimen(job.at("kind"), job.at("specimen"));
     std::ofstream f(out_path);
     f.precision(17);
-    f << "# x_m,y_m,z_m,radius_m,tag (0 free, 1 fixed grip, 2 moving grip); bonds " << s.bonds()
+    f << "# x_m,y_m,z_m,radius_m,tag (0 free, 1 fixed grip, 2 moving grip, 3 clamped); bonds " << s.bonds()
       << "; gauge_length_m " << s.gauge_length << "\n";
     for (std::size_t i = 0; i < s.size(); ++i)
         f << s.x[i] << "," << s.y[i] << "," << s.z[i] << "," << s.radius[i] << ","

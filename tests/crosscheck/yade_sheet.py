@@ -1,6 +1,8 @@
 # The bonded sheet both YADE scripts build (yade_strip.py, yade_speed.py): CohFrictMat with fragile bonds and
 # CASE's Table 3 values, and gmdem's spheres from SPECIMEN.csv (x, y, z, radius, tag: 0 free, 1 fixed grip,
-# 2 moving grip). Grip spheres are kinematic; free spheres have their rotations blocked (the paper's setting).
+# 2 moving grip, 3 clamped disc ring). Grip spheres are kinematic; free spheres have their rotations blocked (the paper's setting,
+# gmdem's rotations: false) unless CASE has "rotations": true (YADE's default for spheres; gmdem's rotations:
+# true with moment_transfer: false, since momentRotationLaw is off).
 import math
 
 from yade import O
@@ -23,9 +25,9 @@ def load_sheet(cfg, spec_path):
         tag = int(tag)
         bid = O.bodies.append(sphere((float(x), float(y), float(z)), float(r), material=mat, fixed=(tag != 0)))
         if tag == 0:
-            O.bodies[bid].state.blockedDOFs = "XYZ"
+            O.bodies[bid].state.blockedDOFs = "" if cfg.get("rotations", False) else "XYZ"
             free.append(bid)
-        elif tag == 1:
+        elif tag in (1, 3):
             fixed.append(bid)
         else:
             moving.append(bid)
