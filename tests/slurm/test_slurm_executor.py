@@ -169,6 +169,8 @@ class SlurmExecutor(unittest.TestCase):
         self.daemons = []
 
     def tearDown(self):
+        if self._failed():
+            self._print_slurm_state()
         for d in self.daemons:
             d.stop()
         # Nothing of this test may be left in Slurm for the next one.
@@ -177,6 +179,26 @@ class SlurmExecutor(unittest.TestCase):
         while live_slurm_jobs() and time.monotonic() < deadline:
             time.sleep(0.1)
         shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def _failed(self) -> bool:
+        result = self._outcome.result
+        mine = [t for t, _ in getattr(result, "failures", []) + getattr(result, "errors", [])]
+        return any(t is self for t in mine) or any(e for _, e in getattr(self._outcome, "errors", []))
+
+    def _print_slurm_state(self):
+        """What Slurm and the daemons saw, for a case that failed: the cluster folder goes at the end."""
+        out = [f"==== Slurm state after {self._testMethodName}"]
+        for cmd in (["squeue", "-t", "all", "-o", "%i|%j|%T|%r|%V|%S"], ["sinfo", "-R"], ["scontrol", "show", "node"]):
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+            out += ["$ " + " ".join(cmd), r.stdout + r.stderr]
+        logs = [os.path.join(BASE, "log", f) for f in ("slurmctld.log", "slurmd.log")]
+        for path in logs + [os.path.join(d.data_dir, "gmdemd.log") for d in self.daemons]:
+            try:
+                with open(path, encoding="utf-8", errors="replace") as f:
+                    out += [f"---- last lines of {path}"] + f.read().splitlines()[-80:]
+            except OSError as e:
+                out.append(f"---- {path}: {e}")
+        print("\n".join(out), file=sys.stderr, flush=True)
 
     def daemon(self, name: str, *extra: str, env: dict | None = None, executor: str = "slurm") -> Daemon:
         d = Daemon(os.path.join(self.tmp, name), *extra, env=env, executor=executor)
