@@ -2,14 +2,15 @@
 #
 # The ASTM D4833 disc of SPECIMEN.csv (gmdem's spheres: free inside the opening, the clamp ring kinematic at
 # rest; bonds found by setCohesionNow on the first step, as yade_strip.py) punctured by a flat-ended rod made
-# of YADE facets: geom.facetCylinder's bottom cap only (wallMask 2), a fan of CASE's segments triangles whose
-# rim vertices lie on the rod's radius, face starting at the sheet's top (max z + r, gmdem's start) and moving
-# down at constant speed, imposed after the first force computation as gmdem does. No side facets: before the
-# peak no sphere centre rises above the face plane (counted below), and a side facet would double every contact
-# on the rim edge (both facets' closest point is the same edge point). The probe material is a non-cohesive
-# CohFrictMat of CASE's probe_young_Pa and friction 0, so YADE's facet-sphere stiffness is
-# 2 Ea (2r) E r / (Ea 2r + E r) (Ig2_Facet_Sphere_ScGeom gives the facet radius1 = 2r); the driver gives gmdem
-# the same value as probe.stiffness_factor.
+# of YADE facets: a cap whose probe_segments rim vertices lie on the rod's radius, cut into triangles as
+# geom.facetCylinder's bottom cap does (probe_cap "fan", every triangle meeting at the centre) or between rim
+# vertices only ("zigzag"); face starting at the sheet's top (max z + r, gmdem's start) and moving down at
+# constant speed, imposed after the first force computation as gmdem does. No side facets: before the peak no
+# sphere centre rises above the face plane (counted below), and a side facet would double every contact on the
+# rim edge (both facets' closest point is the same edge point). The probe material is steel of CASE's
+# probe_young_Pa and friction 0, so YADE's facet-sphere stiffness is 2 Ea (2r) E r / (Ea 2r + E r)
+# (Ig2_Facet_Sphere_ScGeom gives the facet radius1 = 2r); the driver gives gmdem the same value as
+# probe.stiffness_factor.
 #
 # Recorded like gmdem's loading loop (engine/protocol/loading.cpp): after each step the probe force is the z
 # force the spheres put on the facets (from the positions at the start of the step), the travel is how far
@@ -35,11 +36,41 @@ free, fixed, moving = load_sheet(cfg, spec_path)
 top = max(O.bodies[b].state.pos[2] + O.bodies[b].shape.radius for b in free + fixed)
 R = cfg["probe_radius_m"]
 height = 2 * R
-steel = O.materials.append(CohFrictMat(young=cfg["probe_young_Pa"], poisson=cfg["alpha"], density=7850,
-                                       frictionAngle=0, isCohesive=False, momentRotationLaw=False))
-probe = O.bodies.append(geom.facetCylinder(center=(cfg["probe_axis_m"][0], cfg["probe_axis_m"][1], top + height / 2),
-                                           radius=R, height=height, segmentsNumber=cfg["probe_segments"],
-                                           wallMask=2, material=steel, fixed=True))
+# probe_law "cohfrict" (default): a non-cohesive CohFrictMat under the bonds' Law2_ScGeom6D_CohFrictPhys_
+# CohesionMoment, whose normal force keeps a plastic offset unp after a contact opens (Fn = Kn (un - unp));
+# "cundall-strack": a FrictMat probe, FrictPhys under Law2_ScGeom_FrictPhys_CundallStrack (Fn = Kn un while
+# un > 0, gmdem's penalty).
+if cfg.get("probe_law", "cohfrict") == "cohfrict":
+    steel = O.materials.append(CohFrictMat(young=cfg["probe_young_Pa"], poisson=cfg["alpha"], density=7850,
+                                           frictionAngle=0, isCohesive=False, momentRotationLaw=False))
+else:
+    steel = O.materials.append(FrictMat(young=cfg["probe_young_Pa"], poisson=cfg["alpha"], density=7850,
+                                        frictionAngle=0))
+if cfg.get("probe_cap", "fan") == "fan":
+    probe = O.bodies.append(geom.facetCylinder(center=(cfg["probe_axis_m"][0], cfg["probe_axis_m"][1], top + height / 2),
+                                               radius=R, height=height, segmentsNumber=cfg["probe_segments"],
+                                               wallMask=2, material=steel, fixed=True))
+else:
+    # "zigzag": the same rim polygon cut into triangles between rim vertices only, so that no vertex lies inside
+    # the face (the fan's centre vertex belongs to every triangle: a sphere near it touches all of them).
+    n = cfg["probe_segments"]
+    rim = [Vector3(cfg["probe_axis_m"][0] + R * math.cos(2 * math.pi * k / n),
+                   cfg["probe_axis_m"][1] + R * math.sin(2 * math.pi * k / n), top) for k in range(n)]
+    lo, hi, tris = 0, n - 1, []
+    while hi - lo >= 2:
+        tris.append((rim[lo], rim[lo + 1], rim[hi]))
+        lo += 1
+        if hi - lo >= 2:
+            tris.append((rim[lo], rim[hi - 1], rim[hi]))
+            hi -= 1
+    if cfg.get("probe_side", False):
+        # the rod's side too, from the rim up (a diagnostic: a sphere on the rim edge then touches a cap and a
+        # side facet at the same edge point, twice the force)
+        up = [v + Vector3(0, 0, height) for v in rim]
+        for k in range(n):
+            j = (k + 1) % n
+            tris += [(rim[k], rim[j], up[j]), (rim[k], up[j], up[k])]
+    probe = O.bodies.append([utils.facet(t, material=steel, fixed=True) for t in tris])
 probe_set = set(probe)
 z0 = O.bodies[probe[0]].state.pos[2]
 ax, ay = cfg["probe_axis_m"]
@@ -74,8 +105,8 @@ def probe_contacts():
 
 
 def sphere_bonds_intact():
-    return sum(1 for i in O.interactions if i.isReal and not i.phys.cohesionBroken
-               and i.id1 not in probe_set and i.id2 not in probe_set)
+    return sum(1 for i in O.interactions if i.isReal and i.id1 not in probe_set and i.id2 not in probe_set
+               and not i.phys.cohesionBroken)
 
 
 def record():
@@ -84,7 +115,7 @@ def record():
         st["bonds"] = sphere_bonds_intact()
         res["bonds"] = st["bonds"]
     force = sum(O.forces.f(f)[2] for f in probe)
-    face = O.bodies[probe[0]].state.pos[2]  # every cap facet's centroid lies in the face plane
+    face = O.bodies[probe[0]].state.pos[2]  # the first facet is a cap facet, whose centroid lies in the face plane
     travel = z0 - face
     if force > res["peak_force_N"]:
         res["peak_force_N"], res["travel_at_peak_m"], res["step_at_peak"] = force, travel, it
@@ -123,8 +154,9 @@ O.engines = [
     ForceResetter(),
     InsertionSortCollider([bo1, Bo1_Facet_Aabb()]),
     InteractionLoop([ig2, Ig2_Facet_Sphere_ScGeom6D()],
-                    [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)],
-                    [law]),
+                    [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False),
+                     Ip2_FrictMat_FrictMat_FrictPhys()],
+                    [law, Law2_ScGeom_FrictPhys_CundallStrack()]),
     starter,
     NewtonIntegrator(damping=cfg["local_damping"]),
     PyRunner(command="record()", iterPeriod=1, initRun=True),

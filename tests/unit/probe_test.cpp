@@ -37,6 +37,21 @@ TEST(ProbeGeometry, OffTheChamferAlongItsNormal) {
     EXPECT_NEAR(d.outward.z, -1 / std::sqrt(2.0), 1e-12);
 }
 
+TEST(ProbeGeometry, WithoutAChamferTheCornerIsSharp) {
+    // chamfer 0, the rod YADE's facets build: below and outside the rim the nearest point is the rim itself,
+    // so the distance is the hypotenuse to the corner and the normal points from the corner to the point.
+    const ProbeGeometry sharp{4e-3, 0.0, 0, 0};
+    const auto d = probe_distance(sharp, 0.0, {4e-3 + 0.3e-3, 0, -0.4e-3});
+    EXPECT_NEAR(d.signed_distance, 0.5e-3, 1e-15);
+    EXPECT_NEAR(d.outward.x, 0.6, 1e-12);
+    EXPECT_NEAR(d.outward.z, -0.8, 1e-12);
+    // Under the face right up to the rim the face is flat (with the 0.8 mm chamfer this point is off its
+    // cone, 0.05 mm inside the rim).
+    const auto f = probe_distance(sharp, 0.0, {0, 3.95e-3, -0.1e-3});
+    EXPECT_NEAR(f.signed_distance, 0.1e-3, 1e-15);
+    EXPECT_NEAR(f.outward.z, -1.0, 1e-12);
+}
+
 TEST(ProbeGeometry, InsideIsNegative) {
     const auto d = probe_distance(kProbe, 0.0, {0, 0, 0.2e-3});
     EXPECT_NEAR(d.signed_distance, -0.2e-3, 1e-15);
