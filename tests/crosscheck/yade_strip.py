@@ -1,11 +1,13 @@
-# YADE side of the strip cross-check: run by `yade -j 1 -n -x yade_strip.py CASE.json SPECIMEN.csv OUT.json`.
+# YADE side of the tensile cross-checks (the strip, the paper's Type IV): run by
+# `yade -j 1 -n -x yade_strip.py CASE.json SPECIMEN.csv OUT.json`.
 #
-# A one-layer strip of bonded spheres (hexagonal packing) with gmdem's protocol: the spheres of SPECIMEN.csv
+# A one-layer specimen of bonded spheres (hexagonal packing) with gmdem's protocol: the spheres of SPECIMEN.csv
 # (written by crosscheck_gmdem from the same job file gmdem runs, so the lattice and the grip zones are the
 # same sphere for sphere) are bonded where they touch (setCohesionNow in the first step); grip spheres move
 # rigidly (blockedDOFs xyzXYZ; the moving grip at constant speed along +x, imposed after the first force
 # computation as in gmdem and yade_pair.py, the other grip at rest); free spheres have their rotations blocked
-# (blockedDOFs XYZ: the paper restricts rotations) and Cundall local damping (NewtonIntegrator.damping).
+# (blockedDOFs XYZ: the paper restricts rotations) unless CASE's rotations is true, and Cundall local damping
+# (NewtonIntegrator.damping).
 # The time step is gmdem's (given in CASE.json); avoid_granular_ratcheting sets
 # Ig2_Sphere_Sphere_ScGeom6D.avoidGranularRatcheting (YADE's default True; see yade_pair.py).
 #
