@@ -5,9 +5,9 @@
 # of YADE facets: a cap whose probe_segments rim vertices lie on the rod's radius, cut into triangles as
 # geom.facetCylinder's bottom cap does (probe_cap "fan", every triangle meeting at the centre) or between rim
 # vertices only ("zigzag"); face starting at the sheet's top (max z + r, gmdem's start) and moving down at
-# constant speed, imposed after the first force computation as gmdem does. No side facets: before the peak no
-# sphere centre rises above the face plane (counted below), and a side facet would double every contact on the
-# rim edge (both facets' closest point is the same edge point). The probe material is steel of CASE's
+# constant speed, imposed after the first force computation as gmdem does. No side facets unless probe_side:
+# a side facet would double every contact on the rim edge (both facets' closest point is the same edge point);
+# the centres that rise beside the rod, where gmdem's rod has a side, are counted below. The probe material is steel of CASE's
 # probe_young_Pa and friction 0, so YADE's facet-sphere stiffness is 2 Ea (2r) E r / (Ea 2r + E r)
 # (Ig2_Facet_Sphere_ScGeom gives the facet radius1 = 2r); the driver gives gmdem the same value as
 # probe.stiffness_factor.
@@ -23,10 +23,9 @@ import json
 import math
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: argv[0] is this script
-from yade_sheet import load_sheet  # noqa: E402
+from yade_sheet import load_sheet, past_the_peak, run_loading  # noqa: E402
 from yade import geom  # noqa: E402
 
 cfg = json.load(open(sys.argv[1]))
@@ -132,9 +131,7 @@ def record():
             if p[2] > face and dx * dx + dy * dy < (R + O.bodies[b].shape.radius) ** 2:
                 above += 1
         res["curve"].append([it, travel, force, nb, ke, ee, sum(len(v) for v in per.values()), excess, above])
-        if (res["peak_force_N"] > 0 and nb > 0 and it > res["step_at_peak"]
-                and force < cfg["stop_force_fraction"] * res["peak_force_N"]
-                and travel > res["travel_at_peak_m"] + 0.01 * cfg["max_travel_m"]):
+        if past_the_peak(cfg, res, it, travel, force, nb):
             res["stop_reason"] = "force dropped below %g of the peak" % cfg["stop_force_fraction"]
             st["stop"] = True
     if travel >= cfg["max_travel_m"]:
@@ -146,32 +143,9 @@ def record():
         O.pause()
 
 
-bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=1.01)
-ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.01,
-                                 avoidGranularRatcheting=cfg["avoid_granular_ratcheting"])
-starter = PyRunner(command="start()", iterPeriod=1, initRun=True)
-O.engines = [
-    ForceResetter(),
-    InsertionSortCollider([bo1, Bo1_Facet_Aabb()]),
-    InteractionLoop([ig2, Ig2_Facet_Sphere_ScGeom6D()],
-                    [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False),
-                     Ip2_FrictMat_FrictMat_FrictPhys()],
-                    [law, Law2_ScGeom_FrictPhys_CundallStrack()]),
-    starter,
-    NewtonIntegrator(damping=cfg["local_damping"]),
-    PyRunner(command="record()", iterPeriod=1, initRun=True),
-]
-O.dt = cfg["dt_s"]
-t0 = time.time()
-O.run(1, True)
-bo1.aabbEnlargeFactor = -1
-ig2.interactionDetectionFactor = 1
-O.run(cfg["max_steps"] - 1, True)
-res["wall_seconds"] = time.time() - t0
-res.setdefault("steps", O.iter)
+run_loading(cfg, res, law, bounders=[Bo1_Facet_Aabb()], ig2s=[Ig2_Facet_Sphere_ScGeom6D()],
+            ip2s=[Ip2_FrictMat_FrictMat_FrictPhys()], law2s=[Law2_ScGeom_FrictPhys_CundallStrack()])
 res.setdefault("broken_bonds", st["bonds"] - sphere_bonds_intact())
 res["particles"] = len(free) + len(fixed)
-res["yade_version"] = yade.config.version
-res["avoid_granular_ratcheting"] = ig2.avoidGranularRatcheting
 res["rotations"] = cfg.get("rotations", False)
 json.dump(res, open(out_path, "w"))

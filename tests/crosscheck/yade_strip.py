@@ -20,10 +20,9 @@ import json
 import math
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))  # yade -x: argv[0] is this script
-from yade_sheet import load_sheet  # noqa: E402
+from yade_sheet import load_sheet, past_the_peak, run_loading  # noqa: E402
 
 cfg = json.load(open(sys.argv[1]))
 spec_path, out_path = sys.argv[2], sys.argv[3]
@@ -63,9 +62,7 @@ def record():
         ke = kineticEnergy()
         ee = law.normElastEnergy() + law.shearElastEnergy()
         res["curve"].append([it, travel, force, nb, ke, ee])
-        if (res["peak_force_N"] > 0 and nb > 0 and it > res["step_at_peak"]
-                and force < cfg["stop_force_fraction"] * res["peak_force_N"]
-                and travel > res["travel_at_peak_m"] + 0.01 * cfg["max_travel_m"]):
+        if past_the_peak(cfg, res, it, travel, force, nb):
             res["stop_reason"] = "force dropped below %g of the peak" % cfg["stop_force_fraction"]
             st["stop"] = True
     if travel >= cfg["max_travel_m"]:
@@ -77,29 +74,7 @@ def record():
         O.pause()
 
 
-bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=1.01)
-ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.01,
-                                 avoidGranularRatcheting=cfg["avoid_granular_ratcheting"])
-starter = PyRunner(command="start()", iterPeriod=1, initRun=True)
-O.engines = [
-    ForceResetter(),
-    InsertionSortCollider([bo1]),
-    InteractionLoop([ig2], [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)],
-                    [law]),
-    starter,
-    NewtonIntegrator(damping=cfg["local_damping"]),
-    PyRunner(command="record()", iterPeriod=1, initRun=True),
-]
-O.dt = cfg["dt_s"]
-t0 = time.time()
-O.run(1, True)
-bo1.aabbEnlargeFactor = -1
-ig2.interactionDetectionFactor = 1
-O.run(cfg["max_steps"] - 1, True)
-res["wall_seconds"] = time.time() - t0
-res.setdefault("steps", O.iter)
+run_loading(cfg, res, law)
 res.setdefault("broken_bonds", broken_count())
 res["particles"] = len(O.bodies)
-res["yade_version"] = yade.config.version
-res["avoid_granular_ratcheting"] = ig2.avoidGranularRatcheting
 json.dump(res, open(out_path, "w"))
