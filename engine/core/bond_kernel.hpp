@@ -44,12 +44,12 @@ struct SlotBondArgs {
     const std::uint32_t* back_entry = nullptr;  // per slot: index in f_back of the x of the partner's entry
     const void* constants = nullptr;            // the law's Constants, one (uniform) or one per slot
     bool uniform_constants = true;
-    double* shear = nullptr;                      // shear force history, 3-vector per slot
-    double* plastic = nullptr;                    // elastoplastic law: plastic elongation per slot [m]
-    double *bending = nullptr, *twist = nullptr;  // moment law: bending, twisting moment, 3-vector per slot
-    std::uint8_t* status = nullptr;               // BondStatus per slot
-    double* f_back = nullptr;  // minus the force on the owner, at the partner's back entry (written)
-    double* t_back = nullptr;  // with rotations: the torque on the partner, at the same entry (written)
+    double* shear = nullptr;         // shear force history, 3-vector per slot
+    double* plastic = nullptr;       // elastoplastic law: plastic elongation per slot [m]
+    double* moment = nullptr;        // moment law: the bond moment, 3-vector per slot
+    std::uint8_t* status = nullptr;  // BondStatus per slot
+    double* f_back = nullptr;        // minus the force on the owner, at the partner's back entry (written)
+    double* t_back = nullptr;        // with rotations: the torque on the partner, at the same entry (written)
     double dt = 0;
 };
 
@@ -67,8 +67,7 @@ struct BondSweepStats {
 // reference_kernel.hpp), the partner's to a.t_back.
 //   brittle: CohesiveBrittleLaw<false> (constants CohesiveBrittleLaw<false>::Constants);
 //   elastoplastic: ElastoplasticLaw (its Constants, plastic elongations in a.plastic);
-//   brittle_moments: CohesiveBrittleLaw<true>, rotations free (bending and twisting moments in a.bending,
-//   a.twist).
+//   brittle_moments: CohesiveBrittleLaw<true>, rotations free (the bond moment in a.moment).
 void brittle_bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks, std::size_t count,
                         const std::uint8_t* lane_mask, bool want, double* own, double* own_t,
                         const std::uint32_t* own_entry, BondSweepStats& out);

@@ -230,10 +230,7 @@ GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint
     s.shear_force = {a.shear[v], a.shear[v + 8], a.shear[v + 16]};
     s.status = static_cast<BondStatus>(a.status[slot]);
     if constexpr (K::kPlastic) s.plastic_elongation_m = a.plastic[slot];
-    if constexpr (K::kMoments) {
-        s.moment_bending = {a.bending[v], a.bending[v + 8], a.bending[v + 16]};
-        s.moment_twist = {a.twist[v], a.twist[v + 8], a.twist[v + 16]};
-    }
+    if constexpr (K::kMoments) s.moment = {a.moment[v], a.moment[v + 8], a.moment[v + 16]};
     const auto o = K::Law::template compute<Rot>(c, s, kin, a.dt);
     a.shear[v] = s.shear_force.x;
     a.shear[v + 8] = s.shear_force.y;
@@ -241,12 +238,9 @@ GMDEM_AVX512 void scalar_lane(const SlotBondArgs& a, std::size_t slot, std::uint
     a.status[slot] = static_cast<std::uint8_t>(s.status);
     if constexpr (K::kPlastic) a.plastic[slot] = s.plastic_elongation_m;
     if constexpr (K::kMoments) {
-        a.bending[v] = s.moment_bending.x;
-        a.bending[v + 8] = s.moment_bending.y;
-        a.bending[v + 16] = s.moment_bending.z;
-        a.twist[v] = s.moment_twist.x;
-        a.twist[v + 8] = s.moment_twist.y;
-        a.twist[v + 16] = s.moment_twist.z;
+        a.moment[v] = s.moment.x;
+        a.moment[v + 8] = s.moment.y;
+        a.moment[v + 16] = s.moment.z;
     }
     own[0] = o.force_on_a.x;
     own[8] = o.force_on_a.y;
@@ -587,23 +581,19 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     _mm512_sub_pd(s[g].z, _mm512_mul_pd(dus[g].z, ks))};
         }
         GMDEM_EACH fs2[g] = dot8(s[g], s[g]);
-        // Bending and twisting moments (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the
-        // current plane as the shear force, then the relative spin's bending and twisting parts times Kr dt,
-        // Ktw dt. Either past its strength breaks the bond.
-        Vec8 mb[K::kMoments ? G : 1], mt[K::kMoments ? G : 1];
+        // The bond moment (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the current plane as
+        // the shear force, then minus the relative spin's bending and twisting parts times Kr dt, Ktw dt. Its
+        // bending part (across n) or its twisting part (along n) past its strength breaks the bond.
+        Vec8 mom[K::kMoments ? G : 1];
         __mmask8 moment_breaks[K::kMoments ? G : 1];
         if constexpr (K::kMoments) {
             static_assert(Rot, "moments need rotations");
             GMDEM_EACH {
                 const std::size_t v = v0[g];
-                mb[g] = {_mm512_load_pd(a.bending + v), _mm512_load_pd(a.bending + v + 8),
-                         _mm512_load_pd(a.bending + v + 16)};
-                mt[g] = {_mm512_load_pd(a.twist + v), _mm512_load_pd(a.twist + v + 8),
-                         _mm512_load_pd(a.twist + v + 16)};
-                for (Vec8* m : {&mb[g], &mt[g]}) {
-                    rotate8(*m, tilt[g]);
-                    rotate8(*m, twist[g]);
-                }
+                mom[g] = {_mm512_load_pd(a.moment + v), _mm512_load_pd(a.moment + v + 8),
+                          _mm512_load_pd(a.moment + v + 16)};
+                rotate8(mom[g], tilt[g]);
+                rotate8(mom[g], twist[g]);
                 const Vec8 rel_w = {_mm512_sub_pd(wb[g].x, wa[g].x), _mm512_sub_pd(wb[g].y, wa[g].y),
                                     _mm512_sub_pd(wb[g].z, wa[g].z)};
                 const __m512d along = dot8(n8[g], rel_w);
@@ -613,18 +603,22 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                                      _mm512_sub_pd(rel_w.z, w_twist.z)};
                 const Moments8& k = m8(g);
                 const __m512d kr_dt = _mm512_mul_pd(k.kr, dt), ktw_dt = _mm512_mul_pd(k.ktw, dt);
-                mb[g] = {_mm512_sub_pd(mb[g].x, _mm512_mul_pd(w_bend.x, kr_dt)),
-                         _mm512_sub_pd(mb[g].y, _mm512_mul_pd(w_bend.y, kr_dt)),
-                         _mm512_sub_pd(mb[g].z, _mm512_mul_pd(w_bend.z, kr_dt))};
-                mt[g] = {_mm512_sub_pd(mt[g].x, _mm512_mul_pd(w_twist.x, ktw_dt)),
-                         _mm512_sub_pd(mt[g].y, _mm512_mul_pd(w_twist.y, ktw_dt)),
-                         _mm512_sub_pd(mt[g].z, _mm512_mul_pd(w_twist.z, ktw_dt))};
+                mom[g] = {_mm512_sub_pd(mom[g].x, _mm512_add_pd(_mm512_mul_pd(w_bend.x, kr_dt),
+                                                                _mm512_mul_pd(w_twist.x, ktw_dt))),
+                          _mm512_sub_pd(mom[g].y, _mm512_add_pd(_mm512_mul_pd(w_bend.y, kr_dt),
+                                                                _mm512_mul_pd(w_twist.y, ktw_dt))),
+                          _mm512_sub_pd(mom[g].z, _mm512_add_pd(_mm512_mul_pd(w_bend.z, kr_dt),
+                                                                _mm512_mul_pd(w_twist.z, ktw_dt)))};
+                const __m512d tw = dot8(n8[g], mom[g]);  // twist_of, bending_of
+                const Vec8 bend = {_mm512_sub_pd(mom[g].x, _mm512_mul_pd(n8[g].x, tw)),
+                                   _mm512_sub_pd(mom[g].y, _mm512_mul_pd(n8[g].y, tw)),
+                                   _mm512_sub_pd(mom[g].z, _mm512_mul_pd(n8[g].z, tw))};
                 const __mmask8 rolling =
                     _mm512_cmp_pd_mask(k.mr_max, zero, _CMP_GT_OQ) &
-                    _mm512_cmp_pd_mask(dot8(mb[g], mb[g]), _mm512_mul_pd(k.mr_max, k.mr_max), _CMP_GT_OQ);
+                    _mm512_cmp_pd_mask(dot8(bend, bend), _mm512_mul_pd(k.mr_max, k.mr_max), _CMP_GT_OQ);
                 const __mmask8 twisting =
                     _mm512_cmp_pd_mask(k.mt_max, zero, _CMP_GT_OQ) &
-                    _mm512_cmp_pd_mask(dot8(mt[g], mt[g]), _mm512_mul_pd(k.mt_max, k.mt_max), _CMP_GT_OQ);
+                    _mm512_cmp_pd_mask(_mm512_mul_pd(tw, tw), _mm512_mul_pd(k.mt_max, k.mt_max), _CMP_GT_OQ);
                 moment_breaks[g] = static_cast<__mmask8>(rolling | twisting);
             }
         }
@@ -751,12 +745,9 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             _mm512_mask_store_pd(shear + v0[g] + 16, holds[g], s[g].z);
             if constexpr (K::kPlastic) _mm512_mask_store_pd(a.plastic + slot0[g], holds[g], up_new[g]);
             if constexpr (K::kMoments) {
-                _mm512_mask_store_pd(a.bending + v0[g], holds[g], mb[g].x);
-                _mm512_mask_store_pd(a.bending + v0[g] + 8, holds[g], mb[g].y);
-                _mm512_mask_store_pd(a.bending + v0[g] + 16, holds[g], mb[g].z);
-                _mm512_mask_store_pd(a.twist + v0[g], holds[g], mt[g].x);
-                _mm512_mask_store_pd(a.twist + v0[g] + 8, holds[g], mt[g].y);
-                _mm512_mask_store_pd(a.twist + v0[g] + 16, holds[g], mt[g].z);
+                _mm512_mask_store_pd(a.moment + v0[g], holds[g], mom[g].x);
+                _mm512_mask_store_pd(a.moment + v0[g] + 8, holds[g], mom[g].y);
+                _mm512_mask_store_pd(a.moment + v0[g] + 16, holds[g], mom[g].z);
             }
             // 0 where no bond holds (lanes done below overwrite theirs)
             _mm512_mask_store_pd(own_r[g], own_lanes[g], f[g].x);
@@ -772,12 +763,10 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
             const Vec8 fb = {_mm512_xor_pd(f[g].x, sign_bit), _mm512_xor_pd(f[g].y, sign_bit),
                              _mm512_xor_pd(f[g].z, sign_bit)};
             if constexpr (Rot) {
-                // bond_torque_on_a/b (reference_kernel.hpp): (n x F) (r - un/2) -+ the moment on B, n = d /
-                // |d|; 0 where no bond holds (a pair apart has no force; lanes without a bond may hold NaN
-                // here).
-                const Vec8 nrm = {_mm512_div_pd(d[g].x, dist[g]), _mm512_div_pd(d[g].y, dist[g]),
-                                  _mm512_div_pd(d[g].z, dist[g])};
-                const Vec8 nf = cross8(nrm, f[g]);
+                // bond_torque_on_a/b (reference_kernel.hpp): (n x F) (r - un/2) -+ the moment on B, with the
+                // frame's n; 0 where no bond holds (a pair apart has no force; lanes without a bond may hold
+                // NaN here).
+                const Vec8 nf = cross8(n8[g], f[g]);
                 const __m512d half_un = _mm512_mul_pd(half, un[g]);
                 const __m512d la = _mm512_sub_pd(ra[g], half_un);
                 const __mmask8 h = holds[g];
@@ -788,8 +777,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     tb = {_mm512_mul_pd(nf.x, lb), _mm512_mul_pd(nf.y, lb), _mm512_mul_pd(nf.z, lb)};
                 }
                 if constexpr (K::kMoments) {
-                    const Vec8 m = {_mm512_add_pd(mb[g].x, mt[g].x), _mm512_add_pd(mb[g].y, mt[g].y),
-                                    _mm512_add_pd(mb[g].z, mt[g].z)};
+                    const Vec8& m = mom[g];
                     ta = {_mm512_sub_pd(ta.x, m.x), _mm512_sub_pd(ta.y, m.y), _mm512_sub_pd(ta.z, m.z)};
                     tb = {_mm512_add_pd(tb.x, m.x), _mm512_add_pd(tb.y, m.y), _mm512_add_pd(tb.z, m.z)};
                 }

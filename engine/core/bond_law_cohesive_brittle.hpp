@@ -31,8 +31,10 @@ struct CohesiveBrittleLaw {
         bool operator==(const Constants&) const = default;
     };
     struct NoMoments {};
+    // The bond's moment on B [N m], incremental (eqs. 7-8): YADE's moment_bending + moment_twist, one vector.
+    // Its twisting part is its component along n, its bending part the rest (twist_of, bending_of).
     struct WithMoments {
-        Vec3 moment_bending, moment_twist;  // [N m], incremental (eqs. 7-8)
+        Vec3 moment;
     };
     // The shear history alone for the paper's law (32 bytes), plus the moments when they are carried.
     struct State : std::conditional_t<Moments, WithMoments, NoMoments> {
@@ -41,7 +43,7 @@ struct CohesiveBrittleLaw {
     };
     struct Output {
         Vec3 force_on_a;            // sphere B gets the opposite
-        Vec3 moment_on_b;           // bending + twisting moment; sphere A gets the opposite
+        Vec3 moment_on_b;           // the bond moment (bending + twisting); sphere A gets the opposite
         double utilization_sq = 0;  // intact bond: (largest of -Fn / (Cn A) and Fs / (Fn tan(phi) + Cs A))^2
         bool broke_now = false;
     };
@@ -89,8 +91,10 @@ struct CohesiveBrittleLaw {
                 breaks = norm2(s.shear_force) > max_fs * max_fs;
             }
             if constexpr (Moments) {
-                if (!breaks && c.mr_max > 0) breaks = norm2(s.moment_bending) > c.mr_max * c.mr_max;
-                if (!breaks && c.mt_max > 0) breaks = norm2(s.moment_twist) > c.mt_max * c.mt_max;
+                const double twist = twist_of(s.moment, f.n);
+                if (!breaks && c.mr_max > 0)
+                    breaks = norm2(bending_of(s.moment, f.n, twist)) > c.mr_max * c.mr_max;
+                if (!breaks && c.mt_max > 0) breaks = twist * twist > c.mt_max * c.mt_max;
             }
             if (!breaks) {
                 const double max_fs = c.fs_max + fn * c.tan_phi;
@@ -98,11 +102,11 @@ struct CohesiveBrittleLaw {
                 const double us_sq = max_fs > 0 ? norm2(s.shear_force) / (max_fs * max_fs) : 0.0;
                 out.utilization_sq = std::max(un_sq, us_sq);
                 out.force_on_a = -(f.n * fn) - s.shear_force;
-                if constexpr (Moments) out.moment_on_b = s.moment_bending + s.moment_twist;
+                if constexpr (Moments) out.moment_on_b = s.moment;
                 return out;
             }
             out.broke_now = true;
-            if constexpr (Moments) s.moment_bending = s.moment_twist = Vec3{};
+            if constexpr (Moments) s.moment = Vec3{};
             if (f.un < 0) {  // apart: the interaction disappears this step
                 s.status = BondStatus::Separated;
                 s.shear_force = Vec3{};
@@ -119,20 +123,31 @@ struct CohesiveBrittleLaw {
         return out;
     }
 
-    // Elastic energy stored in the bond: Fn^2/(2 Kn) + Fs^2/(2 Ks) (+ moments), given Fn.
-    static double elastic_energy(const Constants& c, const State& s, double fn) {
+    // Elastic energy stored in the bond: Fn^2/(2 Kn) + Fs^2/(2 Ks) (+ Mb^2/(2 Kr) + Mt^2/(2 Ktw)), given Fn
+    // and the bond's normal n.
+    static double elastic_energy(const Constants& c, const State& s, double fn, const Vec3& n) {
         if (s.status == BondStatus::Separated) return 0;
         double e = 0.5 * fn * fn / c.kn;
         if (c.ks > 0) e += 0.5 * norm2(s.shear_force) / c.ks;
         if constexpr (Moments) {
-            if (c.kr > 0) e += 0.5 * norm2(s.moment_bending) / c.kr;
-            if (c.ktw > 0) e += 0.5 * norm2(s.moment_twist) / c.ktw;
+            const double twist = twist_of(s.moment, n);
+            if (c.kr > 0) e += 0.5 * norm2(bending_of(s.moment, n, twist)) / c.kr;
+            if (c.ktw > 0) e += 0.5 * twist * twist / c.ktw;
+        } else {
+            (void)n;
         }
         return e;
     }
 
+    // The twisting moment [N m]: the bond moment's component along n. The bending moment is the rest.
+    static double twist_of(const Vec3& moment, const Vec3& n) { return dot(n, moment); }
+    static Vec3 bending_of(const Vec3& moment, const Vec3& n, double twist) { return moment - n * twist; }
+
   private:
-    // Incremental bending and twisting moments (eqs. 7-8; YADE useIncrementalForm).
+    // Incremental bending and twisting moments (eqs. 7-8; YADE useIncrementalForm), carried as their sum:
+    // YADE turns each with the tangent plane, a linear map, so their sum turns the same; each part is then
+    // read off the current n, which keeps the twist along n and the bending across it (YADE's two vectors
+    // drift off those directions at second order in the step's rotation).
     template <bool Rotations>
     static void update_moments(const Constants& c, State& s, const PairKinematics& k, const PairFrame& f,
                                double dt) {
@@ -144,10 +159,8 @@ struct CohesiveBrittleLaw {
             const Vec3 rel_w = k.wb - k.wa;
             const Vec3 w_twist = f.n * dot(f.n, rel_w);
             const Vec3 w_bend = rel_w - w_twist;
-            rotate_into_current_plane<true>(s.moment_bending, f);
-            rotate_into_current_plane<true>(s.moment_twist, f);
-            s.moment_bending -= w_bend * (c.kr * dt);
-            s.moment_twist -= w_twist * (c.ktw * dt);
+            rotate_into_current_plane<true>(s.moment, f);
+            s.moment -= w_bend * (c.kr * dt) + w_twist * (c.ktw * dt);
         }
     }
 };

@@ -199,7 +199,7 @@ struct ElastoplasticLaw {
 
     // Recoverable energy: unloading is linear with K0, so F^2 / (2 K0) + Fs^2 / (2 Ks). The model passes
     // fn = K0 un (geometric); the bond's force is K0 (un + u_p).
-    static double elastic_energy(const Constants& c, const State& s, double fn) {
+    static double elastic_energy(const Constants& c, const State& s, double fn, const Vec3& /*n*/) {
         if (s.status == BondStatus::Separated) return 0;
         const double f = s.status == BondStatus::Bonded ? fn + c.kn * s.plastic_elongation_m : fn;
         double e = 0.5 * f * f / c.kn;

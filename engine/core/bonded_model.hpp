@@ -188,11 +188,12 @@ class BondedModel {
         double e = 0;
         for (std::size_t k = 0; k < bond_a_.size(); ++k) {
             const std::uint32_t a = bond_a_[k], b = bond_b_[k];
-            const double dist = norm(Vec3{p_.x[b] - p_.x[a], p_.y[b] - p_.y[a], p_.z[b] - p_.z[a]});
+            const Vec3 d{p_.x[b] - p_.x[a], p_.y[b] - p_.y[a], p_.z[b] - p_.z[a]};
+            const double dist = norm(d);
             const double un = p_.radius[a] + p_.radius[b] - dist;
             const State s = bond_state(k);
             if (s.status != BondStatus::Bonded && un < 0) continue;
-            e += Law::elastic_energy(constants(k), s, constants(k).kn * un);
+            e += Law::elastic_energy(constants(k), s, constants(k).kn * un, d * (1.0 / dist));
         }
         return e + contacts_.elastic_energy(p_) + probe_.energy_J();
     }

@@ -20,18 +20,19 @@ namespace gmdem {
 template <class Law, bool Rotations>
 class BondedModel;
 
-// Torques of a bond's contact force about each centre (lever r - un/2 along n), plus its moments.
+// Torques of a bond's contact force about each centre (lever r - un/2 along n), plus its moments. n is
+// pair_frame's (contact_kinematics.hpp): one division, three products.
 template <class Out>
 Vec3 bond_torque_on_a(const PairKinematics& kin, const Out& out) {
     const double dist = norm(kin.d);
-    const Vec3 nrm = kin.d / dist;
+    const Vec3 nrm = kin.d * (1.0 / dist);
     const double un = kin.ra + kin.rb - dist;
     return cross(nrm, out.force_on_a) * (kin.ra - 0.5 * un) - out.moment_on_b;
 }
 template <class Out>
 Vec3 bond_torque_on_b(const PairKinematics& kin, const Out& out) {
     const double dist = norm(kin.d);
-    const Vec3 nrm = kin.d / dist;
+    const Vec3 nrm = kin.d * (1.0 / dist);
     const double un = kin.ra + kin.rb - dist;
     return cross(nrm, out.force_on_a) * (kin.rb - 0.5 * un) + out.moment_on_b;
 }

@@ -97,26 +97,23 @@ struct SlotStates<ElastoplasticLaw::State> : SlotShearStatus {
 template <>
 struct SlotStates<CohesiveBrittleLaw<true>::State> : SlotShearStatus {
     using State = CohesiveBrittleLaw<true>::State;
-    KernelVector<double> bending, twist;  // moments [N m], 3-vectors in the shear force's layout
+    KernelVector<double> moment;  // the bond moment [N m], a 3-vector in the shear force's layout
     void assign(std::size_t n) {
         SlotShearStatus::assign(n);
-        bending.assign(3 * n, 0);
-        twist.assign(3 * n, 0);
+        moment.assign(3 * n, 0);
     }
     State get(std::size_t i) const {
         State st;
         SlotShearStatus::get(i, st);
-        st.moment_bending = slot_vec3(bending, i);
-        st.moment_twist = slot_vec3(twist, i);
+        st.moment = slot_vec3(moment, i);
         return st;
     }
     void set(std::size_t i, const State& st) {
         SlotShearStatus::set(i, st);
-        set_slot_vec3(bending, i, st.moment_bending);
-        set_slot_vec3(twist, i, st.moment_twist);
+        set_slot_vec3(moment, i, st.moment);
     }
     std::size_t memory_bytes() const {
-        return SlotShearStatus::memory_bytes() + (bending.capacity() + twist.capacity()) * sizeof(double);
+        return SlotShearStatus::memory_bytes() + moment.capacity() * sizeof(double);
     }
 };
 

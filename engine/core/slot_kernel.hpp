@@ -363,10 +363,7 @@ class SlotKernel {
             ba.shear = states_.shear.data();
             ba.status = states_.status.data();
             if constexpr (simd_law_of<Law> == SimdLaw::Elastoplastic) ba.plastic = states_.plastic.data();
-            if constexpr (simd_law_of<Law> == SimdLaw::BrittleMoments) {
-                ba.bending = states_.bending.data();
-                ba.twist = states_.twist.data();
-            }
+            if constexpr (simd_law_of<Law> == SimdLaw::BrittleMoments) ba.moment = states_.moment.data();
         }
         ba.dt = m.integ_.dt;
         sa.x = p.x.data();

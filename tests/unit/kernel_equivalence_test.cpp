@@ -59,7 +59,8 @@ Material law_material(const std::string& law, double friction_rad, double nonlin
     if (law == "cohesive-brittle+moments") {
         m.bond_law = "cohesive-brittle";
         m.moment_transfer = true;
-        m.rolling_stiffness_beta = m.twisting_stiffness_beta = 0.5;
+        m.rolling_stiffness_beta = 0.5;  // unequal, so that the twist and bending parts are told apart
+        m.twisting_stiffness_beta = 0.25;
     } else {
         m.bond_law = law;
     }
