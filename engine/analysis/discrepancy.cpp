@@ -306,15 +306,19 @@ class Analysis {
                 allowed_.insert(all_effects().begin(), all_effects().end());
             }
             dopts_.t_critical = option(o, "t_critical", dopts_.t_critical);
+            dopts_.false_alarm_rate = option(o, "false_alarm_rate", dopts_.false_alarm_rate);
             min_gain_ = option(o, "min_gain", min_gain_);
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);
-            if (!(dopts_.t_critical > 0) || !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 ||
-                max_iterations_ < 1 || !(reduced_tolerance_ > 0))
+            if (!(dopts_.t_critical > 0) ||
+                !(dopts_.false_alarm_rate > 0 && dopts_.false_alarm_rate <= 0.5) ||
+                !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 || max_iterations_ < 1 ||
+                !(reduced_tolerance_ > 0))
                 throw std::invalid_argument(
-                    "/options: t_critical > 0, 0 <= min_gain < 1, curve_points >= 5, "
+                    "/options: t_critical > 0, 0 < false_alarm_rate <= 0.5, 0 <= min_gain < 1, curve_points "
+                    ">= 5, "
                     "max_fit_iterations >= 1, reduced_tolerance > 0");
             output_set_ = spec_.value("output_set", sanitized_set_name(data_.name));
         } catch (const std::invalid_argument& e) {
@@ -551,6 +555,7 @@ class Analysis {
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()},
               {"rules",
                {{"t_critical", dopts_.t_critical},
+                {"false_alarm_rate", dopts_.false_alarm_rate},
                 {"min_gain", min_gain_},
                 {"keep_rule",
                  "held-out error (leave one condition out, the reference "

@@ -19,7 +19,8 @@
 //    "meidani2017-hdpe"), "tensile"?: {specimen, loading, numerics} (default: the paper's 1-layer Type IV),
 //    "puncture"?: {specimen, loading, probe, numerics} (default: the paper's 1-layer disc),
 //    "fit_tensile"? / "fit_puncture"?: reduced specimens for the fits' inner loop,
-//    "options"?: {"effects": [...], "t_critical": 4, "min_gain": 0.2, "curve_points": 40,
+//    "options"?: {"effects": [...], "t_critical": 4, "false_alarm_rate": 0.01, "min_gain": 0.2,
+//    "curve_points": 40,
 //                 "max_fit_iterations": 8, "reduced_tolerance": 0.05},
 //    "output_set"?: NAME}
 #include <functional>

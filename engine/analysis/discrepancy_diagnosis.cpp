@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/students_t.hpp>
 
 namespace gmdem::analysis {
 
@@ -45,6 +47,12 @@ bool varies_within_a_kind(const MeasuredDataset& d, F value) {
     std::map<std::string, std::set<double>> seen;
     for (const auto& t : d.tests) seen[t.kind].insert(value(t));
     return std::any_of(seen.begin(), seen.end(), [](const auto& kv) { return kv.second.size() >= 2; });
+}
+
+// The |t| a condition effect needs: Student's t quantile at 1 - alpha / 2 for dof degrees of freedom.
+double t_needed(double alpha, int dof) {
+    if (dof < 1) return std::numeric_limits<double>::infinity();
+    return boost::math::quantile(boost::math::complement(boost::math::students_t(dof), alpha / 2));
 }
 
 struct ConditionFit {
@@ -101,7 +109,9 @@ ConditionFit fit_conditions(const MeasuredDataset& d, const std::vector<TestComp
     const double rss = (y - X * b).squaredNorm();
     f.dof = n - p;
     f.residual_sd = std::sqrt(rss / f.dof);
-    const double s = std::max(f.residual_sd, noise.peak_log_sd);
+    // Without replicates the floor is an assumption, not a measurement: the residuals' own spread decides,
+    // with the t quantile for their few degrees of freedom.
+    const double s = noise.assumed ? f.residual_sd : std::max(f.residual_sd, noise.peak_log_sd);
     int c = static_cast<int>(kinds.size());
     if (f.rate) {
         f.b_rate = b(c);
@@ -129,39 +139,54 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
     Diagnosis out;
     out.tested = json::array();
     auto consider = [&](Effect e, bool assessable, double t, double size, double hint, json evidence,
-                        bool large, const std::string& why) {
+                        bool large, const std::string& why, double needed, json interval = nullptr) {
         json row = {{"effect", effect_name(e)}, {"assessable", assessable}};
         if (assessable) {
             row["t"] = t;
+            row["t_needed"] = needed;
             row["size"] = size;
         }
-        const bool significant = assessable && std::abs(t) >= o.t_critical && large;
+        const bool significant = assessable && std::abs(t) >= needed && large;
         row["found"] = significant && allowed.count(e) > 0;
         row["why"] = why;
         if (significant && !allowed.count(e)) row["why"] = why + " (not among the effects this job may try)";
+        if (assessable && !interval.is_null()) row["size_interval_95"] = interval;
         out.tested.push_back(row);
         if (significant && allowed.count(e))
             out.candidates.push_back({e, t, size, hint, std::move(evidence)});
     };
 
     const ConditionFit cf = fit_conditions(d, cmp, noise);
-    const std::string sd_note =
-        "residual sd " + num(cf.residual_sd) + ", replicate sd " + num(noise.peak_log_sd);
+    const double cond_needed = t_needed(o.false_alarm_rate, cf.dof);
+    // A condition term's 95 % interval, from its estimate b (ln units) and t, in the size's units.
+    auto interval = [&](double b, double t, auto to_size) -> json {
+        if (t == 0 || cf.dof < 1) return nullptr;
+        const double half = t_needed(0.05, cf.dof) * std::abs(b / t);
+        return json::array({to_size(b - half), to_size(b + half)});
+    };
+    const auto per_decade = [](double b) { return b / std::log(10.0); };
+    const auto same = [](double b) { return b; };
+    const auto ratio_of = [](double b) { return std::exp(b); };
+    const std::string sd_note = "residual sd " + num(cf.residual_sd) +
+                                (noise.assumed ? " (no replicates: the residuals' spread is the noise)"
+                                               : ", replicate sd " + num(noise.peak_log_sd)) +
+                                "; |t| >= " + num(cond_needed) + " needed";
     {
         const double total = std::abs(cf.b_rate) * cf.span_rate;
         const double pct = 100 * (std::exp(cf.b_rate) - 1);
-        consider(
-            Effect::RateDependence, cf.rate, cf.t_rate, cf.b_rate / std::log(10.0),
-            cf.b_rate / std::log(10.0),
-            {{"peak_change_percent_per_decade_of_speed", pct},
-             {"t", cf.t_rate},
-             {"speed_range_decades", cf.span_rate},
-             {"speeds_mm_min", d.distinct_speeds()},
-             {"implied_rate_exponent", cf.b_rate / std::log(10.0)}},
-            total > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
-            cf.rate ? "measured/model peak changes " + num(pct) +
-                          " % per decade of speed (t = " + num(cf.t_rate) + ", " + sd_note + ")"
-                    : "the speed does not vary within a test kind (or is confounded with another condition)");
+        consider(Effect::RateDependence, cf.rate, cf.t_rate, cf.b_rate / std::log(10.0),
+                 cf.b_rate / std::log(10.0),
+                 {{"peak_change_percent_per_decade_of_speed", pct},
+                  {"t", cf.t_rate},
+                  {"speed_range_decades", cf.span_rate},
+                  {"speeds_mm_min", d.distinct_speeds()},
+                  {"implied_rate_exponent", cf.b_rate / std::log(10.0)}},
+                 total > o.min_condition_effect,
+                 cf.rate
+                     ? "measured/model peak changes " + num(pct) +
+                           " % per decade of speed (t = " + num(cf.t_rate) + ", " + sd_note + ")"
+                     : "the speed does not vary within a test kind (or is confounded with another condition)",
+                 cond_needed, interval(cf.b_rate, cf.t_rate, per_decade));
     }
     {
         const double total = std::abs(cf.b_temp) * cf.span_temp;
@@ -170,19 +195,21 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                   {"t", cf.t_temp},
                   {"temperature_range_C", cf.span_temp},
                   {"temperatures_C", d.distinct_temperatures()}},
-                 total > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
+                 total > o.min_condition_effect,
                  cf.temperature ? "measured/model peak changes " + num(100 * cf.b_temp) +
                                       " % per C (t = " + num(cf.t_temp) + ", " + sd_note + ")"
-                                : "the temperature does not vary within a test kind (or is confounded)");
+                                : "the temperature does not vary within a test kind (or is confounded)",
+                 cond_needed, interval(cf.b_temp, cf.t_temp, same));
     }
     {
         const double ratio = std::exp(cf.b_dir);
         consider(Effect::Anisotropy, cf.direction, cf.t_dir, ratio, -cf.b_dir,
                  {{"xmd_to_md_peak_ratio", ratio}, {"t", cf.t_dir}},
-                 std::abs(cf.b_dir) > std::max(o.min_condition_effect, 2 * noise.peak_log_sd),
+                 std::abs(cf.b_dir) > o.min_condition_effect,
                  cf.direction ? "measured/model peak XMD/MD ratio " + num(ratio) + " (t = " + num(cf.t_dir) +
                                     ", " + sd_note + ")"
-                              : "the tests do not cover both MD and XMD within a test kind");
+                              : "the tests do not cover both MD and XMD within a test kind",
+                 cond_needed, interval(cf.b_dir, cf.t_dir, ratio_of));
     }
     std::vector<double> shape, post;
     for (const auto& c : cmp) {
@@ -198,7 +225,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                  m.n >= 2
                      ? "the measured initial slope / secant to peak is " + num(ratio) +
                            " x the model's (t = " + num(m.t) + " over " + std::to_string(m.n) + " curves)"
-                     : "fewer than 2 measured curves: the pre-yield shape cannot be compared");
+                     : "fewer than 2 measured curves: the pre-yield shape cannot be compared",
+                 o.t_critical);
     }
     {
         const MeanT m = mean_t(post, noise.post_peak_sd);
@@ -219,7 +247,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
                  m.n >= 2
                      ? "after its peak the measurement carries " + num(m.mean) +
                            " x peak more force on average than the model (t = " + num(m.t) + ")"
-                     : "fewer than 2 measured curves reach past their peak: ductility cannot be compared");
+                     : "fewer than 2 measured curves reach past their peak: ductility cannot be compared",
+                 o.t_critical);
     }
     std::sort(out.candidates.begin(), out.candidates.end(),
               [](const Candidate& a, const Candidate& b) { return std::abs(a.t) > std::abs(b.t); });
@@ -285,8 +314,9 @@ json data_support(const MeasuredDataset& d, const NoiseFloor& noise) {
                 " conditions, " + std::to_string(curves) + " with a measured curve.");
     if (noise.assumed)
         s.push_back(
-            "No replicates: the noise floor is assumed, not measured, so no departure can be shown to exceed "
-            "the scatter of the test; every finding would be a guess and none is named with confidence.");
+            "No replicates: the scatter of a test is not measured. A condition effect is judged against the "
+            "residual scatter of the fit over the conditions (few degrees of freedom: only a strong trend is "
+            "named); curve-shape patterns against an assumed scatter.");
     if (curves < 2)
         s.push_back(
             "Summary values only: the curve shape (pre_yield_nonlinearity, post_yield_ductility) cannot be "

@@ -2,11 +2,12 @@
 // Names the physical causes behind a model's departures from measurements (docs/discrepancy.md): systematic
 // patterns in the per-test errors against the test conditions and curve regions, each mapped to one effect
 // of the vocabulary (model_extension.hpp). A pattern counts only when it is both significant against the
-// noise floor (|t| >= t_critical, the spread lower-bounded by the replicate scatter) and larger than a
-// practical minimum, so data the model matches within its noise gives no finding.
+// noise and larger than a practical minimum, so data the model matches within its noise gives no finding.
 //   rate / temperature / anisotropy: one least-squares fit of ln(measured peak / simulated peak) on the
 //     conditions (an intercept per test kind, log10 speed, temperature, XMD), each term only where the data
-//     vary it within a kind;
+//     vary it within a kind; a term counts at |t| above Student's t quantile for the fit's degrees of freedom
+//     at false_alarm_rate (two-sided), the spread the residuals' (at least the replicate scatter when there
+//     are replicates), and when its change over the data's range exceeds min_condition_effect;
 //   pre_yield_nonlinearity: the measured initial slope over the secant to the peak, against the model's;
 //   post_yield_ductility: the mean force after the peak, measured against the model's.
 // What stays structured after the selected extensions is reported as unexplained, with where it is.
@@ -23,10 +24,10 @@
 namespace gmdem::analysis {
 
 struct DiagnosisOptions {
-    double t_critical = 4.0;  // significance of a pattern (several effects are tested at once)
-    double min_condition_effect =
-        0.03;                       // smallest peak change over the data's range of a condition (ln units)
-    double min_shape_ratio = 1.25;  // smallest measured/model ratio of (initial slope / secant)
+    double t_critical = 4.0;             // significance of a curve-shape pattern (mean over curves)
+    double false_alarm_rate = 0.01;      // per condition effect on data without it (two-sided t test)
+    double min_condition_effect = 0.03;  // smallest peak change over the data's range of a condition (ln)
+    double min_shape_ratio = 1.25;       // smallest measured/model ratio of (initial slope / secant)
     double min_post_peak_excess = 0.10;  // smallest excess of mean post-peak force, in fractions of the peak
     double min_region_residual = 0.05;   // smallest unexplained mean residual in a curve region (/ peak)
     double min_kind_offset = 0.10;       // smallest unexplained peak offset of a test kind (ln units)
