@@ -161,10 +161,20 @@ class Analysis {
             bool keep = false;
             std::string why;
             if (ho.folds > 0) {
-                keep = ho.after <= (1.0 - min_gain_) * ho.before;
+                // The gain where the effect acts, and no harm of the same size where it should not.
+                const bool gains = ho.after <= (1.0 - min_gain_) * ho.before;
+                const bool harmless =
+                    ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
+                keep = gains && harmless;
                 why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " +
-                      std::to_string(ho.folds) + " held-out condition(s): " + (keep ? "kept" : "dropped") +
-                      " (needs a " + num(100 * min_gain_) + " % reduction)";
+                      std::to_string(ho.folds) + " fold(s) where the effect acts";
+                if (ho.other_folds > 0)
+                    why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
+                           std::to_string(ho.other_folds) + " where it should change nothing";
+                why += std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
+                       " % reduction" +
+                       (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)"
+                                           : ")");
             } else {
                 keep = full.aic_change <= -10.0;
                 why =
@@ -196,6 +206,10 @@ class Analysis {
                       {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
                       {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
                       {"heldout_folds", ho.folds},
+                      {"heldout_elsewhere",
+                       {{"folds", ho.other_folds},
+                        {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
+                        {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
                       {"heldout_skipped", ho.skipped},
                       {"heldout_detail", ho.detail},
                       {"kept", keep},

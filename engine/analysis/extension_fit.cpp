@@ -269,46 +269,80 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                                 const std::vector<TestComparison>& baseline_cmp) {
     HeldOut h;
     const MeasuredDataset& d = *s.data;
-    double sb = 0, sa = 0;
-    std::size_t n = 0;
+    double sb = 0, sa = 0, ob = 0, oa = 0;
+    std::size_t n = 0, on = 0;
+    const ConditionGroup& ref = d.groups[d.reference_group];
+    auto relevant = [&](const ConditionGroup& g) {
+        switch (x.effect) {
+            case Effect::RateDependence:
+                return g.speed_mm_min != ref.speed_mm_min;
+            case Effect::TemperatureDependence:
+                return g.temperature_C != ref.temperature_C;
+            case Effect::Anisotropy:
+                return g.direction != ref.direction;
+            default:
+                return true;
+        }
+    };
     FitSetup fold_setup = s;
     fold_setup.max_iterations = std::min(s.max_iterations, 3);
-    for (std::size_t g = 0; g < d.groups.size(); ++g) {
-        if (g == d.reference_group) continue;
+    // Fits the extension without `held`, predicts `held` and adds its errors to the sums.
+    auto fold = [&](const std::string& label, const std::vector<std::size_t>& held, bool counts) {
         std::vector<std::size_t> fit;
         for (std::size_t t = 0; t < d.tests.size(); ++t)
-            if (d.tests[t].group != g) fit.push_back(t);
-        if (!identifiable(d, x.effect, fit)) {
-            ++h.skipped;
-            h.detail.push_back(
-                {{"held_out", d.groups[g].key}, {"skipped", "the effect cannot be identified without it"}});
-            continue;
-        }
-        const FitResult fold = fit_extension(fold_setup, x, fit, &full.extension.values);
-        const json params = fitted_parameters(fold_setup, fold);
-        const auto after = evaluate_model(d, *s.simulator, params, d.groups[g].tests,
-                                          "discrepancy held-out " + values_label(x, fold.extension.values));
+            if (std::find(held.begin(), held.end(), t) == held.end()) fit.push_back(t);
+        const FitResult r = fit_extension(fold_setup, x, fit, &full.extension.values);
+        const json params = fitted_parameters(fold_setup, r);
+        const auto after = evaluate_model(d, *s.simulator, params, held,
+                                          "discrepancy held-out " + values_label(x, r.extension.values));
         double fb = 0, fa = 0;
         for (const auto& c : after) {
             const double b = baseline_cmp[c.test].error;
             fb += b * b;
             fa += c.error * c.error;
         }
-        sb += fb;
-        sa += fa;
-        n += after.size();
-        ++h.folds;
+        (counts ? sb : ob) += fb;
+        (counts ? sa : oa) += fa;
+        (counts ? n : on) += after.size();
+        ++(counts ? h.folds : h.other_folds);
         const double k = static_cast<double>(after.size());
-        h.detail.push_back({{"held_out", d.groups[g].key},
+        h.detail.push_back({{"held_out", label},
+                            {"relevant", counts},
                             {"tests", after.size()},
                             {"error_before", std::sqrt(fb / k)},
                             {"error_after", std::sqrt(fa / k)},
-                            {"values", fold.extension.values},
-                            {"level", fold.level}});
+                            {"values", r.extension.values},
+                            {"level", r.level}});
+    };
+    for (std::size_t g = 0; g < d.groups.size(); ++g) {
+        if (g == d.reference_group) continue;
+        std::vector<std::size_t> rest;
+        for (std::size_t t = 0; t < d.tests.size(); ++t)
+            if (d.tests[t].group != g) rest.push_back(t);
+        if (identifiable(d, x.effect, rest)) {
+            fold(d.groups[g].key, d.groups[g].tests, relevant(d.groups[g]));
+            continue;
+        }
+        // The only condition that shows the effect (one XMD condition, say): holding it out would test the
+        // extension where it cannot matter. Its replicates are held out one at a time instead, so the effect
+        // is still judged on tests it was not fitted to.
+        const auto& tests = d.groups[g].tests;
+        if (tests.size() < 2) {
+            ++h.skipped;
+            h.detail.push_back(
+                {{"held_out", d.groups[g].key},
+                 {"skipped", "the effect cannot be identified without it, and it has one test"}});
+            continue;
+        }
+        for (std::size_t t : tests) fold(d.groups[g].key + " replicate " + d.tests[t].id, {t}, true);
     }
     if (n > 0) {
         h.before = std::sqrt(sb / static_cast<double>(n));
         h.after = std::sqrt(sa / static_cast<double>(n));
+    }
+    if (on > 0) {
+        h.other_before = std::sqrt(ob / static_cast<double>(on));
+        h.other_after = std::sqrt(oa / static_cast<double>(on));
     }
     return h;
 }

@@ -56,9 +56,14 @@ std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulat
                                            const nlohmann::json& params,
                                            const std::vector<std::size_t>& tests, const std::string& label);
 
+// Held-out folds are relevant to an effect when their tests differ from the reference condition in what the
+// effect acts on (speed, temperature, direction; every fold for a curve-shape effect). The gain is measured
+// on those; the others only show that the extension does no harm where it should change nothing.
 struct HeldOut {
-    int folds = 0, skipped = 0;
-    double before = 0, after = 0;  // RMS of the held-out tests' errors: baseline, extended
+    int folds = 0, skipped = 0;    // relevant folds
+    double before = 0, after = 0;  // RMS of the relevant held-out tests' errors: baseline, extended
+    int other_folds = 0;
+    double other_before = 0, other_after = 0;  // the same over the other folds
     nlohmann::json detail =
         nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
 };

@@ -87,9 +87,10 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
                 res.exponent = b;
                 step = "secant";
             } else if (same_side && std::abs(dr) <= 1e-9) {
-                res.reason = "the response does not change with the parameter (" + num(cur.response) +
-                             " at " + num(prev.parameter) + " and " + num(cur.parameter) + ")";
-                return res;
+                // A flat stretch (a brittle run that never breaks reads the force at its end, whatever its
+                // strength): no slope to follow, so step on as at the start.
+                b = std::clamp(o.prior_exponent, o.min_exponent, o.max_exponent);
+                step = "proportional (flat)";
             } else if (same_side && std::isfinite(slope)) {
                 res.reason = "the response does not increase with the parameter: " + num(prev.response) +
                              " at " + num(prev.parameter) + " but " + num(cur.response) + " at " +
@@ -147,6 +148,15 @@ RootSearchResult root_search(const std::function<double(double)>& evaluate, doub
         // Two steps in a row that did not halve the best error: bisect next (once bracketed).
         slow_steps = std::abs(pt.relative_error) > 0.5 * previous_best ? slow_steps + 1 : 0;
         force_bisection = slow_steps >= 2;
+    }
+    const bool all_flat = std::all_of(res.points.begin(), res.points.end(), [&](const RootSearchPoint& p) {
+        return std::abs(std::log(p.response) - std::log(res.points.front().response)) <= 1e-9;
+    });
+    if (all_flat) {
+        res.reason = "the response does not change with the parameter (" + num(res.points.front().response) +
+                     " from " + num(res.points.front().parameter) + " to " +
+                     num(res.points.back().parameter) + ")";
+        return res;
     }
     res.reason = "no value within " + pct(o.relative_tolerance).substr(1) + " of the target " + num(target) +
                  " after " + std::to_string(res.evaluations) + " evaluations; best " +

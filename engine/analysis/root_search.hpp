@@ -7,7 +7,8 @@
 // points). Safeguards: b is clamped to [min_exponent, max_exponent] (and falls back to the prior when the
 // two points do not give a positive slope); once the target is bracketed, a step that leaves the bracket
 // (or follows two steps that did not halve the error) is replaced by log-space bisection; before that, one
-// step changes p by at most max_step_factor. A near-proportional response converges in 2-4 evaluations.
+// step changes p by at most max_step_factor; a step that leaves the response unchanged (a flat stretch) is
+// followed by a proportional one. A near-proportional response converges in 2-4 evaluations.
 #include <functional>
 #include <optional>
 #include <string>

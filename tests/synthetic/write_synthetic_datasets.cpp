@@ -1,22 +1,75 @@
-// gmdem_synthetic_datasets DIR: writes the synthetic datasets the discrepancy tests use (one per hidden
-// effect, the null case, two effects together, and grip slack outside the vocabulary) as DIR/NAME.json, and a
-// discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem discrepancy` can be run on
-// them by hand (tests/validate/discrepancy_table.py prints the table docs/discrepancy.md quotes).
+// gmdem_synthetic_datasets DIR [--families]: writes the synthetic datasets the discrepancy tests use (one
+// per hidden effect, the null case, two effects together, and grip slack outside the vocabulary) as
+// DIR/NAME.json, and a discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem
+// discrepancy` can be run on them by hand (tests/validate/discrepancy_table.py prints the table
+// docs/discrepancy.md quotes). With --families, instead one dataset per family of hdpe_families.hpp and
+// hidden effect (docs/discrepancy.md, "End to end on the three families").
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
 
+#include "tests/synthetic/hdpe_families.hpp"
 #include "tests/synthetic/synthetic_hdpe.hpp"
+
+namespace {
+
+// The lab programme of tests/synthetic/diagnosis_power.hpp on the reduced strip of discrepancy_fixture.hpp.
+int write_families(const std::filesystem::path& dir) {
+    using namespace gmdem::testing::families;
+    const nlohmann::json strip = nlohmann::json::parse(R"({
+      "specimen": {"shape": "rectangle", "sphere_diameter_mm": 0.3, "layers": 1, "width_mm": 3, "length_mm": 8,
+                   "grip_length_mm": 1},
+      "loading": {"numerical_speed_mm_s": 2000, "stop_force_fraction": 0.1, "max_strain": 0.3},
+      "numerics": {"threads": 1, "timestep_safety": 0.7}})");
+    auto programme = [](std::vector<double> speeds) {
+        std::vector<Condition> c;
+        for (double v : speeds) c.push_back({v, 23, "MD"});
+        for (double t : {0.0, 40.0, 60.0}) c.push_back({50, t, "MD"});
+        c.push_back({50, 23, "XMD"});
+        return c;
+    };
+    const std::pair<Family, const char*> families[] = {{Family::EyringNecking, "eyring"},
+                                                       {Family::CowperSymondsVoce, "voce"},
+                                                       {Family::JohnsonCookRambergOsgood, "jc"}};
+    const std::pair<const char*, Effects> cases[] = {{"null", {}},
+                                                     {"temp", {.temperature_per_C = -0.008}},
+                                                     {"xmd", {.xmd = -0.10}},
+                                                     {"rate", {.rate_per_decade = 0.05}}};
+    int n = 0;
+    for (const auto& [family, fname] : families)
+        for (const auto& [cname, effects] : cases) {
+            const bool rate = std::string(cname) == "rate";
+            const Design d{.conditions = programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
+                                                        : std::vector<double>{5, 50, 500}),
+                           .replicates = 3};
+            nlohmann::json ds = generate(family, effects, d, 42).dataset;
+            const std::string name = std::string("family-") + fname + "-" + cname;
+            ds["name"] = name;
+            std::ofstream(dir / (name + ".json")) << ds.dump(1) << "\n";
+            const nlohmann::json job = {{"kind", "discrepancy"},
+                                        {"label", "generator family, reduced strip: " + name},
+                                        {"dataset", {{"inline", ds}}},
+                                        {"tensile", strip}};
+            std::ofstream(dir / (name + ".job.json")) << job.dump(1) << "\n";
+            ++n;
+        }
+    std::cout << "wrote " << n << " datasets and jobs in " << dir << "\n";
+    return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using gmdem::testing::SyntheticCondition;
     using gmdem::testing::SyntheticHdpe;
-    if (argc != 2) {
-        std::cerr << "usage: gmdem_synthetic_datasets DIR\n";
+    if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--families")) {
+        std::cerr << "usage: gmdem_synthetic_datasets DIR [--families]\n";
         return 2;
     }
     const std::filesystem::path dir = argv[1];
     std::filesystem::create_directories(dir);
+    if (argc == 3) return write_families(dir);
     const std::vector<SyntheticCondition> speeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
     std::vector<SyntheticCondition> directions;
     for (const char* d : {"MD", "XMD"})

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -82,6 +83,22 @@ TEST(RootSearch, FlatResponseFails) {
     EXPECT_FALSE(r.converged);
     EXPECT_FALSE(r.reason.empty());
     EXPECT_NEAR(r.best.response, 5.0, 1e-12);
+}
+
+TEST(RootSearch, AFlatStretchIsSteppedAcross) {
+    // A brittle run whose bonds never break within its travel reads the same force for any strength above
+    // 2.52; below, the peak is proportional to it. Target 4.7 at p = 0.94.
+    auto f = [](double p) { return std::min(5.0 * p, 12.6); };
+    const auto r = root_search(f, 10.0, std::nullopt, opts(4.7, 0.01, 8));
+    EXPECT_TRUE(r.converged) << r.reason;
+    EXPECT_NEAR(r.best.parameter, 0.94, 0.01);
+    EXPECT_EQ(r.points[2].step, "proportional (flat)");
+}
+
+TEST(RootSearch, FlatEverywhereSaysSo) {
+    auto f = [](double) { return 5.0; };
+    const auto r = root_search(f, 1.0, std::nullopt, opts(10.0, 0.01, 8));
+    EXPECT_NE(r.reason.find("does not change"), std::string::npos) << r.reason;
 }
 
 TEST(RootSearch, NonPositiveResponseStopsWithReason) {
