@@ -3,7 +3,9 @@
 // DIR/NAME.json, and a discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem
 // discrepancy` can be run on them by hand (tests/validate/discrepancy_table.py prints the table
 // docs/discrepancy.md quotes). With --families, instead one dataset per family of hdpe_families.hpp and
-// hidden effect (docs/discrepancy.md, "End to end on the three families").
+// hidden effect (seed 42; docs/discrepancy.md, "End to end on the three families"); with --seeds N as well,
+// N datasets of each (seeds 1 to N, NAME-sSEED), for tests/validate/discrepancy_power.py.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,7 +17,7 @@
 namespace {
 
 // The lab programme of tests/synthetic/diagnosis_power.hpp on the reduced strip of discrepancy_fixture.hpp.
-int write_families(const std::filesystem::path& dir) {
+int write_families(const std::filesystem::path& dir, int seeds) {
     using namespace gmdem::testing::families;
     const nlohmann::json strip = nlohmann::json::parse(R"({
       "specimen": {"shape": "rectangle", "sphere_diameter_mm": 0.3, "layers": 1, "width_mm": 3, "length_mm": 8,
@@ -43,16 +45,20 @@ int write_families(const std::filesystem::path& dir) {
             const Design d{.conditions = programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
                                                         : std::vector<double>{5, 50, 500}),
                            .replicates = 3};
-            nlohmann::json ds = generate(family, effects, d, 42).dataset;
-            const std::string name = std::string("family-") + fname + "-" + cname;
-            ds["name"] = name;
-            std::ofstream(dir / (name + ".json")) << ds.dump(1) << "\n";
-            const nlohmann::json job = {{"kind", "discrepancy"},
-                                        {"label", "generator family, reduced strip: " + name},
-                                        {"dataset", {{"inline", ds}}},
-                                        {"tensile", strip}};
-            std::ofstream(dir / (name + ".job.json")) << job.dump(1) << "\n";
-            ++n;
+            for (int k = 1; k <= std::max(seeds, 1); ++k) {
+                const unsigned seed = seeds > 0 ? static_cast<unsigned>(k) : 42u;
+                nlohmann::json ds = generate(family, effects, d, seed).dataset;
+                std::string name = std::string("family-") + fname + "-" + cname;
+                if (seeds > 0) name += "-s" + std::to_string(seed);
+                ds["name"] = name;
+                std::ofstream(dir / (name + ".json")) << ds.dump(1) << "\n";
+                const nlohmann::json job = {{"kind", "discrepancy"},
+                                            {"label", "generator family, reduced strip: " + name},
+                                            {"dataset", {{"inline", ds}}},
+                                            {"tensile", strip}};
+                std::ofstream(dir / (name + ".job.json")) << job.dump(1) << "\n";
+                ++n;
+            }
         }
     std::cout << "wrote " << n << " datasets and jobs in " << dir << "\n";
     return 0;
@@ -63,13 +69,15 @@ int write_families(const std::filesystem::path& dir) {
 int main(int argc, char** argv) {
     using gmdem::testing::SyntheticCondition;
     using gmdem::testing::SyntheticHdpe;
-    if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--families")) {
-        std::cerr << "usage: gmdem_synthetic_datasets DIR [--families]\n";
+    const bool families = argc >= 3 && std::string(argv[2]) == "--families";
+    const bool seeded = argc == 5 && families && std::string(argv[3]) == "--seeds";
+    if (argc < 2 || (argc == 3 && !families) || argc == 4 || (argc == 5 && !seeded) || argc > 5) {
+        std::cerr << "usage: gmdem_synthetic_datasets DIR [--families [--seeds N]]\n";
         return 2;
     }
     const std::filesystem::path dir = argv[1];
     std::filesystem::create_directories(dir);
-    if (argc == 3) return write_families(dir);
+    if (families) return write_families(dir, seeded ? std::stoi(argv[4]) : 0);
     const std::vector<SyntheticCondition> speeds = {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}};
     std::vector<SyntheticCondition> directions;
     for (const char* d : {"MD", "XMD"})
