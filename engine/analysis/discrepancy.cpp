@@ -331,9 +331,8 @@ class Analysis {
                 !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 || max_iterations_ < 1 ||
                 !(reduced_tolerance_ > 0))
                 throw std::invalid_argument(
-                    "/options: t_critical > 0, 0 < false_alarm_rate <= 0.5, 0 <= min_gain < 1, curve_points "
-                    ">= 5, "
-                    "max_fit_iterations >= 1, reduced_tolerance > 0");
+                    "/options: t_critical > 0, 0 < false_alarm_rate <= 0.5, 0 <= min_gain < 1, "
+                    "curve_points >= 5, max_fit_iterations >= 1, reduced_tolerance > 0");
             output_set_ = spec_.value("output_set", sanitized_set_name(data_.name));
         } catch (const std::invalid_argument& e) {
             throw io::JobError(std::string("bad discrepancy job: ") + e.what());

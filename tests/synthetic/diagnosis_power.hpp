@@ -28,16 +28,11 @@ namespace gmdem::testing {
 
 // The paper's model on the reduced strip (discrepancy_fixture.hpp), FIRE-loaded as the analysis's fits are.
 inline analysis::SimulatedTest paper_model_strip_curve() {
-    static const auto registry = std::make_shared<io::SchemaRegistry>(
-        io::SchemaRegistry::load(std::filesystem::path(GMDEM_SOURCE_DIR) / "schemas"));
-    const auto sets = io::directory_parameter_sets(registry->dir() / "parameter-sets", registry.get());
-    const auto prepare = analysis::make_child_preparer(registry.get(), sets);
-    analysis::InProcessRunnerOptions o;
-    o.threads = 1;
+    const auto sets = shipped_parameter_sets();
     nlohmann::json tmpl = small_strip_template();
     tmpl["loading"]["method"] = "fire";
-    analysis::TestSimulator sim({{"tensile", tmpl}, {"puncture", nullptr}}, prepare,
-                                analysis::in_process_curve_runner(o));
+    analysis::TestSimulator sim({{"tensile", tmpl}, {"puncture", nullptr}},
+                                analysis::make_child_preparer(&shipped_schemas(), sets), one_thread_runner());
     const nlohmann::json one = families::generate(families::Family::JohnsonCookRambergOsgood, {},
                                                   {.conditions = {{}}, .replicates = 1}, 1)
                                    .dataset;
@@ -154,15 +149,6 @@ inline Tally tally(families::Family f, const families::Effects& e, const familie
     return t;
 }
 
-// A lab's programme: a rate series at 23 C MD, a temperature series at 50 mm/min MD, XMD at the reference.
-inline std::vector<families::Condition> lab_programme(std::vector<double> speeds = {5, 50, 500},
-                                                      std::vector<double> temperatures = {0, 23, 40, 60}) {
-    std::vector<families::Condition> c;
-    for (double v : speeds) c.push_back({v, 23, "MD"});
-    for (double T : temperatures)
-        if (T != 23) c.push_back({50, T, "MD"});
-    c.push_back({50, 23, "XMD"});
-    return c;
-}
+using families::lab_programme;
 
 }  // namespace gmdem::testing

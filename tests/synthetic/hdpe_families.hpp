@@ -65,6 +65,17 @@ struct Design {
     bool summary_only = false;     // yield strength and elongation only, no curves
 };
 
+// A lab's programme: a rate series at 23 C MD, a temperature series at 50 mm/min MD, XMD at the reference.
+inline std::vector<Condition> lab_programme(std::vector<double> speeds = {5, 50, 500},
+                                            std::vector<double> temperatures = {0, 23, 40, 60}) {
+    std::vector<Condition> c;
+    for (double v : speeds) c.push_back({v, 23, "MD"});
+    for (double T : temperatures)
+        if (T != 23) c.push_back({50, T, "MD"});
+    c.push_back({50, 23, "XMD"});
+    return c;
+}
+
 constexpr double kRefSpeed = 50, kRefTemperature = 23, kRefYield_kN_m = 22, kRefYieldStrain = 0.12;
 
 namespace detail {

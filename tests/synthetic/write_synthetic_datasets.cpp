@@ -12,25 +12,15 @@
 #include <string>
 
 #include "tests/synthetic/hdpe_families.hpp"
+#include "tests/synthetic/reduced_strip.hpp"
 #include "tests/synthetic/synthetic_hdpe.hpp"
 
 namespace {
 
-// The lab programme of tests/synthetic/diagnosis_power.hpp on the reduced strip of discrepancy_fixture.hpp.
+// The lab programme (hdpe_families.hpp) on the reduced strip (reduced_strip.hpp).
 int write_families(const std::filesystem::path& dir, int seeds) {
     using namespace gmdem::testing::families;
-    const nlohmann::json strip = nlohmann::json::parse(R"({
-      "specimen": {"shape": "rectangle", "sphere_diameter_mm": 0.3, "layers": 1, "width_mm": 3, "length_mm": 8,
-                   "grip_length_mm": 1},
-      "loading": {"numerical_speed_mm_s": 2000, "stop_force_fraction": 0.1, "max_strain": 0.3},
-      "numerics": {"threads": 1, "timestep_safety": 0.7}})");
-    auto programme = [](std::vector<double> speeds) {
-        std::vector<Condition> c;
-        for (double v : speeds) c.push_back({v, 23, "MD"});
-        for (double t : {0.0, 40.0, 60.0}) c.push_back({50, t, "MD"});
-        c.push_back({50, 23, "XMD"});
-        return c;
-    };
+    const nlohmann::json strip = gmdem::testing::small_strip_template();
     const std::pair<Family, const char*> families[] = {{Family::EyringNecking, "eyring"},
                                                        {Family::CowperSymondsVoce, "voce"},
                                                        {Family::JohnsonCookRambergOsgood, "jc"}};
@@ -42,8 +32,8 @@ int write_families(const std::filesystem::path& dir, int seeds) {
     for (const auto& [family, fname] : families)
         for (const auto& [cname, effects] : cases) {
             const bool rate = std::string(cname) == "rate";
-            const Design d{.conditions = programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
-                                                        : std::vector<double>{5, 50, 500}),
+            const Design d{.conditions = lab_programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
+                                                            : std::vector<double>{5, 50, 500}),
                            .replicates = 3};
             for (int k = 1; k <= std::max(seeds, 1); ++k) {
                 const unsigned seed = seeds > 0 ? static_cast<unsigned>(k) : 42u;
