@@ -44,6 +44,7 @@ find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt 2.7 REQUIRED)  # libnlopt-dev: the analysis fits (engine/analysis/extension_fit.cpp)
 
 # Warnings for project code only; third-party headers come in as SYSTEM includes.
 add_library(gmdem_warnings INTERFACE)

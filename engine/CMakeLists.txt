@@ -12,7 +12,7 @@ target_include_directories(gmdem_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(gmdem_engine SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(gmdem_engine
   PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json Eigen3::Eigen ${HDF5_C_LIBRARIES} Threads::Threads
-  PRIVATE gmdem_warnings)
+  PRIVATE NLopt::nlopt gmdem_warnings)
 # No fused multiply-add contraction in engine code (also where a wider -march would allow it): the slot
 # kernels (scalar and AVX-512, core/bond_kernel.hpp) are bit-identical to the reference kernel only if every
 # product is rounded before it is added.

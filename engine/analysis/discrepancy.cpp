@@ -1,9 +1,12 @@
 #include "engine/analysis/discrepancy.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <mutex>
 #include <set>
 
@@ -135,29 +138,29 @@ class Analysis {
         setup.context = ctx;
         setup.curve_points = curve_points_;
         setup.max_iterations = max_iterations_;
+        setup.method = fit_method_;
 
-        // Forward selection: the curve-shape effects first (they change what a peak means), then the
-        // condition effects, strongest first within each class; each candidate is fitted on top of the
-        // extensions kept before it and judged against that model's held-out error.
-        std::vector<Candidate> order = diag.candidates;
-        const auto shape_class = [](Effect e) {
-            return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility ? 0 : 1;
-        };
-        std::stable_sort(order.begin(), order.end(), [&](const Candidate& a, const Candidate& b) {
-            return shape_class(a.effect) < shape_class(b.effect);
-        });
+        // The curve-shape effects first, by forward selection (they change what a peak means): each is
+        // fitted on top of those kept before it and judged against that model's held-out error. The
+        // condition effects then by joint selection (select_conditions) on top of the shape effects kept.
+        std::vector<Candidate> shapes, conditions;
+        for (const Candidate& c : diag.candidates)
+            (c.effect == Effect::PreYieldNonlinearity || c.effect == Effect::PostYieldDuctility ? shapes
+                                                                                                : conditions)
+                .push_back(c);
         json findings = json::array();
         struct Kept {
             Effect effect;
-            FitResult fit;
+            AppliedExtension extension;
+            double level;
         };
         std::vector<Kept> kept;
         std::vector<TestComparison> current_cmp = base_cmp_fit;
         json compared_with = json::array();
-        for (const Candidate& c : order) {
+        for (const Candidate& c : shapes) {
             Extension x = extension_for(c.effect, c.start_hint, ctx);
             setup.fixed.clear();
-            for (const auto& k : kept) setup.fixed.push_back(k.fit.extension);
+            for (const auto& k : kept) setup.fixed.push_back(k.extension);
             phase_ = std::string("fit ") + effect_name(c.effect);
             FitResult full = fit_extension(setup, x, all);
             phase_ = std::string("held-out ") + effect_name(c.effect);
@@ -184,99 +187,47 @@ class Analysis {
                     ho = hb;
                 }
             }
-            bool keep = false;
-            std::string why;
-            if (ho.folds > 0) {
-                // The gain where the effect acts, and no harm of the same size where it should not.
-                const bool gains = ho.after <= (1.0 - min_gain_) * ho.before;
-                const bool harmless =
-                    ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
-                keep = gains && harmless;
-                why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " +
-                      std::to_string(ho.folds) + " fold(s) where the effect acts";
-                if (ho.other_folds > 0)
-                    why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
-                           std::to_string(ho.other_folds) + " where it should change nothing";
-                why += std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
-                       " % reduction" +
-                       (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)"
-                                           : ")");
-            } else {
-                keep = full.aic_change <= -10.0;
-                why =
-                    "no condition can be held out without losing the effect; information criterion change " +
-                    num(full.aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
-                    "; not validated on held-out data";
-            }
-            json params = json::array();
-            for (std::size_t j = 0; j < x.parameters.size(); ++j)
-                params.push_back(
-                    {{"name", x.parameters[j].name},
-                     {"value", full.extension.values[j]},
-                     {"standard_error", std::isfinite(full.sigma[j]) ? json(full.sigma[j]) : json(nullptr)},
-                     {"unit", x.parameters[j].unit},
-                     {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
-            json f = {{"effect", effect_name(c.effect)},
-                      {"evidence", c.evidence},
-                      {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
-                      {"parameters", params},
-                      {"level", full.level},
-                      {"fit",
-                       {{"objective_before", full.baseline_objective},
-                        {"objective_after", full.objective},
-                        {"evaluations", full.evaluations},
-                        {"converged", full.converged},
-                        {"information_criterion_change", full.aic_change},
-                        {"notes", full.notes}}},
-                      {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
-                      {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
-                      {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
-                      {"heldout_folds", ho.folds},
-                      {"heldout_elsewhere",
-                       {{"folds", ho.other_folds},
-                        {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
-                        {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
-                      {"heldout_skipped", ho.skipped},
-                      {"heldout_detail", ho.detail},
-                      {"kept", keep},
-                      {"decision", why}};
-            if (c.effect == Effect::PostYieldDuctility) {
-                f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
-                const bool neck = is_neck_form(full.extension);
-                f["extension"]["form"] = neck ? "neck" : "bilinear";
-                if (neck) f["extension"]["yield_drop_strain"] = ctx.yield_drop_strain;
-                if (!other_form.is_null()) f["extension"]["other_form"] = other_form;
-            }
+            const auto [keep, why] = decision(ho, full.aic_change);
+            json f = finding_json(c, x, full, 0, full.aic_change, ho, keep, why, other_form, ctx);
             f["compared_with"] = compared_with;
             findings.push_back(f);
             if (keep) {
-                kept.push_back({c.effect, full});
+                kept.push_back({c.effect, full.extension, full.level});
                 compared_with.push_back(effect_name(c.effect));
                 current_cmp = evaluate_model(data_, *fitter, fitted_parameters(setup, full), all,
                                              "discrepancy model with " + compared_with.dump());
             }
         }
 
-        // The selected model: every kept extension, refitted in turn with the others held (one pass).
+        setup.fixed.clear();
+        for (const auto& k : kept) setup.fixed.push_back(k.extension);
+        const ConditionSelection chosen =
+            select_conditions(setup, conditions, current_cmp, compared_with, findings);
+        for (const AppliedExtension& a : chosen.applied) kept.push_back({a.effect, a, chosen.level});
+
+        // The selected model: every kept extension, refitted jointly from the values found above.
         std::vector<AppliedExtension> applied;
         double level = 1.0;
         std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.effect < b.effect; });
-        for (const auto& k : kept) applied.push_back(k.fit.extension);
-        if (kept.size() == 1) level = kept[0].fit.level;
+        for (const auto& k : kept) applied.push_back(k.extension);
+        if (kept.size() == 1) level = kept[0].level;
         if (kept.size() > 1) {
             phase_ = "selected";
-            for (std::size_t i = 0; i < applied.size(); ++i) {
-                FitSetup s = setup;
-                s.fixed.clear();
-                for (std::size_t j = 0; j < applied.size(); ++j)
-                    if (j != i) s.fixed.push_back(applied[j]);
+            std::vector<Extension> parts;
+            std::vector<double> start;
+            for (const AppliedExtension& a : applied) {
                 ExtensionContext form_ctx = ctx;  // the form the data chose
-                form_ctx.necking = is_neck_form(applied[i]);
-                const Extension x = extension_for(applied[i].effect, 0, form_ctx);
-                const FitResult r = fit_extension(s, x, all, &applied[i].values);
-                applied[i] = r.extension;
-                level = r.level;
+                form_ctx.necking = is_neck_form(a);
+                parts.push_back(extension_for(a.effect, 0, form_ctx));
+                start.insert(start.end(), a.values.begin(), a.values.end());
             }
+            FitSetup s = setup;
+            s.fixed.clear();
+            s.max_iterations =
+                std::min(setup.max_iterations, 3);  // a polish from the values found: the folds' budget
+            const FitResult r = fit_extension(s, joint_extension(parts), all, &start);
+            applied = r.applied;
+            level = r.level;
         }
         const json selected = apply_extensions(baseline_, applied, ctx, applied.empty() ? 1.0 : level);
         phase_ = "selected";
@@ -289,12 +240,259 @@ class Analysis {
         out.result =
             report(diag, noise, findings, unexplained, base_cmp, final_cmp, selected, applied, ctx, sim);
         if (has_fit_templates_) out.result["fit_specimen"] = reduced_note_;
+        if (!selection_.is_null()) out.result["model_selection"] = selection_;
         out.overlays = overlays(sim, selected, applied.empty());
         out.table = table(base_cmp, final_cmp);
         return out;
     }
 
   private:
+    // Keep or drop by the held-out error where the effect acts (and no harm elsewhere), or, with no fold to
+    // hold out, by the information criterion change; with the sentence that says why.
+    std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change) const {
+        bool keep = false;
+        std::string why;
+        if (ho.folds > 0) {
+            // The gain where the effect acts, and no harm of the same size where it should not.
+            const bool gains = ho.after <= (1.0 - min_gain_) * ho.before;
+            const bool harmless =
+                ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
+            keep = gains && harmless;
+            why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " over " +
+                  std::to_string(ho.folds) + " fold(s) where the effect acts";
+            if (ho.other_folds > 0)
+                why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
+                       std::to_string(ho.other_folds) + " where it should change nothing";
+            why +=
+                std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
+                " % reduction" +
+                (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)" : ")");
+        } else {
+            keep = aic_change <= -10.0;
+            why = "no condition can be held out without losing the effect; information criterion change " +
+                  num(aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
+                  "; not validated on held-out data";
+        }
+        return {keep, why};
+    }
+
+    // One finding of the report: the effect's evidence, its extension's parameters (x's, at `offset` in
+    // fit's values: a joint fit holds several), the fit and the held-out validation.
+    json finding_json(const Candidate& c, const Extension& x, const FitResult& fit, std::size_t offset,
+                      double aic_change, const HeldOut& ho, bool keep, const std::string& why,
+                      const json& other_form, const ExtensionContext& ctx) const {
+        json params = json::array();
+        for (std::size_t j = 0; j < x.parameters.size(); ++j)
+            params.push_back(
+                {{"name", x.parameters[j].name},
+                 {"value", fit.extension.values[offset + j]},
+                 {"standard_error",
+                  std::isfinite(fit.sigma[offset + j]) ? json(fit.sigma[offset + j]) : json(nullptr)},
+                 {"unit", x.parameters[j].unit},
+                 {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
+        json f = {{"effect", effect_name(c.effect)},
+                  {"evidence", c.evidence},
+                  {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
+                  {"parameters", params},
+                  {"level", fit.level},
+                  {"fit",
+                   {{"objective_before", fit.baseline_objective},
+                    {"objective_after", fit.objective},
+                    {"evaluations", fit.evaluations},
+                    {"converged", fit.converged},
+                    {"information_criterion_change", aic_change},
+                    {"notes", fit.notes}}},
+                  {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
+                  {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
+                  {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
+                  {"heldout_folds", ho.folds},
+                  {"heldout_elsewhere",
+                   {{"folds", ho.other_folds},
+                    {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
+                    {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
+                  {"heldout_skipped", ho.skipped},
+                  {"heldout_detail", ho.detail},
+                  {"kept", keep},
+                  {"decision", why}};
+        if (c.effect == Effect::PostYieldDuctility) {
+            f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
+            const bool neck =
+                is_neck_form(AppliedExtension{c.effect, std::vector<double>(x.parameters.size(), 0)});
+            f["extension"]["form"] = neck ? "neck" : "bilinear";
+            if (neck) f["extension"]["yield_drop_strain"] = ctx.yield_drop_strain;
+            if (!other_form.is_null()) f["extension"]["other_form"] = other_form;
+        }
+        return f;
+    }
+
+    struct ConditionSelection {
+        std::vector<AppliedExtension> applied;  // the selected condition effects' extensions
+        double level = 1;
+    };
+
+    // Joint model selection over the condition effects the diagnosis found (at most three): every subset is
+    // fitted jointly on top of `setup.fixed` (the curve-shape effects kept) and cross-validated on the same
+    // folds. A model is admissible when taking out any one of its effects raises the held-out error where
+    // that effect acts by min_gain (with no like rise elsewhere), or, with nothing to hold out, the
+    // information criterion by 10; of the admissible models the lowest held-out error over every fold wins.
+    // Each effect's finding compares the selected model with and without it.
+    ConditionSelection select_conditions(const FitSetup& setup, const std::vector<Candidate>& conds,
+                                         const std::vector<TestComparison>& base_cmp, const json& shape_kept,
+                                         json& findings) {
+        ConditionSelection out;
+        if (conds.empty()) return out;
+        const std::size_t k = conds.size();
+        const unsigned n_models = 1u << k;
+        std::vector<Effect> design;
+        std::vector<Extension> singles;
+        for (const Candidate& c : conds) {
+            design.push_back(c.effect);
+            singles.push_back(extension_for(c.effect, c.start_hint, setup.context));
+        }
+        const auto members = [&](unsigned m) {
+            std::vector<std::size_t> v;
+            for (std::size_t i = 0; i < k; ++i)
+                if (m & (1u << i)) v.push_back(i);
+            return v;
+        };
+        const auto names = [&](unsigned m) {
+            json v = json::array();
+            for (const std::size_t i : members(m)) v.push_back(effect_name(conds[i].effect));
+            return v;
+        };
+        struct Model {
+            Extension x;
+            FitResult fit;
+            HeldOut ho;
+            bool admissible = false;
+        };
+        std::vector<Model> models(n_models);
+        std::vector<unsigned> by_size;
+        for (unsigned m = 1; m < n_models; ++m) by_size.push_back(m);
+        std::stable_sort(by_size.begin(), by_size.end(),
+                         [](unsigned a, unsigned b) { return std::popcount(a) < std::popcount(b); });
+        std::vector<std::size_t> all(data_.tests.size());
+        for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+        for (const unsigned m : by_size) {
+            std::vector<Extension> parts;
+            std::vector<double> start;
+            for (const std::size_t i : members(m)) {
+                parts.push_back(singles[i]);
+                const auto& v = models[1u << i].fit.extension.values;  // a larger model starts at its singles
+                start.insert(start.end(), v.begin(), v.end());
+            }
+            Model& mod = models[m];
+            mod.x = joint_extension(parts);
+            std::string label;
+            for (const auto& n : names(m)) label += (label.empty() ? "" : "+") + n.get<std::string>();
+            phase_ = "fit " + label;
+            mod.fit = fit_extension(setup, mod.x, all, std::popcount(m) > 1 ? &start : nullptr);
+            phase_ = "held-out " + label;
+            mod.ho = leave_one_condition_out(setup, mod.x, mod.fit, base_cmp, design);
+        }
+        // Every model has the same folds (one design), in the same order.
+        const std::vector<HeldOutFold>& folds = models[1].ho.fold_list;
+        const ConditionGroup& ref = data_.groups[data_.reference_group];
+        // RMS held-out error of model m over the folds whose condition `where` accepts (NaN: no such fold).
+        const auto rms = [&](unsigned m, const std::function<bool(const ConditionGroup&)>& where,
+                             int* count) {
+            double sse = 0;
+            std::size_t n = 0;
+            int c = 0;
+            for (std::size_t f = 0; f < folds.size(); ++f) {
+                if (!where(data_.groups[folds[f].group])) continue;
+                sse += m == 0 ? folds[f].sse_before : models[m].ho.fold_list[f].sse_after;
+                n += folds[f].tests;
+                ++c;
+            }
+            if (count) *count = c;
+            return n ? std::sqrt(sse / static_cast<double>(n)) : std::numeric_limits<double>::quiet_NaN();
+        };
+        const auto objective = [&](unsigned m) {
+            return m == 0 ? models[1].fit.baseline_objective : models[m].fit.objective;
+        };
+        // Effect i judged in model `with` against `with` without it: the evidence a finding reports.
+        const auto judged = [&](std::size_t i, unsigned with) {
+            const unsigned without = with & ~(1u << i);
+            const Effect e = conds[i].effect;
+            const auto acts = [&](const ConditionGroup& g) { return acts_on(e, g, ref); };
+            const auto rest = [&](const ConditionGroup& g) { return !acts_on(e, g, ref); };
+            HeldOut h;
+            h.before = rms(without, acts, &h.folds);
+            h.after = rms(with, acts, nullptr);
+            h.other_before = rms(without, rest, &h.other_folds);
+            h.other_after = rms(with, rest, nullptr);
+            h.skipped = models[with].ho.skipped;
+            h.detail = models[with].ho.detail;
+            const double n = static_cast<double>(data_.tests.size());
+            const double aic =
+                n * std::log(std::max(objective(with), 1e-12) / std::max(objective(without), 1e-12)) +
+                2.0 * static_cast<double>(singles[i].parameters.size());
+            return std::make_pair(h, aic);
+        };
+        for (unsigned m = 1; m < n_models; ++m) {
+            models[m].admissible = true;
+            for (const std::size_t i : members(m)) {
+                const auto [h, aic] = judged(i, m);
+                models[m].admissible = models[m].admissible && decision(h, aic).first;
+            }
+        }
+        const auto everywhere = [](const ConditionGroup&) { return true; };
+        const auto score = [&](unsigned m) {
+            return folds.empty() ? objective(m) : rms(m, everywhere, nullptr);
+        };
+        unsigned best = 0;
+        for (unsigned m = 1; m < n_models; ++m)
+            if (models[m].admissible && score(m) < score(best)) best = m;
+
+        json candidates = json::array();
+        for (unsigned m = 0; m < n_models; ++m)
+            candidates.push_back({{"effects", names(m)},
+                                  {"heldout_error", folds.empty() ? json(nullptr) : json(score(m))},
+                                  {"objective", objective(m)},
+                                  {"admissible", m == 0 || models[m].admissible},
+                                  {"selected", m == best}});
+        selection_ = {{"method",
+                       "joint: every subset of the condition effects found, fitted jointly on top of the "
+                       "curve-shape effects kept and cross-validated on the same folds; admissible when each "
+                       "effect in it earns its place (the keep rule, judged with the others present); the "
+                       "admissible model with the lowest held-out error over every fold is selected"},
+                      {"folds", folds.size()},
+                      {"models", candidates},
+                      {"selected", names(best)}};
+
+        for (std::size_t i = 0; i < k; ++i) {
+            const bool in = best & (1u << i);
+            const unsigned with = best | (1u << i);
+            const auto [h, aic] = judged(i, with);
+            auto [keep, why] = decision(h, aic);
+            if (!in && keep) {
+                keep = false;
+                why += "; but the model with it is not the selected one (held-out error over every fold " +
+                       num(score(with)) + " against " + num(score(best)) +
+                       (models[with].admissible ? "" : ", or another effect in it does not earn its place") +
+                       ")";
+            }
+            if (std::popcount(with) > 1) why += "; judged jointly with " + names(with & ~(1u << i)).dump();
+            std::size_t offset = 0;
+            for (const std::size_t j : members(with)) {
+                if (j == i) break;
+                offset += singles[j].parameters.size();
+            }
+            json f = finding_json(conds[i], singles[i], models[with].fit, offset, aic, h, keep, why, nullptr,
+                                  setup.context);
+            json compared = shape_kept;
+            for (const auto& n : names(with & ~(1u << i))) compared.push_back(n);
+            f["compared_with"] = compared;
+            findings.push_back(f);
+        }
+        if (best != 0) {
+            out.applied = models[best].fit.applied;
+            out.level = models[best].fit.level;
+        }
+        return out;
+    }
+
     const json& spec_;
     const ChildPreparer& prepare_;
     const DiscrepancyHooks& hooks_;
@@ -317,10 +515,12 @@ class Analysis {
     double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
+    FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
     std::string output_set_;
     json baseline_;
     json baseline_source_;
     json reduced_note_;
+    json selection_ = nullptr;  // the joint model selection's candidates (select_conditions)
     std::vector<std::string> notes_;
 
     void read_spec() {
@@ -369,6 +569,10 @@ class Analysis {
             min_gain_ = option(o, "min_gain", min_gain_);
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
+            const std::string method = o.value("fit_method", std::string("levenberg-marquardt"));
+            if (method != "bobyqa" && method != "levenberg-marquardt")
+                throw std::invalid_argument("/options/fit_method: must be bobyqa or levenberg-marquardt");
+            fit_method_ = method == "bobyqa" ? FitMethod::Bobyqa : FitMethod::LevenbergMarquardt;
             reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
             parallel_runs_ = static_cast<int>(option(o, "parallel_runs", 1));
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);

@@ -20,7 +20,8 @@
 //    "puncture"?: {specimen, loading, probe, numerics} (default: the paper's 1-layer disc),
 //    "fit_tensile"? / "fit_puncture"?: reduced specimens for the fits' inner loop,
 //    "options"?: {"effects": [...], "t_critical": 4, "false_alarm_rate": 0.01, "min_gain": 0.2,
-//                 "curve_points": 40, "max_fit_iterations": 8, "reduced_tolerance": 0.05},
+//                 "curve_points": 40, "max_fit_iterations": 8, "fit_method": "levenberg-marquardt",
+//                 "reduced_tolerance": 0.05},
 //    "output_set"?: NAME}
 #include <functional>
 #include <string>

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
+#include <nlopt.h>
 #include <Eigen/Dense>
 
 namespace gmdem::analysis {
@@ -78,16 +81,105 @@ Evaluation score(const Points& p, bool fit_level) {
     return e;
 }
 
-std::vector<AppliedExtension> with(const FitSetup& s, Effect e, const std::vector<double>& values) {
+std::vector<AppliedExtension> with(const FitSetup& s, const std::vector<AppliedExtension>& extra) {
     std::vector<AppliedExtension> all = s.fixed;
-    all.push_back({e, values});
+    all.insert(all.end(), extra.begin(), extra.end());
     return all;
 }
 
 std::string values_label(const Extension& x, const std::vector<double>& v) {
-    std::string out = effect_name(x.effect);
+    std::string out;
+    for (const Effect e : effects_of(x)) out += (out.empty() ? "" : "+") + std::string(effect_name(e));
     for (std::size_t i = 0; i < v.size(); ++i) out += " " + x.parameters[i].name + "=" + num(v[i]);
     return out;
+}
+
+std::vector<double> unit_to_values(const Extension& x, const Eigen::VectorXd& u) {
+    std::vector<double> v(x.parameters.size());
+    for (std::size_t j = 0; j < v.size(); ++j) {
+        const auto& p = x.parameters[j];
+        v[j] = p.lo + std::clamp(u(static_cast<Eigen::Index>(j)), 0.0, 1.0) * (p.hi - p.lo);
+    }
+    return v;
+}
+
+// BOBYQA from u (the best start, scored as best); leaves the best point seen in u and best.
+void bobyqa_search(const FitSetup& s, bool from_given_start,
+                   const std::function<Evaluation(const Eigen::VectorXd&)>& eval, Eigen::VectorXd& u,
+                   Evaluation& best, FitResult& r) {
+    const auto np = static_cast<unsigned>(u.size());
+    const int budget = s.max_iterations * (static_cast<int>(np) + 2);
+    // An unrunnable trial (unstable engine) scores well above anything seen, but finite: BOBYQA's quadratic
+    // model cannot take an infinity.
+    struct Context {
+        const std::function<Evaluation(const Eigen::VectorXd&)>* eval;
+        Eigen::VectorXd* u;
+        Evaluation* best;
+        double penalty;
+    } ctx{&eval, &u, &best, 10.0 * std::max(best.sse, 1e-6)};
+    const auto objective = [](unsigned n, const double* xv, double*, void* data) -> double {
+        auto* c = static_cast<Context*>(data);
+        const Eigen::VectorXd ux = Eigen::Map<const Eigen::VectorXd>(xv, static_cast<Eigen::Index>(n));
+        const Evaluation e = (*c->eval)(ux);
+        if (!e.ok) return c->penalty;
+        if (e.sse < c->best->sse) {
+            *c->best = e;
+            *c->u = ux;
+        }
+        return e.sse;
+    };
+    const std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> opt(nlopt_create(NLOPT_LN_BOBYQA, np),
+                                                                     &nlopt_destroy);
+    const std::vector<double> lo(np, 0.0), hi(np, 1.0);
+    nlopt_set_lower_bounds(opt.get(), lo.data());
+    nlopt_set_upper_bounds(opt.get(), hi.data());
+    // A tenth of each range first; half that from a given start (a held-out fold starts at the full fit).
+    const std::vector<double> step(np, from_given_start ? 0.05 : 0.1);
+    nlopt_set_initial_step(opt.get(), step.data());
+    nlopt_set_xtol_abs1(opt.get(), 5e-3);
+    nlopt_set_ftol_rel(opt.get(), 1e-3);
+    nlopt_set_maxeval(opt.get(), budget);
+    nlopt_set_min_objective(opt.get(), objective, &ctx);
+    std::vector<double> xv(u.data(), u.data() + u.size());
+    double f = 0;
+    const nlopt_result res = nlopt_optimize(opt.get(), xv.data(), &f);
+    // ROUNDOFF_LIMITED: no smaller step can be told apart at the objective's own resolution.
+    r.converged = res == NLOPT_XTOL_REACHED || res == NLOPT_FTOL_REACHED || res == NLOPT_SUCCESS ||
+                  res == NLOPT_ROUNDOFF_LIMITED;
+    if (res == NLOPT_MAXEVAL_REACHED)
+        r.notes.push_back("stopped at the evaluation budget (" + std::to_string(budget) + ")");
+    else if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED)
+        r.notes.push_back(std::string("BOBYQA stopped: ") + nlopt_result_to_string(res));
+}
+
+// The result at u: values, level, standard errors (linearised, residual-scaled) and the information
+// criterion change.
+FitResult finished(const Extension& x, const std::vector<std::size_t>& fit_tests, const Eigen::VectorXd& u,
+                   const Evaluation& cur, const Eigen::MatrixXd& J, int evaluations, FitResult r) {
+    const std::size_t np = x.parameters.size();
+    r.extension.values = unit_to_values(x, u);
+    r.applied = split_values(x, r.extension.values);
+    r.level = cur.level;
+    r.objective = cur.sse;
+    r.evaluations = evaluations;
+    const double n = static_cast<double>(fit_tests.size());
+    const double k = static_cast<double>(np) + 1.0;
+    const double dof = std::max(1.0, n - k);
+    const Eigen::MatrixXd A = J.transpose() * J;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+    r.sigma.assign(np, std::numeric_limits<double>::quiet_NaN());
+    if (lu.rank() == static_cast<Eigen::Index>(np)) {
+        const Eigen::MatrixXd cov = lu.inverse() * (cur.sse / dof);
+        for (std::size_t j = 0; j < np; ++j) {
+            const auto jj = static_cast<Eigen::Index>(j);
+            r.sigma[j] = std::sqrt(std::max(0.0, cov(jj, jj))) * (x.parameters[j].hi - x.parameters[j].lo);
+        }
+    } else {
+        r.notes.push_back("the fit does not determine every parameter (singular Jacobian): no uncertainty");
+    }
+    const double floor = 1e-12;
+    r.aic_change = n * std::log(std::max(cur.sse, floor) / std::max(r.baseline_objective, floor)) + 2 * k;
+    return r;
 }
 
 }  // namespace
@@ -110,20 +202,13 @@ std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulat
 }
 
 json fitted_parameters(const FitSetup& s, const FitResult& r) {
-    return apply_extensions(s.baseline, with(s, r.extension.effect, r.extension.values), s.context, r.level);
+    return apply_extensions(s.baseline, with(s, r.applied), s.context, r.level);
 }
 
 FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector<std::size_t>& fit_tests,
                         const std::vector<double>* start) {
     const std::size_t np = x.parameters.size();
-    auto to_values = [&](const Eigen::VectorXd& u) {
-        std::vector<double> v(np);
-        for (std::size_t j = 0; j < np; ++j) {
-            const auto& p = x.parameters[j];
-            v[j] = p.lo + std::clamp(u(static_cast<Eigen::Index>(j)), 0.0, 1.0) * (p.hi - p.lo);
-        }
-        return v;
-    };
+    auto to_values = [&](const Eigen::VectorXd& u) { return unit_to_values(x, u); };
     int evaluations = 0;
     // The runs that evaluating each of these points needs, run at once where the simulator may
     // (TestSimulator::prefetch); eval() then finds them cached.
@@ -133,7 +218,7 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
             const std::vector<double> v = to_values(u);
             json params;
             try {
-                params = apply_extensions(s.baseline, with(s, x.effect, v), s.context, 1.0);
+                params = apply_extensions(s.baseline, with(s, split_values(x, v)), s.context, 1.0);
             } catch (const std::exception&) {
                 continue;  // eval() meets the same error and scores it
             }
@@ -148,7 +233,7 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         const std::vector<double> v = to_values(u);
         ++evaluations;
         try {
-            const json params = apply_extensions(s.baseline, with(s, x.effect, v), s.context, 1.0);
+            const json params = apply_extensions(s.baseline, with(s, split_values(x, v)), s.context, 1.0);
             return score(points_for(s, params, fit_tests, "discrepancy fit: " + values_label(x, v)), true);
         } catch (const io::JobError&) {
             return Evaluation{};  // a trial the engine cannot run (unstable) counts as infinitely bad
@@ -165,9 +250,7 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
     {
         const json base = apply_extensions(s.baseline, s.fixed, s.context, 1.0);
         r.baseline_objective =
-            score(points_for(s, base, fit_tests,
-                             "discrepancy: model without " + std::string(effect_name(x.effect))),
-                  false)
+            score(points_for(s, base, fit_tests, "discrepancy: model without " + values_label(x, {})), false)
                 .sse;
     }
     std::vector<Eigen::VectorXd> starts = {u};
@@ -194,9 +277,27 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         }
     }
     if (!cur.ok)
-        throw io::JobError(std::string("the ") + effect_name(x.effect) +
+        throw io::JobError(std::string("the ") + values_label(x, {}) +
                            " extension cannot run at its start point " + values_label(x, to_values(u)));
     Eigen::MatrixXd J(cur.r.size(), static_cast<Eigen::Index>(np));
+    if (s.method == FitMethod::Bobyqa) {
+        bobyqa_search(s, start != nullptr, eval, u, cur, r);
+        // The Jacobian at the fit, for the standard errors below.
+        std::vector<Eigen::VectorXd> columns;
+        for (std::size_t j = 0; j < np; ++j) {
+            Eigen::VectorXd uj = u;
+            uj(static_cast<Eigen::Index>(j)) += u(static_cast<Eigen::Index>(j)) + 0.04 <= 1.0 ? 0.04 : -0.04;
+            columns.push_back(uj);
+        }
+        prefetch(columns);
+        for (std::size_t j = 0; j < np; ++j) {
+            const auto jj = static_cast<Eigen::Index>(j);
+            const Evaluation ej = eval(columns[j]);
+            J.col(jj) = ej.ok ? Eigen::VectorXd((ej.r - cur.r) / (columns[j](jj) - u(jj)))
+                              : Eigen::VectorXd::Zero(cur.r.size());
+        }
+        return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
+    }
     double mu = 1e-2;
     const double h = 0.04;
     // Column j's forward step (backward at the upper bound) and its point.
@@ -247,28 +348,7 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
     }
     if (!r.converged)
         r.notes.push_back("stopped at the iteration limit (" + std::to_string(s.max_iterations) + ")");
-    r.extension.values = to_values(u);
-    r.level = cur.level;
-    r.objective = cur.sse;
-    r.evaluations = evaluations;
-    const double n = static_cast<double>(fit_tests.size());
-    const double k = static_cast<double>(np) + 1.0;
-    const double dof = std::max(1.0, n - k);
-    const Eigen::MatrixXd A = J.transpose() * J;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-    r.sigma.assign(np, std::numeric_limits<double>::quiet_NaN());
-    if (lu.rank() == static_cast<Eigen::Index>(np)) {
-        const Eigen::MatrixXd cov = lu.inverse() * (cur.sse / dof);
-        for (std::size_t j = 0; j < np; ++j) {
-            const auto jj = static_cast<Eigen::Index>(j);
-            r.sigma[j] = std::sqrt(std::max(0.0, cov(jj, jj))) * (x.parameters[j].hi - x.parameters[j].lo);
-        }
-    } else {
-        r.notes.push_back("the fit does not determine every parameter (singular Jacobian): no uncertainty");
-    }
-    const double floor = 1e-12;
-    r.aic_change = n * std::log(std::max(cur.sse, floor) / std::max(r.baseline_objective, floor)) + 2 * k;
-    return r;
+    return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
 }
 
 bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::size_t>& tests) {
@@ -303,29 +383,37 @@ bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::siz
     return false;
 }
 
+bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref) {
+    switch (e) {
+        case Effect::RateDependence:
+            return g.speed_mm_min != ref.speed_mm_min;
+        case Effect::TemperatureDependence:
+            return g.temperature_C != ref.temperature_C;
+        case Effect::Anisotropy:
+            return g.direction != ref.direction;
+        default:
+            return true;
+    }
+}
+
 HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const FitResult& full,
-                                const std::vector<TestComparison>& baseline_cmp) {
+                                const std::vector<TestComparison>& baseline_cmp,
+                                const std::vector<Effect>& design) {
     HeldOut h;
     const MeasuredDataset& d = *s.data;
     double sb = 0, sa = 0, ob = 0, oa = 0;
     std::size_t n = 0, on = 0;
     const ConditionGroup& ref = d.groups[d.reference_group];
+    const std::vector<Effect> effects = effects_of(x);
+    const std::vector<Effect>& cut_by = design.empty() ? effects : design;
     auto relevant = [&](const ConditionGroup& g) {
-        switch (x.effect) {
-            case Effect::RateDependence:
-                return g.speed_mm_min != ref.speed_mm_min;
-            case Effect::TemperatureDependence:
-                return g.temperature_C != ref.temperature_C;
-            case Effect::Anisotropy:
-                return g.direction != ref.direction;
-            default:
-                return true;
-        }
+        return std::any_of(effects.begin(), effects.end(), [&](Effect e) { return acts_on(e, g, ref); });
     };
     FitSetup fold_setup = s;
     fold_setup.max_iterations = std::min(s.max_iterations, 3);
     // Fits the extension without `held`, predicts `held` and adds its errors to the sums.
-    auto fold = [&](const std::string& label, const std::vector<std::size_t>& held, bool counts) {
+    auto fold = [&](const std::string& label, std::size_t group, const std::vector<std::size_t>& held) {
+        const bool counts = relevant(d.groups[group]);
         std::vector<std::size_t> fit;
         for (std::size_t t = 0; t < d.tests.size(); ++t)
             if (std::find(held.begin(), held.end(), t) == held.end()) fit.push_back(t);
@@ -343,6 +431,7 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
         (counts ? sa : oa) += fa;
         (counts ? n : on) += after.size();
         ++(counts ? h.folds : h.other_folds);
+        h.fold_list.push_back({label, group, after.size(), fb, fa});
         const double k = static_cast<double>(after.size());
         h.detail.push_back({{"held_out", label},
                             {"relevant", counts},
@@ -357,8 +446,8 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
         std::vector<std::size_t> rest;
         for (std::size_t t = 0; t < d.tests.size(); ++t)
             if (d.tests[t].group != g) rest.push_back(t);
-        if (identifiable(d, x.effect, rest)) {
-            fold(d.groups[g].key, d.groups[g].tests, relevant(d.groups[g]));
+        if (std::all_of(cut_by.begin(), cut_by.end(), [&](Effect e) { return identifiable(d, e, rest); })) {
+            fold(d.groups[g].key, g, d.groups[g].tests);
             continue;
         }
         // The only condition that shows the effect (one XMD condition, say): holding it out would test the
@@ -372,7 +461,7 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                  {"skipped", "the effect cannot be identified without it, and it has one test"}});
             continue;
         }
-        for (std::size_t t : tests) fold(d.groups[g].key + " replicate " + d.tests[t].id, {t}, true);
+        for (std::size_t t : tests) fold(d.groups[g].key + " replicate " + d.tests[t].id, g, {t});
     }
     if (n > 0) {
         h.before = std::sqrt(sb / static_cast<double>(n));

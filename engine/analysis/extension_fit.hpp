@@ -5,8 +5,11 @@
 // over its measured curve (or, for a summary-only test, the relative peak error), so every test weighs the
 // same. An overall force scale (level: E_i, Cn and Cs together) is re-fitted in closed form at every trial
 // (variable projection), because a changed bond law moves the calibrated peak.
-// Search: Levenberg-Marquardt in the parameters scaled to their bounds, forward-difference Jacobian (each
-// column one DEM run per distinct simulated condition), at most max_iterations steps.
+// Search, in the parameters scaled to their bounds: BOBYQA (NLopt's LN_BOBYQA, derivative-free, bounded; a
+// quadratic model through the evaluated points, so the noise of a stepwise DEM objective does not enter a
+// finite difference) with a budget of max_iterations x (parameters + 2) evaluations, or Levenberg-Marquardt
+// on a forward-difference Jacobian (each column one DEM run per distinct simulated condition) for at most
+// max_iterations steps. Either way the standard errors come from a forward-difference Jacobian at the fit.
 // Held-out gain: leave-one-condition-out over every condition but the reference one (where the baseline was
 // calibrated, so it is never a fair hold-out): refit without the condition, predict it, and compare with the
 // baseline's error there. Folds in which the effect cannot be identified from the remaining tests (one speed
@@ -23,6 +26,10 @@
 
 namespace gmdem::analysis {
 
+// Levenberg-Marquardt is the default: over the Eyring family (docs/discrepancy.md, "Fit method") BOBYQA took
+// more runs and its selected models fitted no better.
+enum class FitMethod { LevenbergMarquardt, Bobyqa };
+
 struct FitSetup {
     const MeasuredDataset* data = nullptr;
     TestSimulator* simulator = nullptr;
@@ -31,11 +38,13 @@ struct FitSetup {
     ExtensionContext context;
     std::size_t curve_points = 40;  // measured points per curve the objective uses
     int max_iterations = 8;
+    FitMethod method = FitMethod::LevenbergMarquardt;
 };
 
 struct FitResult {
-    AppliedExtension extension;
-    std::vector<double> sigma;  // one standard error per parameter (linearised, residual-scaled)
+    AppliedExtension extension;             // all values (a joint extension's concatenated)
+    std::vector<AppliedExtension> applied;  // the same, one per part (split_values)
+    std::vector<double> sigma;              // one standard error per parameter (linearised, residual-scaled)
     double level = 1;
     double objective = 0;  // the objective at the fit
     double baseline_objective = 0;
@@ -59,6 +68,13 @@ std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulat
 // Held-out folds are relevant to an effect when their tests differ from the reference condition in what the
 // effect acts on (speed, temperature, direction; every fold for a curve-shape effect). The gain is measured
 // on those; the others only show that the extension does no harm where it should change nothing.
+struct HeldOutFold {
+    std::string label;
+    std::size_t group = 0;  // the condition group its tests come from
+    std::size_t tests = 0;
+    double sse_before = 0, sse_after = 0;  // sums of squared test errors: the given model, refitted without
+};
+
 struct HeldOut {
     int folds = 0, skipped = 0;    // relevant folds
     double before = 0, after = 0;  // RMS of the relevant held-out tests' errors: baseline, extended
@@ -66,11 +82,19 @@ struct HeldOut {
     double other_before = 0, other_after = 0;  // the same over the other folds
     nlohmann::json detail =
         nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
+    std::vector<HeldOutFold> fold_list;
 };
 
-// `baseline_cmp`: the baseline's comparison for every test of the dataset (indexed by test).
+// `baseline_cmp`: the baseline's comparison for every test of the dataset (indexed by test). The folds are
+// conditions, or a condition's replicates where holding the whole condition out would leave an effect of
+// `design` (default: x's own) unidentifiable; the same design gives every candidate model the same folds.
 HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const FitResult& full,
-                                const std::vector<TestComparison>& baseline_cmp);
+                                const std::vector<TestComparison>& baseline_cmp,
+                                const std::vector<Effect>& design = {});
+
+// True when a condition differs from the reference in what the effect acts on (every condition for a
+// curve-shape effect).
+bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref);
 
 // True when the tests let the extension's parameter be identified (distinct speeds, temperatures, both
 // directions, curves past the peak...).

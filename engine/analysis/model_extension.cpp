@@ -107,6 +107,40 @@ Extension extension_for(Effect e, double hint, const ExtensionContext& ctx) {
     return x;
 }
 
+Extension joint_extension(const std::vector<Extension>& parts) {
+    if (parts.empty()) throw std::invalid_argument("joint_extension: no parts");
+    if (parts.size() == 1) return parts[0];
+    Extension j;
+    j.effect = parts[0].effect;
+    for (const Extension& x : parts) {
+        j.law_component += (j.law_component.empty() ? "" : "+") + x.law_component;
+        j.description += (j.description.empty() ? "" : "; ") + x.description;
+        j.parameters.insert(j.parameters.end(), x.parameters.begin(), x.parameters.end());
+        j.parts.emplace_back(x.effect, x.parameters.size());
+    }
+    return j;
+}
+
+std::vector<Effect> effects_of(const Extension& x) {
+    if (x.parts.empty()) return {x.effect};
+    std::vector<Effect> out;
+    for (const auto& [e, n] : x.parts) out.push_back(e);
+    return out;
+}
+
+std::vector<AppliedExtension> split_values(const Extension& x, const std::vector<double>& values) {
+    if (x.parts.empty()) return {{x.effect, values}};
+    std::vector<AppliedExtension> out;
+    std::size_t at = 0;
+    for (const auto& [e, n] : x.parts) {
+        if (at + n > values.size()) throw std::invalid_argument("split_values: too few values");
+        out.push_back({e, std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(at),
+                                              values.begin() + static_cast<std::ptrdiff_t>(at + n))});
+        at += n;
+    }
+    return out;
+}
+
 json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, const ExtensionContext& ctx,
                       double level) {
     bool elastoplastic = false, rate = false, aniso = false;

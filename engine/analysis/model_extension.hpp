@@ -17,6 +17,7 @@
 // extension leaves the calibrated condition where it was.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -48,6 +49,8 @@ struct Extension {
     std::string description;
     std::vector<ExtensionParameter> parameters;
     std::vector<std::vector<double>> alternative_starts;  // other start points a fit also tries first
+    // A joint extension (joint_extension) lists its parts' effects and parameter counts; empty for one.
+    std::vector<std::pair<Effect, std::size_t>> parts;
 };
 
 // What the extensions need to know of the reference condition and the specimen.
@@ -70,6 +73,16 @@ struct AppliedExtension {
     Effect effect{};
     std::vector<double> values;
 };
+
+// Several extensions fitted as one: their parameters concatenated in the parts' order, `effect` the first
+// part's. Joint model selection (discrepancy.cpp) fits each subset of the condition effects this way.
+Extension joint_extension(const std::vector<Extension>& parts);
+
+// The effects an extension carries: its parts', or its own.
+std::vector<Effect> effects_of(const Extension& x);
+
+// A (joint) extension's values as one AppliedExtension per part.
+std::vector<AppliedExtension> split_values(const Extension& x, const std::vector<double>& values);
 
 // The post-yield extension in its neck form: the four values of extension_for with ExtensionContext::necking
 // (the bilinear form has two).

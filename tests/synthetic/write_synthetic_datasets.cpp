@@ -3,8 +3,9 @@
 // DIR/NAME.json, and a discrepancy job on the reduced strip for each as DIR/NAME.job.json, so `gmdem
 // discrepancy` can be run on them by hand (tests/validate/discrepancy_table.py prints the table
 // docs/discrepancy.md quotes). With --families, instead one dataset per family of hdpe_families.hpp and
-// hidden effect (seed 42; docs/discrepancy.md, "End to end on the three families"); with --seeds N as well,
-// N datasets of each (seeds 1 to N, NAME-sSEED), for tests/validate/discrepancy_power.py.
+// hidden effect, or rate and temperature together (seed 42; docs/discrepancy.md, "End to end on the three
+// families"); with --seeds N as well, N datasets of each (seeds 1 to N, NAME-sSEED), for
+// tests/validate/discrepancy_power.py.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -24,14 +25,16 @@ int write_families(const std::filesystem::path& dir, int seeds) {
     const std::pair<Family, const char*> families[] = {{Family::EyringNecking, "eyring"},
                                                        {Family::CowperSymondsVoce, "voce"},
                                                        {Family::JohnsonCookRambergOsgood, "jc"}};
-    const std::pair<const char*, Effects> cases[] = {{"null", {}},
-                                                     {"temp", {.temperature_per_C = -0.008}},
-                                                     {"xmd", {.xmd = -0.10}},
-                                                     {"rate", {.rate_per_decade = 0.05}}};
+    const std::pair<const char*, Effects> cases[] = {
+        {"null", {}},
+        {"temp", {.temperature_per_C = -0.008}},
+        {"xmd", {.xmd = -0.10}},
+        {"rate", {.rate_per_decade = 0.05}},
+        {"ratetemp", {.rate_per_decade = 0.05, .temperature_per_C = -0.008}}};
     int n = 0;
     for (const auto& [family, fname] : families)
         for (const auto& [cname, effects] : cases) {
-            const bool rate = std::string(cname) == "rate";
+            const bool rate = std::string(cname).starts_with("rate");
             const Design d{.conditions = lab_programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
                                                             : std::vector<double>{5, 50, 500}),
                            .replicates = 3};
@@ -117,6 +120,15 @@ int main(int argc, char** argv) {
         h.rate_exponent = 0.06;
         h.pre_yield_exponent = 3;
         cases.push_back({"synthetic-rate-and-pre-yield", h, speeds});
+    }
+    {
+        SyntheticHdpe h;
+        h.rate_exponent = 0.04;
+        h.temperature_coefficient_per_C = -0.008;
+        cases.push_back(
+            {"synthetic-rate-and-temperature",
+             h,
+             {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}, {50, 0, "MD", 3}, {50, 60, "MD", 3}}});
     }
     {
         SyntheticHdpe h;

@@ -3,6 +3,7 @@
 // effect (every other one off) in a realistic dataset (several conditions, 3 replicates, 1 % point noise,
 // 2 % replicate scatter). The analysis must name that effect and nothing else, recover its size, and its
 // extension must at least halve the held-out error. The DEM runs on a reduced specimen (3 mm x 8 mm strip).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -83,6 +84,20 @@ TEST(Discrepancy, RateDependenceIsNamedAloneAndItsExponentRecovered) {
     EXPECT_EQ(r["selected"]["bond_law"], "rate-dependent");
 }
 
+// The other search (NLopt's BOBYQA, options.fit_method) finds the same exponent.
+TEST(Discrepancy, TheBobyqaSearchRecoversTheRateExponentToo) {
+    SyntheticHdpe h;
+    h.rate_exponent = 0.06;
+    json job = gmdem::testing::discrepancy_job(gmdem::testing::synthetic_dataset(
+        h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}, {2, 23, "MD", 3}}));
+    job["options"]["fit_method"] = "bobyqa";
+    const json r = run_discrepancy_in_process(job).result;
+    ASSERT_EQ(named_effects(r), std::vector<std::string>{"rate_dependence"}) << r["candidates"].dump(1);
+    const json& f = finding(r, "rate_dependence");
+    EXPECT_NEAR(parameter(f, "rate_exponent"), 0.06, 0.1 * 0.06);
+    expect_halves_heldout_error(f);
+}
+
 TEST(Discrepancy, TemperatureDependenceIsNamedAloneAndItsCoefficientRecovered) {
     SyntheticHdpe h;
     h.temperature_coefficient_per_C = -0.008;  // -0.8 % per C (Amjadi & Fatemi 2020: 0.5 to 1 %)
@@ -158,6 +173,38 @@ TEST(Discrepancy, TwoHiddenEffectsAreBothNamed) {
     EXPECT_NEAR(parameter(finding(r, "rate_dependence"), "rate_exponent"), 0.06, 0.15 * 0.06);
     EXPECT_EQ(r["selected"]["bond_law"], "elastoplastic+rate-dependent");
     EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.25 * r["error_rms"]["baseline"].get<double>());
+}
+
+// Two condition effects at once: the joint selection fits rate and temperature together, prefers the pair
+// to either alone on the same folds, and judges each with the other present.
+TEST(Discrepancy, TwoConditionEffectsAreSelectedJointlyWithBothSizesRecovered) {
+    SyntheticHdpe h;
+    h.rate_exponent = 0.04;
+    h.temperature_coefficient_per_C = -0.008;
+    const json r = analyse(
+        h, {{5, 23, "MD", 3}, {50, 23, "MD", 3}, {500, 23, "MD", 3}, {50, 0, "MD", 3}, {50, 60, "MD", 3}});
+    std::vector<std::string> named = named_effects(r);
+    std::sort(named.begin(), named.end());
+    ASSERT_EQ(named, (std::vector<std::string>{"rate_dependence", "temperature_dependence"}))
+        << r["candidates"].dump(1);
+    const json& sel = r["model_selection"];
+    ASSERT_EQ(sel["models"].size(), 4u) << sel.dump(1);  // none, each alone, both
+    EXPECT_EQ(sel["selected"].size(), 2u) << sel.dump(1);
+    const double both = sel["models"][3]["heldout_error"].get<double>();  // mask 3: both effects
+    for (const auto& m : sel["models"]) {
+        if (m["effects"].size() == 1) {
+            EXPECT_GT(m["heldout_error"].get<double>(), both) << m.dump();
+        }
+    }
+    const json& rate = finding(r, "rate_dependence");
+    const json& temp = finding(r, "temperature_dependence");
+    EXPECT_TRUE(rate["kept"].get<bool>()) << rate["decision"];
+    EXPECT_TRUE(temp["kept"].get<bool>()) << temp["decision"];
+    EXPECT_EQ(rate["compared_with"], json::array({"temperature_dependence"}));
+    EXPECT_EQ(temp["compared_with"], json::array({"rate_dependence"}));
+    EXPECT_NEAR(parameter(rate, "rate_exponent"), 0.04, 0.2 * 0.04);
+    EXPECT_NEAR(parameter(temp, "temperature_coefficient_per_C"), -0.008, 0.15 * 0.008);
+    EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.5 * r["error_rms"]["baseline"].get<double>());
 }
 
 TEST(Discrepancy, AnEffectOutsideTheVocabularyComesBackUnexplainedWithWhereItIs) {
