@@ -10,6 +10,8 @@
 #include <mutex>
 #include <set>
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include "engine/analysis/calibration.hpp"
 #include "engine/analysis/discrepancy_diagnosis.hpp"
 #include "engine/analysis/extension_fit.hpp"
@@ -282,14 +284,22 @@ class Analysis {
                       double aic_change, const HeldOut& ho, bool keep, const std::string& why,
                       const json& other_form, const ExtensionContext& ctx) const {
         json params = json::array();
-        for (std::size_t j = 0; j < x.parameters.size(); ++j)
+        // A 95 % interval from the standard error: Student's t on the fit's degrees of freedom (tests less
+        // the fitted parameters and the level).
+        const double dof = std::max(
+            1.0, static_cast<double>(data_.tests.size()) - static_cast<double>(fit.sigma.size()) - 1.0);
+        const double t95 =
+            boost::math::quantile(boost::math::complement(boost::math::students_t(dof), 0.025));
+        for (std::size_t j = 0; j < x.parameters.size(); ++j) {
+            const double v = fit.extension.values[offset + j], se = fit.sigma[offset + j];
             params.push_back(
                 {{"name", x.parameters[j].name},
-                 {"value", fit.extension.values[offset + j]},
-                 {"standard_error",
-                  std::isfinite(fit.sigma[offset + j]) ? json(fit.sigma[offset + j]) : json(nullptr)},
+                 {"value", v},
+                 {"standard_error", std::isfinite(se) ? json(se) : json(nullptr)},
+                 {"interval_95", std::isfinite(se) ? json({v - t95 * se, v + t95 * se}) : json(nullptr)},
                  {"unit", x.parameters[j].unit},
                  {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
+        }
         json f = {{"effect", effect_name(c.effect)},
                   {"evidence", c.evidence},
                   {"extension", {{"law_component", x.law_component}, {"description", x.description}}},

@@ -8,9 +8,11 @@
 //      replicates give the noise floor;
 //   c) diagnosis against the conditions and curve regions (discrepancy_diagnosis.hpp);
 //   d) each finding's extension (model_extension.hpp) fitted by DEM runs and validated by
-//      leave-one-condition-out (extension_fit.hpp); kept only when the held-out error falls by at least
-//      min_gain (or, where no fold can be held out, when the information criterion falls by 10);
-//   e) the kept extensions refitted together: the selected model, stored as a parameter-set revision;
+//      leave-one-condition-out (extension_fit.hpp); an effect earns its place when the held-out error where
+//      it acts falls by at least min_gain (or, where no fold can be held out, the information criterion by
+//      10). Curve-shape effects one at a time; condition effects jointly: every subset fitted together,
+//      the admissible one with the lowest held-out error selected (model_selection in the report);
+//   e) the kept extensions refitted jointly: the selected model, stored as a parameter-set revision;
 //   f) what stays structured is reported as unexplained, with where it is.
 //
 // Spec (schemas/job-discrepancy.schema.json):

@@ -204,6 +204,11 @@ TEST(Discrepancy, TwoConditionEffectsAreSelectedJointlyWithBothSizesRecovered) {
     EXPECT_EQ(temp["compared_with"], json::array({"rate_dependence"}));
     EXPECT_NEAR(parameter(rate, "rate_exponent"), 0.04, 0.2 * 0.04);
     EXPECT_NEAR(parameter(temp, "temperature_coefficient_per_C"), -0.008, 0.15 * 0.008);
+    // Each hidden size lies within the 95 % interval the report states for it.
+    const json& ri = rate["parameters"][0]["interval_95"];
+    const json& ti = temp["parameters"][0]["interval_95"];
+    EXPECT_TRUE(ri[0].get<double>() <= 0.04 && 0.04 <= ri[1].get<double>()) << ri;
+    EXPECT_TRUE(ti[0].get<double>() <= -0.008 && -0.008 <= ti[1].get<double>()) << ti;
     EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.5 * r["error_rms"]["baseline"].get<double>());
 }
 

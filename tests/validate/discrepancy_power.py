@@ -54,7 +54,7 @@ with tempfile.TemporaryDirectory() as tmp:
         json.dump(job, open(path, "w"))
     tally = collections.defaultdict(
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0, "gains": [],
-                 "errors": []})
+                 "errors": [], "runs": []})
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for name, r, err in pool.map(lambda n: analyse(tmp, n), names):
             family, case = name.split("-")[1:3]
@@ -65,6 +65,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 print(f"{name}: {err}")
                 continue
             t["errors"].append((r["error_rms"]["baseline"], r["error_rms"]["selected"]))
+            t["runs"].append(r["provenance"]["runs"])
             found = {f["effect"]: f for f in r["findings"]}
             for e in found:
                 t["named"][e] += 1
@@ -81,8 +82,8 @@ with tempfile.TemporaryDirectory() as tmp:
                     halved = False
             t["halved"] += halved
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
-          "effect's held-out error halved | its median reduction where named | median error, baseline -> selected |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "effect's held-out error halved | its median reduction where named | median error, baseline -> selected | median DEM runs |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]
         share = lambda e: f"{t['named'][e] / ok:.2f}" if ok else "-"
@@ -92,4 +93,5 @@ with tempfile.TemporaryDirectory() as tmp:
         err = (f"{statistics.median(e[0] for e in t['errors']):.3f} -> "
                f"{statistics.median(e[1] for e in t['errors']):.3f}") if t["errors"] else "-"
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
-              f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} |")
+              f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
+              f"{statistics.median(t['runs']) if t['runs'] else '-'} |")
