@@ -8,7 +8,9 @@
 // two points do not give a positive slope); once the target is bracketed, a step that leaves the bracket
 // (or follows two steps that did not halve the error) is replaced by log-space bisection; before that, one
 // step changes p by at most max_step_factor; a step that leaves the response unchanged (a flat stretch) is
-// followed by a proportional one. A near-proportional response converges in 2-4 evaluations.
+// followed by a proportional one; a trial with no positive response is stepped back from, halfway in log
+// towards the last answered point (at most 3 times in a row). A near-proportional response converges in
+// 2-4 evaluations.
 #include <functional>
 #include <optional>
 #include <string>
@@ -32,7 +34,7 @@ struct RootSearchPoint {
     double parameter = 0;
     double response = 0;
     double relative_error = 0;  // response / target - 1
-    std::string step;           // "start", "proportional", "secant", "bisection"
+    std::string step;           // "start", "proportional", "secant", "bisection", "retreat"
 };
 
 struct RootSearchResult {

@@ -108,6 +108,20 @@ TEST(RootSearch, NonPositiveResponseStopsWithReason) {
     EXPECT_NE(r.reason.find("not a positive number"), std::string::npos) << r.reason;
 }
 
+// A trial too weak to carry load reads no response (a dynamic run whose bonds break at once): the search
+// steps back halfway towards its last answered point and goes on, instead of failing.
+TEST(RootSearch, ATrialWithNoResponseIsSteppedBackFrom) {
+    auto f = [](double p) { return p < 0.6 ? -0.0 : p * p; };
+    RootSearchOptions o = opts(1.0);
+    o.prior_exponent = 0.5;  // the first step overshoots into the region without a response
+    const auto r = root_search(f, 4.0, std::nullopt, o);
+    ASSERT_TRUE(r.converged) << r.reason;
+    EXPECT_NEAR(r.best.parameter, 1.0, 0.01);
+    EXPECT_TRUE(
+        std::any_of(r.points.begin(), r.points.end(), [](const auto& p) { return p.step == "retreat"; }));
+    for (const auto& p : r.points) EXPECT_GT(p.response, 0.0);  // the unanswered trial is no point
+}
+
 TEST(RootSearch, DecreasingResponseIsReported) {
     auto f = [](double p) { return 100.0 / p; };
     const auto r = root_search(f, 1.0, std::nullopt, opts(50.0, 0.001, 8));
