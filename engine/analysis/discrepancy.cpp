@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <limits>
 #include <mutex>
 #include <set>
 
@@ -290,8 +289,11 @@ class Analysis {
             1.0, static_cast<double>(data_.tests.size()) - static_cast<double>(fit.sigma.size()) - 1.0);
         const double t95 =
             boost::math::quantile(boost::math::complement(boost::math::students_t(dof), 0.025));
+        const auto first = fit.extension.values.begin() + static_cast<std::ptrdiff_t>(offset);
+        const AppliedExtension own{
+            c.effect, std::vector<double>(first, first + static_cast<std::ptrdiff_t>(x.parameters.size()))};
         for (std::size_t j = 0; j < x.parameters.size(); ++j) {
-            const double v = fit.extension.values[offset + j], se = fit.sigma[offset + j];
+            const double v = own.values[j], se = fit.sigma[offset + j];
             params.push_back(
                 {{"name", x.parameters[j].name},
                  {"value", v},
@@ -326,8 +328,7 @@ class Analysis {
                   {"decision", why}};
         if (c.effect == Effect::PostYieldDuctility) {
             f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
-            const bool neck =
-                is_neck_form(AppliedExtension{c.effect, std::vector<double>(x.parameters.size(), 0)});
+            const bool neck = is_neck_form(own);
             f["extension"]["form"] = neck ? "neck" : "bilinear";
             if (neck) f["extension"]["yield_drop_strain"] = ctx.yield_drop_strain;
             if (!other_form.is_null()) f["extension"]["other_form"] = other_form;
@@ -403,20 +404,11 @@ class Analysis {
         // Every model has the same folds (one design), in the same order.
         const std::vector<HeldOutFold>& folds = models[1].ho.fold_list;
         const ConditionGroup& ref = data_.groups[data_.reference_group];
-        // RMS held-out error of model m over the folds whose condition `where` accepts (NaN: no such fold).
+        // RMS held-out error of model m over the folds whose condition `where` accepts; model 0 (none of
+        // them) is the given model every fold compares with.
         const auto rms = [&](unsigned m, const std::function<bool(const ConditionGroup&)>& where,
                              int* count) {
-            double sse = 0;
-            std::size_t n = 0;
-            int c = 0;
-            for (std::size_t f = 0; f < folds.size(); ++f) {
-                if (!where(data_.groups[folds[f].group])) continue;
-                sse += m == 0 ? folds[f].sse_before : models[m].ho.fold_list[f].sse_after;
-                n += folds[f].tests;
-                ++c;
-            }
-            if (count) *count = c;
-            return n ? std::sqrt(sse / static_cast<double>(n)) : std::numeric_limits<double>::quiet_NaN();
+            return heldout_rms(data_, models[m == 0 ? 1 : m].ho.fold_list, where, m != 0, count);
         };
         const auto objective = [&](unsigned m) {
             return m == 0 ? models[1].fit.baseline_objective : models[m].fit.objective;

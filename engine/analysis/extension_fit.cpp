@@ -280,25 +280,6 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         throw io::JobError(std::string("the ") + values_label(x, {}) +
                            " extension cannot run at its start point " + values_label(x, to_values(u)));
     Eigen::MatrixXd J(cur.r.size(), static_cast<Eigen::Index>(np));
-    if (s.method == FitMethod::Bobyqa) {
-        bobyqa_search(s, start != nullptr, eval, u, cur, r);
-        // The Jacobian at the fit, for the standard errors below.
-        std::vector<Eigen::VectorXd> columns;
-        for (std::size_t j = 0; j < np; ++j) {
-            Eigen::VectorXd uj = u;
-            uj(static_cast<Eigen::Index>(j)) += u(static_cast<Eigen::Index>(j)) + 0.04 <= 1.0 ? 0.04 : -0.04;
-            columns.push_back(uj);
-        }
-        prefetch(columns);
-        for (std::size_t j = 0; j < np; ++j) {
-            const auto jj = static_cast<Eigen::Index>(j);
-            const Evaluation ej = eval(columns[j]);
-            J.col(jj) = ej.ok ? Eigen::VectorXd((ej.r - cur.r) / (columns[j](jj) - u(jj)))
-                              : Eigen::VectorXd::Zero(cur.r.size());
-        }
-        return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
-    }
-    double mu = 1e-2;
     const double h = 0.04;
     // Column j's forward step (backward at the upper bound) and its point.
     auto step_of = [&](std::size_t j) { return u(static_cast<Eigen::Index>(j)) + h <= 1.0 ? h : -h; };
@@ -307,16 +288,25 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         uj(static_cast<Eigen::Index>(j)) += step_of(j);
         return uj;
     };
-    for (int it = 0; it < s.max_iterations; ++it) {
+    // J at u by forward differences, its columns' runs at once where the simulator may.
+    auto update_jacobian = [&]() {
         std::vector<Eigen::VectorXd> columns;
         for (std::size_t j = 0; j < np; ++j) columns.push_back(column_point(j));
         prefetch(columns);
         for (std::size_t j = 0; j < np; ++j) {
-            const auto jj = static_cast<Eigen::Index>(j);
-            const double step = step_of(j);
-            const Evaluation ej = eval(column_point(j));
-            J.col(jj) = ej.ok ? Eigen::VectorXd((ej.r - cur.r) / step) : Eigen::VectorXd::Zero(cur.r.size());
+            const Evaluation ej = eval(columns[j]);
+            J.col(static_cast<Eigen::Index>(j)) =
+                ej.ok ? Eigen::VectorXd((ej.r - cur.r) / step_of(j)) : Eigen::VectorXd::Zero(cur.r.size());
         }
+    };
+    if (s.method == FitMethod::Bobyqa) {
+        bobyqa_search(s, start != nullptr, eval, u, cur, r);
+        update_jacobian();  // for the standard errors
+        return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
+    }
+    double mu = 1e-2;
+    for (int it = 0; it < s.max_iterations; ++it) {
+        update_jacobian();
         const Eigen::MatrixXd A = J.transpose() * J;
         const Eigen::VectorXd g = J.transpose() * cur.r;
         bool accepted = false;
@@ -383,6 +373,21 @@ bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::siz
     return false;
 }
 
+double heldout_rms(const MeasuredDataset& d, const std::vector<HeldOutFold>& folds,
+                   const std::function<bool(const ConditionGroup&)>& where, bool after, int* count) {
+    double sse = 0;
+    std::size_t n = 0;
+    int c = 0;
+    for (const HeldOutFold& f : folds) {
+        if (!where(d.groups[f.group])) continue;
+        sse += after ? f.sse_after : f.sse_before;
+        n += f.tests;
+        ++c;
+    }
+    if (count) *count = c;
+    return n ? std::sqrt(sse / static_cast<double>(n)) : 0.0;
+}
+
 bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref) {
     switch (e) {
         case Effect::RateDependence:
@@ -401,8 +406,6 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                                 const std::vector<Effect>& design) {
     HeldOut h;
     const MeasuredDataset& d = *s.data;
-    double sb = 0, sa = 0, ob = 0, oa = 0;
-    std::size_t n = 0, on = 0;
     const ConditionGroup& ref = d.groups[d.reference_group];
     const std::vector<Effect> effects = effects_of(x);
     const std::vector<Effect>& cut_by = design.empty() ? effects : design;
@@ -427,10 +430,6 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
             fb += b * b;
             fa += c.error * c.error;
         }
-        (counts ? sb : ob) += fb;
-        (counts ? sa : oa) += fa;
-        (counts ? n : on) += after.size();
-        ++(counts ? h.folds : h.other_folds);
         h.fold_list.push_back({label, group, after.size(), fb, fa});
         const double k = static_cast<double>(after.size());
         h.detail.push_back({{"held_out", label},
@@ -463,14 +462,11 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
         }
         for (std::size_t t : tests) fold(d.groups[g].key + " replicate " + d.tests[t].id, g, {t});
     }
-    if (n > 0) {
-        h.before = std::sqrt(sb / static_cast<double>(n));
-        h.after = std::sqrt(sa / static_cast<double>(n));
-    }
-    if (on > 0) {
-        h.other_before = std::sqrt(ob / static_cast<double>(on));
-        h.other_after = std::sqrt(oa / static_cast<double>(on));
-    }
+    const auto elsewhere = [&](const ConditionGroup& g) { return !relevant(g); };
+    h.before = heldout_rms(d, h.fold_list, relevant, false, &h.folds);
+    h.after = heldout_rms(d, h.fold_list, relevant, true);
+    h.other_before = heldout_rms(d, h.fold_list, elsewhere, false, &h.other_folds);
+    h.other_after = heldout_rms(d, h.fold_list, elsewhere, true);
     return h;
 }
 

@@ -14,6 +14,7 @@
 // calibrated, so it is never a fair hold-out): refit without the condition, predict it, and compare with the
 // baseline's error there. Folds in which the effect cannot be identified from the remaining tests (one speed
 // left for a rate law, one direction for anisotropy) are skipped and counted.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,11 @@ struct HeldOut {
 HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const FitResult& full,
                                 const std::vector<TestComparison>& baseline_cmp,
                                 const std::vector<Effect>& design = {});
+
+// The RMS test error over the folds whose condition `where` accepts: the given model's (before) or the
+// refitted one's (after); 0 when there is none. `count`: how many folds that is.
+double heldout_rms(const MeasuredDataset& d, const std::vector<HeldOutFold>& folds,
+                   const std::function<bool(const ConditionGroup&)>& where, bool after, int* count = nullptr);
 
 // True when a condition differs from the reference in what the effect acts on (every condition for a
 // curve-shape effect).
