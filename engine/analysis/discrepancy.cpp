@@ -292,6 +292,7 @@ class Analysis {
         setup.curve_points = curve_points_;
         setup.max_iterations = max_iterations_;
         setup.method = fit_method_;
+        setup.global_points_per_parameter = global_points_;
         for (const MeasuredTest& m : data_.tests)
             setup.noise_variance.push_back(error_noise_variance(m, noise));
         return setup;
@@ -382,6 +383,7 @@ class Analysis {
                    {{"objective_before", fit.baseline_objective},
                     {"objective_after", fit.objective},
                     {"evaluations", fit.evaluations},
+                    {"start", fit.start},
                     {"converged", fit.converged},
                     {"information_criterion_change", aic_change},
                     {"notes", fit.notes}}},
@@ -589,6 +591,7 @@ class Analysis {
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
+    int global_points_ = 4;  // options.global_search_points_per_parameter
     std::string output_set_;
     json baseline_;
     json baseline_source_;
@@ -650,16 +653,18 @@ class Analysis {
             if (method != "bobyqa" && method != "levenberg-marquardt")
                 throw std::invalid_argument("/options/fit_method: must be bobyqa or levenberg-marquardt");
             fit_method_ = method == "bobyqa" ? FitMethod::Bobyqa : FitMethod::LevenbergMarquardt;
+            global_points_ = static_cast<int>(option(o, "global_search_points_per_parameter", global_points_));
             reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
             parallel_runs_ = static_cast<int>(option(o, "parallel_runs", 1));
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);
             if (!(dopts_.t_critical > 0) ||
                 !(dopts_.false_alarm_rate > 0 && dopts_.false_alarm_rate <= 0.5) ||
                 !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 || max_iterations_ < 1 ||
-                !(reduced_tolerance_ > 0) || parallel_runs_ < 1)
+                !(reduced_tolerance_ > 0) || parallel_runs_ < 1 || global_points_ < 0)
                 throw std::invalid_argument(
                     "/options: t_critical > 0, 0 < false_alarm_rate <= 0.5, 0 <= min_gain < 1, "
-                    "curve_points >= 5, max_fit_iterations >= 1, reduced_tolerance > 0, parallel_runs >= 1");
+                    "curve_points >= 5, max_fit_iterations >= 1, reduced_tolerance > 0, parallel_runs >= 1, "
+                    "global_search_points_per_parameter >= 0");
             output_set_ = spec_.value("output_set", sanitized_set_name(data_.name));
         } catch (const std::invalid_argument& e) {
             throw io::JobError(std::string("bad discrepancy job: ") + e.what());

@@ -11,6 +11,7 @@
 
 #include <nlopt.h>
 #include <Eigen/Dense>
+#include <boost/random/sobol.hpp>
 
 namespace gmdem::analysis {
 
@@ -253,7 +254,26 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
             score(points_for(s, base, fit_tests, "discrepancy: model without " + values_label(x, {})), false)
                 .sse;
     }
+    // The best of a list of points (the first if none runs), by objective.
+    struct Best {
+        Eigen::VectorXd u;
+        Evaluation e;
+        std::string name;
+    };
+    auto best_of = [&](const std::vector<Eigen::VectorXd>& points, const std::vector<std::string>& names) {
+        prefetch(points);
+        Best b{points[0], eval(points[0]), names[0]};
+        for (std::size_t i = 1; i < points.size(); ++i) {
+            const Evaluation e = eval(points[i]);
+            if (e.ok && (!b.e.ok || e.sse < b.e.sse)) b = {points[i], e, names[i]};
+        }
+        return b;
+    };
+    // Without a given start, the best of the fixed starts (Extension::alternative_starts) is the local
+    // search's, so a rugged objective (a bond that breaks or not within the range) is not searched from one
+    // side only.
     std::vector<Eigen::VectorXd> starts = {u};
+    std::vector<std::string> start_names = {"initial"};
     if (!start)
         for (const auto& alt : x.alternative_starts) {
             if (alt.size() != np) continue;
@@ -263,82 +283,124 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
                 ua(static_cast<Eigen::Index>(j)) = std::clamp((alt[j] - p.lo) / (p.hi - p.lo), 0.0, 1.0);
             }
             starts.push_back(ua);
+            start_names.push_back("alternative " + std::to_string(start_names.size()));
         }
-    prefetch(starts);
-    Evaluation cur = eval(u);
-    // Alternative starts (Extension::alternative_starts) when no start was given: the best one is the
-    // search's start, so a rugged objective (a bond that breaks or not within the range) is not
-    // searched from one side only.
-    for (std::size_t i = 1; i < starts.size(); ++i) {
-        const Evaluation ea = eval(starts[i]);
-        if (ea.ok && (!cur.ok || ea.sse < cur.sse)) {
-            u = starts[i];
-            cur = ea;
-        }
-    }
-    if (!cur.ok)
+    Best first = best_of(starts, start_names);
+    if (!first.e.ok)
         throw io::JobError(std::string("the ") + values_label(x, {}) +
-                           " extension cannot run at its start point " + values_label(x, to_values(u)));
-    Eigen::MatrixXd J(cur.r.size(), static_cast<Eigen::Index>(np));
+                           " extension cannot run at its start point " + values_label(x, to_values(first.u)));
+
     const double h = 0.04;
-    // Column j's forward step (backward at the upper bound) and its point.
-    auto step_of = [&](std::size_t j) { return u(static_cast<Eigen::Index>(j)) + h <= 1.0 ? h : -h; };
-    auto column_point = [&](std::size_t j) {
-        Eigen::VectorXd uj = u;
-        uj(static_cast<Eigen::Index>(j)) += step_of(j);
-        return uj;
+    // Column j's forward step at u (backward at the upper bound).
+    auto step_of = [&](const Eigen::VectorXd& u0, std::size_t j) {
+        return u0(static_cast<Eigen::Index>(j)) + h <= 1.0 ? h : -h;
     };
     // J at u by forward differences, its columns' runs at once where the simulator may.
-    auto update_jacobian = [&]() {
+    auto jacobian = [&](const Eigen::VectorXd& u0, const Evaluation& e0) {
         std::vector<Eigen::VectorXd> columns;
-        for (std::size_t j = 0; j < np; ++j) columns.push_back(column_point(j));
+        for (std::size_t j = 0; j < np; ++j) {
+            Eigen::VectorXd uj = u0;
+            uj(static_cast<Eigen::Index>(j)) += step_of(u0, j);
+            columns.push_back(uj);
+        }
         prefetch(columns);
+        Eigen::MatrixXd J(e0.r.size(), static_cast<Eigen::Index>(np));
         for (std::size_t j = 0; j < np; ++j) {
             const Evaluation ej = eval(columns[j]);
             J.col(static_cast<Eigen::Index>(j)) =
-                ej.ok ? Eigen::VectorXd((ej.r - cur.r) / step_of(j)) : Eigen::VectorXd::Zero(cur.r.size());
+                ej.ok ? Eigen::VectorXd((ej.r - e0.r) / step_of(u0, j)) : Eigen::VectorXd::Zero(e0.r.size());
         }
+        return J;
     };
-    if (s.method == FitMethod::Bobyqa) {
-        bobyqa_search(s, start != nullptr, eval, u, cur, r);
-        update_jacobian();  // for the standard errors
-        return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
-    }
-    double mu = 1e-2;
-    for (int it = 0; it < s.max_iterations; ++it) {
-        update_jacobian();
-        const Eigen::MatrixXd A = J.transpose() * J;
-        const Eigen::VectorXd g = J.transpose() * cur.r;
-        bool accepted = false;
-        for (int tries = 0; tries < 3 && !accepted; ++tries) {
-            Eigen::MatrixXd M = A;
-            for (Eigen::Index k = 0; k < M.rows(); ++k) M(k, k) += mu * A(k, k) + 1e-9;
-            const Eigen::VectorXd delta = M.ldlt().solve(-g);
-            Eigen::VectorXd un = u + delta;
-            for (Eigen::Index k = 0; k < un.size(); ++k) un(k) = std::clamp(un(k), 0.0, 1.0);
-            if ((un - u).norm() < 2e-3) break;
-            const Evaluation en = eval(un);
-            if (en.ok && en.sse < cur.sse) {
-                const double gain = cur.sse - en.sse;
-                const double move = (un - u).norm();
-                u = un;
-                cur = en;
-                mu = std::max(1e-4, mu / 3);
-                accepted = true;
-                if (gain < 1e-3 * cur.sse || move < 5e-3) r.converged = true;
-            } else {
-                mu *= 4;
+    struct Local {
+        Eigen::VectorXd u;
+        Evaluation cur;
+        Eigen::MatrixXd J;
+        bool converged = false;
+        std::vector<std::string> notes;
+        std::string start;
+    };
+    // The local search from b: BOBYQA, or Levenberg-Marquardt for at most max_iterations steps.
+    auto local_search = [&](const Best& b) {
+        Local l{b.u, b.e, {}, false, {}, b.name};
+        if (s.method == FitMethod::Bobyqa) {
+            FitResult notes;
+            bobyqa_search(s, start != nullptr, eval, l.u, l.cur, notes);
+            l.converged = notes.converged;
+            l.notes = notes.notes;
+            l.J = jacobian(l.u, l.cur);  // for the standard errors
+            return l;
+        }
+        double mu = 1e-2;
+        for (int it = 0; it < s.max_iterations; ++it) {
+            l.J = jacobian(l.u, l.cur);
+            const Eigen::MatrixXd A = l.J.transpose() * l.J;
+            const Eigen::VectorXd g = l.J.transpose() * l.cur.r;
+            bool accepted = false;
+            for (int tries = 0; tries < 3 && !accepted; ++tries) {
+                Eigen::MatrixXd M = A;
+                for (Eigen::Index k = 0; k < M.rows(); ++k) M(k, k) += mu * A(k, k) + 1e-9;
+                const Eigen::VectorXd delta = M.ldlt().solve(-g);
+                Eigen::VectorXd un = l.u + delta;
+                for (Eigen::Index k = 0; k < un.size(); ++k) un(k) = std::clamp(un(k), 0.0, 1.0);
+                if ((un - l.u).norm() < 2e-3) break;
+                const Evaluation en = eval(un);
+                if (en.ok && en.sse < l.cur.sse) {
+                    const double gain = l.cur.sse - en.sse;
+                    const double move = (un - l.u).norm();
+                    l.u = un;
+                    l.cur = en;
+                    mu = std::max(1e-4, mu / 3);
+                    accepted = true;
+                    if (gain < 1e-3 * l.cur.sse || move < 5e-3) l.converged = true;
+                } else {
+                    mu *= 4;
+                }
             }
+            if (!accepted) {
+                l.converged = true;  // no step lowers the objective: a local minimum at this resolution
+                break;
+            }
+            if (l.converged) break;
         }
-        if (!accepted) {
-            r.converged = true;  // no step lowers the objective: a local minimum at this resolution
-            break;
+        if (!l.converged)
+            l.notes.push_back("stopped at the iteration limit (" + std::to_string(s.max_iterations) + ")");
+        return l;
+    };
+    Local best = local_search(first);
+    // The global stage, where the local search stalled: a parameter still at its start (a DEM objective is
+    // flat where no bond changes state, so a forward difference can read no slope). Sobol
+    // points fill the box evenly at any count (Boost's sequence starts at its centre); the local search
+    // from the best of them replaces the first one's result where it ends lower.
+    const auto unmoved = [&](const Local& l) {
+        for (Eigen::Index j = 0; j < l.u.size(); ++j)
+            if (l.u(j) == first.u(j)) return true;
+        return false;
+    };
+    const std::size_t global_points = np * static_cast<std::size_t>(std::max(0, s.global_points_per_parameter));
+    if (!start && global_points > 0 && unmoved(best)) {
+        std::vector<Eigen::VectorXd> points;
+        std::vector<std::string> names;
+        boost::random::sobol sobol(np);
+        for (std::size_t i = 0; i < global_points; ++i) {
+            Eigen::VectorXd ug(static_cast<Eigen::Index>(np));
+            for (Eigen::Index j = 0; j < ug.size(); ++j) ug(j) = 0x1p-64 * static_cast<double>(sobol());
+            points.push_back(ug);
+            names.push_back("global " + std::to_string(i + 1));
         }
-        if (r.converged) break;
+        const Best g = best_of(points, names);
+        std::string why = "a parameter stayed at its start";
+        if (g.e.ok) {
+            Local l = local_search(g);
+            why += l.cur.sse < best.cur.sse ? "; its best point's local search ended lower" : "; it ended no lower";
+            if (l.cur.sse < best.cur.sse) best = std::move(l);
+        }
+        r.notes.push_back("global stage (" + std::to_string(global_points) + " points): " + why);
     }
-    if (!r.converged)
-        r.notes.push_back("stopped at the iteration limit (" + std::to_string(s.max_iterations) + ")");
-    return finished(x, fit_tests, u, cur, J, evaluations, std::move(r));
+    r.start = best.start;
+    r.converged = best.converged;
+    r.notes.insert(r.notes.end(), best.notes.begin(), best.notes.end());
+    return finished(x, fit_tests, best.u, best.cur, best.J, evaluations, std::move(r));
 }
 
 bool identifiable(const MeasuredDataset& d, Effect e, const std::vector<std::size_t>& tests) {

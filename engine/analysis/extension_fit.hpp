@@ -5,7 +5,9 @@
 // over its measured curve (or, for a summary-only test, the relative peak error), so every test weighs the
 // same. An overall force scale (level: E_i, Cn and Cs together) is re-fitted in closed form at every trial
 // (variable projection), because a changed bond law moves the calibrated peak.
-// Search, in the parameters scaled to their bounds: BOBYQA (NLopt's LN_BOBYQA, derivative-free, bounded; a
+// Search, in the parameters scaled to their bounds: a global stage first where no start is given (the
+// extension's fixed starts and FitSetup::global_points_per_parameter Sobol points per parameter, the best of them the local start), then
+// BOBYQA (NLopt's LN_BOBYQA, derivative-free, bounded; a
 // quadratic model through the evaluated points, so the noise of a stepwise DEM objective does not enter a
 // finite difference) with a budget of max_iterations x (parameters + 2) evaluations, or Levenberg-Marquardt
 // on a forward-difference Jacobian (each column one DEM run per distinct simulated condition) for at most
@@ -40,6 +42,10 @@ struct FitSetup {
     std::size_t curve_points = 40;  // measured points per curve the objective uses
     int max_iterations = 8;
     FitMethod method = FitMethod::LevenbergMarquardt;
+    // A fit without a given start first evaluates this many points per parameter of a Sobol sequence over
+    // the parameters' bounds beside its fixed starts (a global stage, its runs at once), then searches
+    // locally from the best; 0: the fixed starts only.
+    int global_points_per_parameter = 4;
     // Per test of the dataset: the squared error no model removes (error_noise_variance); empty: none known.
     std::vector<double> noise_variance;
 };
@@ -53,6 +59,7 @@ struct FitResult {
     double baseline_objective = 0;
     int evaluations = 0;
     bool converged = false;
+    std::string start;  // where the local search began: "initial", "alternative K" or "global K" (1-based)
     double aic_change = 0;  // n ln(SSE / SSE_baseline) + 2 k, k = parameters + level
     std::vector<std::string> notes;
 };
