@@ -653,7 +653,8 @@ class Analysis {
             if (method != "bobyqa" && method != "levenberg-marquardt")
                 throw std::invalid_argument("/options/fit_method: must be bobyqa or levenberg-marquardt");
             fit_method_ = method == "bobyqa" ? FitMethod::Bobyqa : FitMethod::LevenbergMarquardt;
-            global_points_ = static_cast<int>(option(o, "global_search_points_per_parameter", global_points_));
+            global_points_ =
+                static_cast<int>(option(o, "global_search_points_per_parameter", global_points_));
             reduced_tolerance_ = option(o, "reduced_tolerance", reduced_tolerance_);
             parallel_runs_ = static_cast<int>(option(o, "parallel_runs", 1));
             stiffness_ratio_ = option(spec_, "stiffness_ratio", 0.3);

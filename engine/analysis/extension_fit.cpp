@@ -377,7 +377,8 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
             if (l.u(j) == first.u(j)) return true;
         return false;
     };
-    const std::size_t global_points = np * static_cast<std::size_t>(std::max(0, s.global_points_per_parameter));
+    const std::size_t global_points =
+        np * static_cast<std::size_t>(std::max(0, s.global_points_per_parameter));
     if (!start && global_points > 0 && unmoved(best)) {
         std::vector<Eigen::VectorXd> points;
         std::vector<std::string> names;
@@ -392,7 +393,8 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
         std::string why = "a parameter stayed at its start";
         if (g.e.ok) {
             Local l = local_search(g);
-            why += l.cur.sse < best.cur.sse ? "; its best point's local search ended lower" : "; it ended no lower";
+            why += l.cur.sse < best.cur.sse ? "; its best point's local search ended lower"
+                                            : "; it ended no lower";
             if (l.cur.sse < best.cur.sse) best = std::move(l);
         }
         r.notes.push_back("global stage (" + std::to_string(global_points) + " points): " + why);

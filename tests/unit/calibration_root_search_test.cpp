@@ -5,7 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numeric>
 #include <stdexcept>
+#include <vector>
+
+#include <boost/math/tools/roots.hpp>
 
 namespace {
 
@@ -127,6 +133,65 @@ TEST(RootSearch, DecreasingResponseIsReported) {
     const auto r = root_search(f, 1.0, std::nullopt, opts(50.0, 0.001, 8));
     EXPECT_FALSE(r.converged);
     EXPECT_NE(r.reason.find("does not increase"), std::string::npos) << r.reason;
+}
+
+// Against Boost.Math's TOMS 748 (bracket_and_solve_root from the same start, its bracket grown by 2, 4 or 10,
+// whichever needs fewest runs in all), on the calibration's kind of response: power laws r = p^b (1 + w sin
+// 3p) over two decades of target. Each counts its evaluations up to the first within 1 % of the target (TOMS
+// 748 has no such stop: its bracket narrows past it). The local power-law step needs fewer where the response
+// is near a power law.
+TEST(RootSearch, NeedsFewerRunsThanToms748OnPowerLawResponses) {
+    struct Found {};  // ends TOMS 748 at its first evaluation within tolerance
+    struct Case {
+        double b, wobble, target;
+    };
+    std::vector<Case> cases;
+    for (const double b : {0.6, 0.9, 1.0, 1.3, 2.0})
+        for (const double wobble : {0.0, 0.03})
+            for (const double target : {0.1, 0.5, 2.0, 8.0, 10.0}) cases.push_back({b, wobble, target});
+    const auto response = [](const Case& c, double p) {
+        return std::pow(p, c.b) * (1 + c.wobble * std::sin(3 * p));
+    };
+    std::vector<int> ours;
+    for (const Case& c : cases) {
+        const auto r = root_search([&](double p) { return response(c, p); }, 1.0, std::nullopt,
+                                   opts(c.target, 0.01, 30));
+        ASSERT_TRUE(r.converged) << c.b << " " << c.target << ": " << r.reason;
+        ours.push_back(r.evaluations);
+    }
+    const auto total = [](const std::vector<int>& v) { return std::accumulate(v.begin(), v.end(), 0); };
+    const auto median = [](std::vector<int> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::vector<int> toms;
+    double toms_factor = 0;
+    for (const double factor : {2.0, 4.0, 10.0}) {
+        std::vector<int> runs;
+        for (const Case& c : cases) {
+            int n = 0;
+            const auto g = [&](double p) {
+                ++n;
+                const double v = response(c, p) / c.target - 1;
+                if (std::abs(v) <= 0.01) throw Found{};
+                return v;
+            };
+            std::uintmax_t iterations = 100;
+            try {
+                boost::math::tools::bracket_and_solve_root(
+                    g, 1.0, factor, true, boost::math::tools::eps_tolerance<double>(40), iterations);
+            } catch (const Found&) {
+            }
+            runs.push_back(n);
+        }
+        if (toms.empty() || total(runs) < total(toms)) toms = runs, toms_factor = factor;
+    }
+    EXPECT_LT(median(ours), median(toms)) << "root_search " << median(ours) << ", TOMS 748 " << median(toms);
+    EXPECT_LT(total(ours), total(toms)) << "root_search " << total(ours) << ", TOMS 748 " << total(toms);
+    std::printf(
+        "evaluations to 1 %% over %zu searches: root_search median %d, total %d; TOMS 748 (bracket x %g) "
+        "median %d, total %d\n",
+        cases.size(), median(ours), total(ours), toms_factor, median(toms), total(toms));
 }
 
 TEST(RootSearch, EvaluationErrorsPropagate) {

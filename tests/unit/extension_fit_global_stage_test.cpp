@@ -16,8 +16,12 @@ using nlohmann::json;
 
 constexpr double kWidth_mm = 6, kThickness_mm = 1.5;
 
-double measured_kN_per_m(double strain) { return 20.0 * (1.0 - std::exp(-strain / 0.05)); }
-double bump(int k, double strain) { return std::sin(k * std::numbers::pi * strain / 0.3); }
+double measured_kN_per_m(double strain) {
+    return 20.0 * (1.0 - std::exp(-strain / 0.05));
+}
+double bump(int k, double strain) {
+    return std::sin(k * std::numbers::pi * strain / 0.3);
+}
 
 // The post-yield extension's two parameters scaled to their bounds (extension_for: yield_fraction
 // [0.4, 1], hardening_ratio [-0.5, 0.3]); without the extension, yield at the strength and no hardening.
@@ -65,9 +69,10 @@ MeasuredDataset one_curve_dataset() {
 
 FitResult fit_with_global_points(int per_parameter) {
     static const MeasuredDataset d = one_curve_dataset();
-    TestSimulator sim({{"tensile", {{"specimen", json::object()}, {"loading", json::object()}}}},
-                      [](const json& job) { return job; },
-                      [](const json& job, const std::string&) { return fake_run(job); });
+    TestSimulator sim(
+        {{"tensile", {{"specimen", json::object()}, {"loading", json::object()}}}},
+        [](const json& job) { return job; },
+        [](const json& job, const std::string&) { return fake_run(job); });
     FitSetup s;
     s.data = &d;
     s.simulator = &sim;
