@@ -266,6 +266,7 @@ class Analysis {
 
         // The selected model: every kept extension, refitted jointly from the values found above.
         std::vector<AppliedExtension> applied;
+        const double last_level = kept.empty() ? 1.0 : kept.back().level;  // the last step's, for all
         double level = 1.0;
         std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) { return a.effect < b.effect; });
         for (const auto& k : kept) applied.push_back(k.extension);
@@ -273,8 +274,30 @@ class Analysis {
         if (kept.size() > 1) {
             phase_ = "selected";
             const FitResult r = polish(setup, applied, all);
-            applied = r.applied;
-            level = r.level;
+            // The polish scores its trials with the force level applied to the curves, the model runs with it
+            // applied to E_i, Cn and Cs: the same only where the response scales with them (a dynamic run of
+            // a softening bond need not). So the polish stands where its model, run, fits no worse than the
+            // model it started from.
+            const auto rms_of = [&](const std::vector<AppliedExtension>& a, double l,
+                                    const std::string& label) {
+                double sum = 0;
+                const auto cmp =
+                    evaluate_model(data_, fitter, apply_extensions(baseline_, a, ctx, l), all, label);
+                for (const TestComparison& c : cmp) sum += c.error * c.error;
+                return std::sqrt(sum / static_cast<double>(cmp.size()));
+            };
+            const double before = rms_of(applied, last_level, "discrepancy model before the joint refit");
+            const double after = rms_of(r.applied, r.level, "discrepancy jointly refitted model");
+            if (after <= before) {
+                applied = r.applied;
+                level = r.level;
+            } else {
+                level = last_level;
+                notes_.push_back(
+                    "the joint refit of the selected extensions was not kept: its model, run, fits "
+                    "the tests worse (error " +
+                    num(after) + ") than the model it started from (" + num(before) + ")");
+            }
         }
         ModelChoice out;
         out.findings = std::move(findings);

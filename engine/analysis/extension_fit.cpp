@@ -369,9 +369,9 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
     };
     Local best = local_search(first);
     // The global stage, where the local search stalled: a parameter still at its start (a DEM objective is
-    // flat where no bond changes state, so a forward difference can read no slope). Sobol
-    // points fill the box evenly at any count (Boost's sequence starts at its centre); the local search
-    // from the best of them replaces the first one's result where it ends lower.
+    // flat where no bond changes state, so a forward difference can read no slope). Sobol points fill the
+    // box evenly at any count (Boost's sequence starts at its centre); the local search from the best of
+    // them replaces the first one's result where it ends lower.
     const auto unmoved = [&](const Local& l) {
         for (Eigen::Index j = 0; j < l.u.size(); ++j)
             if (l.u(j) == first.u(j)) return true;
