@@ -5,17 +5,19 @@
 // over its measured curve (or, for a summary-only test, the relative peak error), so every test weighs the
 // same. An overall force scale (level: E_i, Cn and Cs together) is re-fitted in closed form at every trial
 // (variable projection), because a changed bond law moves the calibrated peak.
-// Search, in the parameters scaled to their bounds: a global stage first where no start is given (the
-// extension's fixed starts and FitSetup::global_points_per_parameter Sobol points per parameter, the best of them the local start), then
-// BOBYQA (NLopt's LN_BOBYQA, derivative-free, bounded; a
-// quadratic model through the evaluated points, so the noise of a stepwise DEM objective does not enter a
-// finite difference) with a budget of max_iterations x (parameters + 2) evaluations, or Levenberg-Marquardt
-// on a forward-difference Jacobian (each column one DEM run per distinct simulated condition) for at most
-// max_iterations steps. Either way the standard errors come from a forward-difference Jacobian at the fit.
-// Held-out gain: leave-one-condition-out over every condition but the reference one (where the baseline was
-// calibrated, so it is never a fair hold-out): refit without the condition, predict it, and compare with the
-// baseline's error there. Folds in which the effect cannot be identified from the remaining tests (one speed
-// left for a rate law, one direction for anisotropy) are skipped and counted.
+// Search, in the parameters scaled to their bounds, from the best of the extension's fixed starts (or the
+// given start): BOBYQA (NLopt's LN_BOBYQA, derivative-free, bounded; a quadratic model through the evaluated
+// points, so the noise of a stepwise DEM objective does not enter a finite difference) with a budget of
+// max_iterations x (parameters + 2) evaluations, or Levenberg-Marquardt on a forward-difference Jacobian
+// (each column one DEM run per distinct simulated condition) for at most max_iterations steps. Without a
+// given start, a search that leaves a parameter at its start is followed by a global stage: Sobol points
+// over the bounds (FitSetup::global_points_per_parameter per parameter), a second search from the best, the
+// lower result kept.
+// Either way the standard errors come from a forward-difference Jacobian at the fit. Held-out gain:
+// leave-one-condition-out over every condition but the reference one (where the baseline was calibrated, so
+// it is never a fair hold-out): refit without the condition, predict it, and compare with the baseline's
+// error there. Folds in which the effect cannot be identified from the remaining tests (one speed left for a
+// rate law, one direction for anisotropy) are skipped and counted.
 #include <functional>
 #include <string>
 #include <vector>
