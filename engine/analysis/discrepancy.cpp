@@ -85,6 +85,13 @@ std::string num(double v) {
     return buf;
 }
 
+// The root mean square of the tests' errors (TestComparison::error), 0 for none: the report's error_rms.
+double error_rms(const std::vector<TestComparison>& v) {
+    double s = 0;
+    for (const TestComparison& c : v) s += c.error * c.error;
+    return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+}
+
 double option(const json& o, const char* key, double fallback) {
     return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : fallback;
 }
@@ -280,11 +287,8 @@ class Analysis {
             // model it started from.
             const auto rms_of = [&](const std::vector<AppliedExtension>& a, double l,
                                     const std::string& label) {
-                double sum = 0;
-                const auto cmp =
-                    evaluate_model(data_, fitter, apply_extensions(baseline_, a, ctx, l), all, label);
-                for (const TestComparison& c : cmp) sum += c.error * c.error;
-                return std::sqrt(sum / static_cast<double>(cmp.size()));
+                return error_rms(
+                    evaluate_model(data_, fitter, apply_extensions(baseline_, a, ctx, l), all, label));
             };
             const double before = rms_of(applied, last_level, "discrepancy model before the joint refit");
             const double after = rms_of(r.applied, r.level, "discrepancy jointly refitted model");
@@ -925,11 +929,6 @@ class Analysis {
         json kept_findings = json::array(), all = findings;
         for (const auto& f : findings)
             if (f["kept"].get<bool>()) kept_findings.push_back(f);
-        const auto rms = [](const std::vector<TestComparison>& v) {
-            double s = 0;
-            for (const auto& c : v) s += c.error * c.error;
-            return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
-        };
         const ConditionGroup& ref = data_.groups[data_.reference_group];
         json r = {
             {"status", "completed"},
@@ -945,7 +944,7 @@ class Analysis {
             {"unexplained", unexplained},
             {"data_support", data_support(data_, noise)},
             {"tests", tests},
-            {"error_rms", {{"baseline", rms(base_cmp)}, {"selected", rms(final_cmp)}}},
+            {"error_rms", {{"baseline", error_rms(base_cmp)}, {"selected", error_rms(final_cmp)}}},
             {"selected",
              {{"effects", names},
               {"bond_law", selected.value("bond_law", std::string())},

@@ -104,10 +104,11 @@ std::vector<double> unit_to_values(const Extension& x, const Eigen::VectorXd& u)
     return v;
 }
 
-// BOBYQA from u (the best start, scored as best); leaves the best point seen in u and best.
+// BOBYQA from u (the best start, scored as best); leaves the best point seen in u and best, whether it
+// converged, and why it stopped where that is worth a note.
 void bobyqa_search(const FitSetup& s, bool from_given_start,
                    const std::function<Evaluation(const Eigen::VectorXd&)>& eval, Eigen::VectorXd& u,
-                   Evaluation& best, FitResult& r) {
+                   Evaluation& best, bool& converged, std::vector<std::string>& notes) {
     const auto np = static_cast<unsigned>(u.size());
     const int budget = s.max_iterations * (static_cast<int>(np) + 2);
     // An unrunnable trial (unstable engine) scores well above anything seen, but finite: BOBYQA's quadratic
@@ -145,12 +146,12 @@ void bobyqa_search(const FitSetup& s, bool from_given_start,
     double f = 0;
     const nlopt_result res = nlopt_optimize(opt.get(), xv.data(), &f);
     // ROUNDOFF_LIMITED: no smaller step can be told apart at the objective's own resolution.
-    r.converged = res == NLOPT_XTOL_REACHED || res == NLOPT_FTOL_REACHED || res == NLOPT_SUCCESS ||
-                  res == NLOPT_ROUNDOFF_LIMITED;
+    converged = res == NLOPT_XTOL_REACHED || res == NLOPT_FTOL_REACHED || res == NLOPT_SUCCESS ||
+                res == NLOPT_ROUNDOFF_LIMITED;
     if (res == NLOPT_MAXEVAL_REACHED)
-        r.notes.push_back("stopped at the evaluation budget (" + std::to_string(budget) + ")");
+        notes.push_back("stopped at the evaluation budget (" + std::to_string(budget) + ")");
     else if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED)
-        r.notes.push_back(std::string("BOBYQA stopped: ") + nlopt_result_to_string(res));
+        notes.push_back(std::string("BOBYQA stopped: ") + nlopt_result_to_string(res));
 }
 
 // The result at u: values, level, standard errors (linearised, residual-scaled) and the information
@@ -324,10 +325,7 @@ FitResult fit_extension(const FitSetup& s, const Extension& x, const std::vector
     auto local_search = [&](const Best& b) {
         Local l{b.u, b.e, {}, false, {}, b.name};
         if (s.method == FitMethod::Bobyqa) {
-            FitResult notes;
-            bobyqa_search(s, start != nullptr, eval, l.u, l.cur, notes);
-            l.converged = notes.converged;
-            l.notes = notes.notes;
+            bobyqa_search(s, start != nullptr, eval, l.u, l.cur, l.converged, l.notes);
             l.J = jacobian(l.u, l.cur);  // for the standard errors
             return l;
         }

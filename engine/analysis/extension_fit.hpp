@@ -44,9 +44,9 @@ struct FitSetup {
     std::size_t curve_points = 40;  // measured points per curve the objective uses
     int max_iterations = 8;
     FitMethod method = FitMethod::LevenbergMarquardt;
-    // A fit without a given start first evaluates this many points per parameter of a Sobol sequence over
-    // the parameters' bounds beside its fixed starts (a global stage, its runs at once), then searches
-    // locally from the best; 0: the fixed starts only.
+    // A fit without a given start whose local search leaves a parameter at its start evaluates this many
+    // points per parameter of a Sobol sequence over the bounds (a global stage, its runs at once), searches
+    // again from the best and keeps the lower result; 0: the fixed starts only.
     int global_points_per_parameter = 4;
     // Per test of the dataset: the squared error no model removes (error_noise_variance); empty: none known.
     std::vector<double> noise_variance;
