@@ -266,7 +266,10 @@ class Analysis {
         const ConditionSelection chosen =
             select_conditions(setup, conditions, current_cmp, compared_with, findings);
         for (const AppliedExtension& a : chosen.applied) kept.push_back({a.effect, a, chosen.level});
+        const std::size_t kept_before_revisit = kept.size();
         if (!chosen.applied.empty()) revisit_shapes(setup, shapes, ctx, all, shape.neck_form, kept, findings);
+        if (kept.size() > kept_before_revisit)
+            reselect_conditions(setup, conditions, all, chosen.applied.size(), kept, findings);
 
         // The selected model: every kept extension, refitted jointly from the values found above.
         std::vector<AppliedExtension> applied;
@@ -410,6 +413,62 @@ class Analysis {
                 kept.push_back({c.effect, full.extension, full.level});
             }
         }
+    }
+
+    // A curve-shape effect kept on its second try changes the model the condition effects were judged
+    // against: their first selection ran without it (and its held-out errors carry its absence). So the
+    // shape effects kept are refitted together without the condition effects, and the condition effects
+    // selected again on top of them. Each condition finding then keeps its first decision as `first_pass`,
+    // the model selection its first one as `first_pass`. One more pass only: the shapes are not revisited
+    // again.
+    void reselect_conditions(FitSetup setup, const std::vector<Candidate>& conditions,
+                             const std::vector<std::size_t>& all, std::size_t n_conditions,
+                             std::vector<Kept>& kept, json& findings) {
+        const auto is_shape = [](Effect e) {
+            return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility;
+        };
+        std::vector<AppliedExtension> shapes;
+        json shape_names = json::array();
+        for (const Kept& k : kept)
+            if (is_shape(k.effect)) {
+                shapes.push_back(k.extension);
+                shape_names.push_back(effect_name(k.effect));
+            }
+        phase_ = "fit the curve-shape effects without the condition effects";
+        const FitResult shape_fit = polish(setup, shapes, all);
+        setup.fixed = shape_fit.applied;
+        const auto shape_cmp = evaluate_model(
+            data_, *setup.simulator, apply_extensions(baseline_, setup.fixed, setup.context, shape_fit.level),
+            all, "discrepancy model with " + shape_names.dump());
+        json first = json::array();
+        json rest = json::array();
+        for (json& f : findings) {
+            const bool condition = std::any_of(conditions.begin(), conditions.end(), [&](const Candidate& c) {
+                return f.value("effect", "") == effect_name(c.effect);
+            });
+            (condition ? first : rest).push_back(std::move(f));
+        }
+        findings = std::move(rest);
+        const json first_selection = selection_;
+        const ConditionSelection again =
+            select_conditions(setup, conditions, shape_cmp, shape_names, findings);
+        selection_["first_pass"] = first_selection;
+        for (json& f : findings)
+            for (const json& g : first)
+                if (f.value("effect", "") == g.value("effect", ""))
+                    f["first_pass"] = {{"compared_with", g["compared_with"]},
+                                       {"decision", g["decision"]},
+                                       {"heldout_error_before", g["heldout_error_before"]},
+                                       {"heldout_error_after", g["heldout_error_after"]},
+                                       {"kept", g["kept"]}};
+        std::vector<Kept> next;
+        for (const AppliedExtension& a : shape_fit.applied) next.push_back({a.effect, a, shape_fit.level});
+        for (const AppliedExtension& a : again.applied) next.push_back({a.effect, a, again.level});
+        if (again.applied.empty())
+            notes_.push_back("the condition effects selected again on top of " + shape_names.dump() +
+                             " kept none of the " + std::to_string(n_conditions) +
+                             " the curve-shape effect's second try was judged with");
+        kept = std::move(next);
     }
 
     // The error (error_rms) of the baseline with `applied` at `level`, run on `sim`'s specimens.

@@ -5,7 +5,8 @@
 // docs/discrepancy.md quotes). With --families, instead one dataset per family of hdpe_families.hpp and
 // hidden effect, or rate and temperature together (seed 42; docs/discrepancy.md, "End to end on the three
 // families"); with --seeds N as well, N datasets of each (seeds 1 to N, NAME-sSEED), for
-// tests/validate/discrepancy_power.py.
+// tests/validate/discrepancy_power.py. Each family dataset has DIR/NAME.truth.json beside it: every
+// condition's noise-free peak factor relative to the reference condition.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +51,14 @@ int write_families(const std::filesystem::path& dir, int seeds) {
                                             {"dataset", {{"inline", ds}}},
                                             {"tensile", strip}};
                 std::ofstream(dir / (name + ".job.json")) << job.dump(1) << "\n";
+                // The noise-free peak factor of each condition, for the size a kept effect should recover.
+                nlohmann::json truth = {{"family", fname}, {"conditions", nlohmann::json::array()}};
+                for (const Condition& c : d.conditions)
+                    truth["conditions"].push_back({{"speed_mm_min", c.speed_mm_min},
+                                                   {"temperature_C", c.temperature_C},
+                                                   {"direction", c.direction},
+                                                   {"peak_factor", condition_factor(family, effects, c)}});
+                std::ofstream(dir / (name + ".truth.json")) << truth.dump(1) << "\n";
                 ++n;
             }
         }

@@ -246,7 +246,8 @@ TEST(Discrepancy, TwoConditionEffectsAreSelectedJointlyWithBothSizesRecovered) {
 
 // A strong rate effect hides a mild pre-yield curvature: fitted before the condition effects, the curved
 // branch cannot follow curves whose level changes 26 % per decade and is dropped; tried again on top of the
-// rate effect kept, it is kept (docs/discrepancy.md, what it does, step 5). Seeds 1-5 all take this path.
+// rate effect kept, it is kept, and the rate effect is then selected again on top of it (docs/discrepancy.md,
+// what it does, step 5). Seeds 1-5 all take this path.
 TEST(Discrepancy, ACurveShapeEffectDroppedBeforeTheConditionEffectsIsKeptOnTopOfThem) {
     SyntheticHdpe h;
     h.rate_exponent = 0.1;
@@ -268,7 +269,18 @@ TEST(Discrepancy, ACurveShapeEffectDroppedBeforeTheConditionEffectsIsKeptOnTopOf
     const json& n = pre["parameters"][0];
     ASSERT_EQ(n["name"], "nonlinearity_exponent");
     EXPECT_TRUE(n["interval_95"][0].get<double>() <= 2 && 2 <= n["interval_95"][1].get<double>()) << n.dump();
-    EXPECT_NEAR(parameter(finding(r, "rate_dependence"), "rate_exponent"), 0.1, 0.1 * 0.1);
+    // The rate effect's first selection ran without the branch; its second, on top of it, is the finding.
+    const json& rate = finding(r, "rate_dependence");
+    EXPECT_EQ(rate["compared_with"], json::array({"pre_yield_nonlinearity"}));
+    ASSERT_TRUE(rate.contains("first_pass")) << rate.dump(1);
+    EXPECT_EQ(rate["first_pass"]["compared_with"], json::array());
+    EXPECT_TRUE(r["model_selection"].contains("first_pass"));
+    expect_halves_heldout_error(rate);
+    EXPECT_LT(rate["heldout_error_after"].get<double>(),
+              rate["first_pass"]["heldout_error_after"].get<double>());
+    EXPECT_NEAR(parameter(rate, "rate_exponent"), 0.1, 0.1 * 0.1);
+    const json& m = rate["parameters"][0]["interval_95"];
+    EXPECT_TRUE(m[0].get<double>() <= 0.1 && 0.1 <= m[1].get<double>()) << m;
     EXPECT_EQ(r["selected"]["bond_law"], "elastoplastic+rate-dependent");
     EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.25 * r["error_rms"]["baseline"].get<double>());
 }

@@ -3,10 +3,17 @@
 per family and hidden effect (or two together), how often each condition effect is named, how often every
 hidden one is kept, and how often its held-out error is at least halved (docs/discrepancy.md, "End to end on the three families").
 
+Each kept rate or temperature effect's 95 % interval is checked against the size the noise-free data project
+onto the bond law's form (the generator's peak factors, NAME.truth.json): (v / v_ref)^m for rate, 1 + c (T - T_ref)
+for temperature, each with a free level, least squares on ln(peak).
+
 Usage: discrepancy_power.py [BUILD_DIR] [--seeds N] [--family eyring|voce|jc] [--case C] [--jobs J] [--option KEY=JSON]...
+                            [--keep DIR | --from DIR]
   (default build/release, 10 seeds, every family, 2 analyses at a time of one thread each; needs gmdem and
-  gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt")
+  gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt";
+  --from DIR tallies the result files an earlier --keep DIR wrote instead of running the analyses)
 """
+import math
 import argparse
 import collections
 import concurrent.futures
@@ -25,6 +32,7 @@ ap.add_argument("--case", choices=["null", "temp", "xmd", "rate", "ratetemp"])
 ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--option", action="append", default=[], metavar="KEY=JSON")
 ap.add_argument("--keep", metavar="DIR", help="copy each analysis's result.json to DIR/NAME.json")
+ap.add_argument("--from", dest="from_dir", metavar="DIR", help="read DIR/NAME.json instead of running NAME")
 a = ap.parse_args()
 gmdem = os.path.join(a.build, "engine", "gmdem")
 writer = os.path.join(a.build, "tests", "gmdem_synthetic_datasets")
@@ -34,6 +42,9 @@ CONDITION = ["rate_dependence", "temperature_dependence", "anisotropy"]
 
 
 def analyse(tmp, name):
+    if a.from_dir:
+        path = os.path.join(a.from_dir, name + ".json")
+        return (name, json.load(open(path)), None) if os.path.exists(path) else (name, None, "no " + path)
     out = os.path.join(tmp, name + ".out")
     p = subprocess.run([gmdem, "discrepancy", os.path.join(tmp, name + ".job.json"), "--out", out, "-q", "-j", "1"],
                        capture_output=True, text=True)
@@ -44,6 +55,40 @@ def analyse(tmp, name):
         shutil.copy(os.path.join(out, "result.json"), os.path.join(a.keep, name + ".json"))
     return name, json.load(open(os.path.join(out, "result.json"))), None
 
+
+def least_squares_log(xs, ys):
+    """Slope of y = a + b x by least squares."""
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+
+def true_sizes(truth):
+    """The rate exponent m and temperature coefficient c the noise-free peak factors project onto."""
+    c = truth["conditions"]
+    at_ref_t = [k for k in c if k["direction"] == "MD" and k["temperature_C"] == 23]
+    at_ref_v = [k for k in c if k["direction"] == "MD" and k["speed_mm_min"] == 50]
+    m = least_squares_log([math.log(k["speed_mm_min"] / 50) for k in at_ref_t],
+                          [math.log(k["peak_factor"]) for k in at_ref_t])
+
+    def misfit(coef):  # the level's optimum is the mean residual
+        r = [math.log(k["peak_factor"]) - math.log(1 + coef * (k["temperature_C"] - 23)) for k in at_ref_v]
+        mean = statistics.fmean(r)
+        return sum((x - mean) ** 2 for x in r)
+    lo, hi = -0.02, 0.02  # golden section: 1 + c dT > 0 over 0-60 C
+    for _ in range(100):
+        x1, x2 = hi - 0.618 * (hi - lo), lo + 0.618 * (hi - lo)
+        (hi := x2) if misfit(x1) < misfit(x2) else (lo := x1)
+    return {"rate_dependence": ("rate_exponent", m),
+            "temperature_dependence": ("temperature_coefficient_per_C", 0.5 * (lo + hi))}
+
+
+# The projection returns the sizes of factors that have the bond law's forms exactly.
+_exact = {"conditions": [{"direction": "MD", "speed_mm_min": v, "temperature_C": 23, "peak_factor": (v / 50) ** 0.03}
+                         for v in (5, 50, 500)] +
+          [{"direction": "MD", "speed_mm_min": 50, "temperature_C": T, "peak_factor": 1 - 0.008 * (T - 23)}
+           for T in (0, 40, 60)]}
+assert abs(true_sizes(_exact)["rate_dependence"][1] - 0.03) < 1e-12
+assert abs(true_sizes(_exact)["temperature_dependence"][1] + 0.008) < 1e-9
 
 with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([writer, tmp, "--families", "--seeds", str(a.seeds)], check=True, stdout=subprocess.DEVNULL)
@@ -59,7 +104,8 @@ with tempfile.TemporaryDirectory() as tmp:
         json.dump(job, open(path, "w"))
     tally = collections.defaultdict(
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0,
-                 "halved_beyond_noise": 0, "gains": [], "errors": [], "runs": []})
+                 "halved_beyond_noise": 0, "gains": [], "errors": [], "runs": [],
+                 "covered": collections.Counter(), "sized": collections.Counter(), "size_errors": [], "widths": []})
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for name, r, err in pool.map(lambda n: analyse(tmp, n), names):
             family, case = name.split("-")[1:3]
@@ -88,11 +134,21 @@ with tempfile.TemporaryDirectory() as tmp:
                         b["error_after"] <= 0.5 * b["error_before"]
                 else:
                     halved = halved_beyond = False
+            sizes = true_sizes(json.load(open(os.path.join(tmp, name + ".truth.json"))))
+            for e, f in zip(HIDDEN[case], hidden):
+                if f is None or not f["kept"] or e not in sizes:
+                    continue
+                pname, true = sizes[e]
+                p = next(p for p in f["parameters"] if p["name"] == pname)
+                t["sized"][e] += 1
+                t["covered"][e] += p["interval_95"][0] <= true <= p["interval_95"][1]
+                t["size_errors"].append(abs(p["value"] / true - 1))
+                t["widths"].append(0.5 * (p["interval_95"][1] - p["interval_95"][0]) / abs(true))
             t["halved"] += halved
             t["halved_beyond_noise"] += halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
-          "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept rate/temperature sizes within their 95 % interval | median size error (interval half-width), of the true size |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]
         share = lambda e: f"{t['named'][e] / ok:.2f}" if ok else "-"
@@ -100,8 +156,11 @@ with tempfile.TemporaryDirectory() as tmp:
                   if ok and HIDDEN[case] else "-")
         kept = f"{t['kept'] / ok:.2f}" if ok and HIDDEN[case] else "-"
         gain = f"{statistics.median(t['gains']):.2f}" if t["gains"] else "-"
+        covered = ", ".join(f"{e.split('_')[0]} {t['covered'][e]} of {n}" for e, n in sorted(t["sized"].items())) or "-"
+        size_error = (f"{statistics.median(t['size_errors']):.2f} ({statistics.median(t['widths']):.2f})"
+                      if t["size_errors"] else "-")
         err = (f"{statistics.median(e[0] for e in t['errors']):.3f} -> "
                f"{statistics.median(e[1] for e in t['errors']):.3f}") if t["errors"] else "-"
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
               f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
-              f"{statistics.median(t['runs']) if t['runs'] else '-'} |")
+              f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
