@@ -269,7 +269,7 @@ class Analysis {
         const std::size_t kept_before_revisit = kept.size();
         if (!chosen.applied.empty()) revisit_shapes(setup, shapes, ctx, all, shape.neck_form, kept, findings);
         if (kept.size() > kept_before_revisit)
-            reselect_conditions(setup, conditions, all, chosen.applied.size(), kept, findings);
+            reselect_conditions(setup, conditions, all, chosen.applied, kept, findings);
 
         // The selected model: every kept extension, refitted jointly from the values found above.
         std::vector<AppliedExtension> applied;
@@ -418,14 +418,20 @@ class Analysis {
     // A curve-shape effect kept on its second try changes the model the condition effects were judged
     // against: their first selection ran without it (and its held-out errors carry its absence). So the
     // shape effects kept are refitted together without the condition effects, and the condition effects
-    // selected again on top of them. Each condition finding then keeps its first decision as `first_pass`,
-    // the model selection its first one as `first_pass`. One more pass only: the shapes are not revisited
-    // again.
+    // selected again on top of them, each from the values its first selection found. The second selection
+    // stands where its model, run, fits the tests no worse than the first's (a search on a rugged DEM
+    // objective can lose an effect); the findings keep the other selection as `first_pass` or
+    // `second_pass`, `model_selection` likewise. One more pass only: the shapes are not revisited again.
     void reselect_conditions(FitSetup setup, const std::vector<Candidate>& conditions,
-                             const std::vector<std::size_t>& all, std::size_t n_conditions,
+                             const std::vector<std::size_t>& all, const std::vector<AppliedExtension>& first,
                              std::vector<Kept>& kept, json& findings) {
         const auto is_shape = [](Effect e) {
             return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility;
+        };
+        const auto is_condition = [&](const json& f) {
+            return std::any_of(conditions.begin(), conditions.end(), [&](const Candidate& c) {
+                return f.value("effect", "") == effect_name(c.effect);
+            });
         };
         std::vector<AppliedExtension> shapes;
         json shape_names = json::array();
@@ -440,35 +446,56 @@ class Analysis {
         const auto shape_cmp = evaluate_model(
             data_, *setup.simulator, apply_extensions(baseline_, setup.fixed, setup.context, shape_fit.level),
             all, "discrepancy model with " + shape_names.dump());
-        json first = json::array();
-        json rest = json::array();
-        for (json& f : findings) {
-            const bool condition = std::any_of(conditions.begin(), conditions.end(), [&](const Candidate& c) {
-                return f.value("effect", "") == effect_name(c.effect);
-            });
-            (condition ? first : rest).push_back(std::move(f));
-        }
-        findings = std::move(rest);
+        json second = json::array();
+        for (const json& f : findings)
+            if (!is_condition(f)) second.push_back(f);
         const json first_selection = selection_;
         const ConditionSelection again =
-            select_conditions(setup, conditions, shape_cmp, shape_names, findings);
-        selection_["first_pass"] = first_selection;
-        for (json& f : findings)
-            for (const json& g : first)
-                if (f.value("effect", "") == g.value("effect", ""))
-                    f["first_pass"] = {{"compared_with", g["compared_with"]},
-                                       {"decision", g["decision"]},
-                                       {"heldout_error_before", g["heldout_error_before"]},
-                                       {"heldout_error_after", g["heldout_error_after"]},
-                                       {"kept", g["kept"]}};
+            select_conditions(setup, conditions, shape_cmp, shape_names, second, first);
         std::vector<Kept> next;
         for (const AppliedExtension& a : shape_fit.applied) next.push_back({a.effect, a, shape_fit.level});
         for (const AppliedExtension& a : again.applied) next.push_back({a.effect, a, again.level});
-        if (again.applied.empty())
+
+        const auto extensions = [](const std::vector<Kept>& v) {
+            std::vector<AppliedExtension> out;
+            for (const Kept& k : v) out.push_back(k.extension);
+            return out;
+        };
+        const double error_first = model_error(*setup.simulator, extensions(kept), kept.back().level,
+                                               setup.context, all, "discrepancy model, first selection");
+        const double error_second = model_error(*setup.simulator, extensions(next), next.back().level,
+                                                setup.context, all, "discrepancy model, second selection");
+        const bool second_stands = error_second <= error_first;
+        const auto summary = [](const json& f) {
+            return json{{"compared_with", f["compared_with"]},
+                        {"decision", f["decision"]},
+                        {"heldout_error_before", f["heldout_error_before"]},
+                        {"heldout_error_after", f["heldout_error_after"]},
+                        {"kept", f["kept"]}};
+        };
+        json& stands = second_stands ? second : findings;
+        const json& other = second_stands ? findings : second;
+        for (json& f : stands)
+            if (is_condition(f))
+                for (const json& g : other)
+                    if (g.value("effect", "") == f.value("effect", ""))
+                        f[second_stands ? "first_pass" : "second_pass"] = summary(g);
+        const json second_selection = selection_;
+        selection_ = second_stands ? second_selection : first_selection;
+        selection_[second_stands ? "first_pass" : "second_pass"] =
+            second_stands ? first_selection : second_selection;
+        selection_["passes"] = {
+            {"error_first", error_first}, {"error_second", error_second}, {"second_stands", second_stands}};
+        if (!second_stands)
             notes_.push_back("the condition effects selected again on top of " + shape_names.dump() +
-                             " kept none of the " + std::to_string(n_conditions) +
-                             " the curve-shape effect's second try was judged with");
-        kept = std::move(next);
+                             " fitted the tests worse (error " + num(error_second) +
+                             ") than their first "
+                             "selection (" +
+                             num(error_first) + "): the first selection stands");
+        if (second_stands) {
+            findings = std::move(second);
+            kept = std::move(next);
+        }
     }
 
     // The error (error_rms) of the baseline with `applied` at `level`, run on `sim`'s specimens.
@@ -621,7 +648,8 @@ class Analysis {
     // Each effect's finding compares the selected model with and without it.
     ConditionSelection select_conditions(const FitSetup& setup, const std::vector<Candidate>& conds,
                                          const std::vector<TestComparison>& base_cmp, const json& shape_kept,
-                                         json& findings) {
+                                         json& findings,
+                                         const std::vector<AppliedExtension>& single_starts = {}) {
         ConditionSelection out;
         if (conds.empty()) return out;
         const std::size_t k = conds.size();
@@ -669,7 +697,11 @@ class Analysis {
             std::string label;
             for (const auto& n : names(m)) label += (label.empty() ? "" : "+") + n.get<std::string>();
             phase_ = "fit " + label;
-            mod.fit = fit_extension(setup, mod.x, all, std::popcount(m) > 1 ? &start : nullptr);
+            // A single effect with a start given (its earlier selection's values) searches locally from it.
+            const std::vector<double>* given = std::popcount(m) > 1 ? &start : nullptr;
+            for (const AppliedExtension& a : single_starts)
+                if (std::popcount(m) == 1 && a.effect == conds[members(m)[0]].effect) given = &a.values;
+            mod.fit = fit_extension(setup, mod.x, all, given);
             phase_ = "held-out " + label;
             mod.ho = leave_one_condition_out(setup, mod.x, mod.fit, base_cmp, design);
         }

@@ -106,6 +106,7 @@ with tempfile.TemporaryDirectory() as tmp:
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0,
                  "halved_beyond_noise": 0, "gains": [], "errors": [], "runs": [],
                  "covered": collections.Counter(), "sized": collections.Counter(), "size_errors": [], "widths": []})
+    sizes_by_effect = collections.defaultdict(list)  # (family, effect): (within, size error, half-width)
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for name, r, err in pool.map(lambda n: analyse(tmp, n), names):
             family, case = name.split("-")[1:3]
@@ -144,6 +145,9 @@ with tempfile.TemporaryDirectory() as tmp:
                 t["covered"][e] += p["interval_95"][0] <= true <= p["interval_95"][1]
                 t["size_errors"].append(abs(p["value"] / true - 1))
                 t["widths"].append(0.5 * (p["interval_95"][1] - p["interval_95"][0]) / abs(true))
+                sizes_by_effect[(family, e)].append((p["interval_95"][0] <= true <= p["interval_95"][1],
+                                                     abs(p["value"] / true - 1),
+                                                     0.5 * (p["interval_95"][1] - p["interval_95"][0]) / abs(true)))
             t["halved"] += halved
             t["halved_beyond_noise"] += halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
@@ -164,3 +168,8 @@ with tempfile.TemporaryDirectory() as tmp:
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
               f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
               f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
+    print("\n| family | effect | kept sizes within their 95 % interval | median size error | median interval "
+          "half-width (both of the true size) |\n|---|---|---|---|---|")
+    for (family, e), v in sorted(sizes_by_effect.items()):
+        print(f"| {family} | {e} | {sum(x[0] for x in v)} of {len(v)} | {statistics.median(x[1] for x in v):.2f} | "
+              f"{statistics.median(x[2] for x in v):.2f} |")
