@@ -275,6 +275,9 @@ TEST(Discrepancy, ACurveShapeEffectDroppedBeforeTheConditionEffectsIsKeptOnTopOf
     ASSERT_TRUE(rate.contains("first_pass")) << rate.dump(1);
     EXPECT_EQ(rate["first_pass"]["compared_with"], json::array());
     EXPECT_TRUE(r["model_selection"].contains("first_pass"));
+    const json& passes = r["model_selection"]["passes"];
+    EXPECT_TRUE(passes["second_stands"].get<bool>()) << passes.dump();
+    EXPECT_LE(passes["error_second"].get<double>(), passes["error_first"].get<double>());
     expect_halves_heldout_error(rate);
     EXPECT_LT(rate["heldout_error_after"].get<double>(),
               rate["first_pass"]["heldout_error_after"].get<double>());
