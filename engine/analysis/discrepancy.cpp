@@ -488,10 +488,8 @@ class Analysis {
             {"error_first", error_first}, {"error_second", error_second}, {"second_stands", second_stands}};
         if (!second_stands)
             notes_.push_back("the condition effects selected again on top of " + shape_names.dump() +
-                             " fitted the tests worse (error " + num(error_second) +
-                             ") than their first "
-                             "selection (" +
-                             num(error_first) + "): the first selection stands");
+                             " fitted the tests worse (error " + num(error_second) + ") than their first " +
+                             "selection (" + num(error_first) + "): the first selection stands");
         if (second_stands) {
             findings = std::move(second);
             kept = std::move(next);
