@@ -229,9 +229,7 @@ class Analysis {
         // condition effects then by joint selection (select_conditions) on top of the shape effects kept.
         std::vector<Candidate> shapes, conditions;
         for (const Candidate& c : diag.candidates)
-            (c.effect == Effect::PreYieldNonlinearity || c.effect == Effect::PostYieldDuctility ? shapes
-                                                                                                : conditions)
-                .push_back(c);
+            (is_curve_shape(c.effect) ? shapes : conditions).push_back(c);
         // On necking curves the post-yield effect has two forms, the neck-draw-harden backbone and the
         // bilinear one. Each is carried through the rest of the shape selection (a better post-yield fit can
         // leave less for the pre-yield branch to gain), and the data choose the form whose shape model ends
@@ -323,6 +321,13 @@ class Analysis {
         double post_yield_heldout_after = 0, post_yield_objective = 0;  // the post-yield fit's own
         bool neck_form = true;  // the post-yield effect's form this selection fitted (on necking curves)
     };
+    // The context a curve-shape effect is fitted in: on necking curves the post-yield effect takes the form
+    // (neck or bilinear) the shape selection carries.
+    static ExtensionContext shape_form_context(Effect e, const ExtensionContext& ctx, bool neck_form) {
+        ExtensionContext form_ctx = ctx;
+        if (e == Effect::PostYieldDuctility) form_ctx.necking = ctx.necking && neck_form;
+        return form_ctx;
+    }
     ShapeSelection select_shapes(FitSetup setup, const std::vector<Candidate>& shapes,
                                  const std::vector<TestComparison>& base_cmp, const ExtensionContext& ctx,
                                  const std::vector<std::size_t>& all, bool neck_form) {
@@ -330,8 +335,7 @@ class Analysis {
         out.cmp = base_cmp;
         out.neck_form = neck_form;
         for (const Candidate& c : shapes) {
-            ExtensionContext form_ctx = ctx;
-            if (c.effect == Effect::PostYieldDuctility) form_ctx.necking = ctx.necking && neck_form;
+            const ExtensionContext form_ctx = shape_form_context(c.effect, ctx, neck_form);
             const Extension x = extension_for(c.effect, c.start_hint, form_ctx);
             const std::string form = c.effect == Effect::PostYieldDuctility && ctx.necking
                                          ? (neck_form ? " (neck)" : " (bilinear)")
@@ -375,8 +379,7 @@ class Analysis {
             for (json& g : findings)
                 if (g.value("effect", "") == effect_name(c.effect) && !g.value("kept", false)) f = &g;
             if (f == nullptr) continue;
-            ExtensionContext form_ctx = ctx;
-            if (c.effect == Effect::PostYieldDuctility) form_ctx.necking = ctx.necking && neck_form;
+            const ExtensionContext form_ctx = shape_form_context(c.effect, ctx, neck_form);
             const Extension x = extension_for(c.effect, c.start_hint, form_ctx);
             setup.fixed.clear();
             json with = json::array();
@@ -425,9 +428,6 @@ class Analysis {
     void reselect_conditions(FitSetup setup, const std::vector<Candidate>& conditions,
                              const std::vector<std::size_t>& all, const std::vector<AppliedExtension>& first,
                              std::vector<Kept>& kept, json& findings) {
-        const auto is_shape = [](Effect e) {
-            return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility;
-        };
         const auto is_condition = [&](const json& f) {
             return std::any_of(conditions.begin(), conditions.end(), [&](const Candidate& c) {
                 return f.value("effect", "") == effect_name(c.effect);
@@ -436,7 +436,7 @@ class Analysis {
         std::vector<AppliedExtension> shapes;
         json shape_names = json::array();
         for (const Kept& k : kept)
-            if (is_shape(k.effect)) {
+            if (is_curve_shape(k.effect)) {
                 shapes.push_back(k.extension);
                 shape_names.push_back(effect_name(k.effect));
             }

@@ -36,6 +36,11 @@ const char* effect_name(Effect e);
 std::optional<Effect> effect_from_name(const std::string& name);
 const std::vector<Effect>& all_effects();
 
+// The effects on a curve's shape (the rest act through the test's conditions).
+inline bool is_curve_shape(Effect e) {
+    return e == Effect::PreYieldNonlinearity || e == Effect::PostYieldDuctility;
+}
+
 struct ExtensionParameter {
     std::string name;  // e.g. "nonlinearity_exponent"
     std::string unit;  // "-", "1/C"

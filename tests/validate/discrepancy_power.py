@@ -13,11 +13,11 @@ Usage: discrepancy_power.py [BUILD_DIR] [--seeds N] [--family eyring|voce|jc] [-
   gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt";
   --from DIR tallies the result files an earlier --keep DIR wrote instead of running the analyses)
 """
-import math
 import argparse
 import collections
 import concurrent.futures
 import json
+import math
 import os
 import shutil
 import statistics
@@ -56,7 +56,7 @@ def analyse(tmp, name):
     return name, json.load(open(os.path.join(out, "result.json"))), None
 
 
-def least_squares_log(xs, ys):
+def slope(xs, ys):
     """Slope of y = a + b x by least squares."""
     mx, my = statistics.fmean(xs), statistics.fmean(ys)
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
@@ -67,7 +67,7 @@ def true_sizes(truth):
     c = truth["conditions"]
     at_ref_t = [k for k in c if k["direction"] == "MD" and k["temperature_C"] == 23]
     at_ref_v = [k for k in c if k["direction"] == "MD" and k["speed_mm_min"] == 50]
-    m = least_squares_log([math.log(k["speed_mm_min"] / 50) for k in at_ref_t],
+    m = slope([math.log(k["speed_mm_min"] / 50) for k in at_ref_t],
                           [math.log(k["peak_factor"]) for k in at_ref_t])
 
     def misfit(coef):  # the level's optimum is the mean residual
@@ -105,8 +105,8 @@ with tempfile.TemporaryDirectory() as tmp:
     tally = collections.defaultdict(
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0,
                  "halved_beyond_noise": 0, "gains": [], "errors": [], "runs": [],
-                 "covered": collections.Counter(), "sized": collections.Counter(), "size_errors": [], "widths": []})
-    sizes_by_effect = collections.defaultdict(list)  # (family, effect): (within, size error, half-width)
+                 "sizes": collections.defaultdict(list)})
+    sizes_by_effect = collections.defaultdict(list)  # (family, effect): [(within, size error, half-width)]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for name, r, err in pool.map(lambda n: analyse(tmp, n), names):
             family, case = name.split("-")[1:3]
@@ -141,13 +141,10 @@ with tempfile.TemporaryDirectory() as tmp:
                     continue
                 pname, true = sizes[e]
                 p = next(p for p in f["parameters"] if p["name"] == pname)
-                t["sized"][e] += 1
-                t["covered"][e] += p["interval_95"][0] <= true <= p["interval_95"][1]
-                t["size_errors"].append(abs(p["value"] / true - 1))
-                t["widths"].append(0.5 * (p["interval_95"][1] - p["interval_95"][0]) / abs(true))
-                sizes_by_effect[(family, e)].append((p["interval_95"][0] <= true <= p["interval_95"][1],
-                                                     abs(p["value"] / true - 1),
-                                                     0.5 * (p["interval_95"][1] - p["interval_95"][0]) / abs(true)))
+                lo, hi = p["interval_95"]
+                size = (lo <= true <= hi, abs(p["value"] / true - 1), 0.5 * (hi - lo) / abs(true))
+                t["sizes"][e].append(size)
+                sizes_by_effect[(family, e)].append(size)
             t["halved"] += halved
             t["halved_beyond_noise"] += halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
@@ -160,9 +157,11 @@ with tempfile.TemporaryDirectory() as tmp:
                   if ok and HIDDEN[case] else "-")
         kept = f"{t['kept'] / ok:.2f}" if ok and HIDDEN[case] else "-"
         gain = f"{statistics.median(t['gains']):.2f}" if t["gains"] else "-"
-        covered = ", ".join(f"{e.split('_')[0]} {t['covered'][e]} of {n}" for e, n in sorted(t["sized"].items())) or "-"
-        size_error = (f"{statistics.median(t['size_errors']):.2f} ({statistics.median(t['widths']):.2f})"
-                      if t["size_errors"] else "-")
+        covered = ", ".join(f"{e.split('_')[0]} {sum(x[0] for x in v)} of {len(v)}"
+                            for e, v in sorted(t["sizes"].items())) or "-"
+        every = [x for v in t["sizes"].values() for x in v]
+        size_error = (f"{statistics.median(x[1] for x in every):.2f} ({statistics.median(x[2] for x in every):.2f})"
+                      if every else "-")
         err = (f"{statistics.median(e[0] for e in t['errors']):.3f} -> "
                f"{statistics.median(e[1] for e in t['errors']):.3f}") if t["errors"] else "-"
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
