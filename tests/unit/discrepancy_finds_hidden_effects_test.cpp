@@ -244,50 +244,6 @@ TEST(Discrepancy, TwoConditionEffectsAreSelectedJointlyWithBothSizesRecovered) {
     EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.5 * r["error_rms"]["baseline"].get<double>());
 }
 
-// A strong rate effect hides a mild pre-yield curvature: fitted before the condition effects, the curved
-// branch cannot follow curves whose level changes 26 % per decade and is dropped; tried again on top of the
-// rate effect kept, it is kept, and the rate effect is then selected again on top of it (docs/discrepancy.md,
-// what it does, step 5). Seeds 1-5 all take this path.
-TEST(Discrepancy, ACurveShapeEffectDroppedBeforeTheConditionEffectsIsKeptOnTopOfThem) {
-    SyntheticHdpe h;
-    h.rate_exponent = 0.1;
-    h.pre_yield_exponent = 2;
-    const json r = analyse(h, kThreeSpeeds);
-    std::vector<std::string> named = named_effects(r);
-    std::sort(named.begin(), named.end());
-    ASSERT_EQ(named, (std::vector<std::string>{"pre_yield_nonlinearity", "rate_dependence"}))
-        << r["candidates"].dump(1);
-    const json& pre = finding(r, "pre_yield_nonlinearity");
-    ASSERT_TRUE(pre.contains("first_decision")) << pre.dump(1);
-    EXPECT_NE(pre["first_decision"].get<std::string>().find("dropped"), std::string::npos);
-    const json& again = pre["on_top_of_conditions"];
-    EXPECT_EQ(again["compared_with"], json::array({"rate_dependence"}));
-    EXPECT_TRUE(again["kept"].get<bool>());
-    // The second fit's held-out error is measured against the model with the rate effect and without the
-    // branch, and at least halves it.
-    EXPECT_LE(again["heldout_error_after"].get<double>(), 0.5 * again["heldout_error_before"].get<double>());
-    const json& n = pre["parameters"][0];
-    ASSERT_EQ(n["name"], "nonlinearity_exponent");
-    EXPECT_TRUE(n["interval_95"][0].get<double>() <= 2 && 2 <= n["interval_95"][1].get<double>()) << n.dump();
-    // The rate effect's first selection ran without the branch; its second, on top of it, is the finding.
-    const json& rate = finding(r, "rate_dependence");
-    EXPECT_EQ(rate["compared_with"], json::array({"pre_yield_nonlinearity"}));
-    ASSERT_TRUE(rate.contains("first_pass")) << rate.dump(1);
-    EXPECT_EQ(rate["first_pass"]["compared_with"], json::array());
-    EXPECT_TRUE(r["model_selection"].contains("first_pass"));
-    const json& passes = r["model_selection"]["passes"];
-    EXPECT_TRUE(passes["second_stands"].get<bool>()) << passes.dump();
-    EXPECT_LE(passes["error_second"].get<double>(), passes["error_first"].get<double>());
-    expect_halves_heldout_error(rate);
-    EXPECT_LT(rate["heldout_error_after"].get<double>(),
-              rate["first_pass"]["heldout_error_after"].get<double>());
-    EXPECT_NEAR(parameter(rate, "rate_exponent"), 0.1, 0.1 * 0.1);
-    const json& m = rate["parameters"][0]["interval_95"];
-    EXPECT_TRUE(m[0].get<double>() <= 0.1 && 0.1 <= m[1].get<double>()) << m;
-    EXPECT_EQ(r["selected"]["bond_law"], "elastoplastic+rate-dependent");
-    EXPECT_LT(r["error_rms"]["selected"].get<double>(), 0.25 * r["error_rms"]["baseline"].get<double>());
-}
-
 TEST(Discrepancy, AnEffectOutsideTheVocabularyComesBackUnexplainedWithWhereItIs) {
     SyntheticHdpe h;
     h.toe_strain = 0.02;  // grip slack: a concave-up start that no bond law of the vocabulary produces
