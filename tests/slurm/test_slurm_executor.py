@@ -309,6 +309,10 @@ class SlurmExecutor(unittest.TestCase):
             self.assertEqual(len(runs), 1, f"{j} ran {len(runs)} times: {runs}")
 
     def test_every_accepted_job_succeeds_when_slurmctld_is_killed_with_9_during_a_burst(self):
+        # The crash must cost only this test's jobs. slurmctld saves its state up to 5 s late, so a kill -9
+        # right after the previous test brings back that test's cancelled jobs: PENDING, or RUNNING on no
+        # process and holding both CPUs for minutes. A normal restart first saves their ends.
+        subprocess.run([CLUSTER, "restart-ctld", BASE], check=True, timeout=60)
         d = self.daemon("slurm")
         ids = []
         for i in range(10):
