@@ -204,7 +204,8 @@ Diagnosis diagnose(const MeasuredDataset& d, const std::vector<TestComparison>& 
     }
     {
         const double ratio = std::exp(cf.b_dir);
-        consider(Effect::Anisotropy, cf.direction, cf.t_dir, ratio, -cf.b_dir,
+        // The extension's start: a with (1 - a) / (1 + a) = the ratio (model_extension.cpp).
+        consider(Effect::Anisotropy, cf.direction, cf.t_dir, ratio, std::tanh(-0.5 * cf.b_dir),
                  {{"xmd_to_md_peak_ratio", ratio}, {"t", cf.t_dir}},
                  std::abs(cf.b_dir) > o.min_condition_effect,
                  cf.direction ? "measured/model peak XMD/MD ratio " + num(ratio) + " (t = " + num(cf.t_dir) +

@@ -99,8 +99,13 @@ Extension extension_for(Effect e, double hint, const ExtensionContext& ctx) {
             break;
         case Effect::Anisotropy:
             x.law_component = "anisotropic";
+            // The specimen form: every bond of an MD test x (1 + a), of an XMD test x (1 - a), so a reads as
+            // the tests' contrast on any lattice; the bond form's contrast averages out where bonds yield
+            // (engine/core/bond_law_anisotropic.hpp).
             x.description =
-                "bond strength and stiffness x (1 + a cos 2 theta), theta from the machine direction";
+                "bond strength and stiffness x (1 + a) in MD tests and x (1 - a) in XMD tests (the "
+                "anisotropic "
+                "law's specimen form: XMD/MD = (1 - a) / (1 + a))";
             x.parameters = {{"anisotropy", "-", -0.6, 0.6, clampi(hint, -0.5, 0.5)}};
             break;
     }
@@ -193,6 +198,7 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
                 aniso = true;
                 p["anisotropy_strength"] = v[0];
                 p["anisotropy_stiffness"] = v[0];
+                p["anisotropy_form"] = "specimen";
                 break;
         }
     }

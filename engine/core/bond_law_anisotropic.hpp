@@ -4,16 +4,20 @@
 // docs/hdpe-facts.md). A wrapper around another law:
 // each bond's stiffness (E_i) and strengths (Cn, Cs) are scaled at construction by
 //   s = 1 + a cos(2 theta),   cos(2 theta) = (d_MD^2 - d_XMD^2) / |d|^2
-// for the bond's initial direction d, so an in-plane bond at angle theta to the MD gets exactly 1 + a cos(2
-// theta) (MD bonds 1 + a, XMD bonds 1 - a, 45 degrees 1) and a through-thickness bond (d along z) is
-// unscaled: the mean over in-plane directions is 1. a_stiffness = anisotropy_stiffness, a_strength =
-// anisotropy_strength. The MD is at LawConditions::machine_direction_rad from the specimen's x axis (the
-// pulling axis); when the direction is not known the law applies its mean (no scaling). Read a together with
-// the specimen's lattice_angle_deg: the hexagonal lattice is itself anisotropic in strength (pulled along its
-// rows vs across them, 0 vs 90 degrees, the strengths differ by ~1.44x, measured in
-// tests/unit/lattice_anisotropy_test.cpp), so a fitted a is the material's MD/XMD contrast only for a fixed
-// lattice angle, and the same a gives different macroscopic ratios at different lattice angles. Per-bond
-// constants differ, so the model keeps one constants record per bond (more memory traffic per step).
+// for the bond's initial direction d (anisotropy_form "bond", the default), so an in-plane bond at angle
+// theta to the MD gets exactly 1 + a cos(2 theta) (MD bonds 1 + a, XMD bonds 1 - a, 45 degrees 1) and a
+// through-thickness bond (d along z) is unscaled: the mean over in-plane directions is 1. a_stiffness =
+// anisotropy_stiffness, a_strength = anisotropy_strength. The MD is at LawConditions::machine_direction_rad
+// from the specimen's x axis (the pulling axis); when the direction is not known the law applies its mean (no
+// scaling). Read a together with the specimen's lattice_angle_deg: the hexagonal lattice is itself
+// anisotropic in strength (pulled along its rows vs across them, 0 vs 90 degrees, the strengths differ by
+// ~1.44x, measured in tests/unit/lattice_anisotropy_test.cpp), so a fitted a is the material's MD/XMD
+// contrast only for a fixed lattice angle, and the same a gives different macroscopic ratios at different
+// lattice angles; on a lattice whose bonds yield the contrast largely averages out. anisotropy_form
+// "specimen" takes theta of the test's pulling axis instead: every bond of an MD test x (1 + a), of an XMD
+// test x (1 - a), so a tensile curve scales as a whole and XMD/MD = (1 - a) / (1 + a) on any lattice (tests
+// cut in two directions, not a fabric within one specimen). Per-bond constants differ, so the model keeps one
+// constants record per bond (more memory traffic per step).
 #include <cmath>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
@@ -23,6 +27,12 @@
 #include "engine/core/parameter_declaration.hpp"
 
 namespace gmdem {
+
+// cos(2 theta) of the specimen's pulling axis (x) to the machine direction: 1 for MD, -1 for XMD; 0 (the
+// mean) when the direction is unknown (a puncture disc).
+inline double pulling_axis_cos2(const LawConditions& c) {
+    return c.direction_known ? std::cos(2.0 * c.machine_direction_rad) : 0.0;
+}
 
 // cos(2 theta) of a bond's direction to the machine direction; 0 (the mean) when unknown or degenerate.
 inline double machine_direction_cos2(const LawConditions& c, const Vec3& d) {
@@ -50,6 +60,20 @@ inline std::vector<ParameterDeclaration> anisotropic_parameters() {
          .range = {above(-1), below(1)},
          .valid = {above(-1), below(1)},
          .store = field(&Material::anisotropy_strength)},
+        {.name = "anisotropy_form",
+         .type = ParameterDeclaration::Type::Choice,
+         .description =
+             "anisotropic: what theta is the angle of. bond: each bond's initial direction (a fabric; "
+             "a tensile test's MD/XMD ratio then depends on the lattice and on how the bonds fail). "
+             "specimen: the test's pulling axis, so every bond of an MD test is x (1 + a), of an "
+             "XMD test x (1 - a), and a disc without a direction x 1.",
+         .default_value = "bond",
+         .choices = {"bond", "specimen"},
+         .store =
+             [](Material& m, const ParameterValue& v) {
+                 m.anisotropy_form =
+                     std::get<std::string>(v) == "specimen" ? AnisotropyForm::Specimen : AnisotropyForm::Bond;
+             }},
     };
 }
 
@@ -61,7 +85,9 @@ struct AnisotropicLaw : Base {
     }
     static typename Base::Constants constants(const Material& m, double ra, double rb,
                                               const Vec3& initial_direction) {
-        const double c2 = machine_direction_cos2(m.conditions, initial_direction);
+        const double c2 = m.anisotropy_form == AnisotropyForm::Specimen
+                              ? pulling_axis_cos2(m.conditions)
+                              : machine_direction_cos2(m.conditions, initial_direction);
         const BondScaleFactors f{1.0 + m.anisotropy_strength * c2,
                                  1.0 + m.anisotropy_stiffness * c2};  // 1 + a cos 2theta
         return Base::constants(scaled_bond_material(m, f), ra, rb, initial_direction);

@@ -14,6 +14,12 @@ enum class AdhesionArea {
     Paper,  // A = pi min(rA, rB)^2: what the paper writes under eq. 11
 };
 
+// What the anisotropic law's cos(2 theta) is taken of (bond_law_anisotropic.hpp).
+enum class AnisotropyForm {
+    Bond,      // each bond's initial direction: a fabric, bonds of one specimen scaled differently
+    Specimen,  // the test's pulling axis: every bond of an MD test x (1 + a), of an XMD test x (1 - a)
+};
+
 // How the rate-dependent law extrapolates its strength from the reference (bond_law_rate_dependent.hpp).
 enum class RateLaw {
     Power,   // (rate / rate_ref)^m (1 + c (T - T_ref))
@@ -70,6 +76,7 @@ struct Material {
     // direction
     double anisotropy_stiffness = 0.0;
     double anisotropy_strength = 0.0;
+    AnisotropyForm anisotropy_form = AnisotropyForm::Bond;
 
     // Numbers of laws declared without a field here, by name (law_parameter() in parameter_declaration.hpp).
     std::map<std::string, double, std::less<>> law_parameters;

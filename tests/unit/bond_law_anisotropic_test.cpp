@@ -1,6 +1,7 @@
 // The anisotropic bond (engine/core/bond_law_anisotropic.hpp) on two bonded spheres: a bond along the machine
 // direction has stiffness and strength 1 + a times the paper's, one across it 1 - a, one at angle theta
-// 1 + a cos(2 theta); without a known direction, or through the thickness, the bond is the paper's.
+// 1 + a cos(2 theta); without a known direction, or through the thickness, the bond is the paper's. In the
+// specimen form every bond of an MD test has 1 + a, of an XMD test 1 - a, whatever its own direction.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,4 +112,28 @@ TEST(AnisotropicBond, ComposesWithRateAndElastoplastic) {
     const double fy = 0.5 * kFnMax * std::pow(10.0, 0.05) * 1.2;  // yield x rate factor x (1 + a_strength)
     EXPECT_NEAR(c.fy, fy, 1e-12 * fy);
     EXPECT_NEAR(c.kn, kKn * 1.1, 1e-9 * kKn);
+}
+
+TEST(AnisotropicBond, TheSpecimenFormScalesEveryBondOfATestByItsPullingAxis) {
+    const double as = 0.2, af = 0.15;
+    for (const auto& [md_rad, factor_s, factor_f] :
+         {std::tuple{0.0, 1 + as, 1 + af}, std::tuple{std::numbers::pi / 2, 1 - as, 1 - af}}) {
+        Material m = anisotropic_material(as, af, md_rad);
+        m.anisotropy_form = AnisotropyForm::Specimen;
+        // Bonds along the pull, across it, at 60 degrees and through the thickness: one factor for all.
+        for (const Vec3 dir :
+             {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0.5, std::sqrt(3.0) / 2, 0}, Vec3{0, 0, 1}}) {
+            const PullResult r = pull_along<AnisotropicBrittleLaw>(m, dir, 0.1);
+            ASSERT_TRUE(r.broke);
+            EXPECT_NEAR(r.stiffness_N_m, kKn * factor_s, 1e-6 * kKn) << md_rad << " rad, bond " << dir.y;
+            EXPECT_NEAR(r.peak_N, kFnMax * factor_f, 1.01 * r.increment_N)
+                << md_rad << " rad, bond " << dir.y;
+        }
+    }
+    // A disc has no direction: the paper's law.
+    Material m = anisotropic_material(as, af, 0);
+    m.anisotropy_form = AnisotropyForm::Specimen;
+    m.conditions.direction_known = false;
+    EXPECT_TRUE(AnisotropicBrittleLaw::constants(m, kR, kR, {1, 0, 0}) ==
+                CohesiveBrittleLaw<false>::constants(paper_material(), kR, kR, {1, 0, 0}));
 }

@@ -153,8 +153,10 @@ TEST(Discrepancy, AnisotropyIsNamedAloneAndTheMachineToCrossRatioRecovered) {
     EXPECT_EQ(named_effects(r), std::vector<std::string>{"anisotropy"}) << r["candidates"].dump(1);
     EXPECT_TRUE(r["unexplained"].empty()) << r["unexplained"].dump(1);
     expect_halves_heldout_error(finding(r, "anisotropy"));
-    // The bond-level a is not the macroscopic ratio (the lattice redistributes): check the model's XMD/MD
-    // peak ratio against the generator's 0.85.
+    // The extension's specimen form scales a whole test: its a gives XMD/MD = (1 - a) / (1 + a) directly.
+    const double a = finding(r, "anisotropy")["parameters"][0]["value"].get<double>();
+    EXPECT_NEAR((1 - a) / (1 + a), 0.85, 0.03) << "a = " << a;
+    // And the model, run, has the generator's XMD/MD peak ratio.
     const std::vector<double> peaks = measured_peaks(dataset);
     double md = 0, xmd = 0;
     for (std::size_t i = 0; i < peaks.size(); ++i) {

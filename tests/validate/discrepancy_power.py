@@ -3,9 +3,9 @@
 per family and hidden effect (or two together), how often each condition effect is named, how often every
 hidden one is kept, and how often its held-out error is at least halved (docs/discrepancy.md, "End to end on the three families").
 
-Each kept rate or temperature effect's 95 % interval is checked against the size the noise-free data project
-onto the bond law's form (the generator's peak factors, NAME.truth.json): (v / v_ref)^m for rate, 1 + c (T - T_ref)
-for temperature, each with a free level, least squares on ln(peak).
+Each kept condition effect's 95 % interval is checked against the size the noise-free data project onto the
+extension's form (the generator's peak factors, NAME.truth.json): (v / v_ref)^m for rate, 1 + c (T - T_ref) for
+temperature, each with a free level, least squares on ln(peak); a of XMD/MD = (1 - a) / (1 + a) at the reference.
 
 Usage: discrepancy_power.py [BUILD_DIR] [--seeds N] [--family eyring|voce|jc] [--case C] [--jobs J] [--option KEY=JSON]...
                             [--keep DIR | --from DIR]
@@ -78,8 +78,16 @@ def true_sizes(truth):
     for _ in range(100):
         x1, x2 = hi - 0.618 * (hi - lo), lo + 0.618 * (hi - lo)
         (hi := x2) if misfit(x1) < misfit(x2) else (lo := x1)
-    return {"rate_dependence": ("rate_exponent", m),
-            "temperature_dependence": ("temperature_coefficient_per_C", 0.5 * (lo + hi))}
+    sizes = {"rate_dependence": ("rate_exponent", m),
+             "temperature_dependence": ("temperature_coefficient_per_C", 0.5 * (lo + hi))}
+    # The extension's specimen form: XMD/MD = (1 - a) / (1 + a) at the reference speed and temperature.
+    ref = [k for k in c if k["speed_mm_min"] == 50 and k["temperature_C"] == 23]
+    md = [k["peak_factor"] for k in ref if k["direction"] == "MD"]
+    xmd = [k["peak_factor"] for k in ref if k["direction"] == "XMD"]
+    if md and xmd:
+        ratio = xmd[0] / md[0]
+        sizes["anisotropy"] = ("anisotropy", (1 - ratio) / (1 + ratio))
+    return sizes
 
 
 # The projection returns the sizes of factors that have the bond law's forms exactly.
@@ -89,6 +97,8 @@ _exact = {"conditions": [{"direction": "MD", "speed_mm_min": v, "temperature_C":
            for T in (0, 40, 60)]}
 assert abs(true_sizes(_exact)["rate_dependence"][1] - 0.03) < 1e-12
 assert abs(true_sizes(_exact)["temperature_dependence"][1] + 0.008) < 1e-9
+_exact["conditions"].append({"direction": "XMD", "speed_mm_min": 50, "temperature_C": 23, "peak_factor": 0.9 / 1.1})
+assert abs(true_sizes(_exact)["anisotropy"][1] - 0.1) < 1e-12
 
 with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([writer, tmp, "--families", "--seeds", str(a.seeds)], check=True, stdout=subprocess.DEVNULL)
@@ -148,7 +158,7 @@ with tempfile.TemporaryDirectory() as tmp:
             t["halved"] += halved
             t["halved_beyond_noise"] += halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
-          "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept rate/temperature sizes within their 95 % interval | median size error (interval half-width), of the true size |")
+          "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The discrepancy analysis on the synthetic datasets (tests/synthetic), on the reduced strip: one row per case.
 
-Usage: discrepancy_table.py [BUILD_DIR] [--families]
-  (default build/release; needs gmdem and gmdem_synthetic_datasets built)
+Usage: discrepancy_table.py [BUILD_DIR] [--families] [--only SUBSTRING]
+  (default build/release; needs gmdem and gmdem_synthetic_datasets built; --only: the datasets whose name holds
+  SUBSTRING, e.g. xmd)
 docs/discrepancy.md's synthetic-data table is this script's output; with --families, the datasets of the three
 generator families (tests/synthetic/hdpe_families.hpp) instead, for its "End to end" table.
 """
@@ -12,14 +13,16 @@ import subprocess
 import sys
 import tempfile
 
-args = [a for a in sys.argv[1:] if a != "--families"]
-families = "--families" in sys.argv[1:]
+argv = sys.argv[1:]
+only = argv.pop(argv.index("--only") + 1) if "--only" in argv[:-1] else ""
+args = [a for a in argv if a not in ("--families", "--only")]
+families = "--families" in argv
 build = args[0] if args else "build/release"
 gmdem = os.path.join(build, "engine", "gmdem")
 writer = os.path.join(build, "tests", "gmdem_synthetic_datasets")
 with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([writer, tmp] + (["--families"] if families else []), check=True, stdout=subprocess.DEVNULL)
-    names = sorted(f[:-9] for f in os.listdir(tmp) if f.endswith(".job.json"))
+    names = sorted(f[:-9] for f in os.listdir(tmp) if f.endswith(".job.json") and only in f)
     print(f"{'dataset':<30} {'named (kept)':<40} {'parameters':<44} {'held-out error':<16} {'unexplained':<24} runs  wall s")
     for name in names:
         out = os.path.join(tmp, name + ".out")
