@@ -1,0 +1,139 @@
+// The whole discrepancy analysis, end to end, on datasets of a law written apart from the bond laws: the
+// Johnson-Cook, Ramberg-Osgood family of tests/synthetic/hdpe_families.hpp (rate 1 + C ln(v / v_ref),
+// temperature 1 - T*^m, a Ramberg-Osgood pre-yield branch), the lab programme with 3 replicates at 3 %
+// scatter and point noise, on the reduced strip. The fast subset of tests/validate/discrepancy_power.py
+// (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case. Each hidden
+// condition effect is named alone among the condition effects and kept, and its fitted size's 95 % interval
+// holds the size the generator's noise-free peak factors project onto the extension's form; nothing hidden,
+// no condition effect is named.
+#include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/synthetic/discrepancy_fixture.hpp"
+#include "tests/synthetic/hdpe_families.hpp"
+
+namespace {
+
+using namespace gmdem::testing;
+using namespace gmdem::testing::families;
+using nlohmann::json;
+
+const std::set<std::string> kConditionEffects = {"rate_dependence", "temperature_dependence", "anisotropy"};
+
+// Least-squares slope of y = a + b x.
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / y.size();
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+    return sxy / sxx;
+}
+
+// The size the noise-free peak factors `factor` project onto the extension's form, each with a free level,
+// least squares on ln(peak) (as discrepancy_power.py): m of (v / v_ref)^m, c of 1 + c (T - T_ref), a of
+// XMD/MD = (1 - a) / (1 + a).
+double projected_size(const std::string& effect, const std::function<double(const Condition&)>& factor,
+                      const std::vector<Condition>& cs) {
+    std::vector<double> x, y;
+    if (effect == "rate_dependence") {
+        for (const Condition& c : cs)
+            if (c.direction == "MD" && c.temperature_C == kRefTemperature)
+                x.push_back(std::log(c.speed_mm_min / kRefSpeed)), y.push_back(std::log(factor(c)));
+        return slope(x, y);
+    }
+    if (effect == "temperature_dependence") {
+        for (const Condition& c : cs)
+            if (c.direction == "MD" && c.speed_mm_min == kRefSpeed)
+                x.push_back(c.temperature_C - kRefTemperature), y.push_back(std::log(factor(c)));
+        const auto misfit = [&](double coef) {  // the level's optimum is the mean residual
+            double mean = 0, ss = 0;
+            for (std::size_t i = 0; i < x.size(); ++i) mean += (y[i] - std::log(1 + coef * x[i])) / x.size();
+            for (std::size_t i = 0; i < x.size(); ++i)
+                ss += std::pow(y[i] - std::log(1 + coef * x[i]) - mean, 2);
+            return ss;
+        };
+        double lo = -0.02, hi = 0.02;  // golden section: 1 + c dT > 0 over 0-60 C
+        for (int i = 0; i < 100; ++i) {
+            const double x1 = hi - 0.618 * (hi - lo), x2 = lo + 0.618 * (hi - lo);
+            if (misfit(x1) < misfit(x2))
+                hi = x2;
+            else
+                lo = x1;
+        }
+        return 0.5 * (lo + hi);
+    }
+    const double ratio =
+        factor({kRefSpeed, kRefTemperature, "XMD"}) / factor({kRefSpeed, kRefTemperature, "MD"});
+    return (1 - ratio) / (1 + ratio);
+}
+
+TEST(DiscrepancyIndependentLaw, TheProjectionReturnsTheSizesOfFactorsInTheExtensionsOwnForms) {
+    const auto exact = [](const Condition& c) {
+        return std::pow(c.speed_mm_min / kRefSpeed, 0.03) *
+               (1 - 0.008 * (c.temperature_C - kRefTemperature)) * (c.direction == "XMD" ? 0.9 / 1.1 : 1.0);
+    };
+    const std::vector<Condition> lab = lab_programme();
+    EXPECT_NEAR(projected_size("rate_dependence", exact, lab), 0.03, 1e-12);
+    EXPECT_NEAR(projected_size("temperature_dependence", exact, lab), -0.008, 1e-9);
+    EXPECT_NEAR(projected_size("anisotropy", exact, lab), 0.1, 1e-12);
+}
+
+struct Case {
+    const char* name;
+    Effects effects;
+    const char* hidden;  // "" for none
+    std::vector<double> speeds;
+};
+
+class DiscrepancyIndependentLawCase : public ::testing::TestWithParam<std::tuple<Case, unsigned>> {};
+
+TEST_P(DiscrepancyIndependentLawCase, TheHiddenConditionEffectAloneIsNamedKeptAndSizedWithinItsInterval) {
+    const auto& [c, seed] = GetParam();
+    const Design lab{.conditions = lab_programme(c.speeds), .replicates = 3};
+    json dataset = generate(Family::JohnsonCookRambergOsgood, c.effects, lab, seed).dataset;
+    dataset["name"] = std::string("family-jc-") + c.name + "-s" + std::to_string(seed);
+    const json r = run_discrepancy_in_process(discrepancy_job(dataset)).result;
+
+    std::vector<std::string> named;
+    for (const std::string& e : named_effects(r))
+        if (kConditionEffects.count(e)) named.push_back(e);
+    const std::string hidden = c.hidden;
+    EXPECT_EQ(named, hidden.empty() ? std::vector<std::string>{} : std::vector<std::string>{hidden})
+        << r["candidates"].dump(1);
+    if (hidden.empty()) return;
+    const json* f = nullptr;
+    for (const json& g : r["findings"])
+        if (g["effect"] == hidden) f = &g;
+    ASSERT_NE(f, nullptr);
+    EXPECT_TRUE((*f)["kept"].get<bool>()) << (*f)["decision"];
+    const json& p = (*f)["parameters"][0];
+    const double truth = projected_size(
+        hidden,
+        [&](const Condition& k) { return condition_factor(Family::JohnsonCookRambergOsgood, c.effects, k); },
+        lab.conditions);
+    EXPECT_LE(p["interval_95"][0].get<double>(), truth) << p.dump() << " against " << truth;
+    EXPECT_GE(p["interval_95"][1].get<double>(), truth) << p.dump() << " against " << truth;
+}
+
+const std::vector<double> kThreeSpeeds = {5, 50, 500}, kSevenSpeeds = {0.5, 2, 5, 20, 50, 200, 500};
+
+INSTANTIATE_TEST_SUITE_P(
+    JohnsonCookRambergOsgood, DiscrepancyIndependentLawCase,
+    ::testing::Combine(
+        ::testing::Values(Case{"null", {}, "", kThreeSpeeds},
+                          Case{"temp", {.temperature_per_C = -0.008}, "temperature_dependence", kThreeSpeeds},
+                          Case{"xmd", {.xmd = -0.10}, "anisotropy", kThreeSpeeds},
+                          Case{"rate", {.rate_per_decade = 0.05}, "rate_dependence", kSevenSpeeds}),
+        ::testing::Values(1u, 2u)),
+    [](const auto& info) {
+        return std::string(std::get<0>(info.param).name) + "_seed" + std::to_string(std::get<1>(info.param));
+    });
+
+}  // namespace
