@@ -48,6 +48,17 @@ if(TARGET gmdemd AND TARGET gmdem)
     ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
 endif()
 
+# make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 10 min on 2
+# cores), held to its bars: false naming, power, interval coverage (docs/discrepancy.md).
+if(TARGET gmdem)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME discrepancy_power_johnson_cook
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate/discrepancy_power.py ${PROJECT_BINARY_DIR}
+      --family jc --seeds 10 --jobs 2 --check
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(discrepancy_power_johnson_cook PROPERTIES TIMEOUT 3600 LABELS validate)
+endif()
+
 # gmdemd --executor slurm against a real single-node Slurm that the test starts itself (tests/slurm/).
 if(TARGET gmdemd AND TARGET gmdem)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -8,10 +8,12 @@ extension's form (the generator's peak factors, NAME.truth.json): (v / v_ref)^m 
 temperature, each with a free level, least squares on ln(peak); a of XMD/MD = (1 - a) / (1 + a) at the reference.
 
 Usage: discrepancy_power.py [BUILD_DIR] [--seeds N] [--family eyring|voce|jc] [--case C] [--jobs J] [--option KEY=JSON]...
-                            [--keep DIR | --from DIR]
+                            [--keep DIR | --from DIR] [--check]
   (default build/release, 10 seeds, every family, 2 analyses at a time of one thread each; needs gmdem and
   gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt";
-  --from DIR tallies the result files an earlier --keep DIR wrote instead of running the analyses)
+  --from DIR tallies the result files an earlier --keep DIR wrote instead of running the analyses; --check exits 1
+  unless false naming is at most 5 % per effect, each hidden effect named in at least 90 % of its datasets and at
+  least 90 % of the kept sizes within their intervals)
 """
 import argparse
 import collections
@@ -33,7 +35,11 @@ ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--option", action="append", default=[], metavar="KEY=JSON")
 ap.add_argument("--keep", metavar="DIR", help="copy each analysis's result.json to DIR/NAME.json")
 ap.add_argument("--from", dest="from_dir", metavar="DIR", help="read DIR/NAME.json instead of running NAME")
+ap.add_argument("--check", action="store_true",
+                help="exit 1 unless the bars below hold (make validate runs it on the Johnson-Cook family)")
 a = ap.parse_args()
+# The bars --check holds the tallies to (docs/discrepancy.md): false naming, power, interval coverage.
+MAX_FALSE_NAMING, MIN_NAMED, MIN_WITHIN = 0.05, 0.90, 0.90
 gmdem = os.path.join(a.build, "engine", "gmdem")
 writer = os.path.join(a.build, "tests", "gmdem_synthetic_datasets")
 HIDDEN = {"null": [], "temp": ["temperature_dependence"], "xmd": ["anisotropy"], "rate": ["rate_dependence"],
@@ -177,8 +183,28 @@ with tempfile.TemporaryDirectory() as tmp:
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
               f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
               f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
+    misses = []
+    for (family, case), t in sorted(tally.items()):
+        ok = t["n"] - t["failed"]
+        if t["failed"]:
+            misses.append(f"{family} {case}: {t['failed']} of {t['n']} analyses failed")
+        for e in CONDITION:
+            share = t["named"][e] / ok if ok else 0
+            if e not in HIDDEN[case] and share > MAX_FALSE_NAMING:
+                misses.append(f"{family} {case}: {e} named in {share:.2f} of the datasets without it")
+            if e in HIDDEN[case] and share < MIN_NAMED:
+                misses.append(f"{family} {case}: the hidden {e} named in {share:.2f} of the datasets")
+    for (family, e), v in sorted(sizes_by_effect.items()):
+        if sum(x[0] for x in v) < MIN_WITHIN * len(v):
+            misses.append(f"{family} {e}: {sum(x[0] for x in v)} of {len(v)} kept sizes within their interval")
     print("\n| family | effect | kept sizes within their 95 % interval | median size error | median interval "
           "half-width (both of the true size) |\n|---|---|---|---|---|")
     for (family, e), v in sorted(sizes_by_effect.items()):
         print(f"| {family} | {e} | {sum(x[0] for x in v)} of {len(v)} | {statistics.median(x[1] for x in v):.2f} | "
               f"{statistics.median(x[2] for x in v):.2f} |")
+if a.check:
+    for m in misses:
+        print("check failed: " + m)
+    print("check: " + ("failed" if misses else "every bar holds") +
+          f" (false naming <= {MAX_FALSE_NAMING}, hidden effect named >= {MIN_NAMED}, sizes within >= {MIN_WITHIN})")
+    raise SystemExit(1 if misses else 0)
