@@ -48,7 +48,7 @@ if(TARGET gmdemd AND TARGET gmdem)
     ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
 endif()
 
-# make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 10 min on 2
+# make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 6 min on 2
 # cores), held to its bars: false naming, power, interval coverage (docs/discrepancy.md).
 if(TARGET gmdem)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
