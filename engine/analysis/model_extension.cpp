@@ -103,9 +103,8 @@ Extension extension_for(Effect e, double hint, const ExtensionContext& ctx) {
             // the tests' contrast on any lattice; the bond form's contrast averages out where bonds yield
             // (engine/core/bond_law_anisotropic.hpp).
             x.description =
-                "bond strength and stiffness x (1 + a) in MD tests and x (1 - a) in XMD tests (the "
-                "anisotropic "
-                "law's specimen form: XMD/MD = (1 - a) / (1 + a))";
+                "bond strength and stiffness x (1 + a) in MD tests and x (1 - a) in XMD tests "
+                "(the anisotropic law's specimen form: XMD/MD = (1 - a) / (1 + a))";
             x.parameters = {{"anisotropy", "-", -0.6, 0.6, clampi(hint, -0.5, 0.5)}};
             break;
     }
