@@ -15,9 +15,8 @@
 //     T_m = 135 C; Ramberg-Osgood pre-yield e = s / E + alpha (s / s_y)^n, brittle just past the peak.
 // XMD multiplies the force by (1 + xmd) in each family: a whole curve scaled, as the anisotropy extension's
 // specimen form scales it (two directions leave a contrast no form to differ in; XMD curves of another shape
-// are not generated). Replicates scatter in force and strain; every
-// recorded point carries Gaussian noise; a design can drop points, start the record late, or keep summaries
-// only.
+// are not generated). Replicates scatter in force and strain; every recorded point carries Gaussian noise; a
+// design can drop points, start the record late, or keep summaries only.
 #include <algorithm>
 #include <cmath>
 #include <random>
