@@ -28,10 +28,10 @@
 
 namespace gmdem {
 
-// cos(2 theta) of the specimen's pulling axis (x) to the machine direction: 1 for MD, -1 for XMD; 0 (the
-// mean) when the direction is unknown (a puncture disc).
+// cos(2 theta) of a tensile specimen's pulling axis (x) to the machine direction: 1 for MD, -1 for XMD; 0
+// (the mean) when the direction is unknown or the test pulls along no axis (a puncture disc).
 inline double pulling_axis_cos2(const LawConditions& c) {
-    return c.direction_known ? std::cos(2.0 * c.machine_direction_rad) : 0.0;
+    return c.direction_known && c.pulled_along_x ? std::cos(2.0 * c.machine_direction_rad) : 0.0;
 }
 
 // cos(2 theta) of a bond's direction to the machine direction; 0 (the mean) when unknown or degenerate.
@@ -66,7 +66,7 @@ inline std::vector<ParameterDeclaration> anisotropic_parameters() {
              "anisotropic: what theta is the angle of. bond: each bond's initial direction (a fabric; "
              "a tensile test's MD/XMD ratio then depends on the lattice and on how the bonds fail). "
              "specimen: the test's pulling axis, so every bond of an MD test is x (1 + a), of an "
-             "XMD test x (1 - a), and a disc without a direction x 1.",
+             "XMD test x (1 - a), and a puncture disc (no pulling axis) x 1.",
          .default_value = "bond",
          .choices = {"bond", "specimen"},
          .store =

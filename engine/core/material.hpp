@@ -38,6 +38,7 @@ struct LawConditions {
     double reference_temperature_C = 23;
     double machine_direction_rad = 0;  // angle of the sheet's machine direction from the specimen's x axis
     bool direction_known = false;      // false: anisotropic laws apply their orientation mean (no effect)
+    bool pulled_along_x = false;       // a tensile test, pulled along x (the anisotropic law's specimen form)
     bool operator==(const LawConditions&) const = default;
 };
 

@@ -45,6 +45,7 @@ void apply_test_conditions(Material& m, const nlohmann::json& job, double gauge_
     m.conditions.temperature_C = number_or(cond, "temperature_C", 23.0);
     m.conditions.direction_known = false;
     m.conditions.machine_direction_rad = 0;
+    m.conditions.pulled_along_x = job.value("kind", "") == "tensile";
     if (cond.contains("direction") && cond["direction"].is_string()) {
         const std::string d = cond["direction"].get<std::string>();
         if (d == "MD")

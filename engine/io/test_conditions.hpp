@@ -21,7 +21,8 @@ double physical_strain_rate_per_s(const nlohmann::json& job, double gauge_length
 
 // Fills m.conditions: physical_strain_rate_per_s (above), temperature_C from conditions.temperature_C
 // (default 23), machine_direction_rad / direction_known from conditions.direction (MD: the MD is the
-// specimen's x axis, the pulling axis; XMD: the MD is at 90 degrees; absent: unknown). The references
+// specimen's x axis, the pulling axis; XMD: the MD is at 90 degrees; absent: unknown), pulled_along_x for a
+// tensile job (a puncture disc has no pulling axis). The references
 // (reference_strain_rate_per_s, reference_temperature_C) belong to the parameter set and are left as
 // material_from_json set them. Throws JobError for a tensile job without a positive gauge length or a
 // puncture span that is not positive.

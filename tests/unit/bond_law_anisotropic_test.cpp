@@ -59,6 +59,7 @@ Material anisotropic_material(double a_stiffness, double a_strength, double md_r
     m.anisotropy_strength = a_strength;
     m.conditions.machine_direction_rad = md_rad;
     m.conditions.direction_known = true;
+    m.conditions.pulled_along_x = true;  // a tensile test
     return m;
 }
 
@@ -130,10 +131,13 @@ TEST(AnisotropicBond, TheSpecimenFormScalesEveryBondOfATestByItsPullingAxis) {
                 << md_rad << " rad, bond " << dir.y;
         }
     }
-    // A disc has no direction: the paper's law.
+    // Without a direction, or on a puncture disc (no pulling axis, whatever the direction): the paper's law.
+    const auto paper = CohesiveBrittleLaw<false>::constants(paper_material(), kR, kR, {1, 0, 0});
     Material m = anisotropic_material(as, af, 0);
     m.anisotropy_form = AnisotropyForm::Specimen;
     m.conditions.direction_known = false;
-    EXPECT_TRUE(AnisotropicBrittleLaw::constants(m, kR, kR, {1, 0, 0}) ==
-                CohesiveBrittleLaw<false>::constants(paper_material(), kR, kR, {1, 0, 0}));
+    EXPECT_TRUE(AnisotropicBrittleLaw::constants(m, kR, kR, {1, 0, 0}) == paper);
+    m.conditions.direction_known = true;
+    m.conditions.pulled_along_x = false;
+    EXPECT_TRUE(AnisotropicBrittleLaw::constants(m, kR, kR, {1, 0, 0}) == paper);
 }

@@ -179,6 +179,14 @@ TEST(TestConditions, TemperatureAndDirection) {
     io::apply_test_conditions(m, job, 33e-3);
     EXPECT_TRUE(m.conditions.direction_known);
     EXPECT_EQ(m.conditions.machine_direction_rad, 0);
+    EXPECT_TRUE(m.conditions.pulled_along_x);
+    // A puncture disc with a direction keeps it (a fabric can read it) but has no pulling axis.
+    nlohmann::json disc = {{"kind", "puncture"},
+                           {"specimen", {{"shape", "astm-d4833-disc"}}},
+                           {"conditions", {{"direction", "XMD"}}}};
+    io::apply_test_conditions(m, disc, 0);
+    EXPECT_TRUE(m.conditions.direction_known);
+    EXPECT_FALSE(m.conditions.pulled_along_x);
 }
 
 TEST(TestConditions, MaterialFromJsonReadsTheExtensionParameters) {
