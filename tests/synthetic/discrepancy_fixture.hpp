@@ -1,8 +1,9 @@
 #pragma once
 // What the discrepancy tests share: the reduced specimen (reduced_strip.hpp), the shipped schemas and
-// parameter sets, and the in-process analysis.
+// parameter sets, the in-process analysis and reading its report.
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -46,6 +47,14 @@ inline std::vector<std::string> named_effects(const nlohmann::json& report) {
     std::vector<std::string> out;
     for (const auto& f : report["findings"]) out.push_back(f["effect"].get<std::string>());
     return out;
+}
+
+// A report's finding for `effect`, or null when it has none.
+inline const nlohmann::json& finding(const nlohmann::json& report, const std::string& effect) {
+    for (const auto& f : report["findings"])
+        if (f["effect"] == effect) return f;
+    static const nlohmann::json none;
+    return none;
 }
 
 }  // namespace gmdem::testing

@@ -16,6 +16,7 @@
 
 namespace {
 
+using gmdem::testing::finding;
 using gmdem::testing::named_effects;
 using gmdem::testing::run_discrepancy_in_process;
 using gmdem::testing::SyntheticCondition;
@@ -29,13 +30,6 @@ json analyse(const SyntheticHdpe& h, const std::vector<SyntheticCondition>& cond
     return run_discrepancy_in_process(
                gmdem::testing::discrepancy_job(gmdem::testing::synthetic_dataset(h, conditions)))
         .result;
-}
-
-const json& finding(const json& report, const std::string& effect) {
-    for (const auto& f : report["findings"])
-        if (f["effect"] == effect) return f;
-    static const json none;
-    return none;
 }
 
 double parameter(const json& f, const std::string& name) {

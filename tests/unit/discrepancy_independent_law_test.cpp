@@ -8,6 +8,7 @@
 // no condition effect is named.
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <set>
 #include <string>
 #include <tuple>
@@ -53,10 +54,11 @@ double projected_size(const std::string& effect, const std::function<double(cons
             if (c.direction == "MD" && c.speed_mm_min == kRefSpeed)
                 x.push_back(c.temperature_C - kRefTemperature), y.push_back(std::log(factor(c)));
         const auto misfit = [&](double coef) {  // the level's optimum is the mean residual
-            double mean = 0, ss = 0;
-            for (std::size_t i = 0; i < x.size(); ++i) mean += (y[i] - std::log(1 + coef * x[i])) / x.size();
-            for (std::size_t i = 0; i < x.size(); ++i)
-                ss += std::pow(y[i] - std::log(1 + coef * x[i]) - mean, 2);
+            std::vector<double> r;
+            for (std::size_t i = 0; i < x.size(); ++i) r.push_back(y[i] - std::log(1 + coef * x[i]));
+            const double mean = std::accumulate(r.begin(), r.end(), 0.0) / r.size();
+            double ss = 0;
+            for (double v : r) ss += (v - mean) * (v - mean);
             return ss;
         };
         double lo = -0.02, hi = 0.02;  // golden section: 1 + c dT > 0 over 0-60 C
@@ -108,12 +110,10 @@ TEST_P(DiscrepancyIndependentLawCase, TheHiddenConditionEffectAloneIsNamedKeptAn
     EXPECT_EQ(named, hidden.empty() ? std::vector<std::string>{} : std::vector<std::string>{hidden})
         << r["candidates"].dump(1);
     if (hidden.empty()) return;
-    const json* f = nullptr;
-    for (const json& g : r["findings"])
-        if (g["effect"] == hidden) f = &g;
-    ASSERT_NE(f, nullptr);
-    EXPECT_TRUE((*f)["kept"].get<bool>()) << (*f)["decision"];
-    const json& p = (*f)["parameters"][0];
+    const json& f = finding(r, hidden);
+    ASSERT_TRUE(f.is_object()) << r["findings"].dump(1);
+    EXPECT_TRUE(f["kept"].get<bool>()) << f["decision"];
+    const json& p = f["parameters"][0];
     const double truth = projected_size(
         hidden,
         [&](const Condition& k) { return condition_factor(Family::JohnsonCookRambergOsgood, c.effects, k); },

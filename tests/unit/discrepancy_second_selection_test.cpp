@@ -15,13 +15,6 @@ namespace {
 using namespace gmdem::testing;
 using nlohmann::json;
 
-const json& finding(const json& report, const std::string& effect) {
-    for (const auto& f : report["findings"])
-        if (f["effect"] == effect) return f;
-    static const json none;
-    return none;
-}
-
 // Without the temperature effect the Ramberg-Osgood branch cannot follow curves whose level falls 0.8 % per
 // C, so it is dropped at first and the temperature effect judged on the linear baseline; kept on its second
 // try, on top of the temperature effect, it makes the analysis select the temperature effect again on top of

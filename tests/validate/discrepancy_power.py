@@ -166,8 +166,17 @@ with tempfile.TemporaryDirectory() as tmp:
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
           "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    misses = []  # the bars --check holds the rows to
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]
+        if t["failed"]:
+            misses.append(f"{family} {case}: {t['failed']} of {t['n']} analyses failed")
+        for e in CONDITION:
+            named = t["named"][e] / ok if ok else 0
+            if e not in HIDDEN[case] and named > MAX_FALSE_NAMING:
+                misses.append(f"{family} {case}: {e} named in {named:.2f} of the datasets without it")
+            if e in HIDDEN[case] and named < MIN_NAMED:
+                misses.append(f"{family} {case}: the hidden {e} named in {named:.2f} of the datasets")
         share = lambda e: f"{t['named'][e] / ok:.2f}" if ok else "-"
         halved = (f"{t['halved'] / ok:.2f} ({t['halved_beyond_noise'] / ok:.2f})"
                   if ok and HIDDEN[case] else "-")
@@ -183,23 +192,11 @@ with tempfile.TemporaryDirectory() as tmp:
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
               f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
               f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
-    misses = []
-    for (family, case), t in sorted(tally.items()):
-        ok = t["n"] - t["failed"]
-        if t["failed"]:
-            misses.append(f"{family} {case}: {t['failed']} of {t['n']} analyses failed")
-        for e in CONDITION:
-            share = t["named"][e] / ok if ok else 0
-            if e not in HIDDEN[case] and share > MAX_FALSE_NAMING:
-                misses.append(f"{family} {case}: {e} named in {share:.2f} of the datasets without it")
-            if e in HIDDEN[case] and share < MIN_NAMED:
-                misses.append(f"{family} {case}: the hidden {e} named in {share:.2f} of the datasets")
-    for (family, e), v in sorted(sizes_by_effect.items()):
-        if sum(x[0] for x in v) < MIN_WITHIN * len(v):
-            misses.append(f"{family} {e}: {sum(x[0] for x in v)} of {len(v)} kept sizes within their interval")
     print("\n| family | effect | kept sizes within their 95 % interval | median size error | median interval "
           "half-width (both of the true size) |\n|---|---|---|---|---|")
     for (family, e), v in sorted(sizes_by_effect.items()):
+        if sum(x[0] for x in v) < MIN_WITHIN * len(v):
+            misses.append(f"{family} {e}: {sum(x[0] for x in v)} of {len(v)} kept sizes within their interval")
         print(f"| {family} | {e} | {sum(x[0] for x in v)} of {len(v)} | {statistics.median(x[1] for x in v):.2f} | "
               f"{statistics.median(x[2] for x in v):.2f} |")
 if a.check:
