@@ -516,6 +516,7 @@ class Analysis {
         setup.global_points_per_parameter = global_points_;
         for (const MeasuredTest& m : data_.tests)
             setup.noise_variance.push_back(error_noise_variance(m, noise));
+        setup.peak_noise_variance = noise.assumed ? 0.0 : noise.peak_log_sd * noise.peak_log_sd;
         return setup;
     }
 
@@ -538,28 +539,44 @@ class Analysis {
     }
 
     // Keep or drop by the held-out error where the effect acts (and no harm elsewhere), or, with no fold to
-    // hold out, by the information criterion change; with the sentence that says why.
-    std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change) const {
+    // hold out, by the information criterion change; with the sentence that says why. A condition effect's
+    // gain is judged on the peak change error (HeldOutFold in engine/analysis/extension_fit.hpp), where a
+    // curve-shape misfit common to every condition cancels, unless options.condition_gain_measure says
+    // "curve"; its curve error where it acts may then rise by less than min_gain.
+    std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change,
+                                          bool condition = false) const {
         bool keep = false;
         std::string why;
         if (ho.folds > 0) {
+            const bool on_peaks = condition && condition_gain_on_peaks_ && ho.peak_tests > 0;
             // The gain where the effect acts (of the whole error, or of the part beyond the noise, which is
             // all a model can remove), and no harm of the same size where it should not.
-            const double before = gain_beyond_noise_ ? ho.before_beyond_noise : ho.before;
-            const double after = gain_beyond_noise_ ? ho.after_beyond_noise : ho.after;
+            const double before = on_peaks
+                                      ? (gain_beyond_noise_ ? ho.peak_before_beyond_noise : ho.peak_before)
+                                      : (gain_beyond_noise_ ? ho.before_beyond_noise : ho.before);
+            const double after = on_peaks ? (gain_beyond_noise_ ? ho.peak_after_beyond_noise : ho.peak_after)
+                                          : (gain_beyond_noise_ ? ho.after_beyond_noise : ho.after);
             const bool gains = before > 0 && after <= (1.0 - min_gain_) * before;
+            const bool harmless_here = !on_peaks || ho.after <= (1.0 + min_gain_) * ho.before;
             const bool harmless =
                 ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
-            keep = gains && harmless;
+            keep = gains && harmless_here && harmless;
             why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " (beyond the noise " +
                   num(ho.before_beyond_noise) + " -> " + num(ho.after_beyond_noise) + ", noise " +
-                  num(ho.noise) + ") over " + std::to_string(ho.folds) + " fold(s) where the effect acts";
+                  num(ho.noise) + ")";
+            if (on_peaks)
+                why += ", peak change error " + num(ho.peak_before) + " -> " + num(ho.peak_after) +
+                       " (beyond the noise " + num(ho.peak_before_beyond_noise) + " -> " +
+                       num(ho.peak_after_beyond_noise) + ", noise " + num(ho.peak_noise) + ")";
+            why += " over " + std::to_string(ho.folds) + " fold(s) where the effect acts";
             if (ho.other_folds > 0)
                 why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
                        std::to_string(ho.other_folds) + " where it should change nothing";
+            const std::string measure = on_peaks ? "peak change error" : "error";
             why +=
                 std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
-                " % reduction" + (gain_beyond_noise_ ? " beyond the noise" : "") +
+                " % reduction of the " + measure + (gain_beyond_noise_ ? " beyond the noise" : "") +
+                (on_peaks ? ", no rise of the error over " + num(100 * min_gain_) + " % there" : "") +
                 (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)" : ")");
         } else {
             keep = aic_change <= -10.0;
@@ -595,35 +612,43 @@ class Analysis {
                  {"unit", x.parameters[j].unit},
                  {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
         }
-        json f = {{"effect", effect_name(c.effect)},
-                  {"evidence", c.evidence},
-                  {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
-                  {"parameters", params},
-                  {"level", fit.level},
-                  {"fit",
-                   {{"objective_before", fit.baseline_objective},
-                    {"objective_after", fit.objective},
-                    {"evaluations", fit.evaluations},
-                    {"start", fit.start},
-                    {"converged", fit.converged},
-                    {"information_criterion_change", aic_change},
-                    {"notes", fit.notes}}},
-                  {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
-                  {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
-                  {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
-                  {"heldout_beyond_noise",
-                   {{"error_before", ho.folds ? json(ho.before_beyond_noise) : json(nullptr)},
-                    {"error_after", ho.folds ? json(ho.after_beyond_noise) : json(nullptr)},
-                    {"noise", ho.folds ? json(ho.noise) : json(nullptr)}}},
-                  {"heldout_folds", ho.folds},
-                  {"heldout_elsewhere",
-                   {{"folds", ho.other_folds},
-                    {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
-                    {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
-                  {"heldout_skipped", ho.skipped},
-                  {"heldout_detail", ho.detail},
-                  {"kept", keep},
-                  {"decision", why}};
+        json f = {
+            {"effect", effect_name(c.effect)},
+            {"evidence", c.evidence},
+            {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
+            {"parameters", params},
+            {"level", fit.level},
+            {"fit",
+             {{"objective_before", fit.baseline_objective},
+              {"objective_after", fit.objective},
+              {"evaluations", fit.evaluations},
+              {"start", fit.start},
+              {"converged", fit.converged},
+              {"information_criterion_change", aic_change},
+              {"notes", fit.notes}}},
+            {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
+            {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
+            {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
+            {"heldout_beyond_noise",
+             {{"error_before", ho.folds ? json(ho.before_beyond_noise) : json(nullptr)},
+              {"error_after", ho.folds ? json(ho.after_beyond_noise) : json(nullptr)},
+              {"noise", ho.folds ? json(ho.noise) : json(nullptr)}}},
+            {"heldout_peak_change",
+             {{"tests", ho.peak_tests},
+              {"error_before", ho.peak_tests ? json(ho.peak_before) : json(nullptr)},
+              {"error_after", ho.peak_tests ? json(ho.peak_after) : json(nullptr)},
+              {"beyond_noise_before", ho.peak_tests ? json(ho.peak_before_beyond_noise) : json(nullptr)},
+              {"beyond_noise_after", ho.peak_tests ? json(ho.peak_after_beyond_noise) : json(nullptr)},
+              {"noise", ho.peak_tests ? json(ho.peak_noise) : json(nullptr)}}},
+            {"heldout_folds", ho.folds},
+            {"heldout_elsewhere",
+             {{"folds", ho.other_folds},
+              {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
+              {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
+            {"heldout_skipped", ho.skipped},
+            {"heldout_detail", ho.detail},
+            {"kept", keep},
+            {"decision", why}};
         if (c.effect == Effect::PostYieldDuctility) {
             f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
             const bool neck = is_neck_form(own);
@@ -733,7 +758,7 @@ class Analysis {
             models[m].admissible = true;
             for (const std::size_t i : members(m)) {
                 const auto [h, aic] = judged(i, m);
-                models[m].admissible = models[m].admissible && decision(h, aic).first;
+                models[m].admissible = models[m].admissible && decision(h, aic, true).first;
             }
         }
         const auto everywhere = [](const ConditionGroup&) { return true; };
@@ -764,7 +789,7 @@ class Analysis {
             const bool in = best & (1u << i);
             const unsigned with = best | (1u << i);
             const auto [h, aic] = judged(i, with);
-            auto [keep, why] = decision(h, aic);
+            auto [keep, why] = decision(h, aic, true);
             if (!in && keep) {
                 keep = false;
                 why += "; but the model with it is not the selected one (held-out error over every fold " +
@@ -812,7 +837,8 @@ class Analysis {
     std::set<Effect> allowed_;
     DiagnosisOptions dopts_;
     double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
-    bool gain_beyond_noise_ = true;  // options.gain_measure
+    bool gain_beyond_noise_ = true;        // options.gain_measure
+    bool condition_gain_on_peaks_ = true;  // options.condition_gain_measure
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
@@ -874,6 +900,10 @@ class Analysis {
             if (measure != "total" && measure != "beyond_noise")
                 throw std::invalid_argument("/options/gain_measure: must be total or beyond_noise");
             gain_beyond_noise_ = measure == "beyond_noise";
+            const std::string cmeasure = o.value("condition_gain_measure", std::string("peak_change"));
+            if (cmeasure != "peak_change" && cmeasure != "curve")
+                throw std::invalid_argument("/options/condition_gain_measure: must be peak_change or curve");
+            condition_gain_on_peaks_ = cmeasure == "peak_change";
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             const std::string method = o.value("fit_method", std::string("levenberg-marquardt"));
@@ -1175,13 +1205,19 @@ class Analysis {
                 {"false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates},
                 {"min_gain", min_gain_},
                 {"gain_measure", gain_beyond_noise_ ? "beyond_noise" : "total"},
+                {"condition_gain_measure", condition_gain_on_peaks_ ? "peak_change" : "curve"},
                 {"keep_rule",
                  std::string("held-out error (leave one condition out, the reference condition never held "
                              "out)") +
                      (gain_beyond_noise_ ? " beyond the noise" : "") +
                      " reduced by at least min_gain where the effect acts, raised by less than min_gain "
-                     "elsewhere; where no condition can be held out, information criterion change <= "
-                     "-10"}}}}},
+                     "elsewhere" +
+                     (condition_gain_on_peaks_
+                          ? "; for a condition effect the reduction is of the peak change error (each "
+                            "held-out peak's error less the reference condition's in the same model) and "
+                            "the error where it acts rises by less than min_gain"
+                          : "") +
+                     "; where no condition can be held out, information criterion change <= -10"}}}}},
             {"notes", notes_}};
         if (findings.empty() && unexplained.empty())
             r["summary"] = "the baseline matches every test within the noise floor: no finding";

@@ -451,6 +451,8 @@ struct FoldSums {
     double sse_before = 0, sse_after = 0, noise_ss = 0;
     std::size_t tests = 0;
     int folds = 0;
+    double peak_sse_before = 0, peak_sse_after = 0, peak_noise_ss = 0;
+    std::size_t peak_tests = 0;
 };
 FoldSums fold_sums(const MeasuredDataset& d, const std::vector<HeldOutFold>& folds,
                    const std::function<bool(const ConditionGroup&)>& where) {
@@ -462,6 +464,10 @@ FoldSums fold_sums(const MeasuredDataset& d, const std::vector<HeldOutFold>& fol
         s.noise_ss += f.noise_ss;
         s.tests += f.tests;
         ++s.folds;
+        s.peak_sse_before += f.peak_sse_before;
+        s.peak_sse_after += f.peak_sse_after;
+        s.peak_noise_ss += f.peak_noise_ss;
+        s.peak_tests += f.peak_tests;
     }
     return s;
 }
@@ -495,6 +501,20 @@ void summarise_heldout(HeldOut& h, const MeasuredDataset& d, const std::vector<H
     h.after_beyond_noise = beyond_noise(d, after_folds, acts, true);
     const FoldSums s = fold_sums(d, after_folds, acts);
     h.noise = s.tests ? std::sqrt(s.noise_ss / static_cast<double>(s.tests)) : 0.0;
+    const FoldSums p = fold_sums(d, before_folds, acts);
+    h.peak_tests = s.peak_tests;
+    if (s.peak_tests == 0 || p.peak_tests != s.peak_tests) {
+        h.peak_tests = 0;
+        return;
+    }
+    const double n = static_cast<double>(s.peak_tests);
+    const double sse_before = before_refitted ? p.peak_sse_after : p.peak_sse_before;
+    const auto rms = [n](double ss) { return std::sqrt(std::max(0.0, ss) / n); };
+    h.peak_before = rms(sse_before);
+    h.peak_after = rms(s.peak_sse_after);
+    h.peak_before_beyond_noise = rms(sse_before - s.peak_noise_ss);
+    h.peak_after_beyond_noise = rms(s.peak_sse_after - s.peak_noise_ss);
+    h.peak_noise = rms(s.peak_noise_ss);
 }
 
 bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref) {
@@ -510,6 +530,18 @@ bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref) {
     }
 }
 
+std::vector<std::size_t> peak_anchor_tests(const MeasuredDataset& d, const std::string& kind,
+                                           std::size_t held_group) {
+    const ConditionGroup& ref = d.groups[d.reference_group];
+    if (ref.kind == kind) return ref.tests;
+    std::size_t best = d.groups.size();
+    for (std::size_t g = 0; g < d.groups.size(); ++g)
+        if (g != held_group && d.groups[g].kind == kind &&
+            (best == d.groups.size() || d.groups[g].tests.size() > d.groups[best].tests.size()))
+            best = g;
+    return best == d.groups.size() ? std::vector<std::size_t>{} : d.groups[best].tests;
+}
+
 HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const FitResult& full,
                                 const std::vector<TestComparison>& baseline_cmp,
                                 const std::vector<Effect>& design) {
@@ -523,6 +555,9 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
     };
     FitSetup fold_setup = s;
     fold_setup.max_iterations = std::min(s.max_iterations, 3);
+    const bool condition = std::any_of(effects.begin(), effects.end(), [](Effect e) {
+        return e == Effect::RateDependence || e == Effect::TemperatureDependence || e == Effect::Anisotropy;
+    });
     // Fits the extension without `held`, predicts `held` and adds its errors to the sums.
     auto fold = [&](const std::string& label, std::size_t group, const std::vector<std::size_t>& held) {
         const bool counts = relevant(d.groups[group]);
@@ -531,24 +566,60 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
             if (std::find(held.begin(), held.end(), t) == held.end()) fit.push_back(t);
         const FitResult r = fit_extension(fold_setup, x, fit, &full.extension.values);
         const json params = fitted_parameters(fold_setup, r);
-        const auto after = evaluate_model(d, *s.simulator, params, held,
-                                          "discrepancy held-out " + values_label(x, r.extension.values));
-        double fb = 0, fa = 0, noise = 0;
-        for (const auto& c : after) {
-            const double b = baseline_cmp[c.test].error;
-            fb += b * b;
-            fa += c.error * c.error;
-            if (c.test < s.noise_variance.size()) noise += s.noise_variance[c.test];
+        // The anchors of the held-out tests' kinds, run with them (one batch of runs).
+        std::map<std::string, std::vector<std::size_t>> anchors;
+        std::vector<std::size_t> wanted = held;
+        if (condition)
+            for (const std::size_t t : held) {
+                const std::string& kind = d.tests[t].kind;
+                if (anchors.count(kind)) continue;
+                std::vector<std::size_t> a = peak_anchor_tests(d, kind, group);
+                std::erase_if(
+                    a, [&](std::size_t i) { return std::find(held.begin(), held.end(), i) != held.end(); });
+                anchors[kind] = a;
+                wanted.insert(wanted.end(), anchors[kind].begin(), anchors[kind].end());
+            }
+        const auto run = evaluate_model(d, *s.simulator, params, wanted,
+                                        "discrepancy held-out " + values_label(x, r.extension.values));
+        std::map<std::size_t, const TestComparison*> by_test;
+        for (const auto& c : run) by_test[c.test] = &c;
+        const auto anchor_mean = [&](const std::vector<std::size_t>& a, bool refitted) {
+            double m = 0;
+            for (const std::size_t t : a)
+                m += refitted ? by_test[t]->peak_log_ratio : baseline_cmp[t].peak_log_ratio;
+            return m / static_cast<double>(a.size());
+        };
+        HeldOutFold f{label, group, held.size(), 0, 0, 0};
+        for (const std::size_t t : held) {
+            const TestComparison& c = *by_test[t];
+            const double b = baseline_cmp[t].error;
+            f.sse_before += b * b;
+            f.sse_after += c.error * c.error;
+            if (t < s.noise_variance.size()) f.noise_ss += s.noise_variance[t];
+            const auto a = anchors.find(d.tests[t].kind);
+            if (a == anchors.end() || a->second.empty()) continue;
+            const double pb = baseline_cmp[t].peak_log_ratio - anchor_mean(a->second, false);
+            const double pa = c.peak_log_ratio - anchor_mean(a->second, true);
+            ++f.peak_tests;
+            f.peak_sse_before += pb * pb;
+            f.peak_sse_after += pa * pa;
+            f.peak_noise_ss += s.peak_noise_variance * (1.0 + 1.0 / static_cast<double>(a->second.size()));
         }
-        h.fold_list.push_back({label, group, after.size(), fb, fa, noise});
-        const double k = static_cast<double>(after.size());
-        h.detail.push_back({{"held_out", label},
-                            {"relevant", counts},
-                            {"tests", after.size()},
-                            {"error_before", std::sqrt(fb / k)},
-                            {"error_after", std::sqrt(fa / k)},
-                            {"values", r.extension.values},
-                            {"level", r.level}});
+        h.fold_list.push_back(f);
+        const double k = static_cast<double>(held.size());
+        json detail = {{"held_out", label},
+                       {"relevant", counts},
+                       {"tests", held.size()},
+                       {"error_before", std::sqrt(f.sse_before / k)},
+                       {"error_after", std::sqrt(f.sse_after / k)},
+                       {"values", r.extension.values},
+                       {"level", r.level}};
+        if (f.peak_tests > 0) {
+            const double kp = static_cast<double>(f.peak_tests);
+            detail["peak_change_error_before"] = std::sqrt(f.peak_sse_before / kp);
+            detail["peak_change_error_after"] = std::sqrt(f.peak_sse_after / kp);
+        }
+        h.detail.push_back(detail);
     };
     for (std::size_t g = 0; g < d.groups.size(); ++g) {
         if (g == d.reference_group) continue;

@@ -51,6 +51,9 @@ struct FitSetup {
     int global_points_per_parameter = 4;
     // Per test of the dataset: the squared error no model removes (error_noise_variance); empty: none known.
     std::vector<double> noise_variance;
+    // The variance of a test's ln(peak) about its condition's mean (the replicates'; 0 without replicates,
+    // where all of a peak error counts as error, as for a summary value).
+    double peak_noise_variance = 0;
 };
 
 struct FitResult {
@@ -81,12 +84,20 @@ std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulat
 // Held-out folds are relevant to an effect when their tests differ from the reference condition in what the
 // effect acts on (speed, temperature, direction; every fold for a curve-shape effect). The gain is measured
 // on those; the others only show that the extension does no harm where it should change nothing.
+// A condition effect predicts how the peak changes from the reference condition; a shape misfit common to
+// every condition shifts each peak alike and cancels in that change. So each held-out test of a condition
+// effect's fold also carries its peak change error: ln(measured / model peak) less the mean of that over the
+// anchor tests (the reference condition's, or for another test kind its largest condition's) in the same
+// model.
 struct HeldOutFold {
     std::string label;
     std::size_t group = 0;  // the condition group its tests come from
     std::size_t tests = 0;
     double sse_before = 0, sse_after = 0;  // sums of squared test errors: the given model, refitted without
     double noise_ss = 0;                   // the sum of its tests' noise variances (FitSetup::noise_variance)
+    std::size_t peak_tests = 0;            // tests with a peak change error (0: not measured)
+    double peak_sse_before = 0, peak_sse_after = 0;  // sums of squared peak change errors, as sse_*
+    double peak_noise_ss = 0;  // their noise: peak_noise_variance x (1 + 1 / anchor tests) each
 };
 
 struct HeldOut {
@@ -97,6 +108,11 @@ struct HeldOut {
     double before_beyond_noise = 0, after_beyond_noise = 0, noise = 0;
     int other_folds = 0;
     double other_before = 0, other_after = 0;  // the same over the other folds
+    // The RMS peak change error over the relevant folds (HeldOutFold), whole and beyond its noise; 0 tests:
+    // not measured (a curve-shape effect's folds, or no anchor).
+    std::size_t peak_tests = 0;
+    double peak_before = 0, peak_after = 0, peak_before_beyond_noise = 0, peak_after_beyond_noise = 0,
+           peak_noise = 0;
     nlohmann::json detail =
         nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
     std::vector<HeldOutFold> fold_list;
@@ -109,12 +125,18 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                                 const std::vector<TestComparison>& baseline_cmp,
                                 const std::vector<Effect>& design = {});
 
+// The tests a held-out test of `kind` measures its peak change from (HeldOutFold): the reference condition's
+// when it is of that kind, else the largest other condition of that kind but `held_group`; empty: none.
+std::vector<std::size_t> peak_anchor_tests(const MeasuredDataset& d, const std::string& kind,
+                                           std::size_t held_group);
+
 // The RMS test error over the folds whose condition `where` accepts: the given model's (before) or the
 // refitted one's (after); 0 when there is none. `count`: how many folds that is.
 double heldout_rms(const MeasuredDataset& d, const std::vector<HeldOutFold>& folds,
                    const std::function<bool(const ConditionGroup&)>& where, bool after, int* count = nullptr);
 
-// Sets h's figures (errors, beyond the noise, the noise, fold counts) where the effect `acts` and elsewhere:
+// Sets h's figures (errors, beyond the noise, the noise, fold counts, the peak change errors) where the
+// effect `acts` and elsewhere:
 // `before` from before_folds (their refitted errors when before_refitted, else the given model's), `after`
 // from after_folds' refitted errors. The folds lists share one design.
 void summarise_heldout(HeldOut& h, const MeasuredDataset& d, const std::vector<HeldOutFold>& before_folds,

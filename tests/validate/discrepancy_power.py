@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The whole discrepancy analysis over many datasets of the generator families (tests/synthetic/hdpe_families.hpp):
 per family and hidden effect (or two together), how often each condition effect is named, how often every
-hidden one is kept, and how often its held-out error is at least halved (docs/discrepancy.md, "End to end on the three families").
+hidden one is kept, and how often its held-out error, and its peak change error (the held-out peak's error less the
+reference condition's, which a condition effect is judged on), are at least halved (docs/discrepancy.md, "End to end
+on the three families").
 
 Each kept condition effect's 95 % interval is checked against the size the noise-free data project onto the
 extension's form (the generator's peak factors, NAME.truth.json): (v / v_ref)^m for rate, 1 + c (T - T_ref) for
@@ -120,7 +122,8 @@ with tempfile.TemporaryDirectory() as tmp:
         json.dump(job, open(path, "w"))
     tally = collections.defaultdict(
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0,
-                 "halved_beyond_noise": 0, "gains": [], "errors": [], "runs": [],
+                 "halved_beyond_noise": 0, "peak_halved": 0, "peak_halved_beyond_noise": 0, "gains": [],
+                 "errors": [], "runs": [],
                  "sizes": collections.defaultdict(list)})
     sizes_by_effect = collections.defaultdict(list)  # (family, effect): [(within, size error, half-width)]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
@@ -142,6 +145,16 @@ with tempfile.TemporaryDirectory() as tmp:
             if hidden and all(f is not None and f["kept"] for f in hidden):
                 t["kept"] += 1
             halved = halved_beyond = bool(hidden)
+            # The same of the peak change error, which a condition effect's gain is judged on by default.
+            peak_halved = peak_halved_beyond = bool(hidden)
+            for f in hidden:
+                p = (f or {}).get("heldout_peak_change") or {}
+                if p.get("error_before"):
+                    peak_halved = peak_halved and p["error_after"] <= 0.5 * p["error_before"]
+                    peak_halved_beyond = peak_halved_beyond and bool(p.get("beyond_noise_before")) and \
+                        p["beyond_noise_after"] <= 0.5 * p["beyond_noise_before"]
+                else:
+                    peak_halved = peak_halved_beyond = False
             for f in hidden:
                 if f is not None and f.get("heldout_error_before"):
                     t["gains"].append(1 - f["heldout_error_after"] / f["heldout_error_before"])
@@ -163,9 +176,11 @@ with tempfile.TemporaryDirectory() as tmp:
                 sizes_by_effect[(family, e)].append(size)
             t["halved"] += halved
             t["halved_beyond_noise"] += halved_beyond
+            t["peak_halved"] += peak_halved
+            t["peak_halved_beyond_noise"] += peak_halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
-          "effect's held-out error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "effect's held-out error halved (beyond the noise) | its peak change error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     misses = []  # the bars --check holds the rows to
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]
@@ -180,6 +195,8 @@ with tempfile.TemporaryDirectory() as tmp:
         share = lambda e: f"{t['named'][e] / ok:.2f}" if ok else "-"
         halved = (f"{t['halved'] / ok:.2f} ({t['halved_beyond_noise'] / ok:.2f})"
                   if ok and HIDDEN[case] else "-")
+        peak_halved = (f"{t['peak_halved'] / ok:.2f} ({t['peak_halved_beyond_noise'] / ok:.2f})"
+                       if ok and HIDDEN[case] else "-")
         kept = f"{t['kept'] / ok:.2f}" if ok and HIDDEN[case] else "-"
         gain = f"{statistics.median(t['gains']):.2f}" if t["gains"] else "-"
         covered = ", ".join(f"{e.split('_')[0]} {sum(x[0] for x in v)} of {len(v)}"
@@ -190,7 +207,7 @@ with tempfile.TemporaryDirectory() as tmp:
         err = (f"{statistics.median(e[0] for e in t['errors']):.3f} -> "
                f"{statistics.median(e[1] for e in t['errors']):.3f}") if t["errors"] else "-"
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
-              f"{share(CONDITION[2])} | {kept} | {halved} | {gain} | {err} | "
+              f"{share(CONDITION[2])} | {kept} | {halved} | {peak_halved} | {gain} | {err} | "
               f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
     print("\n| family | effect | kept sizes within their 95 % interval | median size error | median interval "
           "half-width (both of the true size) |\n|---|---|---|---|---|")
