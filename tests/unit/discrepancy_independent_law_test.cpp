@@ -1,11 +1,13 @@
-// The whole discrepancy analysis, end to end, on datasets of a law written apart from the bond laws: the
+// The whole discrepancy analysis, end to end, on datasets of laws written apart from the bond laws: the
 // Johnson-Cook, Ramberg-Osgood family of tests/synthetic/hdpe_families.hpp (rate 1 + C ln(v / v_ref),
 // temperature 1 - T*^m, a Ramberg-Osgood pre-yield branch), the lab programme with 3 replicates at 3 %
 // scatter and point noise, on the reduced strip. The fast subset of tests/validate/discrepancy_power.py
-// (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case. Each hidden
-// condition effect is named alone among the condition effects and kept, and its fitted size's 95 % interval
-// holds the size the generator's noise-free peak factors project onto the extension's form; nothing hidden,
-// no condition effect is named.
+// (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case, and the Eyring
+// family's rate dataset of seed 1, whose yield drop the bilinear bond cannot follow, so the rate effect
+// is kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"). Each
+// hidden condition effect is named alone among the condition effects and kept, and its fitted size's 95 %
+// interval holds the size the generator's noise-free peak factors project onto the extension's form; nothing
+// hidden, no condition effect is named.
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -94,13 +96,13 @@ struct Case {
     std::vector<double> speeds;
 };
 
-class DiscrepancyIndependentLawCase : public ::testing::TestWithParam<std::tuple<Case, unsigned>> {};
+class DiscrepancyIndependentLawCase : public ::testing::TestWithParam<std::tuple<Family, Case, unsigned>> {};
 
 TEST_P(DiscrepancyIndependentLawCase, TheHiddenConditionEffectAloneIsNamedKeptAndSizedWithinItsInterval) {
-    const auto& [c, seed] = GetParam();
+    const auto& [family, c, seed] = GetParam();
     const Design lab{.conditions = lab_programme(c.speeds), .replicates = 3};
-    json dataset = generate(Family::JohnsonCookRambergOsgood, c.effects, lab, seed).dataset;
-    dataset["name"] = std::string("family-jc-") + c.name + "-s" + std::to_string(seed);
+    json dataset = generate(family, c.effects, lab, seed).dataset;
+    dataset["name"] = std::string("family-") + c.name + "-s" + std::to_string(seed);
     const json r = run_discrepancy_in_process(discrepancy_job(dataset)).result;
 
     std::vector<std::string> named;
@@ -115,9 +117,7 @@ TEST_P(DiscrepancyIndependentLawCase, TheHiddenConditionEffectAloneIsNamedKeptAn
     EXPECT_TRUE(f["kept"].get<bool>()) << f["decision"];
     const json& p = f["parameters"][0];
     const double truth = projected_size(
-        hidden,
-        [&](const Condition& k) { return condition_factor(Family::JohnsonCookRambergOsgood, c.effects, k); },
-        lab.conditions);
+        hidden, [&](const Condition& k) { return condition_factor(family, c.effects, k); }, lab.conditions);
     EXPECT_LE(p["interval_95"][0].get<double>(), truth) << p.dump() << " against " << truth;
     EXPECT_GE(p["interval_95"][1].get<double>(), truth) << p.dump() << " against " << truth;
 }
@@ -127,13 +127,23 @@ const std::vector<double> kThreeSpeeds = {5, 50, 500}, kSevenSpeeds = {0.5, 2, 5
 INSTANTIATE_TEST_SUITE_P(
     JohnsonCookRambergOsgood, DiscrepancyIndependentLawCase,
     ::testing::Combine(
+        ::testing::Values(Family::JohnsonCookRambergOsgood),
         ::testing::Values(Case{"null", {}, "", kThreeSpeeds},
                           Case{"temp", {.temperature_per_C = -0.008}, "temperature_dependence", kThreeSpeeds},
                           Case{"xmd", {.xmd = -0.10}, "anisotropy", kThreeSpeeds},
                           Case{"rate", {.rate_per_decade = 0.05}, "rate_dependence", kSevenSpeeds}),
         ::testing::Values(1u, 2u)),
     [](const auto& info) {
-        return std::string(std::get<0>(info.param).name) + "_seed" + std::to_string(std::get<1>(info.param));
+        return std::string(std::get<1>(info.param).name) + "_seed" + std::to_string(std::get<2>(info.param));
     });
+
+INSTANTIATE_TEST_SUITE_P(EyringNecking, DiscrepancyIndependentLawCase,
+                         ::testing::Values(std::make_tuple(
+                             Family::EyringNecking,
+                             Case{"rate", {.rate_per_decade = 0.05}, "rate_dependence", kSevenSpeeds}, 1u)),
+                         [](const auto& info) {
+                             return std::string(std::get<1>(info.param).name) + "_seed" +
+                                    std::to_string(std::get<2>(info.param));
+                         });
 
 }  // namespace
