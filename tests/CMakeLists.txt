@@ -49,14 +49,21 @@ if(TARGET gmdemd AND TARGET gmdem)
 endif()
 
 # make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 6 min on 2
-# cores), held to its bars: false naming, power, interval coverage (docs/discrepancy.md).
+# cores) and of the Eyring family, whose yield drop the bilinear bond cannot follow (about 40 min), each held
+# to its bars: false naming, power, interval coverage (docs/discrepancy.md).
 if(TARGET gmdem)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  add_test(NAME discrepancy_power_johnson_cook
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate/discrepancy_power.py ${PROJECT_BINARY_DIR}
-      --family jc --seeds 10 --jobs 2 --check
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(discrepancy_power_johnson_cook PROPERTIES TIMEOUT 3600 LABELS validate)
+  foreach(family IN ITEMS johnson_cook eyring)
+    set(short ${family})
+    if(family STREQUAL "johnson_cook")
+      set(short jc)
+    endif()
+    add_test(NAME discrepancy_power_${family}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate/discrepancy_power.py ${PROJECT_BINARY_DIR}
+        --family ${short} --seeds 10 --jobs 2 --check
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(discrepancy_power_${family} PROPERTIES TIMEOUT 7200 LABELS validate RUN_SERIAL TRUE)
+  endforeach()
 endif()
 
 # gmdemd --executor slurm against a real single-node Slurm that the test starts itself (tests/slurm/).
