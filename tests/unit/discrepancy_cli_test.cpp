@@ -48,6 +48,11 @@ TEST(DiscrepancyCli, BadInputIsExitTwoBeforeAnyRun) {
              {"options", {{"effects", {"magic"}}}}});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("/options/effects/0"), std::string::npos) << r.err;
+    r = run({{"kind", "discrepancy"},
+             {"dataset", "meidani2017-layfield-hdpe"},
+             {"options", {{"condition_gain_measure", "peaks"}}}});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("/options/condition_gain_measure"), std::string::npos) << r.err;
     r = run({{"kind", "discrepancy"}, {"dataset", "meidani2017-layfield-hdpe"}, {"start", "no-such-set"}});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("/start"), std::string::npos) << r.err;
