@@ -3,8 +3,8 @@
 // temperature 1 - T*^m, a Ramberg-Osgood pre-yield branch), the lab programme with 3 replicates at 3 %
 // scatter and point noise, on the reduced strip. The fast subset of tests/validate/discrepancy_power.py
 // (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case, and the Eyring
-// family's rate dataset of seed 1, whose yield drop the bilinear bond cannot follow, so the rate effect
-// is kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"). Each
+// family's XMD dataset of seed 3, whose yield drop the bilinear bond cannot follow, so the anisotropy is
+// kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"). Each
 // hidden condition effect is named alone among the condition effects and kept, and its fitted size's 95 %
 // interval holds the size the generator's noise-free peak factors project onto the extension's form; nothing
 // hidden, no condition effect is named.
@@ -137,13 +137,12 @@ INSTANTIATE_TEST_SUITE_P(
         return std::string(std::get<1>(info.param).name) + "_seed" + std::to_string(std::get<2>(info.param));
     });
 
-INSTANTIATE_TEST_SUITE_P(EyringNecking, DiscrepancyIndependentLawCase,
-                         ::testing::Values(std::make_tuple(
-                             Family::EyringNecking,
-                             Case{"rate", {.rate_per_decade = 0.05}, "rate_dependence", kSevenSpeeds}, 1u)),
-                         [](const auto& info) {
-                             return std::string(std::get<1>(info.param).name) + "_seed" +
-                                    std::to_string(std::get<2>(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    EyringNecking, DiscrepancyIndependentLawCase,
+    ::testing::Values(std::make_tuple(Family::EyringNecking,
+                                      Case{"xmd", {.xmd = -0.10}, "anisotropy", kThreeSpeeds}, 3u)),
+    [](const auto& info) {
+        return std::string(std::get<1>(info.param).name) + "_seed" + std::to_string(std::get<2>(info.param));
+    });
 
 }  // namespace
