@@ -555,9 +555,8 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
     };
     FitSetup fold_setup = s;
     fold_setup.max_iterations = std::min(s.max_iterations, 3);
-    const bool condition = std::any_of(effects.begin(), effects.end(), [](Effect e) {
-        return e == Effect::RateDependence || e == Effect::TemperatureDependence || e == Effect::Anisotropy;
-    });
+    const bool condition =
+        std::any_of(effects.begin(), effects.end(), [](Effect e) { return !is_curve_shape(e); });
     // Fits the extension without `held`, predicts `held` and adds its errors to the sums.
     auto fold = [&](const std::string& label, std::size_t group, const std::vector<std::size_t>& held) {
         const bool counts = relevant(d.groups[group]);
@@ -576,8 +575,8 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                 std::vector<std::size_t> a = peak_anchor_tests(d, kind, group);
                 std::erase_if(
                     a, [&](std::size_t i) { return std::find(held.begin(), held.end(), i) != held.end(); });
-                anchors[kind] = a;
-                wanted.insert(wanted.end(), anchors[kind].begin(), anchors[kind].end());
+                wanted.insert(wanted.end(), a.begin(), a.end());
+                anchors[kind] = std::move(a);
             }
         const auto run = evaluate_model(d, *s.simulator, params, wanted,
                                         "discrepancy held-out " + values_label(x, r.extension.values));

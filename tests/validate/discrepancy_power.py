@@ -38,7 +38,7 @@ ap.add_argument("--option", action="append", default=[], metavar="KEY=JSON")
 ap.add_argument("--keep", metavar="DIR", help="copy each analysis's result.json to DIR/NAME.json")
 ap.add_argument("--from", dest="from_dir", metavar="DIR", help="read DIR/NAME.json instead of running NAME")
 ap.add_argument("--check", action="store_true",
-                help="exit 1 unless the bars below hold (make validate runs it on the Johnson-Cook family)")
+                help="exit 1 unless the bars below hold (make validate runs it on the Johnson-Cook and Eyring families)")
 a = ap.parse_args()
 # The bars --check holds the tallies to (docs/discrepancy.md): false naming, power, interval coverage.
 MAX_FALSE_NAMING, MIN_NAMED, MIN_WITHIN = 0.05, 0.90, 0.90
@@ -47,6 +47,29 @@ writer = os.path.join(a.build, "tests", "gmdem_synthetic_datasets")
 HIDDEN = {"null": [], "temp": ["temperature_dependence"], "xmd": ["anisotropy"], "rate": ["rate_dependence"],
           "ratetemp": ["rate_dependence", "temperature_dependence"]}
 CONDITION = ["rate_dependence", "temperature_dependence", "anisotropy"]
+
+
+def all_halved(findings, errors):
+    """Whether every finding's error, and its part beyond the noise, is at least halved; errors(f) gives
+    (before, after, beyond the noise before, after) or None where f has none."""
+    whole = beyond = bool(findings)
+    for f in findings:
+        e = errors(f) if f is not None else None
+        if not e or not e[0]:
+            return False, False
+        whole = whole and e[1] <= 0.5 * e[0]
+        beyond = beyond and bool(e[2]) and e[3] <= 0.5 * e[2]
+    return whole, beyond
+
+
+def curve_errors(f):
+    b = f.get("heldout_beyond_noise") or {}
+    return (f.get("heldout_error_before"), f.get("heldout_error_after"), b.get("error_before"), b.get("error_after"))
+
+
+def peak_change_errors(f):
+    p = f.get("heldout_peak_change") or {}
+    return (p.get("error_before"), p.get("error_after"), p.get("beyond_noise_before"), p.get("beyond_noise_after"))
 
 
 def analyse(tmp, name):
@@ -141,29 +164,16 @@ with tempfile.TemporaryDirectory() as tmp:
             for e in found:
                 t["named"][e] += 1
             hidden = [found.get(e) for e in HIDDEN[case]]
-            # Every hidden effect named and kept / its held-out error at least halved.
+            # Every hidden effect named and kept.
             if hidden and all(f is not None and f["kept"] for f in hidden):
                 t["kept"] += 1
-            halved = halved_beyond = bool(hidden)
-            # The same of the peak change error, which a condition effect's gain is judged on by default.
-            peak_halved = peak_halved_beyond = bool(hidden)
-            for f in hidden:
-                p = (f or {}).get("heldout_peak_change") or {}
-                if p.get("error_before"):
-                    peak_halved = peak_halved and p["error_after"] <= 0.5 * p["error_before"]
-                    peak_halved_beyond = peak_halved_beyond and bool(p.get("beyond_noise_before")) and \
-                        p["beyond_noise_after"] <= 0.5 * p["beyond_noise_before"]
-                else:
-                    peak_halved = peak_halved_beyond = False
+            # Every hidden effect's held-out curve error halved, and its peak change error (which a condition
+            # effect's gain is judged on by default).
+            halved, halved_beyond = all_halved(hidden, curve_errors)
+            peak_halved, peak_halved_beyond = all_halved(hidden, peak_change_errors)
             for f in hidden:
                 if f is not None and f.get("heldout_error_before"):
                     t["gains"].append(1 - f["heldout_error_after"] / f["heldout_error_before"])
-                    halved = halved and f["heldout_error_after"] <= 0.5 * f["heldout_error_before"]
-                    b = f.get("heldout_beyond_noise", {})
-                    halved_beyond = halved_beyond and bool(b.get("error_before")) and \
-                        b["error_after"] <= 0.5 * b["error_before"]
-                else:
-                    halved = halved_beyond = False
             sizes = true_sizes(json.load(open(os.path.join(tmp, name + ".truth.json"))))
             for e, f in zip(HIDDEN[case], hidden):
                 if f is None or not f["kept"] or e not in sizes:
