@@ -241,6 +241,15 @@ double mean_residual(const Curve& model, const Curve& measured, bool zero_beyond
     return n ? s / static_cast<double>(n) : 0.0;
 }
 
+Curve residual_curve(const Curve& model, const Curve& measured, bool zero_beyond_end) {
+    Curve r;
+    over_range(model, zero_beyond_end, measured, 0.0, 1e300, [&](std::size_t i, double peak) {
+        r.x.push_back(measured.x[i]);
+        r.y.push_back((model.at(measured.x[i], zero_beyond_end) - measured.y[i]) / peak);
+    });
+    return r;
+}
+
 double point_noise(const Curve& measured) {
     const std::size_t end = loaded_end(measured);
     if (end < 5) return 0.0;

@@ -85,6 +85,10 @@ double normalised_rmse(const Curve& model, const Curve& measured, bool zero_beyo
 // Mean signed (model - measured) / measured peak over the compared points with lo <= x / x_at_peak < hi.
 double mean_residual(const Curve& model, const Curve& measured, bool zero_beyond_end, double lo, double hi);
 
+// The residual along the measured curve: (model(x_i) - measured_i) / measured peak at each compared point
+// (ComparedPoints), as a curve over the measured abscissae.
+Curve residual_curve(const Curve& model, const Curve& measured, bool zero_beyond_end);
+
 // The point noise along a measured curve, / its peak: each interior point of the loaded range against the
 // line through its neighbours (for white noise of sd s that residual has sd s sqrt(1 + w1^2 + w2^2), w the
 // interpolation weights), robustly (1.4826 x the median absolute residual, so a yield knee or a break does

@@ -92,6 +92,17 @@ double error_rms(const std::vector<TestComparison>& v) {
     return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
 }
 
+// A change error's figures (ChangeError in engine/analysis/extension_fit.hpp); null where not measured.
+json change_json(const ChangeError& c) {
+    const auto value = [&](double v) { return c.tests ? json(v) : json(nullptr); };
+    return {{"tests", c.tests},
+            {"error_before", value(c.before)},
+            {"error_after", value(c.after)},
+            {"beyond_noise_before", value(c.before_beyond_noise)},
+            {"beyond_noise_after", value(c.after_beyond_noise)},
+            {"noise", value(c.noise)}};
+}
+
 double option(const json& o, const char* key, double fallback) {
     return o.is_object() && o.contains(key) && o[key].is_number() ? o[key].get<double>() : fallback;
 }
@@ -540,43 +551,50 @@ class Analysis {
 
     // Keep or drop by the held-out error where the effect acts (and no harm elsewhere), or, with no fold to
     // hold out, by the information criterion change; with the sentence that says why. A condition effect's
-    // gain is judged on the peak change error (HeldOutFold in engine/analysis/extension_fit.hpp), where a
-    // curve-shape misfit common to every condition cancels, unless options.condition_gain_measure says
-    // "curve"; its curve error where it acts may then rise by less than min_gain.
+    // gain is judged on a change error (HeldOutFold in engine/analysis/extension_fit.hpp), where a
+    // curve-shape misfit common to every condition cancels: the peak change error unless
+    // options.condition_gain_measure names the curve change error or the curve error; its curve error where
+    // it acts may then rise by less than min_gain.
     std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change,
                                           bool condition = false) const {
         bool keep = false;
         std::string why;
         if (ho.folds > 0) {
-            const bool on_peaks = condition && condition_gain_on_peaks_ && ho.peak_tests > 0;
+            const ChangeError* change = nullptr;
+            if (condition && condition_gain_measure_ == ConditionGainMeasure::PeakChange)
+                change = &ho.peak_change;
+            if (condition && condition_gain_measure_ == ConditionGainMeasure::CurveChange)
+                change = &ho.curve_change;
+            if (change && change->tests == 0) change = nullptr;
             // The gain where the effect acts (of the whole error, or of the part beyond the noise, which is
             // all a model can remove), and no harm of the same size where it should not.
-            const double before = on_peaks
-                                      ? (gain_beyond_noise_ ? ho.peak_before_beyond_noise : ho.peak_before)
-                                      : (gain_beyond_noise_ ? ho.before_beyond_noise : ho.before);
-            const double after = on_peaks ? (gain_beyond_noise_ ? ho.peak_after_beyond_noise : ho.peak_after)
-                                          : (gain_beyond_noise_ ? ho.after_beyond_noise : ho.after);
+            const double before = change ? (gain_beyond_noise_ ? change->before_beyond_noise : change->before)
+                                         : (gain_beyond_noise_ ? ho.before_beyond_noise : ho.before);
+            const double after = change ? (gain_beyond_noise_ ? change->after_beyond_noise : change->after)
+                                        : (gain_beyond_noise_ ? ho.after_beyond_noise : ho.after);
             const bool gains = before > 0 && after <= (1.0 - min_gain_) * before;
-            const bool harmless_here = !on_peaks || ho.after <= (1.0 + min_gain_) * ho.before;
+            const bool harmless_here = !change || ho.after <= (1.0 + min_gain_) * ho.before;
             const bool harmless =
                 ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
             keep = gains && harmless_here && harmless;
             why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " (beyond the noise " +
                   num(ho.before_beyond_noise) + " -> " + num(ho.after_beyond_noise) + ", noise " +
                   num(ho.noise) + ")";
-            if (on_peaks)
-                why += ", peak change error " + num(ho.peak_before) + " -> " + num(ho.peak_after) +
-                       " (beyond the noise " + num(ho.peak_before_beyond_noise) + " -> " +
-                       num(ho.peak_after_beyond_noise) + ", noise " + num(ho.peak_noise) + ")";
+            const std::string measure = change == &ho.peak_change    ? "peak change error"
+                                        : change == &ho.curve_change ? "curve change error"
+                                                                     : "error";
+            if (change)
+                why += ", " + measure + " " + num(change->before) + " -> " + num(change->after) +
+                       " (beyond the noise " + num(change->before_beyond_noise) + " -> " +
+                       num(change->after_beyond_noise) + ", noise " + num(change->noise) + ")";
             why += " over " + std::to_string(ho.folds) + " fold(s) where the effect acts";
             if (ho.other_folds > 0)
                 why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
                        std::to_string(ho.other_folds) + " where it should change nothing";
-            const std::string measure = on_peaks ? "peak change error" : "error";
             why +=
                 std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
                 " % reduction of the " + measure + (gain_beyond_noise_ ? " beyond the noise" : "") +
-                (on_peaks ? ", no rise of the error over " + num(100 * min_gain_) + " % there" : "") +
+                (change ? ", no rise of the error over " + num(100 * min_gain_) + " % there" : "") +
                 (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)" : ")");
         } else {
             keep = aic_change <= -10.0;
@@ -612,43 +630,37 @@ class Analysis {
                  {"unit", x.parameters[j].unit},
                  {"bounds", {x.parameters[j].lo, x.parameters[j].hi}}});
         }
-        json f = {
-            {"effect", effect_name(c.effect)},
-            {"evidence", c.evidence},
-            {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
-            {"parameters", params},
-            {"level", fit.level},
-            {"fit",
-             {{"objective_before", fit.baseline_objective},
-              {"objective_after", fit.objective},
-              {"evaluations", fit.evaluations},
-              {"start", fit.start},
-              {"converged", fit.converged},
-              {"information_criterion_change", aic_change},
-              {"notes", fit.notes}}},
-            {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
-            {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
-            {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
-            {"heldout_beyond_noise",
-             {{"error_before", ho.folds ? json(ho.before_beyond_noise) : json(nullptr)},
-              {"error_after", ho.folds ? json(ho.after_beyond_noise) : json(nullptr)},
-              {"noise", ho.folds ? json(ho.noise) : json(nullptr)}}},
-            {"heldout_peak_change",
-             {{"tests", ho.peak_tests},
-              {"error_before", ho.peak_tests ? json(ho.peak_before) : json(nullptr)},
-              {"error_after", ho.peak_tests ? json(ho.peak_after) : json(nullptr)},
-              {"beyond_noise_before", ho.peak_tests ? json(ho.peak_before_beyond_noise) : json(nullptr)},
-              {"beyond_noise_after", ho.peak_tests ? json(ho.peak_after_beyond_noise) : json(nullptr)},
-              {"noise", ho.peak_tests ? json(ho.peak_noise) : json(nullptr)}}},
-            {"heldout_folds", ho.folds},
-            {"heldout_elsewhere",
-             {{"folds", ho.other_folds},
-              {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
-              {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
-            {"heldout_skipped", ho.skipped},
-            {"heldout_detail", ho.detail},
-            {"kept", keep},
-            {"decision", why}};
+        json f = {{"effect", effect_name(c.effect)},
+                  {"evidence", c.evidence},
+                  {"extension", {{"law_component", x.law_component}, {"description", x.description}}},
+                  {"parameters", params},
+                  {"level", fit.level},
+                  {"fit",
+                   {{"objective_before", fit.baseline_objective},
+                    {"objective_after", fit.objective},
+                    {"evaluations", fit.evaluations},
+                    {"start", fit.start},
+                    {"converged", fit.converged},
+                    {"information_criterion_change", aic_change},
+                    {"notes", fit.notes}}},
+                  {"heldout_error_before", ho.folds ? json(ho.before) : json(nullptr)},
+                  {"heldout_error_after", ho.folds ? json(ho.after) : json(nullptr)},
+                  {"gain", ho.folds && ho.before > 0 ? json(1.0 - ho.after / ho.before) : json(nullptr)},
+                  {"heldout_beyond_noise",
+                   {{"error_before", ho.folds ? json(ho.before_beyond_noise) : json(nullptr)},
+                    {"error_after", ho.folds ? json(ho.after_beyond_noise) : json(nullptr)},
+                    {"noise", ho.folds ? json(ho.noise) : json(nullptr)}}},
+                  {"heldout_peak_change", change_json(ho.peak_change)},
+                  {"heldout_curve_change", change_json(ho.curve_change)},
+                  {"heldout_folds", ho.folds},
+                  {"heldout_elsewhere",
+                   {{"folds", ho.other_folds},
+                    {"error_before", ho.other_folds ? json(ho.other_before) : json(nullptr)},
+                    {"error_after", ho.other_folds ? json(ho.other_after) : json(nullptr)}}},
+                  {"heldout_skipped", ho.skipped},
+                  {"heldout_detail", ho.detail},
+                  {"kept", keep},
+                  {"decision", why}};
         if (c.effect == Effect::PostYieldDuctility) {
             f["extension"]["ultimate_plastic_strain"] = ctx.plastic_elongation_limit;
             const bool neck = is_neck_form(own);
@@ -837,8 +849,20 @@ class Analysis {
     std::set<Effect> allowed_;
     DiagnosisOptions dopts_;
     double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
-    bool gain_beyond_noise_ = true;        // options.gain_measure
-    bool condition_gain_on_peaks_ = true;  // options.condition_gain_measure
+    bool gain_beyond_noise_ = true;  // options.gain_measure
+    enum class ConditionGainMeasure { PeakChange, CurveChange, Curve };
+    ConditionGainMeasure condition_gain_measure_ = ConditionGainMeasure::PeakChange;
+    const char* condition_gain_measure_name() const {
+        switch (condition_gain_measure_) {
+            case ConditionGainMeasure::PeakChange:
+                return "peak_change";
+            case ConditionGainMeasure::CurveChange:
+                return "curve_change";
+            case ConditionGainMeasure::Curve:
+                return "curve";
+        }
+        return "peak_change";
+    }
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
@@ -901,9 +925,12 @@ class Analysis {
                 throw std::invalid_argument("/options/gain_measure: must be total or beyond_noise");
             gain_beyond_noise_ = measure == "beyond_noise";
             const std::string cmeasure = o.value("condition_gain_measure", std::string("peak_change"));
-            if (cmeasure != "peak_change" && cmeasure != "curve")
-                throw std::invalid_argument("/options/condition_gain_measure: must be peak_change or curve");
-            condition_gain_on_peaks_ = cmeasure == "peak_change";
+            if (cmeasure != "peak_change" && cmeasure != "curve_change" && cmeasure != "curve")
+                throw std::invalid_argument(
+                    "/options/condition_gain_measure: must be peak_change, curve_change or curve");
+            condition_gain_measure_ = cmeasure == "peak_change"    ? ConditionGainMeasure::PeakChange
+                                      : cmeasure == "curve_change" ? ConditionGainMeasure::CurveChange
+                                                                   : ConditionGainMeasure::Curve;
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             const std::string method = o.value("fit_method", std::string("levenberg-marquardt"));
@@ -1205,17 +1232,21 @@ class Analysis {
                 {"false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates},
                 {"min_gain", min_gain_},
                 {"gain_measure", gain_beyond_noise_ ? "beyond_noise" : "total"},
-                {"condition_gain_measure", condition_gain_on_peaks_ ? "peak_change" : "curve"},
+                {"condition_gain_measure", condition_gain_measure_name()},
                 {"keep_rule",
                  std::string("held-out error (leave one condition out, the reference condition never held "
                              "out)") +
                      (gain_beyond_noise_ ? " beyond the noise" : "") +
                      " reduced by at least min_gain where the effect acts, raised by less than min_gain "
                      "elsewhere" +
-                     (condition_gain_on_peaks_
+                     (condition_gain_measure_ == ConditionGainMeasure::PeakChange
                           ? "; for a condition effect the reduction is of the peak change error (each "
                             "held-out peak's error less the reference condition's in the same model) and "
                             "the error where it acts rises by less than min_gain"
+                      : condition_gain_measure_ == ConditionGainMeasure::CurveChange
+                          ? "; for a condition effect the reduction is of the curve change error (each "
+                            "held-out curve's residual less the reference condition's at the same abscissa "
+                            "in the same model) and the error where it acts rises by less than min_gain"
                           : "") +
                      "; where no condition can be held out, information criterion change <= -10"}}}}},
             {"notes", notes_}};

@@ -451,9 +451,14 @@ struct FoldSums {
     double sse_before = 0, sse_after = 0, noise_ss = 0;
     std::size_t tests = 0;
     int folds = 0;
-    double peak_sse_before = 0, peak_sse_after = 0, peak_noise_ss = 0;
-    std::size_t peak_tests = 0;
+    ChangeSums peak_change, curve_change;
 };
+void add_to(ChangeSums& sum, const ChangeSums& c) {
+    sum.tests += c.tests;
+    sum.sse_before += c.sse_before;
+    sum.sse_after += c.sse_after;
+    sum.noise_ss += c.noise_ss;
+}
 FoldSums fold_sums(const MeasuredDataset& d, const std::vector<HeldOutFold>& folds,
                    const std::function<bool(const ConditionGroup&)>& where) {
     FoldSums s;
@@ -464,12 +469,25 @@ FoldSums fold_sums(const MeasuredDataset& d, const std::vector<HeldOutFold>& fol
         s.noise_ss += f.noise_ss;
         s.tests += f.tests;
         ++s.folds;
-        s.peak_sse_before += f.peak_sse_before;
-        s.peak_sse_after += f.peak_sse_after;
-        s.peak_noise_ss += f.peak_noise_ss;
-        s.peak_tests += f.peak_tests;
+        add_to(s.peak_change, f.peak_change);
+        add_to(s.curve_change, f.curve_change);
     }
     return s;
+}
+// One change error from the before and after folds' sums; not measured unless both count the same tests.
+ChangeError change_error(const ChangeSums& before, bool before_refitted, const ChangeSums& after) {
+    ChangeError e;
+    if (after.tests == 0 || before.tests != after.tests) return e;
+    e.tests = after.tests;
+    const double n = static_cast<double>(after.tests);
+    const auto rms = [n](double ss) { return std::sqrt(std::max(0.0, ss) / n); };
+    const double sse_before = before_refitted ? before.sse_after : before.sse_before;
+    e.before = rms(sse_before);
+    e.after = rms(after.sse_after);
+    e.before_beyond_noise = rms(sse_before - after.noise_ss);
+    e.after_beyond_noise = rms(after.sse_after - after.noise_ss);
+    e.noise = rms(after.noise_ss);
+    return e;
 }
 }  // namespace
 
@@ -502,19 +520,8 @@ void summarise_heldout(HeldOut& h, const MeasuredDataset& d, const std::vector<H
     const FoldSums s = fold_sums(d, after_folds, acts);
     h.noise = s.tests ? std::sqrt(s.noise_ss / static_cast<double>(s.tests)) : 0.0;
     const FoldSums p = fold_sums(d, before_folds, acts);
-    h.peak_tests = s.peak_tests;
-    if (s.peak_tests == 0 || p.peak_tests != s.peak_tests) {
-        h.peak_tests = 0;
-        return;
-    }
-    const double n = static_cast<double>(s.peak_tests);
-    const double sse_before = before_refitted ? p.peak_sse_after : p.peak_sse_before;
-    const auto rms = [n](double ss) { return std::sqrt(std::max(0.0, ss) / n); };
-    h.peak_before = rms(sse_before);
-    h.peak_after = rms(s.peak_sse_after);
-    h.peak_before_beyond_noise = rms(sse_before - s.peak_noise_ss);
-    h.peak_after_beyond_noise = rms(s.peak_sse_after - s.peak_noise_ss);
-    h.peak_noise = rms(s.peak_noise_ss);
+    h.peak_change = change_error(p.peak_change, before_refitted, s.peak_change);
+    h.curve_change = change_error(p.curve_change, before_refitted, s.curve_change);
 }
 
 bool acts_on(Effect e, const ConditionGroup& g, const ConditionGroup& ref) {
@@ -588,21 +595,35 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                 m += refitted ? by_test[t]->peak_log_ratio : baseline_cmp[t].peak_log_ratio;
             return m / static_cast<double>(a.size());
         };
-        HeldOutFold f{label, group, held.size(), 0, 0, 0};
+        const auto anchor_comparisons = [&](const std::vector<std::size_t>& a, bool refitted) {
+            std::vector<const TestComparison*> out;
+            for (const std::size_t t : a) out.push_back(refitted ? by_test[t] : &baseline_cmp[t]);
+            return out;
+        };
+        HeldOutFold f{label, group, held.size(), 0, 0, 0, {}, {}};
         for (const std::size_t t : held) {
             const TestComparison& c = *by_test[t];
             const double b = baseline_cmp[t].error;
             f.sse_before += b * b;
             f.sse_after += c.error * c.error;
-            if (t < s.noise_variance.size()) f.noise_ss += s.noise_variance[t];
+            const double noise = t < s.noise_variance.size() ? s.noise_variance[t] : 0.0;
+            f.noise_ss += noise;
             const auto a = anchors.find(d.tests[t].kind);
             if (a == anchors.end() || a->second.empty()) continue;
+            const double anchor_share = 1.0 + 1.0 / static_cast<double>(a->second.size());
             const double pb = baseline_cmp[t].peak_log_ratio - anchor_mean(a->second, false);
             const double pa = c.peak_log_ratio - anchor_mean(a->second, true);
-            ++f.peak_tests;
-            f.peak_sse_before += pb * pb;
-            f.peak_sse_after += pa * pa;
-            f.peak_noise_ss += s.peak_noise_variance * (1.0 + 1.0 / static_cast<double>(a->second.size()));
+            ++f.peak_change.tests;
+            f.peak_change.sse_before += pb * pb;
+            f.peak_change.sse_after += pa * pa;
+            f.peak_change.noise_ss += s.peak_noise_variance * anchor_share;
+            const double cb = curve_change_error(baseline_cmp[t], anchor_comparisons(a->second, false));
+            const double ca = curve_change_error(c, anchor_comparisons(a->second, true));
+            if (cb < 0 || ca < 0) continue;
+            ++f.curve_change.tests;
+            f.curve_change.sse_before += cb * cb;
+            f.curve_change.sse_after += ca * ca;
+            f.curve_change.noise_ss += noise * anchor_share;
         }
         h.fold_list.push_back(f);
         const double k = static_cast<double>(held.size());
@@ -613,11 +634,13 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
                        {"error_after", std::sqrt(f.sse_after / k)},
                        {"values", r.extension.values},
                        {"level", r.level}};
-        if (f.peak_tests > 0) {
-            const double kp = static_cast<double>(f.peak_tests);
-            detail["peak_change_error_before"] = std::sqrt(f.peak_sse_before / kp);
-            detail["peak_change_error_after"] = std::sqrt(f.peak_sse_after / kp);
-        }
+        for (const auto& [name, c] : {std::pair{"peak_change_error", &f.peak_change},
+                                      std::pair{"curve_change_error", &f.curve_change}})
+            if (c->tests > 0) {
+                const double kc = static_cast<double>(c->tests);
+                detail[std::string(name) + "_before"] = std::sqrt(c->sse_before / kc);
+                detail[std::string(name) + "_after"] = std::sqrt(c->sse_after / kc);
+            }
         h.detail.push_back(detail);
     };
     for (std::size_t g = 0; g < d.groups.size(); ++g) {

@@ -84,20 +84,33 @@ std::vector<TestComparison> evaluate_model(const MeasuredDataset& d, TestSimulat
 // Held-out folds are relevant to an effect when their tests differ from the reference condition in what the
 // effect acts on (speed, temperature, direction; every fold for a curve-shape effect). The gain is measured
 // on those; the others only show that the extension does no harm where it should change nothing.
-// A condition effect predicts how the peak changes from the reference condition; a shape misfit common to
-// every condition shifts each peak alike and cancels in that change. So each held-out test of a condition
-// effect's fold also carries its peak change error: ln(measured / model peak) less the mean of that over the
-// anchor tests (the reference condition's, or for another test kind its largest condition's) in the same
-// model.
+// A condition effect predicts how the test changes from the reference condition; a shape misfit common to
+// every condition shifts each test alike and cancels in that change. So each held-out test of a condition
+// effect's fold also carries two change errors against its anchor tests (the reference condition's, or for
+// another test kind its largest condition's) in the same model: the peak change error, ln(measured / model
+// peak) less the anchors' mean of that, and the curve change error (curve_change_error in
+// engine/analysis/test_comparison.hpp).
+struct ChangeSums {
+    std::size_t tests = 0;                 // tests with this change error (0: not measured)
+    double sse_before = 0, sse_after = 0;  // sums of its squares: the given model, refitted without the fold
+    double noise_ss = 0;                   // their noise: the test's noise variance x (1 + 1 / anchor tests)
+};
+
 struct HeldOutFold {
     std::string label;
     std::size_t group = 0;  // the condition group its tests come from
     std::size_t tests = 0;
     double sse_before = 0, sse_after = 0;  // sums of squared test errors: the given model, refitted without
     double noise_ss = 0;                   // the sum of its tests' noise variances (FitSetup::noise_variance)
-    std::size_t peak_tests = 0;            // tests with a peak change error (0: not measured)
-    double peak_sse_before = 0, peak_sse_after = 0;  // sums of squared peak change errors, as sse_*
-    double peak_noise_ss = 0;  // their noise: peak_noise_variance x (1 + 1 / anchor tests) each
+    ChangeSums peak_change;                // the noise from FitSetup::peak_noise_variance
+    ChangeSums curve_change;               // the noise from FitSetup::noise_variance
+};
+
+// The RMS of a change error over folds, whole and beyond its noise; 0 tests: not measured (a curve-shape
+// effect's folds, or no anchor).
+struct ChangeError {
+    std::size_t tests = 0;
+    double before = 0, after = 0, before_beyond_noise = 0, after_beyond_noise = 0, noise = 0;
 };
 
 struct HeldOut {
@@ -108,11 +121,7 @@ struct HeldOut {
     double before_beyond_noise = 0, after_beyond_noise = 0, noise = 0;
     int other_folds = 0;
     double other_before = 0, other_after = 0;  // the same over the other folds
-    // The RMS peak change error over the relevant folds (HeldOutFold), whole and beyond its noise; 0 tests:
-    // not measured (a curve-shape effect's folds, or no anchor).
-    std::size_t peak_tests = 0;
-    double peak_before = 0, peak_after = 0, peak_before_beyond_noise = 0, peak_after_beyond_noise = 0,
-           peak_noise = 0;
+    ChangeError peak_change, curve_change;     // over the relevant folds (HeldOutFold)
     nlohmann::json detail =
         nlohmann::json::array();  // per fold: {held_out, tests, before, after, values, level}
     std::vector<HeldOutFold> fold_list;

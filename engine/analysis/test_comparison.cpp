@@ -35,7 +35,29 @@ TestComparison compare_test(const MeasuredTest& m, std::size_t index, const Simu
     }
     for (std::size_t r = 0; r < 3; ++r)
         c.region_residual[r] = mean_residual(sim.curve, mc, sim.broke, kRegions[r].lo, kRegions[r].hi);
+    c.residual = residual_curve(sim.curve, mc, sim.broke);
     return c;
+}
+
+double curve_change_error(const TestComparison& held, const std::vector<const TestComparison*>& anchors) {
+    std::vector<const Curve*> with_curve;
+    for (const TestComparison* a : anchors)
+        if (a->residual.size() >= 2) with_curve.push_back(&a->residual);
+    if (held.residual.size() == 0 || with_curve.empty()) return -1.0;
+    double ss = 0;
+    for (std::size_t i = 0; i < held.residual.size(); ++i) {
+        const double x = held.residual.x[i];
+        double sum = 0;
+        int n = 0;
+        for (const Curve* a : with_curve)
+            if (x >= a->x.front() && x <= a->x.back()) {
+                sum += a->at(x, false);
+                ++n;
+            }
+        const double d = held.residual.y[i] - (n ? sum / n : 0.0);
+        ss += d * d;
+    }
+    return std::sqrt(ss / static_cast<double>(held.residual.size()));
 }
 
 json comparison_json(const TestComparison& c, const MeasuredTest& m) {

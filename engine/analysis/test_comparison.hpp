@@ -34,10 +34,18 @@ struct TestComparison {
     bool has_post_peak = false;
     double region_residual[3] = {0, 0, 0};  // mean (simulated - measured) / peak per kRegions entry
     double error = 0;  // the test's error: nrmse for curves, |peak_log_ratio| for summaries
+    Curve residual;    // (simulated - measured) / peak at the compared points (curve tests)
 };
 
 TestComparison compare_test(const MeasuredTest& m, std::size_t index, const SimulatedTest& sim);
 nlohmann::json comparison_json(const TestComparison& c, const MeasuredTest& m);
+
+// How far a test's curve departs from the model beyond what its anchors' curves (other tests in the same
+// model) depart at the same abscissa: the RMS over its residual's points of its residual less the anchors'
+// mean residual there, over the anchors whose compared range spans that point (where none does, the residual
+// counts whole). A shape misfit common to the conditions cancels; a condition's change of the curve does not.
+// -1 when the test or every anchor lacks a curve.
+double curve_change_error(const TestComparison& held, const std::vector<const TestComparison*>& anchors);
 
 // Scatter among replicates (tests of one condition group), pooled over the groups.
 struct NoiseFloor {

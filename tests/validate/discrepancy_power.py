@@ -67,9 +67,11 @@ def curve_errors(f):
     return (f.get("heldout_error_before"), f.get("heldout_error_after"), b.get("error_before"), b.get("error_after"))
 
 
-def peak_change_errors(f):
-    p = f.get("heldout_peak_change") or {}
-    return (p.get("error_before"), p.get("error_after"), p.get("beyond_noise_before"), p.get("beyond_noise_after"))
+def change_errors(key):
+    def errors(f):
+        p = f.get(key) or {}
+        return (p.get("error_before"), p.get("error_after"), p.get("beyond_noise_before"), p.get("beyond_noise_after"))
+    return errors
 
 
 def analyse(tmp, name):
@@ -145,7 +147,8 @@ with tempfile.TemporaryDirectory() as tmp:
         json.dump(job, open(path, "w"))
     tally = collections.defaultdict(
         lambda: {"n": 0, "failed": 0, "named": collections.Counter(), "kept": 0, "halved": 0,
-                 "halved_beyond_noise": 0, "peak_halved": 0, "peak_halved_beyond_noise": 0, "gains": [],
+                 "halved_beyond_noise": 0, "peak_halved": 0, "peak_halved_beyond_noise": 0,
+                 "change_halved": 0, "change_halved_beyond_noise": 0, "gains": [],
                  "errors": [], "runs": [],
                  "sizes": collections.defaultdict(list)})
     sizes_by_effect = collections.defaultdict(list)  # (family, effect): [(within, size error, half-width)]
@@ -168,9 +171,10 @@ with tempfile.TemporaryDirectory() as tmp:
             if hidden and all(f is not None and f["kept"] for f in hidden):
                 t["kept"] += 1
             # Every hidden effect's held-out curve error halved, and its peak change error (which a condition
-            # effect's gain is judged on by default).
+            # effect's gain is judged on by default) and curve change error.
             halved, halved_beyond = all_halved(hidden, curve_errors)
-            peak_halved, peak_halved_beyond = all_halved(hidden, peak_change_errors)
+            peak_halved, peak_halved_beyond = all_halved(hidden, change_errors("heldout_peak_change"))
+            change_halved, change_halved_beyond = all_halved(hidden, change_errors("heldout_curve_change"))
             for f in hidden:
                 if f is not None and f.get("heldout_error_before"):
                     t["gains"].append(1 - f["heldout_error_after"] / f["heldout_error_before"])
@@ -188,9 +192,11 @@ with tempfile.TemporaryDirectory() as tmp:
             t["halved_beyond_noise"] += halved_beyond
             t["peak_halved"] += peak_halved
             t["peak_halved_beyond_noise"] += peak_halved_beyond
+            t["change_halved"] += change_halved
+            t["change_halved_beyond_noise"] += change_halved_beyond
     print("| family | hidden | datasets | failed | rate named | temperature named | XMD named | hidden kept | hidden "
-          "effect's held-out error halved (beyond the noise) | its peak change error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "effect's held-out error halved (beyond the noise) | its peak change error halved (beyond the noise) | its curve change error halved (beyond the noise) | its median reduction where named | median error, baseline -> selected | median DEM runs | kept sizes within their 95 % interval | median size error (interval half-width), of the true size |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     misses = []  # the bars --check holds the rows to
     for (family, case), t in sorted(tally.items()):
         ok = t["n"] - t["failed"]
@@ -207,6 +213,8 @@ with tempfile.TemporaryDirectory() as tmp:
                   if ok and HIDDEN[case] else "-")
         peak_halved = (f"{t['peak_halved'] / ok:.2f} ({t['peak_halved_beyond_noise'] / ok:.2f})"
                        if ok and HIDDEN[case] else "-")
+        change_halved = (f"{t['change_halved'] / ok:.2f} ({t['change_halved_beyond_noise'] / ok:.2f})"
+                         if ok and HIDDEN[case] else "-")
         kept = f"{t['kept'] / ok:.2f}" if ok and HIDDEN[case] else "-"
         gain = f"{statistics.median(t['gains']):.2f}" if t["gains"] else "-"
         covered = ", ".join(f"{e.split('_')[0]} {sum(x[0] for x in v)} of {len(v)}"
@@ -217,7 +225,7 @@ with tempfile.TemporaryDirectory() as tmp:
         err = (f"{statistics.median(e[0] for e in t['errors']):.3f} -> "
                f"{statistics.median(e[1] for e in t['errors']):.3f}") if t["errors"] else "-"
         print(f"| {family} | {case} | {t['n']} | {t['failed']} | {share(CONDITION[0])} | {share(CONDITION[1])} | "
-              f"{share(CONDITION[2])} | {kept} | {halved} | {peak_halved} | {gain} | {err} | "
+              f"{share(CONDITION[2])} | {kept} | {halved} | {peak_halved} | {change_halved} | {gain} | {err} | "
               f"{statistics.median(t['runs']) if t['runs'] else '-'} | {covered} | {size_error} |")
     print("\n| family | effect | kept sizes within their 95 % interval | median size error | median interval "
           "half-width (both of the true size) |\n|---|---|---|---|---|")
