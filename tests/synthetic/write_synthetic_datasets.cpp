@@ -6,7 +6,8 @@
 // hidden effect, or rate and temperature together (seed 42; docs/discrepancy.md, "End to end on the three
 // families"); with --seeds N as well, N datasets of each (seeds 1 to N, NAME-sSEED), for
 // tests/validate/discrepancy_power.py. Each family dataset has DIR/NAME.truth.json beside it: every
-// condition's noise-free peak factor relative to the reference condition.
+// condition's noise-free peak factor relative to the reference condition, and the sizes those project onto
+// the extensions' forms (tests/synthetic/projected_size.hpp).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "tests/synthetic/hdpe_families.hpp"
+#include "tests/synthetic/projected_size.hpp"
 #include "tests/synthetic/reduced_strip.hpp"
 #include "tests/synthetic/synthetic_hdpe.hpp"
 
@@ -58,6 +60,13 @@ int write_families(const std::filesystem::path& dir, int seeds) {
                                                    {"temperature_C", c.temperature_C},
                                                    {"direction", c.direction},
                                                    {"peak_factor", condition_factor(family, effects, c)}});
+                const auto factor = [&](const Condition& c) { return condition_factor(family, effects, c); };
+                for (const auto& [effect, parameter] :
+                     {std::pair{"rate_dependence", "rate_exponent"},
+                      std::pair{"temperature_dependence", "temperature_coefficient_per_C"},
+                      std::pair{"anisotropy", "anisotropy"}})
+                    truth["projected_sizes"][effect] = {
+                        {"parameter", parameter}, {"value", projected_size(effect, factor, d.conditions)}};
                 std::ofstream(dir / (name + ".truth.json")) << truth.dump(1) << "\n";
                 ++n;
             }

@@ -9,8 +9,6 @@
 // interval holds the size the generator's noise-free peak factors project onto the extension's form; nothing
 // hidden, no condition effect is named.
 #include <cmath>
-#include <functional>
-#include <numeric>
 #include <set>
 #include <string>
 #include <tuple>
@@ -20,6 +18,7 @@
 
 #include "tests/synthetic/discrepancy_fixture.hpp"
 #include "tests/synthetic/hdpe_families.hpp"
+#include "tests/synthetic/projected_size.hpp"
 
 namespace {
 
@@ -28,55 +27,6 @@ using namespace gmdem::testing::families;
 using nlohmann::json;
 
 const std::set<std::string> kConditionEffects = {"rate_dependence", "temperature_dependence", "anisotropy"};
-
-// Least-squares slope of y = a + b x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-    double mx = 0, my = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / y.size();
-    double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
-    return sxy / sxx;
-}
-
-// The size the noise-free peak factors `factor` project onto the extension's form, each with a free level,
-// least squares on ln(peak) (as discrepancy_power.py): m of (v / v_ref)^m, c of 1 + c (T - T_ref), a of
-// XMD/MD = (1 - a) / (1 + a).
-double projected_size(const std::string& effect, const std::function<double(const Condition&)>& factor,
-                      const std::vector<Condition>& cs) {
-    std::vector<double> x, y;
-    if (effect == "rate_dependence") {
-        for (const Condition& c : cs)
-            if (c.direction == "MD" && c.temperature_C == kRefTemperature)
-                x.push_back(std::log(c.speed_mm_min / kRefSpeed)), y.push_back(std::log(factor(c)));
-        return slope(x, y);
-    }
-    if (effect == "temperature_dependence") {
-        for (const Condition& c : cs)
-            if (c.direction == "MD" && c.speed_mm_min == kRefSpeed)
-                x.push_back(c.temperature_C - kRefTemperature), y.push_back(std::log(factor(c)));
-        const auto misfit = [&](double coef) {  // the level's optimum is the mean residual
-            std::vector<double> r;
-            for (std::size_t i = 0; i < x.size(); ++i) r.push_back(y[i] - std::log(1 + coef * x[i]));
-            const double mean = std::accumulate(r.begin(), r.end(), 0.0) / r.size();
-            double ss = 0;
-            for (double v : r) ss += (v - mean) * (v - mean);
-            return ss;
-        };
-        double lo = -0.02, hi = 0.02;  // golden section: 1 + c dT > 0 over 0-60 C
-        for (int i = 0; i < 100; ++i) {
-            const double x1 = hi - 0.618 * (hi - lo), x2 = lo + 0.618 * (hi - lo);
-            if (misfit(x1) < misfit(x2))
-                hi = x2;
-            else
-                lo = x1;
-        }
-        return 0.5 * (lo + hi);
-    }
-    const double ratio =
-        factor({kRefSpeed, kRefTemperature, "XMD"}) / factor({kRefSpeed, kRefTemperature, "MD"});
-    return (1 - ratio) / (1 + ratio);
-}
 
 TEST(DiscrepancyIndependentLaw, TheProjectionReturnsTheSizesOfFactorsInTheExtensionsOwnForms) {
     const auto exact = [](const Condition& c) {

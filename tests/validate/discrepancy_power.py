@@ -21,7 +21,6 @@ import argparse
 import collections
 import concurrent.futures
 import json
-import math
 import os
 import shutil
 import statistics
@@ -89,49 +88,11 @@ def analyse(tmp, name):
     return name, json.load(open(os.path.join(out, "result.json"))), None
 
 
-def slope(xs, ys):
-    """Slope of y = a + b x by least squares."""
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-
-
 def true_sizes(truth):
-    """The rate exponent m and temperature coefficient c the noise-free peak factors project onto."""
-    c = truth["conditions"]
-    at_ref_t = [k for k in c if k["direction"] == "MD" and k["temperature_C"] == 23]
-    at_ref_v = [k for k in c if k["direction"] == "MD" and k["speed_mm_min"] == 50]
-    m = slope([math.log(k["speed_mm_min"] / 50) for k in at_ref_t],
-                          [math.log(k["peak_factor"]) for k in at_ref_t])
+    """Each effect's parameter and the size the noise-free peak factors project onto it (the writer's
+    tests/synthetic/projected_size.hpp)."""
+    return {e: (p["parameter"], p["value"]) for e, p in truth["projected_sizes"].items()}
 
-    def misfit(coef):  # the level's optimum is the mean residual
-        r = [math.log(k["peak_factor"]) - math.log(1 + coef * (k["temperature_C"] - 23)) for k in at_ref_v]
-        mean = statistics.fmean(r)
-        return sum((x - mean) ** 2 for x in r)
-    lo, hi = -0.02, 0.02  # golden section: 1 + c dT > 0 over 0-60 C
-    for _ in range(100):
-        x1, x2 = hi - 0.618 * (hi - lo), lo + 0.618 * (hi - lo)
-        (hi := x2) if misfit(x1) < misfit(x2) else (lo := x1)
-    sizes = {"rate_dependence": ("rate_exponent", m),
-             "temperature_dependence": ("temperature_coefficient_per_C", 0.5 * (lo + hi))}
-    # The extension's specimen form: XMD/MD = (1 - a) / (1 + a) at the reference speed and temperature.
-    ref = [k for k in c if k["speed_mm_min"] == 50 and k["temperature_C"] == 23]
-    md = [k["peak_factor"] for k in ref if k["direction"] == "MD"]
-    xmd = [k["peak_factor"] for k in ref if k["direction"] == "XMD"]
-    if md and xmd:
-        ratio = xmd[0] / md[0]
-        sizes["anisotropy"] = ("anisotropy", (1 - ratio) / (1 + ratio))
-    return sizes
-
-
-# The projection returns the sizes of factors that have the bond law's forms exactly.
-_exact = {"conditions": [{"direction": "MD", "speed_mm_min": v, "temperature_C": 23, "peak_factor": (v / 50) ** 0.03}
-                         for v in (5, 50, 500)] +
-          [{"direction": "MD", "speed_mm_min": 50, "temperature_C": T, "peak_factor": 1 - 0.008 * (T - 23)}
-           for T in (0, 40, 60)]}
-assert abs(true_sizes(_exact)["rate_dependence"][1] - 0.03) < 1e-12
-assert abs(true_sizes(_exact)["temperature_dependence"][1] + 0.008) < 1e-9
-_exact["conditions"].append({"direction": "XMD", "speed_mm_min": 50, "temperature_C": 23, "peak_factor": 0.9 / 1.1})
-assert abs(true_sizes(_exact)["anisotropy"][1] - 0.1) < 1e-12
 
 with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([writer, tmp, "--families", "--seeds", str(a.seeds)], check=True, stdout=subprocess.DEVNULL)
