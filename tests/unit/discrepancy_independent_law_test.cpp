@@ -5,9 +5,10 @@
 // (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case, and the Eyring
 // family's XMD dataset of seed 3, whose yield drop the bilinear bond cannot follow, so the anisotropy is
 // kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"). Each
-// hidden condition effect is named alone among the condition effects and kept, and its fitted size's 95 %
-// interval holds the size the generator's noise-free peak factors project onto the extension's form; nothing
-// hidden, no condition effect is named.
+// hidden condition effect is named alone among the condition effects and kept, its held-out curve change
+// error falls by at least a fifth beyond the noise, and its fitted size's 95 % interval holds the size the
+// generator's noise-free peak factors project onto the extension's form (tests/synthetic/projected_size.hpp);
+// nothing hidden, no condition effect is named.
 #include <cmath>
 #include <set>
 #include <string>
@@ -65,6 +66,12 @@ TEST_P(DiscrepancyIndependentLawCase, TheHiddenConditionEffectAloneIsNamedKeptAn
     const json& f = finding(r, hidden);
     ASSERT_TRUE(f.is_object()) << r["findings"].dump(1);
     EXPECT_TRUE(f["kept"].get<bool>()) << f["decision"];
+    // What a condition effect predicts, how the held-out curves change from the reference condition's, it
+    // predicts closer than the model without it: by at least min_gain beyond the noise.
+    const json& change = f["heldout_curve_change"];
+    ASSERT_GT(change["tests"].get<int>(), 0) << change.dump();
+    EXPECT_LE(change["beyond_noise_after"].get<double>(), 0.8 * change["beyond_noise_before"].get<double>())
+        << change.dump();
     const json& p = f["parameters"][0];
     const double truth = projected_size(
         hidden, [&](const Condition& k) { return condition_factor(family, c.effects, k); }, lab.conditions);
