@@ -852,17 +852,7 @@ class Analysis {
     bool gain_beyond_noise_ = true;  // options.gain_measure
     enum class ConditionGainMeasure { PeakChange, CurveChange, Curve };
     ConditionGainMeasure condition_gain_measure_ = ConditionGainMeasure::PeakChange;
-    const char* condition_gain_measure_name() const {
-        switch (condition_gain_measure_) {
-            case ConditionGainMeasure::PeakChange:
-                return "peak_change";
-            case ConditionGainMeasure::CurveChange:
-                return "curve_change";
-            case ConditionGainMeasure::Curve:
-                return "curve";
-        }
-        return "peak_change";
-    }
+    std::string condition_gain_measure_name_ = "peak_change";  // as the option names it
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
@@ -928,6 +918,7 @@ class Analysis {
             if (cmeasure != "peak_change" && cmeasure != "curve_change" && cmeasure != "curve")
                 throw std::invalid_argument(
                     "/options/condition_gain_measure: must be peak_change, curve_change or curve");
+            condition_gain_measure_name_ = cmeasure;
             condition_gain_measure_ = cmeasure == "peak_change"    ? ConditionGainMeasure::PeakChange
                                       : cmeasure == "curve_change" ? ConditionGainMeasure::CurveChange
                                                                    : ConditionGainMeasure::Curve;
@@ -1232,7 +1223,7 @@ class Analysis {
                 {"false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates},
                 {"min_gain", min_gain_},
                 {"gain_measure", gain_beyond_noise_ ? "beyond_noise" : "total"},
-                {"condition_gain_measure", condition_gain_measure_name()},
+                {"condition_gain_measure", condition_gain_measure_name_},
                 {"keep_rule",
                  std::string("held-out error (leave one condition out, the reference condition never held "
                              "out)") +
