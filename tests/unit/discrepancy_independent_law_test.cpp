@@ -10,6 +10,7 @@
 // generator's noise-free peak factors project onto the extension's form (tests/synthetic/projected_size.hpp);
 // nothing hidden, no condition effect is named.
 #include <cmath>
+#include <ostream>
 #include <set>
 #include <string>
 #include <tuple>
@@ -20,6 +21,12 @@
 #include "tests/synthetic/discrepancy_fixture.hpp"
 #include "tests/synthetic/hdpe_families.hpp"
 #include "tests/synthetic/projected_size.hpp"
+
+namespace gmdem::testing::families {
+void PrintTo(Family f, std::ostream* os) {
+    *os << '"' << family_name(f) << '"';
+}
+}  // namespace gmdem::testing::families
 
 namespace {
 
@@ -46,6 +53,11 @@ struct Case {
     const char* hidden;  // "" for none
     std::vector<double> speeds;
 };
+
+// Readable parameters in the test's listing (ctest names carry them).
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.name;
+}
 
 class DiscrepancyIndependentLawCase : public ::testing::TestWithParam<std::tuple<Family, Case, unsigned>> {};
 
