@@ -1,6 +1,7 @@
 #include "engine/analysis/discrepancy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -850,9 +851,11 @@ class Analysis {
     DiagnosisOptions dopts_;
     double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
     bool gain_beyond_noise_ = true;  // options.gain_measure
+    // options.condition_gain_measure: the enum indexes its names, so parse, message and report share one list
     enum class ConditionGainMeasure { PeakChange, CurveChange, Curve };
+    static constexpr std::array<const char*, 3> condition_gain_measure_names_{"peak_change", "curve_change",
+                                                                              "curve"};
     ConditionGainMeasure condition_gain_measure_ = ConditionGainMeasure::PeakChange;
-    std::string condition_gain_measure_name_ = "peak_change";  // as the option names it
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
@@ -915,13 +918,15 @@ class Analysis {
                 throw std::invalid_argument("/options/gain_measure: must be total or beyond_noise");
             gain_beyond_noise_ = measure == "beyond_noise";
             const std::string cmeasure = o.value("condition_gain_measure", std::string("peak_change"));
-            if (cmeasure != "peak_change" && cmeasure != "curve_change" && cmeasure != "curve")
-                throw std::invalid_argument(
-                    "/options/condition_gain_measure: must be peak_change, curve_change or curve");
-            condition_gain_measure_name_ = cmeasure;
-            condition_gain_measure_ = cmeasure == "peak_change"    ? ConditionGainMeasure::PeakChange
-                                      : cmeasure == "curve_change" ? ConditionGainMeasure::CurveChange
-                                                                   : ConditionGainMeasure::Curve;
+            const auto* named = std::find(condition_gain_measure_names_.begin(),
+                                          condition_gain_measure_names_.end(), cmeasure);
+            if (named == condition_gain_measure_names_.end())
+                throw std::invalid_argument(std::string("/options/condition_gain_measure: must be ") +
+                                            condition_gain_measure_names_[0] + ", " +
+                                            condition_gain_measure_names_[1] + " or " +
+                                            condition_gain_measure_names_[2]);
+            condition_gain_measure_ =
+                static_cast<ConditionGainMeasure>(named - condition_gain_measure_names_.begin());
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             const std::string method = o.value("fit_method", std::string("levenberg-marquardt"));
@@ -1223,7 +1228,8 @@ class Analysis {
                 {"false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates},
                 {"min_gain", min_gain_},
                 {"gain_measure", gain_beyond_noise_ ? "beyond_noise" : "total"},
-                {"condition_gain_measure", condition_gain_measure_name_},
+                {"condition_gain_measure",
+                 condition_gain_measure_names_[static_cast<std::size_t>(condition_gain_measure_)]},
                 {"keep_rule",
                  std::string("held-out error (leave one condition out, the reference condition never held "
                              "out)") +

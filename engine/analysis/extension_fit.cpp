@@ -453,6 +453,12 @@ struct FoldSums {
     int folds = 0;
     ChangeSums peak_change, curve_change;
 };
+void record(ChangeSums& sum, double before, double after, double noise) {
+    ++sum.tests;
+    sum.sse_before += before * before;
+    sum.sse_after += after * after;
+    sum.noise_ss += noise;
+}
 void add_to(ChangeSums& sum, const ChangeSums& c) {
     sum.tests += c.tests;
     sum.sse_before += c.sse_before;
@@ -613,17 +619,11 @@ HeldOut leave_one_condition_out(const FitSetup& s, const Extension& x, const Fit
             const double anchor_share = 1.0 + 1.0 / static_cast<double>(a->second.size());
             const double pb = baseline_cmp[t].peak_log_ratio - anchor_mean(a->second, false);
             const double pa = c.peak_log_ratio - anchor_mean(a->second, true);
-            ++f.peak_change.tests;
-            f.peak_change.sse_before += pb * pb;
-            f.peak_change.sse_after += pa * pa;
-            f.peak_change.noise_ss += s.peak_noise_variance * anchor_share;
+            record(f.peak_change, pb, pa, s.peak_noise_variance * anchor_share);
             const double cb = curve_change_error(baseline_cmp[t], anchor_comparisons(a->second, false));
             const double ca = curve_change_error(c, anchor_comparisons(a->second, true));
             if (cb < 0 || ca < 0) continue;
-            ++f.curve_change.tests;
-            f.curve_change.sse_before += cb * cb;
-            f.curve_change.sse_after += ca * ca;
-            f.curve_change.noise_ss += noise * anchor_share;
+            record(f.curve_change, cb, ca, noise * anchor_share);
         }
         h.fold_list.push_back(f);
         const double k = static_cast<double>(held.size());
