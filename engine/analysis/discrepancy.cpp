@@ -856,6 +856,7 @@ class Analysis {
     static constexpr std::array<const char*, 3> condition_gain_measure_names_{"peak_change", "curve_change",
                                                                               "curve"};
     ConditionGainMeasure condition_gain_measure_ = ConditionGainMeasure::PeakChange;
+    bool mass_follows_bond_stiffness_ = true;  // options.mass_follows_bond_stiffness
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
     FitMethod fit_method_ = FitMethod::LevenbergMarquardt;
@@ -927,6 +928,7 @@ class Analysis {
                                             condition_gain_measure_names_[2]);
             condition_gain_measure_ =
                 static_cast<ConditionGainMeasure>(named - condition_gain_measure_names_.begin());
+            mass_follows_bond_stiffness_ = o.value("mass_follows_bond_stiffness", true);
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
             max_iterations_ = static_cast<int>(option(o, "max_fit_iterations", 8));
             const std::string method = o.value("fit_method", std::string("levenberg-marquardt"));
@@ -1118,6 +1120,7 @@ class Analysis {
 
     ExtensionContext extension_context(TestSimulator& sim) {
         ExtensionContext ctx;
+        ctx.mass_follows_bond_stiffness = mass_follows_bond_stiffness_;
         const ConditionGroup& ref = data_.groups[data_.reference_group];
         const SimulatedTest s = sim.simulate(data_, ref, baseline_, "discrepancy baseline @ " + ref.key);
         const json& spec = s.summary.at("specimen");

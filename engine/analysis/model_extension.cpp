@@ -206,9 +206,13 @@ json apply_extensions(json p, const std::vector<AppliedExtension>& extensions, c
                                    std::pair{rate, "rate-dependent"}, std::pair{aniso, "anisotropic"}})
         if (on) law += (law.empty() ? "" : "+") + std::string(name);
     p["bond_law"] = law.empty() ? "cohesive-brittle" : law;
-    if (level != 1.0)
+    if (ctx.mass_follows_bond_stiffness) p["mass_follows_bond_stiffness"] = true;
+    if (level != 1.0) {
         for (const char* k : {"particle_modulus_Pa", "normal_cohesion_Pa", "shear_cohesion_Pa"})
             p[k] = p.value(k, 0.0) * level;
+        if (ctx.mass_follows_bond_stiffness && p.contains("density_kg_m3"))
+            p["density_kg_m3"] = p["density_kg_m3"].get<double>() * level;
+    }
     return p;
 }
 

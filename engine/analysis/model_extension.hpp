@@ -67,6 +67,9 @@ struct ExtensionContext {
     bool necking = false;
     double yield_drop_strain = 0;  // the bond's drop span [-, of rA + rB], from the measured drop
     double draw_start = 1;         // the fit's start for draw_fraction
+    // The runs' masses follow the bond stiffness scale (the conditions' factor, and the level through
+    // density_kg_m3), so a scaled model runs as the unscaled one with its forces scaled.
+    bool mass_follows_bond_stiffness = true;
 };
 
 // The extension for an effect, with its parameters' bounds and a start value from the evidence

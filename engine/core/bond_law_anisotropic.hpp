@@ -92,6 +92,13 @@ struct AnisotropicLaw : Base {
                                  1.0 + m.anisotropy_stiffness * c2};  // 1 + a cos 2theta
         return Base::constants(scaled_bond_material(m, f), ra, rb, initial_direction);
     }
+    // The specimen form scales every bond of a test alike; the bond form, each by its own direction.
+    static double own_uniform_stiffness_factor(const Material& m) {
+        const double own = m.anisotropy_form == AnisotropyForm::Specimen
+                               ? 1.0 + m.anisotropy_stiffness * pulling_axis_cos2(m.conditions)
+                               : 1.0;
+        return own * uniform_stiffness_factor<Base>(m);
+    }
 };
 
 inline constexpr char kAnisotropicName[] = "anisotropic";

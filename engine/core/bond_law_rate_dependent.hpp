@@ -131,6 +131,17 @@ inline std::vector<ParameterDeclaration> rate_dependent_parameters() {
     };
 }
 
+// The one factor a law's conditions apply to every bond's stiffness (1 where they apply none, or one per
+// bond); the spheres' masses take it where mass_follows_bond_stiffness is set
+// (engine/core/simulation_impl.hpp).
+template <class Law>
+double uniform_stiffness_factor(const Material& m) {
+    if constexpr (requires { Law::own_uniform_stiffness_factor(m); })
+        return Law::own_uniform_stiffness_factor(m);
+    else
+        return 1.0;
+}
+
 template <class Base, const char* Name>
 struct RateDependentLaw : Base {
     static constexpr const char* name = Name;
@@ -141,6 +152,9 @@ struct RateDependentLaw : Base {
                                               const Vec3& initial_direction) {
         return Base::constants(scaled_bond_material(m, rate_temperature_factors(m)), ra, rb,
                                initial_direction);
+    }
+    static double own_uniform_stiffness_factor(const Material& m) {
+        return rate_temperature_factors(m).stiffness * uniform_stiffness_factor<Base>(m);
     }
 };
 

@@ -57,6 +57,7 @@ struct Material {
     bool moment_transfer = false;        // rolling/twisting moments carried by bonds
     double rolling_stiffness_beta = 0;   // beta_r in eq. 9
     double twisting_stiffness_beta = 0;  // same form for twisting
+    bool mass_follows_bond_stiffness = false;  // masses x the one stiffness factor a test's conditions apply
 
     // Model extensions (docs/model.md, Bond laws); each default leaves the paper's law unchanged.
     // elastoplastic (bond_law_elastoplastic.hpp):

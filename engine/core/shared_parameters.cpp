@@ -92,6 +92,16 @@ const std::vector<ParameterDeclaration>& shared_parameters() {
          .default_value = 0.0,
          .range = {at_least(0), at_most(1e6)},
          .store = field(&Material::twisting_stiffness_beta)},
+        {.name = "mass_follows_bond_stiffness",
+         .type = Type::Boolean,
+         .description =
+             "Where a test's conditions scale every bond's stiffness by one factor k (rate-dependent; "
+             "anisotropic in its specimen form), scale every sphere's mass by k too: the time step and the "
+             "inertia at the numerical speed stay the unscaled model's, so the run is the unscaled run with "
+             "its stiffness-borne forces x k. false: masses from density_kg_m3 alone. No effect on other "
+             "laws.",
+         .default_value = false,
+         .store = field(&Material::mass_follows_bond_stiffness)},
     };
     return declarations;
 }

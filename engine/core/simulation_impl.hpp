@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "engine/core/bond_law_rate_dependent.hpp"
 #include "engine/core/bonded_model.hpp"
 #include "engine/core/simulation.hpp"
 
@@ -16,13 +17,17 @@ class SimulationImpl final : public Simulation {
         const std::size_t n = s.size();
         auto& p = model_.particles();
         p.resize(n, Rotations);
+        // Masses x the conditions' stiffness factor keep the run's dynamics the unscaled model's
+        // (material.hpp).
+        const double mass_factor = m.mass_follows_bond_stiffness ? uniform_stiffness_factor<Law>(m) : 1.0;
         for (std::size_t i = 0; i < n; ++i) {
             p.x[i] = p.x0[i] = s.x[i];
             p.y[i] = p.y0[i] = s.y[i];
             p.z[i] = p.z0[i] = s.z[i];
             const double r = s.radius[i];
             p.radius[i] = r;
-            const double mass = m.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r * o.mass_scaling;
+            const double mass =
+                m.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r * o.mass_scaling * mass_factor;
             p.mass[i] = mass;
             p.inv_mass[i] = 1.0 / mass;
             p.inv_inertia[i] = 1.0 / (0.4 * mass * r * r);
