@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -101,16 +102,19 @@ TEST(MassFollowsBondStiffness, ARateScaledDynamicRunIsTheReferenceRunWithItsForc
     const double peak_ref = *std::max_element(reference.force_N.begin(), reference.force_N.end());
     const double peak_fast = *std::max_element(fast.force_N.begin(), fast.force_N.end());
     EXPECT_NEAR(peak_fast / peak_ref, k, 1e-6 * k);
-    EXPECT_LT(departure_from_scaled_copy(reference, fast, k), 1e-4);
+    const double departure = departure_from_scaled_copy(reference, fast, k);
+    std::printf("masses x k: departure from the scaled copy %.2e of the peak\n", departure);
+    EXPECT_LT(departure, 1e-7);  // round-off
 }
 
 TEST(MassFollowsBondStiffness, WithUnscaledMassesTheSameRunChangesItsInertiaAndDepartsFromTheCopy) {
     const double k = std::pow(100.0, kRateExponent);
     const Curve reference = run(strip_job(50, false));
     const Curve fast = run(strip_job(5000, false));
-    // The stiffer lattice's waves outrun the same grip speed: a different dynamic path (here about 1 % of the
-    // peak, 2 % before it).
-    EXPECT_GT(departure_from_scaled_copy(reference, fast, k), 1e-3);
+    // The stiffer lattice's waves outrun the same grip speed: a different dynamic path.
+    const double departure = departure_from_scaled_copy(reference, fast, k);
+    std::printf("unscaled masses: departure from the scaled copy %.2e of the peak\n", departure);
+    EXPECT_GT(departure, 1e-3);
 }
 
 TEST(MassFollowsBondStiffness, TheFactorIsTheConditionsUniformStiffnessScale) {
