@@ -1,6 +1,7 @@
 // The discrepancy analysis does not fail when its baseline calibration misses its 1 % tolerance by a little
 // (a noisy DEM objective can): it goes on from the calibration's best point and says so in the report. A
 // best point far from the targets is no baseline, and the analysis still fails, naming the calibration.
+#include <algorithm>
 #include <functional>
 #include <string>
 
@@ -44,9 +45,14 @@ analysis::CurveRunner calibration_changed(std::function<double(double, const jso
 }  // namespace
 
 TEST(DiscrepancyBaseline, ACalibrationThatMissesItsToleranceByALittleKeepsItsBestPointAndGoesOn) {
-    // Every calibration run reads 2 % high or low (by the job), so no run lands within 1 % of the target.
-    const auto noisy = calibration_changed([](double y, const json& job) {
-        return y * (std::hash<std::string>{}(job["parameters"].dump()) % 2 ? 1.02 : 0.98);
+    // Every calibration run reads at least 2 % off the target (a reading nearer is pushed out to 2 %), so no
+    // run lands within 1 % of it; the target is what an unchanged analysis calibrates to.
+    const double target =
+        analyse(one_condition_dataset(), calibration_changed([](double y, const json&) { return y; }))
+            .result["baseline"]["source"]["final"]["yield_strength_kN_per_m"]["target"]
+            .get<double>();
+    const auto noisy = calibration_changed([target](double y, const json&) {
+        return y < target ? std::min(y, 0.98 * target) : std::max(y, 1.02 * target);
     });
     analysis::DiscrepancyOutcome d;
     ASSERT_NO_THROW(d = analyse(one_condition_dataset(), noisy));
