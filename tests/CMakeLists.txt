@@ -48,8 +48,8 @@ if(TARGET gmdemd AND TARGET gmdem)
     ENVIRONMENT "GMDEMD=$<TARGET_FILE:gmdemd>;GMDEM_CLI=$<TARGET_FILE:gmdem>;PYTHONPATH=${PROJECT_SOURCE_DIR}/client")
 endif()
 
-# make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 6 min on 2
-# cores) and of the Eyring family, whose yield drop the bilinear bond cannot follow (about 40 min), each held
+# make validate: the whole discrepancy analysis over 50 datasets of the Johnson-Cook family (about 4 min on 2
+# cores) and of the Eyring family, whose yield drop the bilinear bond cannot follow (about 22 min), each held
 # to its bars: false naming, power, interval coverage (docs/discrepancy.md).
 if(TARGET gmdem)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
