@@ -4,7 +4,9 @@
 // scatter and point noise, on the reduced strip. The fast subset of tests/validate/discrepancy_power.py
 // (docs/discrepancy.md, "End to end on the three families"): seeds 1 and 2 of each case, and the Eyring
 // family's XMD dataset of seed 3, whose yield drop the bilinear bond cannot follow, so the anisotropy is
-// kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"). Each
+// kept only when its gain is judged on the peak change (docs/discrepancy.md, "The gain measure"), and its
+// rate dataset of seed 1, whose curve change error the rate extension raised while its runs' masses did not
+// follow the bond stiffness (docs/discrepancy.md, "Scaled models and inertia"). Each
 // hidden condition effect is named alone among the condition effects and kept, its held-out curve change
 // error falls by at least a fifth beyond the noise, and its fitted size's 95 % interval holds the size the
 // generator's noise-free peak factors project onto the extension's form (tests/synthetic/projected_size.hpp);
@@ -108,8 +110,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 INSTANTIATE_TEST_SUITE_P(
     EyringNecking, DiscrepancyIndependentLawCase,
-    ::testing::Values(std::make_tuple(Family::EyringNecking,
-                                      Case{"xmd", {.xmd = -0.10}, "anisotropy", kThreeSpeeds}, 3u)),
+    ::testing::Values(
+        std::make_tuple(Family::EyringNecking, Case{"xmd", {.xmd = -0.10}, "anisotropy", kThreeSpeeds}, 3u),
+        std::make_tuple(Family::EyringNecking,
+                        Case{"rate", {.rate_per_decade = 0.05}, "rate_dependence", kSevenSpeeds}, 1u)),
     [](const auto& info) {
         return std::string(std::get<1>(info.param).name) + "_seed" + std::to_string(std::get<2>(info.param));
     });
