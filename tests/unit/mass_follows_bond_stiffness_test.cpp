@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/analysis/curve_features.hpp"
 #include "engine/analysis/model_extension.hpp"
 #include "engine/core/bond_law_anisotropic.hpp"
 #include "engine/io/job_runner.hpp"
@@ -54,9 +55,7 @@ nlohmann::json strip_job(double physical_speed_mm_min, bool mass_follows) {
             {"numerics", {{"threads", 1}}}};
 }
 
-struct Curve {
-    std::vector<double> strain, force_N;
-};
+using gmdem::analysis::Curve;  // x: strain, y: force [N]
 Curve run(const nlohmann::json& job) {
     gmdem::io::RunContext ctx;
     ctx.threads = 1;
@@ -67,27 +66,19 @@ Curve run(const nlohmann::json& job) {
     };
     Curve c;
     for (const auto& row : out.curve["rows"]) {
-        c.strain.push_back(row[col("strain")].get<double>());
-        c.force_N.push_back(row[col("force_N")].get<double>());
+        c.x.push_back(row[col("strain")].get<double>());
+        c.y.push_back(row[col("force_N")].get<double>());
     }
     return c;
 }
-double force_at(const Curve& c, double e) {
-    const auto it = std::lower_bound(c.strain.begin(), c.strain.end(), e);
-    if (it == c.strain.begin()) return c.force_N.front();
-    if (it == c.strain.end()) return c.force_N.back();
-    const std::size_t i = static_cast<std::size_t>(it - c.strain.begin());
-    const double t = (e - c.strain[i - 1]) / (c.strain[i] - c.strain[i - 1]);
-    return c.force_N[i - 1] + t * (c.force_N[i] - c.force_N[i - 1]);
-}
 // RMS over 60 strains of the common range of (scaled / k - reference), over the reference's peak.
 double departure_from_scaled_copy(const Curve& reference, const Curve& scaled, double k) {
-    const double top = std::min(reference.strain.back(), scaled.strain.back());
-    const double peak = *std::max_element(reference.force_N.begin(), reference.force_N.end());
+    const double top = std::min(reference.x_end(), scaled.x_end());
+    const double peak = *std::max_element(reference.y.begin(), reference.y.end());
     double ss = 0;
     for (int i = 1; i <= 60; ++i) {
         const double e = top * i / 60.0;
-        const double d = force_at(scaled, e) / k - force_at(reference, e);
+        const double d = scaled.at(e, false) / k - reference.at(e, false);
         ss += d * d;
     }
     return std::sqrt(ss / 60.0) / peak;
@@ -99,8 +90,8 @@ TEST(MassFollowsBondStiffness, ARateScaledDynamicRunIsTheReferenceRunWithItsForc
     const double k = std::pow(100.0, kRateExponent);  // two decades above the reference rate
     const Curve reference = run(strip_job(50, true));
     const Curve fast = run(strip_job(5000, true));
-    const double peak_ref = *std::max_element(reference.force_N.begin(), reference.force_N.end());
-    const double peak_fast = *std::max_element(fast.force_N.begin(), fast.force_N.end());
+    const double peak_ref = *std::max_element(reference.y.begin(), reference.y.end());
+    const double peak_fast = *std::max_element(fast.y.begin(), fast.y.end());
     EXPECT_NEAR(peak_fast / peak_ref, k, 1e-6 * k);
     const double departure = departure_from_scaled_copy(reference, fast, k);
     std::printf("masses x k: departure from the scaled copy %.2e of the peak\n", departure);
