@@ -20,6 +20,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "engine/core/bond_law_cohesive_brittle.hpp"
@@ -133,13 +134,23 @@ GMDEM_AVX512 inline void rotate8(Vec8& v, const Vec8& axis) {
 }
 
 // YADE cundallDamping2nd as integrate_sphere (leapfrog_integrator.hpp): a (1 - lambda sign(a (v + (0.5 dt)
-// a))).
-GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, __m512d half_dt, __m512d lambda) {
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-    const __m512d s = _mm512_mul_pd(acc, _mm512_add_pd(v, _mm512_mul_pd(half_dt, acc)));
-    __m512d sign = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(s, zero, _CMP_GT_OQ), one);
-    sign = _mm512_mask_mov_pd(sign, _mm512_cmp_pd_mask(s, zero, _CMP_LT_OQ), _mm512_set1_pd(-1.0));
-    return _mm512_mul_pd(acc, _mm512_sub_pd(one, _mm512_mul_pd(lambda, sign)));
+// a))). lambda sign is exact (lambda, -lambda or 0), so the factor is one of three numbers made once
+// (Damping8): 1 - lambda, 1 + lambda, or 1 where the sign is 0 or NaN.
+struct Damping8 {
+    __m512d half_dt, pulled, pushed;  // 0.5 dt; 1 - lambda (sign +1); 1 - (-lambda) (sign -1)
+};
+GMDEM_AVX512 inline Damping8 damping8(double dt, double lambda) {
+    const __m512d one = _mm512_set1_pd(1.0), l = _mm512_set1_pd(lambda);
+    return {_mm512_set1_pd(0.5 * dt), _mm512_sub_pd(one, _mm512_mul_pd(l, one)),
+            _mm512_sub_pd(one, _mm512_mul_pd(l, _mm512_set1_pd(-1.0)))};
+}
+GMDEM_AVX512 inline __m512d damp8(__m512d acc, __m512d v, const Damping8& d) {
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d s = _mm512_mul_pd(acc, _mm512_add_pd(v, _mm512_mul_pd(d.half_dt, acc)));
+    __m512d factor =
+        _mm512_mask_mov_pd(_mm512_set1_pd(1.0), _mm512_cmp_pd_mask(s, zero, _CMP_GT_OQ), d.pulled);
+    factor = _mm512_mask_mov_pd(factor, _mm512_cmp_pd_mask(s, zero, _CMP_LT_OQ), d.pushed);
+    return _mm512_mul_pd(acc, factor);
 }
 
 template <class T>
@@ -298,11 +309,15 @@ GMDEM_AVX512 inline Constants8 constants8(const typename K::Constants* c, bool u
     return r;
 }
 
-// The moment law's stiffnesses and strengths on 8 lanes, as constants8.
+// The moment law's stiffnesses times dt and squared strengths on 8 lanes, as constants8: the same products
+// as the scalar law forms (CohesiveBrittleLaw::compute), made once per sweep when the constants are uniform.
+// rolling, twisting: the lanes whose strength is checked (> 0); calm_sq: a quarter of the smaller checked
+// strength's square (+inf where neither is).
 struct Moments8 {
-    __m512d kr, ktw, mr_max, mt_max;
+    __m512d kr_dt, ktw_dt, mr_sq, mt_sq, calm_sq;
+    __mmask8 rolling, twisting;
 };
-GMDEM_AVX512 inline Moments8 moments8(const MomentConstants* c, bool uniform) {
+GMDEM_AVX512 inline Moments8 moments8(const MomentConstants* c, bool uniform, __m512d dt) {
     using C = MomentConstants;
     const double* base = reinterpret_cast<const double*>(c);
     const __m512i stride = _mm512_mullo_epi64(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7),
@@ -310,8 +325,23 @@ GMDEM_AVX512 inline Moments8 moments8(const MomentConstants* c, bool uniform) {
     auto field = [&](std::size_t offset) GMDEM_AVX512 {
         return uniform ? _mm512_set1_pd(base[offset / 8]) : _mm512_i64gather_pd(stride, base + offset / 8, 8);
     };
-    return {field(offsetof(C, kr)), field(offsetof(C, ktw)), field(offsetof(C, mr_max)),
-            field(offsetof(C, mt_max))};
+    const __m512d mr = field(offsetof(C, mr_max)), mt = field(offsetof(C, mt_max)),
+                  zero = _mm512_setzero_pd();
+    Moments8 m;
+    m.kr_dt = _mm512_mul_pd(field(offsetof(C, kr)), dt);
+    m.ktw_dt = _mm512_mul_pd(field(offsetof(C, ktw)), dt);
+    m.mr_sq = _mm512_mul_pd(mr, mr);
+    m.mt_sq = _mm512_mul_pd(mt, mt);
+    m.rolling = _mm512_cmp_pd_mask(mr, zero, _CMP_GT_OQ);
+    m.twisting = _mm512_cmp_pd_mask(mt, zero, _CMP_GT_OQ);
+    const __m512d quarter = _mm512_set1_pd(0.25);
+    __m512d calm = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+    calm = _mm512_mask_mul_pd(calm, m.rolling, m.mr_sq, quarter);
+    calm = _mm512_mask_min_pd(calm, m.twisting, calm, _mm512_mul_pd(m.mt_sq, quarter));
+    // Below 2^-900 the rounding argument of the sweep's bound no longer holds (subnormals): check every lane.
+    m.calm_sq =
+        _mm512_mask_mov_pd(calm, _mm512_cmp_pd_mask(calm, _mm512_set1_pd(0x1p-900), _CMP_LT_OQ), zero);
+    return m;
 }
 
 // c0 + c1 t on 8 lanes.
@@ -398,7 +428,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
     Constants8 uniform_c8{};
     if constexpr (Uniform) uniform_c8 = constants8<K>(cst, true);
     Moments8 uniform_m8{};
-    if constexpr (Uniform && K::kMoments) uniform_m8 = moments8(cst, true);
+    if constexpr (Uniform && K::kMoments) uniform_m8 = moments8(cst, true, dt);
 
     // Slots ci * S + r for the G pairs (ci[g], r[g]) of list entry and slot.
     auto slots = [&]<int G>(const std::size_t(&ci)[G], const std::size_t(&r)[G]) GMDEM_AVX512 {
@@ -458,7 +488,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         Constants8 slot_c8[Uniform ? 1 : G];
         if constexpr (!Uniform) GMDEM_EACH slot_c8[g] = constants8<K>(cst + slot0[g], false);
         Moments8 slot_m8[Uniform || !K::kMoments ? 1 : G];
-        if constexpr (!Uniform && K::kMoments) GMDEM_EACH slot_m8[g] = moments8(cst + slot0[g], false);
+        if constexpr (!Uniform && K::kMoments) GMDEM_EACH slot_m8[g] = moments8(cst + slot0[g], false, dt);
         auto m8 = [&](int g) GMDEM_AVX512 -> const Moments8& {
             if constexpr (Uniform || !K::kMoments)
                 return uniform_m8;
@@ -490,9 +520,8 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                                        : _mm512_add_pd(_mm512_maskz_loadu_pd(live[g], prad + i0[g]),
                                                        load_lanes(prad, b[g]));
         }
-        // With rotations: each sphere's radius and angular velocity.
+        // With rotations: each sphere's radius.
         __m512d ra[Rot ? G : 1], rb[Rot ? G : 1];
-        Vec8 wa[Rot ? G : 1], wb[Rot ? G : 1];
         if constexpr (Rot) {
             GMDEM_EACH {
                 if (a.uniform_radius) {
@@ -501,10 +530,6 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     ra[g] = _mm512_maskz_loadu_pd(live[g], prad + i0[g]);
                     rb[g] = load_lanes(prad, b[g]);
                 }
-                wa[g] = {_mm512_maskz_loadu_pd(live[g], a.wx + i0[g]),
-                         _mm512_maskz_loadu_pd(live[g], a.wy + i0[g]),
-                         _mm512_maskz_loadu_pd(live[g], a.wz + i0[g])};
-                wb[g] = {load_lanes(a.wx, b[g]), load_lanes(a.wy, b[g]), load_lanes(a.wz, b[g])};
             }
         }
         GMDEM_EACH dist[g] = _mm512_sqrt_pd(dot8(d[g], d[g]));
@@ -530,17 +555,33 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                      _mm512_mul_pd(dv[g].z, alpha)};
         }
         // With rotations, the spheres' spin at their lever arms: rA, rB along +-n (avoidGranularRatcheting),
-        // else the contact point's (r - un/2); then the spin of the tangent plane about n.
-        Vec8 twist[Rot ? G : 1];
+        // else the contact point's (r - un/2); then the spin of the tangent plane about n, and with moments
+        // the relative spin. The spins are loaded here and used up at once: x86 GCC keeps the source order,
+        // and spins live across the frame would spill.
+        Vec8 twist[Rot ? G : 1], rel_w[K::kMoments ? G : 1];
+        Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
         if constexpr (Rot) {
+            Vec8 wa[G], wb[G];
+            GMDEM_EACH {
+                wa[g] = {_mm512_maskz_loadu_pd(live[g], a.wx + i0[g]),
+                         _mm512_maskz_loadu_pd(live[g], a.wy + i0[g]),
+                         _mm512_maskz_loadu_pd(live[g], a.wz + i0[g])};
+                wb[g] = {load_lanes(a.wx, b[g]), load_lanes(a.wy, b[g]), load_lanes(a.wz, b[g])};
+            }
             GMDEM_EACH {
                 const __m512d lever_a = ratchet ? ra[g] : _mm512_sub_pd(ra[g], _mm512_mul_pd(half, un[g]));
                 const __m512d lever_b = ratchet ? rb[g] : _mm512_sub_pd(rb[g], _mm512_mul_pd(half, un[g]));
-                const __m512d neg_b = _mm512_xor_pd(lever_b, sign_bit);
                 const Vec8 arm_a = {_mm512_mul_pd(n8[g].x, lever_a), _mm512_mul_pd(n8[g].y, lever_a),
                                     _mm512_mul_pd(n8[g].z, lever_a)};
-                const Vec8 arm_b = {_mm512_mul_pd(n8[g].x, neg_b), _mm512_mul_pd(n8[g].y, neg_b),
-                                    _mm512_mul_pd(n8[g].z, neg_b)};
+                // n (-lever_b); with equal spheres exactly -arm_a (a product's rounding is symmetric in
+                // sign).
+                Vec8 arm_b = {_mm512_xor_pd(arm_a.x, sign_bit), _mm512_xor_pd(arm_a.y, sign_bit),
+                              _mm512_xor_pd(arm_a.z, sign_bit)};
+                if (!a.uniform_radius) {
+                    const __m512d neg_b = _mm512_xor_pd(lever_b, sign_bit);
+                    arm_b = {_mm512_mul_pd(n8[g].x, neg_b), _mm512_mul_pd(n8[g].y, neg_b),
+                             _mm512_mul_pd(n8[g].z, neg_b)};
+                }
                 const Vec8 spin_b = cross8(wb[g], arm_b), spin_a = cross8(wa[g], arm_a);
                 rv[g] = {_mm512_sub_pd(_mm512_add_pd(rv[g].x, spin_b.x), spin_a.x),
                          _mm512_sub_pd(_mm512_add_pd(rv[g].y, spin_b.y), spin_a.y),
@@ -553,7 +594,68 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 twist[g] = {_mm512_mul_pd(n8[g].x, spin), _mm512_mul_pd(n8[g].y, spin),
                             _mm512_mul_pd(n8[g].z, spin)};
             }
+            if constexpr (K::kMoments)
+                GMDEM_EACH rel_w[g] = {_mm512_sub_pd(wb[g].x, wa[g].x), _mm512_sub_pd(wb[g].y, wa[g].y),
+                                       _mm512_sub_pd(wb[g].z, wa[g].z)};
         }
+        // The bond moment (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the current plane as
+        // the shear force, then minus the relative spin's bending and twisting parts times Kr dt, Ktw dt. It
+        // is done here, where the relative spin is made, so that only the moment stays live to the torques.
+        Vec8 mom[K::kMoments ? G : 1];
+        __mmask8 moment_breaks[K::kMoments ? G : 1];
+        if constexpr (K::kMoments) {
+            static_assert(Rot, "moments need rotations");
+            GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
+            GMDEM_EACH {
+                const std::size_t v = v0[g];
+                mom[g] = {_mm512_load_pd(a.moment + v), _mm512_load_pd(a.moment + v + 8),
+                          _mm512_load_pd(a.moment + v + 16)};
+                rotate8(mom[g], tilt[g]);
+                rotate8(mom[g], twist[g]);
+                const __m512d along = dot8(n8[g], rel_w[g]);
+                const Vec8 w_twist = {_mm512_mul_pd(n8[g].x, along), _mm512_mul_pd(n8[g].y, along),
+                                      _mm512_mul_pd(n8[g].z, along)};
+                const Vec8 w_bend = {_mm512_sub_pd(rel_w[g].x, w_twist.x),
+                                     _mm512_sub_pd(rel_w[g].y, w_twist.y),
+                                     _mm512_sub_pd(rel_w[g].z, w_twist.z)};
+                const Moments8& k = m8(g);
+                mom[g] = {_mm512_sub_pd(mom[g].x, _mm512_add_pd(_mm512_mul_pd(w_bend.x, k.kr_dt),
+                                                                _mm512_mul_pd(w_twist.x, k.ktw_dt))),
+                          _mm512_sub_pd(mom[g].y, _mm512_add_pd(_mm512_mul_pd(w_bend.y, k.kr_dt),
+                                                                _mm512_mul_pd(w_twist.y, k.ktw_dt))),
+                          _mm512_sub_pd(mom[g].z, _mm512_add_pd(_mm512_mul_pd(w_bend.z, k.kr_dt),
+                                                                _mm512_mul_pd(w_twist.z, k.ktw_dt)))};
+            }
+            // Its bending part (across n) or its twisting part (along n) past its strength breaks the bond.
+            // Each part's square is at most |M|^2 (1 + 1e-14), so lanes with |M|^2 at most a quarter of the
+            // smaller strength's square cannot break: the parts are computed only where a lane can.
+            GMDEM_EACH {
+                const Moments8& k = m8(g);
+                const __mmask8 near = static_cast<__mmask8>(
+                    b[g].valid & ~_mm512_cmp_pd_mask(dot8(mom[g], mom[g]), k.calm_sq, _CMP_LE_OQ));
+                moment_breaks[g] = 0;
+                if (near) {
+                    const __m512d tw = dot8(n8[g], mom[g]);  // twist_of, bending_of
+                    const Vec8 bend = {_mm512_sub_pd(mom[g].x, _mm512_mul_pd(n8[g].x, tw)),
+                                       _mm512_sub_pd(mom[g].y, _mm512_mul_pd(n8[g].y, tw)),
+                                       _mm512_sub_pd(mom[g].z, _mm512_mul_pd(n8[g].z, tw))};
+                    const __mmask8 rolling =
+                        k.rolling & _mm512_cmp_pd_mask(dot8(bend, bend), k.mr_sq, _CMP_GT_OQ);
+                    const __mmask8 twisting =
+                        k.twisting & _mm512_cmp_pd_mask(_mm512_mul_pd(tw, tw), k.mt_sq, _CMP_GT_OQ);
+                    moment_breaks[g] = static_cast<__mmask8>(rolling | twisting);
+                }
+            }
+        }
+        // Shear history: rotate into the current plane (the increment is added below), while the
+        // plane's turn is at hand.
+        Vec8 s[G];
+        __m512d fs2[G];
+        GMDEM_EACH s[g] = {_mm512_load_pd(shear + v0[g]), _mm512_load_pd(shear + v0[g] + 8),
+                           _mm512_load_pd(shear + v0[g] + 16)};
+        if constexpr (!K::kMoments) GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
+        GMDEM_EACH rotate8(s[g], tilt[g]);
+        if constexpr (Rot) GMDEM_EACH rotate8(s[g], twist[g]);
         GMDEM_EACH {
             const __m512d ndv = dot8(n8[g], rv[g]);
             dus[g] = {_mm512_mul_pd(_mm512_sub_pd(rv[g].x, _mm512_mul_pd(n8[g].x, ndv)), dt),
@@ -569,15 +671,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                 _mm_cmpeq_epi8_mask(st, _mm_set1_epi8(static_cast<char>(BondStatus::Separated))) &
                 b[g].valid);
         }
-        // Shear history: rotate into the current plane, add the increment (eq. 3).
-        Vec8 s[G];
-        __m512d fs2[G];
-        GMDEM_EACH s[g] = {_mm512_load_pd(shear + v0[g]), _mm512_load_pd(shear + v0[g] + 8),
-                           _mm512_load_pd(shear + v0[g] + 16)};
-        Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
-        GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
-        GMDEM_EACH rotate8(s[g], tilt[g]);
-        if constexpr (Rot) GMDEM_EACH rotate8(s[g], twist[g]);
+        // Shear history: add the increment (eq. 3).
         GMDEM_EACH {
             const __m512d ks = c8(g).ks;
             s[g] = {_mm512_sub_pd(s[g].x, _mm512_mul_pd(dus[g].x, ks)),
@@ -585,47 +679,6 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
                     _mm512_sub_pd(s[g].z, _mm512_mul_pd(dus[g].z, ks))};
         }
         GMDEM_EACH fs2[g] = dot8(s[g], s[g]);
-        // The bond moment (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the current plane as
-        // the shear force, then minus the relative spin's bending and twisting parts times Kr dt, Ktw dt. Its
-        // bending part (across n) or its twisting part (along n) past its strength breaks the bond.
-        Vec8 mom[K::kMoments ? G : 1];
-        __mmask8 moment_breaks[K::kMoments ? G : 1];
-        if constexpr (K::kMoments) {
-            static_assert(Rot, "moments need rotations");
-            GMDEM_EACH {
-                const std::size_t v = v0[g];
-                mom[g] = {_mm512_load_pd(a.moment + v), _mm512_load_pd(a.moment + v + 8),
-                          _mm512_load_pd(a.moment + v + 16)};
-                rotate8(mom[g], tilt[g]);
-                rotate8(mom[g], twist[g]);
-                const Vec8 rel_w = {_mm512_sub_pd(wb[g].x, wa[g].x), _mm512_sub_pd(wb[g].y, wa[g].y),
-                                    _mm512_sub_pd(wb[g].z, wa[g].z)};
-                const __m512d along = dot8(n8[g], rel_w);
-                const Vec8 w_twist = {_mm512_mul_pd(n8[g].x, along), _mm512_mul_pd(n8[g].y, along),
-                                      _mm512_mul_pd(n8[g].z, along)};
-                const Vec8 w_bend = {_mm512_sub_pd(rel_w.x, w_twist.x), _mm512_sub_pd(rel_w.y, w_twist.y),
-                                     _mm512_sub_pd(rel_w.z, w_twist.z)};
-                const Moments8& k = m8(g);
-                const __m512d kr_dt = _mm512_mul_pd(k.kr, dt), ktw_dt = _mm512_mul_pd(k.ktw, dt);
-                mom[g] = {_mm512_sub_pd(mom[g].x, _mm512_add_pd(_mm512_mul_pd(w_bend.x, kr_dt),
-                                                                _mm512_mul_pd(w_twist.x, ktw_dt))),
-                          _mm512_sub_pd(mom[g].y, _mm512_add_pd(_mm512_mul_pd(w_bend.y, kr_dt),
-                                                                _mm512_mul_pd(w_twist.y, ktw_dt))),
-                          _mm512_sub_pd(mom[g].z, _mm512_add_pd(_mm512_mul_pd(w_bend.z, kr_dt),
-                                                                _mm512_mul_pd(w_twist.z, ktw_dt)))};
-                const __m512d tw = dot8(n8[g], mom[g]);  // twist_of, bending_of
-                const Vec8 bend = {_mm512_sub_pd(mom[g].x, _mm512_mul_pd(n8[g].x, tw)),
-                                   _mm512_sub_pd(mom[g].y, _mm512_mul_pd(n8[g].y, tw)),
-                                   _mm512_sub_pd(mom[g].z, _mm512_mul_pd(n8[g].z, tw))};
-                const __mmask8 rolling =
-                    _mm512_cmp_pd_mask(k.mr_max, zero, _CMP_GT_OQ) &
-                    _mm512_cmp_pd_mask(dot8(bend, bend), _mm512_mul_pd(k.mr_max, k.mr_max), _CMP_GT_OQ);
-                const __mmask8 twisting =
-                    _mm512_cmp_pd_mask(k.mt_max, zero, _CMP_GT_OQ) &
-                    _mm512_cmp_pd_mask(_mm512_mul_pd(tw, tw), _mm512_mul_pd(k.mt_max, k.mt_max), _CMP_GT_OQ);
-                moment_breaks[g] = static_cast<__mmask8>(rolling | twisting);
-            }
-        }
         __m512d fn[G];      // normal force, > 0 in compression
         __mmask8 holds[G];  // intact before and after this step
         __m512d up_new[G];
@@ -887,12 +940,14 @@ GMDEM_AVX512 void elastoplastic_bond_sweep(const SlotBondArgs& a, const std::uin
 
 namespace {
 template <bool Rot>
-GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint32_t* chunks,
+GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& args, const std::uint32_t* chunks,
                                       std::size_t count, const double* own, const double* own_t,
                                       const std::uint32_t* own_entry, const std::uint32_t* back_entry) {
+    // A local copy: the stores below cannot alias it, so its pointers stay in registers across the loop.
+    const SumIntegrateArgs a = args;
     const __m512d dt = _mm512_set1_pd(a.dt), zero = _mm512_setzero_pd();
-    const __m512d half_dt = _mm512_set1_pd(0.5 * a.dt);  // 0.5 * dt * a parses as (0.5 * dt) * a
-    const __m512d lambda = _mm512_set1_pd(a.local_damping), c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
+    const __m512d c_visc = _mm512_set1_pd(a.viscous_damping_per_s);
+    const Damping8 damp = damping8(a.dt, a.local_damping);
     const bool damping = a.local_damping != 0;
     const std::size_t n = a.n, S = a.owned_slots, Q = a.back_slots;
     const double* f_back = a.f_back;  // read only: each bond rewrites its entry every step
@@ -978,7 +1033,7 @@ GMDEM_AVX512 double sum_and_integrate(const SumIntegrateArgs& a, const std::uint
         // v += a dt.
         auto advance = [&](__m512d& v, __m512d f, __m512d inv) GMDEM_AVX512 {
             __m512d acc = _mm512_sub_pd(_mm512_mul_pd(f, inv), _mm512_mul_pd(c_visc, v));
-            if (damping) acc = damp8(acc, v, half_dt, lambda);
+            if (damping) acc = damp8(acc, v, damp);
             v = _mm512_mask_add_pd(v, free, v, _mm512_mul_pd(acc, dt));
         };
         if (free) {
