@@ -27,8 +27,13 @@ struct Case {
     double twist_of_mt, bend_of_mr;  // the moment's parts, as fractions of the strengths
 };
 
-TEST(MomentBreakageSimd, BreaksExactlyTheBondsWhoseBendingOrTwistingPartExceedsItsStrength) {
+// uniform: one record of constants and radius[0] for every sphere (the lattices' case), or one record per
+// slot and each sphere's radius read (the sweep's other paths), with lane l's strengths scaled by 1 + l / 8.
+class MomentBreakageSimd : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MomentBreakageSimd, BreaksExactlyTheBondsWhoseBendingOrTwistingPartExceedsItsStrength) {
     if (!simd_kernels_supported()) GTEST_SKIP() << "no AVX-512 on this CPU";
+    const bool uniform = GetParam();
     Law::Constants c;
     c.kn = 1e6;
     c.ks = 1e6;
@@ -66,9 +71,15 @@ TEST(MomentBreakageSimd, BreaksExactlyTheBondsWhoseBendingOrTwistingPartExceedsI
     Lanes24 shear, moment, own, own_t;
     alignas(64) std::array<double, 48> f_back{}, t_back{};
     alignas(64) std::array<std::uint8_t, 8> status{};  // Bonded
+    std::array<Law::Constants, 8> per_slot;
     for (int l = 0; l < 8; ++l) {
-        moment.v[l] = cases[l].twist_of_mt * c.mt_max;     // along n
-        moment.v[8 + l] = cases[l].bend_of_mr * c.mr_max;  // across n
+        per_slot[l] = c;
+        if (!uniform) {
+            per_slot[l].mr_max *= 1 + l / 8.0;
+            per_slot[l].mt_max *= 1 + l / 8.0;
+        }
+        moment.v[l] = cases[l].twist_of_mt * per_slot[l].mt_max;     // along n
+        moment.v[8 + l] = cases[l].bend_of_mr * per_slot[l].mr_max;  // across n
         moment.v[16 + l] = 0.0;
     }
 
@@ -81,11 +92,11 @@ TEST(MomentBreakageSimd, BreaksExactlyTheBondsWhoseBendingOrTwistingPartExceedsI
     a.radius = radius.data();
     a.n = 16;
     a.owned_slots = 1;
-    a.uniform_radius = true;
+    a.uniform_radius = uniform;
     a.partner = partner.data();
     a.back_entry = back.data();
-    a.constants = &c;
-    a.uniform_constants = true;
+    a.constants = uniform ? static_cast<const void*>(&c) : static_cast<const void*>(per_slot.data());
+    a.uniform_constants = uniform;
     a.shear = shear.v.data();
     a.moment = moment.v.data();
     a.status = status.data();
@@ -105,12 +116,17 @@ TEST(MomentBreakageSimd, BreaksExactlyTheBondsWhoseBendingOrTwistingPartExceedsI
             << "lane " << l << ": twist " << cases[l].twist_of_mt << " M_t, bending " << cases[l].bend_of_mr
             << " M_r";
         if (!breaks) {  // an intact bond keeps its moment and passes it on as torques (-M on A, +M on B)
-            EXPECT_EQ(moment.v[8 + l], cases[l].bend_of_mr * c.mr_max) << "lane " << l;
+            EXPECT_EQ(moment.v[8 + l], cases[l].bend_of_mr * per_slot[l].mr_max) << "lane " << l;
             EXPECT_EQ(own_t.v[8 + l], -moment.v[8 + l]) << "lane " << l;
         }
     }
     EXPECT_EQ(stats.broke, expected_breaks);
 }
+
+INSTANTIATE_TEST_SUITE_P(Constants, MomentBreakageSimd, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                             return i.param ? "uniform" : "per_slot";
+                         });
 
 }  // namespace
 }  // namespace gmdem
