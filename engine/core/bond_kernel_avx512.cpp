@@ -557,7 +557,7 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         // With rotations, the spheres' spin at their lever arms: rA, rB along +-n (avoidGranularRatcheting),
         // else the contact point's (r - un/2); then the spin of the tangent plane about n, and with moments
         // the relative spin. The spins are loaded here and used up at once: x86 GCC keeps the source order,
-        // and spins live across the frame would spill.
+        // and spins kept live across the frame would spill.
         Vec8 twist[Rot ? G : 1], rel_w[K::kMoments ? G : 1];
         Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
         if constexpr (Rot) {
