@@ -559,7 +559,6 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         // the relative spin. The spins are loaded here and used up at once: x86 GCC keeps the source order,
         // and spins kept live across the frame would spill.
         Vec8 twist[Rot ? G : 1], rel_w[K::kMoments ? G : 1];
-        Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
         if constexpr (Rot) {
             Vec8 wa[G], wb[G];
             GMDEM_EACH {
@@ -601,11 +600,12 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         // The bond moment (eqs. 7-8, CohesiveBrittleLaw::update_moments): carried into the current plane as
         // the shear force, then minus the relative spin's bending and twisting parts times Kr dt, Ktw dt. It
         // is done here, where the relative spin is made, so that only the moment stays live to the torques.
+        Vec8 tilt[G];  // rotate_into_current_plane's n_prev x n
+        GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
         Vec8 mom[K::kMoments ? G : 1];
         __mmask8 moment_breaks[K::kMoments ? G : 1];
         if constexpr (K::kMoments) {
             static_assert(Rot, "moments need rotations");
-            GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
             GMDEM_EACH {
                 const std::size_t v = v0[g];
                 mom[g] = {_mm512_load_pd(a.moment + v), _mm512_load_pd(a.moment + v + 8),
@@ -653,7 +653,6 @@ GMDEM_AVX512 void bond_sweep(const SlotBondArgs& a, const std::uint32_t* chunks,
         __m512d fs2[G];
         GMDEM_EACH s[g] = {_mm512_load_pd(shear + v0[g]), _mm512_load_pd(shear + v0[g] + 8),
                            _mm512_load_pd(shear + v0[g] + 16)};
-        if constexpr (!K::kMoments) GMDEM_EACH tilt[g] = cross8(np[g], n8[g]);
         GMDEM_EACH rotate8(s[g], tilt[g]);
         if constexpr (Rot) GMDEM_EACH rotate8(s[g], twist[g]);
         GMDEM_EACH {

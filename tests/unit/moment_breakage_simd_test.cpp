@@ -12,7 +12,6 @@
 #include "engine/core/bond_kernel.hpp"
 #include "engine/core/bond_law_cohesive_brittle.hpp"
 #include "engine/core/bond_status.hpp"
-#include "engine/core/slot_layout.hpp"
 
 namespace gmdem {
 namespace {
