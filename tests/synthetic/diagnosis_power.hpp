@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/normal.hpp>
 #include <nlohmann/json.hpp>
 
 #include "engine/analysis/discrepancy_diagnosis.hpp"
@@ -49,6 +50,7 @@ struct DiagnosisOutcome {
     std::map<std::string, bool> named;  // effect name -> named
     std::map<std::string, double> t;    // effect name -> t where assessable
     bool rate_interval_holds = true, temperature_interval_holds = true, direction_interval_holds = true;
+    bool ideal_names_rate = false;  // the known-scatter test below names a rate effect
 };
 
 // Least-squares slopes of ln(true peak) on the design's conditions, the sizes the diagnosis estimates: per
@@ -57,7 +59,15 @@ struct ProjectedEffects {
     double rate = 0, temperature = 0, direction = 0;
 };
 
-inline ProjectedEffects project(const analysis::MeasuredDataset& d, const std::vector<double>& true_peak) {
+// Least squares of ln(peak) on the design's conditions (intercept, log10 speed, temperature, XMD: the
+// diagnosis's terms for one test kind), with (X^T X)^-1's rate entry for the slope's standard error.
+struct ConditionRegression {
+    ProjectedEffects b;
+    double rate_variance_factor = 0;  // (X^T X)^-1 at the rate term: the slope's variance per unit scatter
+};
+
+inline ConditionRegression regress_peaks(const analysis::MeasuredDataset& d,
+                                         const std::vector<double>& peak) {
     const bool rate = d.distinct_speeds("tensile").size() >= 2,
                temp = d.distinct_temperatures("tensile").size() >= 2,
                dir = d.distinct_directions("tensile").size() >= 2;
@@ -71,19 +81,43 @@ inline ProjectedEffects project(const analysis::MeasuredDataset& d, const std::v
         if (rate) X(i, c++) = std::log10(t.speed_mm_min);
         if (temp) X(i, c++) = t.temperature_C;
         if (dir) X(i, c++) = t.direction == "XMD" ? 1.0 : 0.0;
-        y(i) = std::log(true_peak[static_cast<std::size_t>(i)]);
+        y(i) = std::log(peak[static_cast<std::size_t>(i)]);
     }
     const Eigen::VectorXd b = X.colPivHouseholderQr().solve(y);
-    ProjectedEffects e;
+    ConditionRegression r;
     int c = 1;
-    if (rate) e.rate = b(c++);
-    if (temp) e.temperature = b(c++);
-    if (dir) e.direction = b(c++);
-    return e;
+    if (rate) {
+        r.b.rate = b(c);
+        r.rate_variance_factor = (X.transpose() * X).inverse()(c, c);
+        ++c;
+    }
+    if (temp) r.b.temperature = b(c++);
+    if (dir) r.b.direction = b(c++);
+    return r;
+}
+
+inline ProjectedEffects project(const analysis::MeasuredDataset& d, const std::vector<double>& true_peak) {
+    return regress_peaks(d, true_peak).b;
+}
+
+// The yardstick for the diagnosis's rate power: the same regression on the measured peaks, tested with the
+// generator's own scatter known (sd `scatter` in ln units) instead of estimated, two-sided at false-alarm
+// rate alpha. With Gaussian scatter the two-sided z test is the most powerful unbiased test of a normal
+// linear model's coefficient (Lehmann & Romano, Testing Statistical Hypotheses, ch. 4): no test of the
+// peaks, the diagnosis's included, is expected to name the effect more often.
+inline bool ideal_test_names_rate(const analysis::MeasuredDataset& d, double scatter, double alpha) {
+    if (d.distinct_speeds("tensile").size() < 2) return false;
+    std::vector<double> peak;
+    for (const auto& t : d.tests) peak.push_back(t.peak);
+    const ConditionRegression r = regress_peaks(d, peak);
+    const double z = r.b.rate / (scatter * std::sqrt(r.rate_variance_factor));
+    const double needed = boost::math::quantile(boost::math::complement(boost::math::normal(), alpha / 2));
+    return std::abs(z) >= needed;
 }
 
 inline DiagnosisOutcome diagnose_generated(const families::Generated& g, const analysis::SimulatedTest& base,
-                                           const analysis::DiagnosisOptions& opts = {}) {
+                                           const analysis::DiagnosisOptions& opts = {},
+                                           double replicate_cv = families::Design{}.replicate_cv) {
     using namespace analysis;
     const MeasuredDataset d = parse_measured_dataset(g.dataset, true);
     // The calibration's effect: the model's curve scaled to the reference condition's mean peak and strain.
@@ -103,6 +137,7 @@ inline DiagnosisOutcome diagnose_generated(const families::Generated& g, const a
     const std::set<Effect> all(all_effects().begin(), all_effects().end());
     const Diagnosis diag = diagnose(d, cmp, noise, opts, all);
     DiagnosisOutcome out;
+    out.ideal_names_rate = ideal_test_names_rate(d, replicate_cv, opts.false_alarm_rate);
     const ProjectedEffects truth = project(d, g.true_peak_kN_m);
     for (const auto& row : diag.tested) {
         const std::string name = row["effect"];
@@ -127,6 +162,8 @@ struct Tally {
     int datasets = 0;
     std::map<std::string, int> named;
     int rate_covered = 0, temperature_covered = 0, direction_covered = 0;
+    int ideal_rate_named = 0;  // datasets whose rate effect the known-scatter test names
+    double ideal_rate_share() const { return datasets == 0 ? 0.0 : double(ideal_rate_named) / datasets; }
     double share(const std::string& effect) const {
         const auto it = named.find(effect);
         return datasets == 0 || it == named.end() ? 0.0 : static_cast<double>(it->second) / datasets;
@@ -139,8 +176,9 @@ inline Tally tally(families::Family f, const families::Effects& e, const familie
     Tally t;
     for (int k = 0; k < n; ++k) {
         const DiagnosisOutcome o =
-            diagnose_generated(families::generate(f, e, d, first_seed + k), base, opts);
+            diagnose_generated(families::generate(f, e, d, first_seed + k), base, opts, d.replicate_cv);
         ++t.datasets;
+        t.ideal_rate_named += o.ideal_names_rate;
         for (const auto& [name, found] : o.named) t.named[name] += found ? 1 : 0;
         t.rate_covered += o.rate_interval_holds;
         t.temperature_covered += o.temperature_interval_holds;

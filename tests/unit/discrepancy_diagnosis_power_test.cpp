@@ -55,6 +55,26 @@ TEST(DiagnosisPower, AFivePercentPerDecadeRateEffectIsNamedOverSevenSpeeds) {
     }
 }
 
+TEST(DiagnosisPower, ATwoPercentPerDecadeRateEffectIsNamedOverFourDecadesButNoTestCanOnThreeSpeeds) {
+    // On 5, 50 and 500 mm/min the most powerful test of the peaks, with the scatter known, names a
+    // 2 %/decade effect in about a sixth of the datasets (expected z 1.6); over nine speeds in half-decade
+    // steps (expected z 4.4) the diagnosis names it nearly as often as that test.
+    const families::Design lab{.conditions = lab_programme(), .replicates = 3};
+    const families::Design widest{.conditions = lab_programme({0.5, 1.6, 5, 16, 50, 160, 500, 1600, 5000}),
+                                  .replicates = 3};
+    for (Family f : kFamilies) {
+        const Tally narrow = tally(f, {.rate_per_decade = 0.02}, lab, 100, 23, base());
+        EXPECT_LE(narrow.ideal_rate_share(), 0.33) << families::family_name(f);
+        EXPECT_LE(narrow.share("rate_dependence"), narrow.ideal_rate_share() + 0.05)
+            << families::family_name(f);
+        const Tally wide = tally(f, {.rate_per_decade = 0.02}, widest, 100, 23, base());
+        EXPECT_GE(wide.share("rate_dependence"), 0.85) << families::family_name(f);
+        EXPECT_GE(wide.ideal_rate_share(), 0.90) << families::family_name(f);
+        EXPECT_GE(wide.rate_covered, 88)
+            << families::family_name(f);  // its 95 % interval holds the true size
+    }
+}
+
 TEST(DiagnosisPower, WithoutReplicatesTheResidualsSetTheScatterAndAStrongTrendIsStillNamed) {
     // One test per condition: no replicate scatter to measure, so the fit's residuals stand in for it.
     for (Family f : kFamilies) {
