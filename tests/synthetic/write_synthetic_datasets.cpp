@@ -33,14 +33,19 @@ int write_families(const std::filesystem::path& dir, int seeds) {
         {"temp", {.temperature_per_C = -0.008}},
         {"xmd", {.xmd = -0.10}},
         {"rate", {.rate_per_decade = 0.05}},
-        {"ratetemp", {.rate_per_decade = 0.05, .temperature_per_C = -0.008}}};
+        {"ratetemp", {.rate_per_decade = 0.05, .temperature_per_C = -0.008}},
+        {"rate2", {.rate_per_decade = 0.02}}};
     int n = 0;
     for (const auto& [family, fname] : families)
         for (const auto& [cname, effects] : cases) {
-            const bool rate = std::string(cname).starts_with("rate");
-            const Design d{.conditions = lab_programme(rate ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
-                                                            : std::vector<double>{5, 50, 500}),
-                           .replicates = 3};
+            // Rate cases on 7 speeds over three decades; 2 %/decade on 9 over four, the shortest programme
+            // whose slope a test can resolve in 90 % of datasets (docs/discrepancy.md, "Detection power").
+            const std::string c = cname;
+            const std::vector<double> speeds =
+                c == "rate2"            ? std::vector<double>{0.5, 1.6, 5, 16, 50, 160, 500, 1600, 5000}
+                : c.starts_with("rate") ? std::vector<double>{0.5, 2, 5, 20, 50, 200, 500}
+                                        : std::vector<double>{5, 50, 500};
+            const Design d{.conditions = lab_programme(speeds), .replicates = 3};
             for (int k = 1; k <= std::max(seeds, 1); ++k) {
                 const unsigned seed = seeds > 0 ? static_cast<unsigned>(k) : 42u;
                 nlohmann::json ds = generate(family, effects, d, seed).dataset;

@@ -11,8 +11,8 @@ temperature, each with a free level, least squares on ln(peak); a of XMD/MD = (1
 
 Usage: discrepancy_power.py [BUILD_DIR] [--seeds N] [--family eyring|voce|jc] [--case C] [--jobs J] [--option KEY=JSON]...
                             [--keep DIR | --from DIR] [--check]
-  (default build/release, 10 seeds, every family, 2 analyses at a time of one thread each; needs gmdem and
-  gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt";
+  (default build/release, 10 seeds, every family and every case but rate2, which --case rate2 runs; 2 analyses
+  at a time of one thread each; needs gmdem and gmdem_synthetic_datasets built; --option sets one of the jobs' options, e.g. fit_method="levenberg-marquardt";
   --from DIR tallies the result files an earlier --keep DIR wrote instead of running the analyses; --check exits 1
   unless false naming is at most 5 % per effect, each hidden effect named in at least 90 % of its datasets and at
   least 90 % of the kept sizes within their intervals)
@@ -31,7 +31,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("build", nargs="?", default="build/release")
 ap.add_argument("--seeds", type=int, default=10)
 ap.add_argument("--family", choices=["eyring", "voce", "jc"])
-ap.add_argument("--case", choices=["null", "temp", "xmd", "rate", "ratetemp"])
+ap.add_argument("--case", choices=["null", "temp", "xmd", "rate", "ratetemp", "rate2"])
 ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--option", action="append", default=[], metavar="KEY=JSON")
 ap.add_argument("--keep", metavar="DIR", help="copy each analysis's result.json to DIR/NAME.json")
@@ -44,8 +44,11 @@ MAX_FALSE_NAMING, MIN_NAMED, MIN_WITHIN = 0.05, 0.90, 0.90
 gmdem = os.path.join(a.build, "engine", "gmdem")
 writer = os.path.join(a.build, "tests", "gmdem_synthetic_datasets")
 HIDDEN = {"null": [], "temp": ["temperature_dependence"], "xmd": ["anisotropy"], "rate": ["rate_dependence"],
-          "ratetemp": ["rate_dependence", "temperature_dependence"]}
+          "ratetemp": ["rate_dependence", "temperature_dependence"], "rate2": ["rate_dependence"]}
 CONDITION = ["rate_dependence", "temperature_dependence", "anisotropy"]
+# Run only when --case names them: rate2 (2 %/decade over nine speeds, 0.5-5000 mm/min) asks how small a rate
+# effect the whole analysis keeps, below the lab rows' sizes (docs/discrepancy.md, "End to end").
+ON_REQUEST = {"rate2"}
 
 
 def all_halved(findings, errors):
@@ -98,7 +101,7 @@ with tempfile.TemporaryDirectory() as tmp:
     subprocess.run([writer, tmp, "--families", "--seeds", str(a.seeds)], check=True, stdout=subprocess.DEVNULL)
     names = sorted(f[:-9] for f in os.listdir(tmp) if f.endswith(".job.json")
                    and (a.family is None or f.startswith(f"family-{a.family}-"))
-                   and (a.case is None or f.split("-")[2] == a.case))
+                   and (f.split("-")[2] == a.case if a.case else f.split("-")[2] not in ON_REQUEST))
     for name in names if a.option else []:
         path = os.path.join(tmp, name + ".job.json")
         job = json.load(open(path))
