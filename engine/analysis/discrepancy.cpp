@@ -15,6 +15,7 @@
 #include "engine/analysis/calibration.hpp"
 #include "engine/analysis/discrepancy_diagnosis.hpp"
 #include "engine/analysis/extension_fit.hpp"
+#include "engine/analysis/keep_rule.hpp"
 #include "engine/analysis/measured_dataset.hpp"
 #include "engine/analysis/model_extension.hpp"
 #include "engine/analysis/test_comparison.hpp"
@@ -558,52 +559,8 @@ class Analysis {
     // it acts may then rise by less than min_gain.
     std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change,
                                           bool condition = false) const {
-        bool keep = false;
-        std::string why;
-        if (ho.folds > 0) {
-            const ChangeError* change = nullptr;
-            if (condition && condition_gain_measure_ == ConditionGainMeasure::PeakChange)
-                change = &ho.peak_change;
-            if (condition && condition_gain_measure_ == ConditionGainMeasure::CurveChange)
-                change = &ho.curve_change;
-            if (change && change->tests == 0) change = nullptr;
-            // The gain where the effect acts (of the whole error, or of the part beyond the noise, which is
-            // all a model can remove), and no harm of the same size where it should not.
-            const double before = change ? (gain_beyond_noise_ ? change->before_beyond_noise : change->before)
-                                         : (gain_beyond_noise_ ? ho.before_beyond_noise : ho.before);
-            const double after = change ? (gain_beyond_noise_ ? change->after_beyond_noise : change->after)
-                                        : (gain_beyond_noise_ ? ho.after_beyond_noise : ho.after);
-            const bool gains = before > 0 && after <= (1.0 - min_gain_) * before;
-            const bool harmless_here = !change || ho.after <= (1.0 + min_gain_) * ho.before;
-            const bool harmless =
-                ho.other_folds == 0 || ho.other_after <= (1.0 + min_gain_) * ho.other_before;
-            keep = gains && harmless_here && harmless;
-            why = "held-out error " + num(ho.before) + " -> " + num(ho.after) + " (beyond the noise " +
-                  num(ho.before_beyond_noise) + " -> " + num(ho.after_beyond_noise) + ", noise " +
-                  num(ho.noise) + ")";
-            const std::string measure = change == &ho.peak_change    ? "peak change error"
-                                        : change == &ho.curve_change ? "curve change error"
-                                                                     : "error";
-            if (change)
-                why += ", " + measure + " " + num(change->before) + " -> " + num(change->after) +
-                       " (beyond the noise " + num(change->before_beyond_noise) + " -> " +
-                       num(change->after_beyond_noise) + ", noise " + num(change->noise) + ")";
-            why += " over " + std::to_string(ho.folds) + " fold(s) where the effect acts";
-            if (ho.other_folds > 0)
-                why += ", " + num(ho.other_before) + " -> " + num(ho.other_after) + " over " +
-                       std::to_string(ho.other_folds) + " where it should change nothing";
-            why +=
-                std::string(": ") + (keep ? "kept" : "dropped") + " (needs a " + num(100 * min_gain_) +
-                " % reduction of the " + measure + (gain_beyond_noise_ ? " beyond the noise" : "") +
-                (change ? ", no rise of the error over " + num(100 * min_gain_) + " % there" : "") +
-                (ho.other_folds > 0 ? ", and no rise over " + num(100 * min_gain_) + " % elsewhere)" : ")");
-        } else {
-            keep = aic_change <= -10.0;
-            why = "no condition can be held out without losing the effect; information criterion change " +
-                  num(aic_change) + ": " + (keep ? "kept (< -10)" : "dropped (needs < -10)") +
-                  "; not validated on held-out data";
-        }
-        return {keep, why};
+        KeepDecision d = keep_decision(keep_rule_, ho, aic_change, condition);
+        return {d.keep, std::move(d.why)};
     }
 
     // One finding of the report: the effect's evidence, its extension's parameters (x's, at `offset` in
@@ -849,13 +806,11 @@ class Analysis {
     json start_parameters_ = "meidani2017-hdpe";
     std::set<Effect> allowed_;
     DiagnosisOptions dopts_;
-    double min_gain_ = 0.2, reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
-    bool gain_beyond_noise_ = true;  // options.gain_measure
+    double reduced_tolerance_ = 0.05, stiffness_ratio_ = 0.3;
+    KeepRule keep_rule_;  // options.min_gain, gain_measure, condition_gain_measure
     // options.condition_gain_measure: the enum indexes its names, so parse, message and report share one list
-    enum class ConditionGainMeasure { PeakChange, CurveChange, Curve };
     static constexpr std::array<const char*, 3> condition_gain_measure_names_{"peak_change", "curve_change",
                                                                               "curve"};
-    ConditionGainMeasure condition_gain_measure_ = ConditionGainMeasure::PeakChange;
     bool mass_follows_bond_stiffness_ = true;  // options.mass_follows_bond_stiffness
     std::size_t curve_points_ = 40;
     int max_iterations_ = 8;
@@ -913,11 +868,11 @@ class Analysis {
             dopts_.false_alarm_rate = option(o, "false_alarm_rate", dopts_.false_alarm_rate);
             dopts_.false_alarm_rate_without_replicates =
                 option(o, "false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates);
-            min_gain_ = option(o, "min_gain", min_gain_);
+            keep_rule_.min_gain = option(o, "min_gain", keep_rule_.min_gain);
             const std::string measure = o.value("gain_measure", std::string("beyond_noise"));
             if (measure != "total" && measure != "beyond_noise")
                 throw std::invalid_argument("/options/gain_measure: must be total or beyond_noise");
-            gain_beyond_noise_ = measure == "beyond_noise";
+            keep_rule_.beyond_noise = measure == "beyond_noise";
             const std::string cmeasure = o.value("condition_gain_measure", std::string("peak_change"));
             const auto* named = std::find(condition_gain_measure_names_.begin(),
                                           condition_gain_measure_names_.end(), cmeasure);
@@ -926,7 +881,7 @@ class Analysis {
                                             condition_gain_measure_names_[0] + ", " +
                                             condition_gain_measure_names_[1] + " or " +
                                             condition_gain_measure_names_[2]);
-            condition_gain_measure_ =
+            keep_rule_.condition_measure =
                 static_cast<ConditionGainMeasure>(named - condition_gain_measure_names_.begin());
             mass_follows_bond_stiffness_ = o.value("mass_follows_bond_stiffness", true);
             curve_points_ = static_cast<std::size_t>(option(o, "curve_points", 40));
@@ -944,8 +899,8 @@ class Analysis {
                 !(dopts_.false_alarm_rate > 0 && dopts_.false_alarm_rate <= 0.5) ||
                 !(dopts_.false_alarm_rate_without_replicates > 0 &&
                   dopts_.false_alarm_rate_without_replicates <= 0.5) ||
-                !(min_gain_ >= 0 && min_gain_ < 1) || curve_points_ < 5 || max_iterations_ < 1 ||
-                !(reduced_tolerance_ > 0) || parallel_runs_ < 1 || global_points_ < 0)
+                !(keep_rule_.min_gain >= 0 && keep_rule_.min_gain < 1) || curve_points_ < 5 ||
+                max_iterations_ < 1 || !(reduced_tolerance_ > 0) || parallel_runs_ < 1 || global_points_ < 0)
                 throw std::invalid_argument(
                     "/options: t_critical > 0, 0 < false_alarm_rate (and _without_replicates) <= 0.5, "
                     "0 <= min_gain < 1, "
@@ -1229,21 +1184,23 @@ class Analysis {
                {{"t_critical", dopts_.t_critical},
                 {"false_alarm_rate", dopts_.false_alarm_rate},
                 {"false_alarm_rate_without_replicates", dopts_.false_alarm_rate_without_replicates},
-                {"min_gain", min_gain_},
-                {"gain_measure", gain_beyond_noise_ ? "beyond_noise" : "total"},
+                {"min_gain", keep_rule_.min_gain},
+                {"gain_measure", keep_rule_.beyond_noise ? "beyond_noise" : "total"},
                 {"condition_gain_measure",
-                 condition_gain_measure_names_[static_cast<std::size_t>(condition_gain_measure_)]},
+                 condition_gain_measure_names_[static_cast<std::size_t>(keep_rule_.condition_measure)]},
                 {"keep_rule",
                  std::string("held-out error (leave one condition out, the reference condition never held "
                              "out)") +
-                     (gain_beyond_noise_ ? " beyond the noise" : "") +
+                     (keep_rule_.beyond_noise
+                          ? " beyond the noise (the whole error where the noise estimate reaches it)"
+                          : "") +
                      " reduced by at least min_gain where the effect acts, raised by less than min_gain "
                      "elsewhere" +
-                     (condition_gain_measure_ == ConditionGainMeasure::PeakChange
+                     (keep_rule_.condition_measure == ConditionGainMeasure::PeakChange
                           ? "; for a condition effect the reduction is of the peak change error (each "
                             "held-out peak's error less the reference condition's in the same model) and "
                             "the error where it acts rises by less than min_gain"
-                      : condition_gain_measure_ == ConditionGainMeasure::CurveChange
+                      : keep_rule_.condition_measure == ConditionGainMeasure::CurveChange
                           ? "; for a condition effect the reduction is of the curve change error (each "
                             "held-out curve's residual less the reference condition's at the same abscissa "
                             "in the same model) and the error where it acts rises by less than min_gain"
