@@ -9,6 +9,7 @@
 
 #include "engine/analysis/calibration_targets.hpp"
 #include "engine/analysis/child_label.hpp"
+#include "engine/analysis/number_text.hpp"
 #include "engine/analysis/root_search.hpp"
 
 namespace gmdem::analysis {
@@ -16,12 +17,6 @@ namespace gmdem::analysis {
 namespace {
 
 using nlohmann::json;
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
 
 double number_or(const json& obj, const char* key, double fallback) {
     if (obj.is_object() && obj.contains(key) && obj.at(key).is_number()) return obj.at(key).get<double>();

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/analysis/number_text.hpp"
+
 namespace gmdem::analysis {
 
 namespace {
@@ -32,12 +34,6 @@ double metric(const json& s, const char* key) {
     if (!s.is_object() || !s.contains(key) || !s.at(key).is_number())
         throw std::invalid_argument(std::string("the child's summary has no ") + key);
     return s.at(key).get<double>();
-}
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "engine/analysis/keep_rule.hpp"
 #include "engine/analysis/measured_dataset.hpp"
 #include "engine/analysis/model_extension.hpp"
+#include "engine/analysis/number_text.hpp"
 #include "engine/analysis/test_comparison.hpp"
 #include "engine/io/test_conditions.hpp"
 
@@ -80,12 +81,6 @@ json discrepancy_spec_with_defaults(const json& spec) {
 }
 
 namespace {
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
 
 // The root mean square of the tests' errors (TestComparison::error), 0 for none: the report's error_rms.
 double error_rms(const std::vector<TestComparison>& v) {

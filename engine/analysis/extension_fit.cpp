@@ -13,17 +13,13 @@
 #include <Eigen/Dense>
 #include <boost/random/sobol.hpp>
 
+#include "engine/analysis/number_text.hpp"
+
 namespace gmdem::analysis {
 
 using nlohmann::json;
 
 namespace {
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
 
 struct Evaluation {
     bool ok = false;

@@ -1,18 +1,8 @@
 #include "engine/analysis/keep_rule.hpp"
 
-#include <cstdio>
+#include "engine/analysis/number_text.hpp"
 
 namespace gmdem::analysis {
-
-namespace {
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
-
-}  // namespace
 
 KeepDecision keep_decision(const KeepRule& rule, const HeldOut& ho, double aic_change, bool condition) {
     KeepDecision d;

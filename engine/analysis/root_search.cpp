@@ -6,15 +6,11 @@
 #include <optional>
 #include <string>
 
+#include "engine/analysis/number_text.hpp"
+
 namespace gmdem::analysis {
 
 namespace {
-
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
 
 std::string pct(double v) {
     char buf[32];
