@@ -359,7 +359,7 @@ class Analysis {
                 out.post_yield_heldout_after = ho.after;
                 out.post_yield_objective = full.objective;
             }
-            const auto [keep, why] = decision(ho, full.aic_change);
+            const auto [keep, why] = keep_decision(keep_rule_, ho, full.aic_change, false);
             json f = finding_json(c, x, full, 0, full.aic_change, ho, keep, why, form_ctx);
             f["compared_with"] = out.compared_with;
             out.findings.push_back(f);
@@ -409,7 +409,7 @@ class Analysis {
                 fit_extension(setup, x, all, first.size() == x.parameters.size() ? &first : nullptr);
             phase_ = std::string("held-out ") + effect_name(c.effect) + " (on top of the condition effects)";
             const HeldOut ho = leave_one_condition_out(setup, x, full, current);
-            const auto [keep, why] = decision(ho, full.aic_change);
+            const auto [keep, why] = keep_decision(keep_rule_, ho, full.aic_change, false);
             json again = finding_json(c, x, full, 0, full.aic_change, ho, keep, why, form_ctx);
             again["compared_with"] = with;
             (*f)["on_top_of_conditions"] = {{"compared_with", with},
@@ -544,18 +544,6 @@ class Analysis {
         s.fixed.clear();
         s.max_iterations = std::min(setup.max_iterations, 3);
         return fit_extension(s, joint_extension(parts), all, &start);
-    }
-
-    // Keep or drop by the held-out error where the effect acts (and no harm elsewhere), or, with no fold to
-    // hold out, by the information criterion change; with the sentence that says why. A condition effect's
-    // gain is judged on a change error (HeldOutFold in engine/analysis/extension_fit.hpp), where a
-    // curve-shape misfit common to every condition cancels: the peak change error unless
-    // options.condition_gain_measure names the curve change error or the curve error; its curve error where
-    // it acts may then rise by less than min_gain.
-    std::pair<bool, std::string> decision(const HeldOut& ho, double aic_change,
-                                          bool condition = false) const {
-        KeepDecision d = keep_decision(keep_rule_, ho, aic_change, condition);
-        return {d.keep, std::move(d.why)};
     }
 
     // One finding of the report: the effect's evidence, its extension's parameters (x's, at `offset` in
@@ -723,7 +711,7 @@ class Analysis {
             models[m].admissible = true;
             for (const std::size_t i : members(m)) {
                 const auto [h, aic] = judged(i, m);
-                models[m].admissible = models[m].admissible && decision(h, aic, true).first;
+                models[m].admissible = models[m].admissible && keep_decision(keep_rule_, h, aic, true).keep;
             }
         }
         const auto everywhere = [](const ConditionGroup&) { return true; };
@@ -754,7 +742,7 @@ class Analysis {
             const bool in = best & (1u << i);
             const unsigned with = best | (1u << i);
             const auto [h, aic] = judged(i, with);
-            auto [keep, why] = decision(h, aic, true);
+            auto [keep, why] = keep_decision(keep_rule_, h, aic, true);
             if (!in && keep) {
                 keep = false;
                 why += "; but the model with it is not the selected one (held-out error over every fold " +

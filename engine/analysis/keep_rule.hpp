@@ -22,7 +22,9 @@ struct KeepDecision {
     std::string why;  // the report's sentence: the errors, the verdict and what it needed
 };
 
-// condition: the effect is a condition effect (judged on rule.condition_measure's change error).
+// With the sentence that says why. condition: a condition effect, whose gain is judged on a change error
+// (HeldOutFold in engine/analysis/extension_fit.hpp), where a curve-shape misfit common to every condition
+// cancels: rule.condition_measure's, and its curve error where it acts may then rise by less than min_gain.
 KeepDecision keep_decision(const KeepRule& rule, const HeldOut& ho, double aic_change, bool condition);
 
 }  // namespace gmdem::analysis
